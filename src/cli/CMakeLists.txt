@@ -1,0 +1,4 @@
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(marionette main.cpp info.cpp pose.cpp convert.cpp bench.cpp)
+target_link_libraries(marionette PRIVATE marionette::character CLI11::CLI11 nlohmann_json::nlohmann_json
+                      marionette_warnings)

@@ -1,0 +1,27 @@
+#pragma once
+// The subcommands of `marionette`. Each registers itself on the app; main maps errors to exit codes:
+// 0 done, 1 bad input (InputError), 2 bad usage (UsageError or a command-line error).
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include <CLI/CLI.hpp>
+
+#include "marionette/character/character.hpp"
+
+namespace marionette::cli {
+
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+void add_info_command(CLI::App& app);
+void add_pose_command(CLI::App& app);
+void add_convert_command(CLI::App& app);
+void add_bench_command(CLI::App& app);
+
+// load_character, with its warnings on stderr.
+Character load_for_command(std::string_view spec);
+
+}  // namespace marionette::cli

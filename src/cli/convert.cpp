@@ -1,0 +1,41 @@
+#include <filesystem>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "marionette/io/bvh.hpp"
+
+namespace marionette::cli {
+namespace {
+
+struct ConvertOptions {
+  std::string in;
+  std::string out;
+  int clip = 0;
+};
+
+void run_convert(const ConvertOptions& o) {
+  const std::filesystem::path out(o.out);
+  if (out.extension() != ".bvh")
+    throw UsageError(fmt::format("convert: expected OUT ending in .bvh, found \"{}\"", o.out));
+  const Character c = load_for_command(o.in);
+  ChannelClip empty;
+  empty.channel_count = c.skeleton.channel_count();
+  if (!c.clips.empty() && (o.clip < 0 || o.clip >= static_cast<int>(c.clips.size())))
+    throw UsageError(fmt::format("convert: {} has {} clips, no clip {}", o.in, c.clips.size(), o.clip));
+  write_bvh(out, c.skeleton, c.clips.empty() ? empty : c.clips[o.clip]);
+}
+
+}  // namespace
+
+void add_convert_command(CLI::App& app) {
+  auto o = std::make_shared<ConvertOptions>();
+  auto* cmd = app.add_subcommand("convert", "Convert a character: IN (.bvh or builtin:) to OUT (.bvh)");
+  cmd->add_option("IN", o->in, "input file or builtin:")->required();
+  cmd->add_option("OUT", o->out, "output file (.bvh), written atomically")->required();
+  cmd->add_option("--clip", o->clip, "clip index (default 0)");
+  cmd->callback([o] { run_convert(*o); });
+}
+
+}  // namespace marionette::cli

@@ -1,0 +1,126 @@
+#include <map>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "marionette/animation/animation.hpp"
+#include "marionette/animation/sampling.hpp"
+#include "marionette/skeleton/local_to_model.hpp"
+#include "marionette/skeleton/normalization.hpp"
+
+namespace marionette::cli {
+namespace {
+
+Eigen::AlignedBox3d posed_bounds(const Skeleton& s, const Pose& pose) {
+  std::vector<Transform> model(s.joint_count());
+  LocalToModelJob{&s, &pose, Transform::Identity(), model}.run();
+  return skeleton_bounds(s, model);
+}
+
+nlohmann::ordered_json box_json(const Eigen::AlignedBox3d& b) {
+  return {{"min", {b.min().x(), b.min().y(), b.min().z()}}, {"max", {b.max().x(), b.max().y(), b.max().z()}}};
+}
+
+std::string channel_list(const Joint& j) {
+  std::vector<std::string_view> names;
+  for (Channel c : j.channels) names.push_back(channel_name(c));
+  return fmt::format("{}", fmt::join(names, " "));
+}
+
+std::string order_name(const Skeleton& s, int joint) {
+  if (auto order = s.euler_order(joint)) return order->name();
+  std::string axes;
+  for (Axis a : s.rotation_axes(joint)) axes += static_cast<char>('X' + static_cast<int>(a));
+  return axes.empty() ? "none" : axes;
+}
+
+void run_info(const std::string& spec, bool json) {
+  const Character c = load_for_command(spec);
+  const Skeleton& s = c.skeleton;
+  const Eigen::AlignedBox3d rest = posed_bounds(s, rest_pose(s));
+
+  nlohmann::ordered_json out;
+  out["source"] = c.source;
+  std::vector<std::string> roots;
+  for (int r : s.roots()) roots.push_back(s.joint(r).name);
+  out["roots"] = roots;
+  out["joints"] = s.joint_count();
+  out["end_sites"] = s.end_sites().size();
+  out["channels"] = s.channel_count();
+  std::map<std::string, int> orders;
+  nlohmann::ordered_json joints = nlohmann::ordered_json::array();
+  for (int j = 0; j < s.joint_count(); ++j) {
+    const Joint& joint = s.joint(j);
+    ++orders[order_name(s, j)];
+    joints.push_back({{"name", joint.name},
+                      {"parent", joint.parent < 0 ? nlohmann::ordered_json() : nlohmann::ordered_json(s.joint(joint.parent).name)},
+                      {"channels", channel_list(joint)},
+                      {"order", order_name(s, j)}});
+  }
+  out["euler_orders"] = orders;
+  out["height"] = rest.isEmpty() ? 0.0 : rest.sizes().y();
+  out["rest_bounds"] = box_json(rest);
+  nlohmann::ordered_json clips = nlohmann::ordered_json::array();
+  for (const ChannelClip& clip : c.clips) {
+    nlohmann::ordered_json j = {{"name", clip.name},
+                                {"frames", clip.frame_count},
+                                {"frame_time", clip.frame_time},
+                                {"fps", 1.0 / clip.frame_time},
+                                {"duration", clip.duration()}};
+    if (clip.frame_count > 0) {
+      const Animation animation(s, clip);
+      Pose pose(s.joint_count());
+      Eigen::AlignedBox3d motion;
+      for (int f = 0; f < clip.frame_count; ++f) {
+        SamplingJob{&animation, f * clip.frame_time, WrapMode::Clamp, &pose}.run();
+        motion.extend(posed_bounds(s, pose));
+      }
+      j["motion_bounds"] = box_json(motion);
+    }
+    clips.push_back(std::move(j));
+  }
+  out["clips"] = clips;
+  out["joint_list"] = joints;
+
+  if (json) {
+    fmt::print("{}\n", out.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
+    return;
+  }
+  fmt::print("source:     {}\n", c.source);
+  fmt::print("roots:      {}\n", fmt::join(roots, ", "));
+  fmt::print("joints:     {} ({} end sites, {} channels)\n", s.joint_count(), s.end_sites().size(),
+             s.channel_count());
+  std::vector<std::string> order_counts;
+  for (const auto& [name, count] : orders) order_counts.push_back(fmt::format("{} x{}", name, count));
+  fmt::print("orders:     {}\n", fmt::join(order_counts, ", "));
+  fmt::print("height:     {:.6g} (rest pose, file units)\n", out["height"].get<double>());
+  if (!rest.isEmpty())
+    fmt::print("bounds:     ({:.6g}, {:.6g}, {:.6g}) to ({:.6g}, {:.6g}, {:.6g})\n", rest.min().x(),
+               rest.min().y(), rest.min().z(), rest.max().x(), rest.max().y(), rest.max().z());
+  for (const ChannelClip& clip : c.clips)
+    fmt::print("clip:       \"{}\": {} frames at {:.6g} fps, {:.6g} s\n", clip.name, clip.frame_count,
+               1.0 / clip.frame_time, clip.duration());
+  fmt::print("joint list:\n");
+  for (int j = 0; j < s.joint_count(); ++j) {
+    const Joint& joint = s.joint(j);
+    fmt::print("  {:<28} parent {:<24} {} [{}]\n", joint.name, joint.parent < 0 ? "-" : s.joint(joint.parent).name,
+               order_name(s, j), channel_list(joint));
+  }
+}
+
+}  // namespace
+
+void add_info_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("info", "Describe a character: joints, channels, orders, clips, bounds");
+  auto spec = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  cmd->add_option("FILE", *spec, "a .bvh file or builtin:")->required();
+  cmd->add_flag("--json", *json, "print JSON");
+  cmd->callback([spec, json] { run_info(*spec, *json); });
+}
+
+}  // namespace marionette::cli

@@ -1,0 +1,43 @@
+#include <cstdio>
+#include <exception>
+
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "marionette/io/input_error.hpp"
+
+namespace marionette::cli {
+
+Character load_for_command(std::string_view spec) {
+  Character c = load_character(spec);
+  for (const std::string& w : c.warnings) fmt::print(stderr, "{}\n", w);
+  return c;
+}
+
+}  // namespace marionette::cli
+
+int main(int argc, char** argv) {
+  using namespace marionette;
+  CLI::App app{"Marionette: skeletal character animation. FILE is a .bvh file or \"builtin:\"."};
+  app.require_subcommand(1);
+  cli::add_info_command(app);
+  cli::add_pose_command(app);
+  cli::add_convert_command(app);
+  cli::add_bench_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  } catch (const InputError& e) {
+    fmt::print(stderr, "{}\n", e.what());
+    return 1;
+  } catch (const cli::UsageError& e) {
+    fmt::print(stderr, "marionette: {}\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "marionette: internal error: {}\n", e.what());
+    return 3;
+  }
+  return 0;
+}

@@ -1,0 +1,42 @@
+#pragma once
+// The runtime form of a clip: per frame and joint a unit quaternion and a translation, plus the slerp arc
+// between consecutive frames. Built once from a ChannelClip; sampling it does no trigonometry.
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "marionette/animation/channel_clip.hpp"
+#include "marionette/math/slerp.hpp"
+#include "marionette/skeleton/skeleton.hpp"
+
+namespace marionette {
+
+class Animation {
+ public:
+  Animation() = default;
+  // Throws std::invalid_argument when the clip's channel count differs from the skeleton's.
+  Animation(const Skeleton& skeleton, const ChannelClip& clip);
+
+  int joint_count() const { return joint_count_; }
+  int frame_count() const { return frame_count_; }
+  double frame_time() const { return frame_time_; }
+  double duration() const { return frame_count_ > 1 ? (frame_count_ - 1) * frame_time_ : 0.0; }
+
+  // Frame f of joint j. Consecutive frames of a joint lie in one hemisphere (dot >= 0).
+  const Eigen::Quaterniond& rotation(int f, int j) const { return rotations_[index(f, j)]; }
+  const Eigen::Vector3d& translation(int f, int j) const { return translations_[index(f, j)]; }
+  // The arc from frame f to f + 1 of joint j.
+  const SlerpArc& arc(int f, int j) const { return arcs_[index(f, j)]; }
+
+ private:
+  std::size_t index(int f, int j) const { return static_cast<std::size_t>(f) * joint_count_ + j; }
+
+  int joint_count_ = 0;
+  int frame_count_ = 0;
+  double frame_time_ = 1.0 / 30.0;
+  std::vector<Eigen::Quaterniond> rotations_;
+  std::vector<Eigen::Vector3d> translations_;
+  std::vector<SlerpArc> arcs_;
+};
+
+}  // namespace marionette

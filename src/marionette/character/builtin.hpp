@@ -1,0 +1,12 @@
+#pragma once
+// The built-in default, written in code: a 22-joint humanoid in centimetres (1.75 m, y up, facing +z,
+// T-pose at rest) with a looping in-place walk of two 1.1 s strides at 30 fps.
+#include "marionette/character/character.hpp"
+
+namespace marionette {
+
+inline constexpr std::string_view kBuiltinSpec = "builtin:";
+
+Character builtin_character();
+
+}  // namespace marionette

@@ -1,0 +1,297 @@
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "marionette/io/bvh.hpp"
+#include "marionette/io/file.hpp"
+#include "marionette/io/number.hpp"
+#include "marionette/io/text_cursor.hpp"
+#include "marionette/io/token_index.hpp"
+
+namespace marionette {
+namespace {
+
+constexpr std::string_view kChannelList = "a channel name (Xposition, Yposition, Zposition, Xrotation, "
+                                          "Yrotation or Zrotation)";
+
+class BvhParser {
+ public:
+  BvhParser(std::string_view text, std::string_view file) : in_(text, file) {}
+
+  BvhFile parse() {
+    expect_word("HIERARCHY");
+    parse_hierarchy();
+    parse_motion();
+    return std::move(out_);
+  }
+
+ private:
+  // An open joint while its body is read: the hierarchy is kept on this explicit stack, never the call
+  // stack, so any depth that fits in memory parses.
+  struct OpenJoint {
+    int index;
+    int children = 0;
+    int end_sites = 0;
+  };
+
+  void expect_word(std::string_view expected) {
+    if (in_.peek_word() != expected) in_.fail_expected(fmt::format("\"{}\"", expected));
+    in_.word();
+  }
+
+  std::string joint_name(bool& brace_on_same_line) {
+    in_.skip_blanks();
+    const TextLocation at = in_.location();
+    std::string_view name = in_.rest_of_line();
+    brace_on_same_line = false;
+    if (!name.empty() && name.back() == '{') {
+      brace_on_same_line = true;
+      name.remove_suffix(1);
+      while (!name.empty() && TextCursor::is_blank(name.back())) name.remove_suffix(1);
+    }
+    if (name.empty()) in_.fail(at, "a joint name", brace_on_same_line ? "\"{\"" : "end of line");
+    std::string unique(name);
+    for (int n = 2; out_.skeleton.find(unique); ++n) unique = fmt::format("{}_{}", name, n);
+    if (unique != name)
+      out_.warnings.push_back(
+          in_.warning(at, fmt::format("joint name \"{}\" repeats; renamed \"{}\"", name, unique)));
+    return unique;
+  }
+
+  Eigen::Vector3d offset() {
+    expect_word("OFFSET");
+    Eigen::Vector3d v;
+    for (int i = 0; i < 3; ++i) v[i] = in_.number("an OFFSET coordinate");
+    return v;
+  }
+
+  std::vector<Channel> channels() {
+    std::vector<Channel> result;
+    if (in_.peek_word() != "CHANNELS") return result;
+    in_.word();
+    const auto count = static_cast<int>(in_.integer("a channel count from 0 to 6", 0, 6));
+    for (int i = 0; i < count; ++i) {
+      in_.skip_whitespace();
+      const TextLocation at = in_.location();
+      const std::string_view name = in_.word();
+      const std::optional<Channel> c = parse_channel(name);
+      if (!c) in_.fail(at, kChannelList, name.empty() ? "end of file" : TextCursor::quote(name));
+      if (!is_rotation(*c) && std::find(result.begin(), result.end(), *c) != result.end())
+        in_.fail(at, "a channel not already listed", TextCursor::quote(name));
+      result.push_back(*c);
+    }
+    return result;
+  }
+
+  void open_joint(int parent) {
+    bool brace = false;
+    Joint joint;
+    joint.name = joint_name(brace);
+    joint.parent = parent;
+    if (!brace) expect_word("{");
+    joint.offset = offset();
+    joint.channels = channels();
+    stack_.push_back({out_.skeleton.add_joint(std::move(joint))});
+  }
+
+  void end_site(int parent) {
+    in_.skip_blanks();
+    if (in_.peek_word() != "Site") in_.fail_expected("\"Site\" after \"End\"");
+    in_.word();
+    expect_word("{");
+    EndSite site{parent, offset()};
+    if (in_.peek_word() == "CHANNELS") {
+      in_.word();
+      in_.integer("no channels (\"CHANNELS 0\") in an End Site", 0, 0);
+    }
+    expect_word("}");
+    out_.skeleton.add_end_site(site);
+  }
+
+  void close_joint() {
+    const OpenJoint done = stack_.back();
+    stack_.pop_back();
+    const Joint& joint = out_.skeleton.joint(done.index);
+    if (joint.name == "Site" && joint.channels.empty() && done.children == 0 && done.end_sites == 0) {
+      const EndSite site{joint.parent, joint.offset};
+      out_.skeleton.pop_joint();
+      if (site.parent < 0) return;  // a lone root named Site: nothing to draw
+      out_.skeleton.add_end_site(site);
+      if (!stack_.empty()) {
+        --stack_.back().children;
+        ++stack_.back().end_sites;
+      }
+    }
+  }
+
+  void parse_hierarchy() {
+    for (;;) {
+      const std::string_view w = in_.peek_word();
+      if (w == "ROOT" || w == "JOINT") {
+        in_.word();
+        open_joint(-1);
+        parse_joint_body();
+      } else if (w == "MOTION" && out_.skeleton.joint_count() > 0) {
+        in_.word();
+        return;
+      } else {
+        in_.fail_expected(out_.skeleton.joint_count() > 0 ? "\"ROOT\" or \"MOTION\"" : "\"ROOT\"");
+      }
+    }
+  }
+
+  void parse_joint_body() {
+    while (!stack_.empty()) {
+      const std::string_view w = in_.peek_word();
+      if (w == "JOINT") {
+        in_.word();
+        ++stack_.back().children;
+        open_joint(stack_.back().index);
+      } else if (w == "End") {
+        in_.word();
+        ++stack_.back().end_sites;
+        end_site(stack_.back().index);
+      } else if (w == "}") {
+        in_.word();
+        close_joint();
+      } else {
+        in_.fail_expected("\"JOINT\", \"End Site\" or \"}\"");
+      }
+    }
+  }
+
+  void parse_motion() {
+    expect_word("Frames:");
+    const long long frames = in_.integer("a frame count (a whole number from 0 to 2147483647)", 0,
+                                         std::numeric_limits<int>::max());
+    expect_word("Frame");
+    expect_word("Time:");
+    in_.skip_whitespace();
+    const TextLocation time_at = in_.location();
+    const double frame_time = in_.number("a frame time in seconds");
+    if (!(frame_time > 0.0)) in_.fail(time_at, "a positive frame time", TextCursor::quote(fmt::format("{}", frame_time)));
+    in_.skip_blanks();
+    if (!in_.at_line_end()) in_.fail_expected("end of line after the frame time");
+
+    ChannelClip& clip = out_.motion;
+    clip.frame_time = frame_time;
+    clip.frame_count = static_cast<int>(frames);
+    clip.channel_count = out_.skeleton.channel_count();
+    const auto width = static_cast<std::size_t>(clip.channel_count);
+    if (width == 0) {
+      in_.skip_whitespace();
+      if (!in_.at_end()) in_.fail_expected("end of file (the skeleton has no channels)");
+      return;
+    }
+    read_rows(static_cast<int>(frames), width);
+  }
+
+  // The motion rows. Rows are the non-blank lines. The text is indexed a chunk at a time (a chunk holds whole
+  // rows; one too long for it doubles it), so the index stays in cache; locations for messages are found
+  // from byte offsets only when a message is needed.
+  void read_rows(int frames, std::size_t width) {
+    const std::size_t base = in_.offset();
+    const std::string_view block(in_.data() + base, in_.remaining());
+    const char* const text_end = block.data() + block.size();
+    const auto fail_at = [&](std::size_t offset, std::string_view expected, std::string_view found) {
+      in_.fail(in_.location_at(base + offset), expected, found);
+    };
+    std::vector<double>& values = out_.motion.values;
+    // No more than the bytes could hold: a header that declares billions of frames allocates nothing it has
+    // not seen.
+    values.reserve(std::min(static_cast<std::size_t>(frames) * width, block.size() / 2 + 1));
+
+    TokenIndex index;
+    std::size_t chunk_size = std::size_t{1} << 16;
+    std::size_t begin = 0;  // offset in block of the first row not yet read
+    int f = 0;
+    while (f < frames) {
+      const std::size_t end = std::min(block.size(), begin + chunk_size);
+      const bool last_chunk = end == block.size();
+      const std::string_view chunk = block.substr(begin, end - begin);
+      index.build(chunk);
+      const std::span<const std::uint32_t> tokens = index.token_starts();
+      const std::span<const std::uint32_t> breaks = index.line_breaks();
+      std::size_t t = 0, k = 0;
+      const std::size_t rows_before = static_cast<std::size_t>(f);
+      for (; f < frames; ++f) {
+        if (t == tokens.size()) {
+          if (last_chunk)
+            fail_at(block.size(), fmt::format("{} motion rows (\"Frames: {}\")", frames, frames),
+                    fmt::format("end of file after {} rows", f));
+          break;
+        }
+        while (k < breaks.size() && breaks[k] < tokens[t]) ++k;
+        if (k == breaks.size() && !last_chunk) break;  // the row goes on past the chunk
+        const std::size_t row_end = k < breaks.size() ? breaks[k] : chunk.size();
+        std::size_t c = 0;
+        while (c < width && t + c < tokens.size() && tokens[t + c] < row_end) ++c;
+        if (c < width)
+          fail_at(begin + row_end, fmt::format("{} values in motion row {}", width, f + 1),
+                  fmt::format("{} value{}", c, c == 1 ? "" : "s"));
+        if (t + width < tokens.size() && tokens[t + width] < row_end)
+          fail_at(begin + tokens[t + width], fmt::format("end of motion row {} after {} values", f + 1, width),
+                  TextCursor::quote(token_at(chunk, tokens[t + width])));
+        values.resize(values.size() + width);
+        double* row = values.data() + static_cast<std::size_t>(f) * width;
+        for (std::size_t i = 0; i < width; ++i) {
+          const char* p = chunk.data() + tokens[t + i];
+          if (*p == '+' && p + 1 < text_end && p[1] != '-') ++p;
+          const char* const stop = parse_number(p, text_end, row[i]);
+          if (stop == nullptr || (stop < text_end && !TextCursor::is_space(*stop)) || !std::isfinite(row[i]))
+            fail_at(begin + tokens[t + i], "a number", TextCursor::quote(token_at(chunk, tokens[t + i])));
+        }
+        t += width;
+      }
+      if (f == frames) {
+        begin += t < tokens.size() ? tokens[t] : chunk.size();
+        break;
+      }
+      if (static_cast<std::size_t>(f) == rows_before) chunk_size *= 2;  // not one whole row fitted
+      begin += t < tokens.size() ? tokens[t] : chunk.size();
+    }
+    warn_about_extra_rows(block, base, begin, frames);
+  }
+
+  // Rows after the declared frames are ignored, with a warning that counts them.
+  void warn_about_extra_rows(std::string_view block, std::size_t base, std::size_t from, int frames) {
+    TextCursor rest(block.substr(from), in_.file());
+    rest.skip_whitespace();
+    if (rest.at_end()) return;
+    const std::size_t first = from + rest.offset();
+    long long extra = 0;
+    while (!rest.at_end()) {
+      rest.rest_of_line();
+      ++extra;
+      rest.skip_whitespace();
+    }
+    out_.warnings.push_back(
+        in_.warning(in_.location_at(base + first),
+                    fmt::format("{} motion row{} after the {} declared by \"Frames:\" ignored", extra,
+                                extra == 1 ? "" : "s", frames)));
+  }
+
+  static std::string_view token_at(std::string_view block, std::size_t offset) {
+    std::size_t end = offset;
+    while (end < block.size() && !TextCursor::is_space(block[end])) ++end;
+    return block.substr(offset, end - offset);
+  }
+
+  TextCursor in_;
+  BvhFile out_;
+  std::vector<OpenJoint> stack_;
+};
+
+}  // namespace
+
+BvhFile parse_bvh(std::string_view text, std::string_view file) { return BvhParser(text, file).parse(); }
+
+BvhFile read_bvh(const std::filesystem::path& path) {
+  const std::string text = read_file(path);
+  return parse_bvh(text, path.string());
+}
+
+}  // namespace marionette

@@ -1,0 +1,69 @@
+#include "marionette/io/file.hpp"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include "marionette/io/input_error.hpp"
+
+namespace marionette {
+
+std::string read_file(const std::filesystem::path& path, std::size_t max_bytes) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) throw InputError(fmt::format("{}: cannot open: {}", path.string(), std::strerror(errno)));
+  std::string data;
+  char buffer[1 << 16];
+  for (;;) {
+    const std::size_t n = std::fread(buffer, 1, sizeof buffer, f);
+    if (n == 0) break;
+    if (data.size() + n > max_bytes) {
+      std::fclose(f);
+      throw InputError(fmt::format("{}: expected a file of at most {} bytes, found a larger one", path.string(),
+                                   max_bytes));
+    }
+    data.append(buffer, n);
+  }
+  const bool failed = std::ferror(f) != 0;
+  std::fclose(f);
+  if (failed) throw InputError(fmt::format("{}: cannot read", path.string()));
+  return data;
+}
+
+void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
+  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  std::string temp = fmt::format("{}/.{}.XXXXXX", dir.string(), path.filename().string());
+  const int fd = ::mkstemp(temp.data());
+  if (fd < 0) throw InputError(fmt::format("{}: cannot write: {}", path.string(), std::strerror(errno)));
+  const char* p = content.data();
+  std::size_t left = content.size();
+  bool ok = true;
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      ok = false;
+      break;
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  const int saved = errno;
+  ok = ok && ::fsync(fd) == 0;
+  ok = (::close(fd) == 0) && ok;
+  // mkstemp creates 0600; give the file the usual permissions for a document.
+  ok = ok && ::chmod(temp.c_str(), 0644) == 0;
+  if (!ok || std::rename(temp.c_str(), path.c_str()) != 0) {
+    const int err = ok ? errno : saved;
+    std::remove(temp.c_str());
+    throw InputError(fmt::format("{}: cannot write: {}", path.string(), std::strerror(err)));
+  }
+}
+
+}  // namespace marionette

@@ -1,0 +1,16 @@
+#pragma once
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+namespace marionette {
+
+// The whole file; InputError when it cannot be read or is larger than max_bytes.
+std::string read_file(const std::filesystem::path& path, std::size_t max_bytes = std::size_t{1} << 30);
+
+// Writes `content` to a temporary file in the same folder, then renames it over `path`, so a failed write
+// never leaves a truncated file. Throws InputError naming the path on failure.
+void write_file_atomically(const std::filesystem::path& path, std::string_view content);
+
+}  // namespace marionette

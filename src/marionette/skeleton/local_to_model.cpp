@@ -1,0 +1,35 @@
+#include "marionette/skeleton/local_to_model.hpp"
+
+#include <stdexcept>
+
+namespace marionette {
+
+bool LocalToModelJob::validate() const {
+  if (skeleton == nullptr || pose == nullptr) return false;
+  const auto n = static_cast<std::size_t>(skeleton->joint_count());
+  return pose->rotations.size() == n && pose->translations.size() == n && output.size() == n;
+}
+
+bool LocalToModelJob::run() const {
+  if (!validate()) return false;
+  const std::span<const int> parents = skeleton->parents();
+  for (std::size_t i = 0; i < parents.size(); ++i) {
+    const Eigen::Matrix3d rotation = pose->rotations[i].toRotationMatrix();
+    const int parent = parents[i];
+    const Transform& above = parent < 0 ? root : output[parent];
+    Transform& world = output[i];
+    world.linear().noalias() = above.linear() * rotation;
+    world.translation().noalias() = above.linear() * pose->translations[i] + above.translation();
+  }
+  return true;
+}
+
+void end_site_positions(const Skeleton& skeleton, std::span<const Transform> model,
+                        std::span<Eigen::Vector3d> output) {
+  const auto sites = skeleton.end_sites();
+  if (output.size() != sites.size() || model.size() != static_cast<std::size_t>(skeleton.joint_count()))
+    throw std::invalid_argument("end_site_positions: buffer sizes do not match the skeleton");
+  for (std::size_t s = 0; s < sites.size(); ++s) output[s] = model[sites[s].parent] * sites[s].offset;
+}
+
+}  // namespace marionette

@@ -1,0 +1,31 @@
+#pragma once
+// A pose: each joint's local rotation and translation relative to its parent, P_i = [R_i | t_i].
+#include <span>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "marionette/skeleton/skeleton.hpp"
+
+namespace marionette {
+
+struct Pose {
+  std::vector<Eigen::Quaterniond> rotations;
+  std::vector<Eigen::Vector3d> translations;
+
+  explicit Pose(int joint_count = 0)
+      : rotations(joint_count, Eigen::Quaterniond::Identity()), translations(joint_count, Eigen::Vector3d::Zero()) {}
+  int joint_count() const { return static_cast<int>(rotations.size()); }
+};
+
+// Every rotation zero, every translation the joint's OFFSET: the BVH bind pose.
+Pose rest_pose(const Skeleton& skeleton);
+
+// The pose a motion row describes (degrees and file units): R = R(a1) R(a2) R(a3) over the joint's rotation
+// channels in their order, and each position channel replaces that component of the OFFSET.
+void pose_from_channels(const Skeleton& skeleton, std::span<const double> row, Pose& out);
+
+// The rotation one joint's channels describe, for editing a single joint.
+Eigen::Quaterniond joint_rotation_from_channels(const Joint& joint, std::span<const double> values);
+
+}  // namespace marionette

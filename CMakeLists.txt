@@ -20,7 +20,9 @@ find_package(CLI11 REQUIRED)
 
 add_library(marionette_warnings INTERFACE)
 target_compile_options(marionette_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-                       -Wno-sign-conversion $<$<BOOL:${MARIONETTE_WERROR}>:-Werror>)
+                       -Wno-sign-conversion $<$<BOOL:${MARIONETTE_WERROR}>:-Werror>
+                       # GCC 12 reports std::string concatenation falsely (GCC bug 105329).
+                       $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
 if(MARIONETTE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)

@@ -1,1 +1,13 @@
+find_package(benchmark REQUIRED)
 
+# Google Benchmark binaries, mirroring src/marionette/<module>/. Shared data through MARIONETTE_DATA_DIR.
+function(marionette_bench name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_compile_definitions(${name} PRIVATE MARIONETTE_DATA_DIR="${MARIONETTE_DATA_DIR}")
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark benchmark::benchmark_main
+                        marionette_warnings)
+endfunction()
+
+add_subdirectory(io)
+add_subdirectory(animation)

@@ -1,1 +1,24 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+add_library(marionette_test_support INTERFACE)
+target_include_directories(marionette_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(marionette_test_support INTERFACE
+  MARIONETTE_DATA_DIR="${MARIONETTE_DATA_DIR}"
+  MARIONETTE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_link_libraries(marionette_test_support INTERFACE GTest::gtest GTest::gtest_main)
+
+# One test binary per module folder; tests mirror src/marionette/<module>/.
+function(marionette_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} marionette_test_support marionette_warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "MARIONETTE_BIN=$<TARGET_FILE:marionette>")
+endfunction()
+
+add_subdirectory(math)
+add_subdirectory(skeleton)
+add_subdirectory(animation)
+add_subdirectory(io)
+add_subdirectory(character)
+add_subdirectory(cli)

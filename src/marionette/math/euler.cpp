@@ -1,6 +1,5 @@
 #include "marionette/math/euler.hpp"
 
-#include <algorithm>
 #include <cctype>
 #include <cmath>
 
@@ -48,12 +47,13 @@ Eigen::Vector3d matrix_to_euler(const Eigen::Matrix3d& m, EulerOrder order) {
   const int j = static_cast<int>(order.axes[1]);
   const int k = 3 - i - j;
   const double s = ((j - i + 3) % 3 == 1) ? 1.0 : -1.0;
+  // The middle angle from atan2 of a sine and a cosine: asin or acos near +-1 would lose half the digits.
   constexpr double kLock = 1e-12;
   double a, b, c;
   if (!order.is_proper()) {
-    const double sb = std::clamp(s * m(i, k), -1.0, 1.0);
-    b = std::asin(sb);
-    if (1.0 - std::abs(sb) > kLock) {
+    const double cos_b = std::hypot(m(i, i), m(i, j));
+    b = std::atan2(s * m(i, k), cos_b);
+    if (cos_b > kLock) {
       a = std::atan2(-s * m(j, k), m(k, k));
       c = std::atan2(-s * m(i, j), m(i, i));
     } else {
@@ -61,8 +61,8 @@ Eigen::Vector3d matrix_to_euler(const Eigen::Matrix3d& m, EulerOrder order) {
       c = 0.0;
     }
   } else {
-    b = std::acos(std::clamp(m(i, i), -1.0, 1.0));
     const double sin_b = std::hypot(m(i, j), m(i, k));
+    b = std::atan2(sin_b, m(i, i));
     if (sin_b > kLock) {
       a = std::atan2(m(j, i), -s * m(k, i));
       c = std::atan2(m(i, j), s * m(i, k));

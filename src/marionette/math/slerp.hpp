@@ -10,18 +10,19 @@ struct SlerpArc {
   double inv_sin = 0.0;  // 1 / sin(angle); 0 where the keys are so close that nlerp is exact in double
 };
 
-// sin(x) for x in [0, pi/2] by its Taylor series to x^19: error below 1e-13 there.
-inline double sin_quarter_turn(double x) {
-  const double x2 = x * x;
-  double p = -1.0 / 121645100408832000.0;  // -1/19!
-  p = p * x2 + 1.0 / 355687428096000.0;    // 1/17!
-  p = p * x2 - 1.0 / 1307674368000.0;      // 1/15!
-  p = p * x2 + 1.0 / 6227020800.0;         // 1/13!
-  p = p * x2 - 1.0 / 39916800.0;           // 1/11!
-  p = p * x2 + 1.0 / 362880.0;             // 1/9!
-  p = p * x2 - 1.0 / 5040.0;               // 1/7!
-  p = p * x2 + 1.0 / 120.0;                // 1/5!
-  p = p * x2 - 1.0 / 6.0;                  // 1/3!
+// sin(x) for x in [0, pi/2] by its Taylor series to x^19: error below 1e-13 there. Two at a time, so that
+// slerp evaluates its two sines as one SIMD pair.
+inline Eigen::Array2d sin_quarter_turn(const Eigen::Array2d& x) {
+  const Eigen::Array2d x2 = x * x;
+  Eigen::Array2d p = Eigen::Array2d::Constant(-1.0 / 121645100408832000.0);  // -1/19!
+  p = p * x2 + 1.0 / 355687428096000.0;                     // 1/17!
+  p = p * x2 - 1.0 / 1307674368000.0;                       // 1/15!
+  p = p * x2 + 1.0 / 6227020800.0;                          // 1/13!
+  p = p * x2 - 1.0 / 39916800.0;                            // 1/11!
+  p = p * x2 + 1.0 / 362880.0;                              // 1/9!
+  p = p * x2 - 1.0 / 5040.0;                                // 1/7!
+  p = p * x2 + 1.0 / 120.0;                                 // 1/5!
+  p = p * x2 - 1.0 / 6.0;                                   // 1/3!
   p = p * x2 + 1.0;
   return x * p;
 }
@@ -32,17 +33,9 @@ SlerpArc slerp_arc(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
 // slerp(a, b, t) along a precomputed arc: unit result, a at t = 0, b at t = 1.
 inline Eigen::Quaterniond slerp(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b, const SlerpArc& arc,
                                 double t) {
-  double wa, wb;
-  if (arc.inv_sin == 0.0) {
-    wa = 1.0 - t;
-    wb = t;
-  } else {
-    wa = sin_quarter_turn((1.0 - t) * arc.angle) * arc.inv_sin;
-    wb = sin_quarter_turn(t * arc.angle) * arc.inv_sin;
-  }
-  Eigen::Quaterniond q(wa * a.coeffs() + wb * b.coeffs());
-  if (arc.inv_sin == 0.0) q.normalize();
-  return q;
+  if (arc.inv_sin == 0.0) return Eigen::Quaterniond(((1.0 - t) * a.coeffs() + t * b.coeffs()).normalized());
+  const Eigen::Array2d w = sin_quarter_turn(Eigen::Array2d(1.0 - t, t) * arc.angle) * arc.inv_sin;
+  return Eigen::Quaterniond(w[0] * a.coeffs() + w[1] * b.coeffs());
 }
 
 // Shortest-path slerp of any two unit quaternions (flips b into a's hemisphere).

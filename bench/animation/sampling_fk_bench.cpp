@@ -1,0 +1,55 @@
+// Sampling a clip between frames plus forward kinematics, per joint (ozz-animation's sampling plus
+// local-to-model takes about 21 ns per joint on the project's 2-core machines).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "marionette/animation/animation.hpp"
+#include "marionette/animation/sampling.hpp"
+#include "marionette/character/character.hpp"
+#include "marionette/skeleton/local_to_model.hpp"
+
+namespace {
+
+using namespace marionette;
+
+enum class Work { Sampling, SamplingAndFk, EulerSamplingAndFk };
+
+void Run(benchmark::State& state, const std::string& spec, Work work) {
+  if (spec != "builtin:" && !std::filesystem::exists(spec)) return state.SkipWithError("shared data not found");
+  const Character c = load_character(spec);
+  const Animation animation(c.skeleton, c.clips[0]);
+  Pose pose(c.skeleton.joint_count());
+  std::vector<Transform> model(c.skeleton.joint_count());
+  const double step = animation.frame_time() * 1.37;  // lands between frames
+  double time = 0.0;
+  for (auto _ : state) {
+    time += step;
+    if (time > animation.duration()) time -= animation.duration();
+    if (work == Work::EulerSamplingAndFk)
+      EulerSamplingJob{&c.skeleton, &c.clips[0], time, WrapMode::Clamp, &pose}.run();
+    else
+      SamplingJob{&animation, time, WrapMode::Clamp, &pose}.run();
+    if (work != Work::Sampling) LocalToModelJob{&c.skeleton, &pose, Transform::Identity(), model}.run();
+    benchmark::DoNotOptimize(model.data());
+    benchmark::DoNotOptimize(pose.rotations.data());
+  }
+  // Rate of (iterations x joints x 1e-9), inverted: nanoseconds per joint.
+  state.counters["ns_per_joint"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * c.skeleton.joint_count()) * 1e-9,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+const std::string kCmu = (std::filesystem::path(MARIONETTE_DATA_DIR) / "bvh/cmu/01_01.bvh").string();
+const std::string kGeno = (std::filesystem::path(MARIONETTE_DATA_DIR) / "bvh/lafan1/Geno_bind.bvh").string();
+
+}  // namespace
+
+BENCHMARK_CAPTURE(Run, sampling_builtin, std::string("builtin:"), Work::Sampling);
+BENCHMARK_CAPTURE(Run, sampling_fk_builtin, std::string("builtin:"), Work::SamplingAndFk);
+BENCHMARK_CAPTURE(Run, sampling_cmu_01_01, kCmu, Work::Sampling);
+BENCHMARK_CAPTURE(Run, sampling_fk_cmu_01_01, kCmu, Work::SamplingAndFk);
+BENCHMARK_CAPTURE(Run, sampling_fk_geno_75_joints, kGeno, Work::SamplingAndFk);
+BENCHMARK_CAPTURE(Run, euler_sampling_fk_cmu_01_01, kCmu, Work::EulerSamplingAndFk);

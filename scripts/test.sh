@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds, and runs the whole test suite: the release build's tests, the same tests
+# under AddressSanitizer + UBSan, and the libFuzzer harnesses for a bounded time (FUZZ_SECONDS each, default
+# 60). `--quick` runs the release tests only. Incremental when run again.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+quick=0
+[ "${1:-}" = "--quick" ] && quick=1
+fuzz_seconds="${FUZZ_SECONDS:-60}"
+
+scripts/setup.sh
+
+echo "== release build and tests"
+cmake --preset release >/dev/null
+cmake --build --preset release
+ctest --preset release
+
+[ "$quick" = 1 ] && exit 0
+
+echo "== AddressSanitizer + UBSan build and tests"
+cmake --preset asan >/dev/null
+cmake --build --preset asan
+ctest --preset asan
+
+echo "== fuzzing, ${fuzz_seconds} s per harness"
+cmake --preset fuzz >/dev/null
+cmake --build --preset fuzz
+for harness in build/fuzz/fuzz/fuzz_*; do
+  [ -x "$harness" ] || continue
+  name=$(basename "$harness")
+  corpus="build/fuzz/corpus/$name"  # new inputs go here, never into the repository
+  mkdir -p "$corpus"
+  seeds=()
+  for dir in fuzz/seeds/"${name#fuzz_}" tests/data/*; do [ -d "$dir" ] && seeds+=("$dir"); done
+  log="build/fuzz/$name.log"
+  if ! "$harness" -max_total_time="$fuzz_seconds" -max_len=8192 -timeout=10 -rss_limit_mb=2048 \
+      -print_final_stats=1 "$corpus" "${seeds[@]}" >"$log" 2>&1; then
+    tail -n 60 "$log"
+    echo "fuzz: $name found a failure (the input is saved as crash-*/timeout-*/oom-* here)"
+    exit 1
+  fi
+  grep -E "stat::number_of_executed_units|DONE" "$log" | sed "s/^/$name: /"
+done
+echo "fuzzing passed"

@@ -1,0 +1,1 @@
+marionette_test(character_test SOURCES builtin_test.cpp DEPS marionette::character)

@@ -1,0 +1,1 @@
+marionette_test(math_test SOURCES euler_test.cpp slerp_test.cpp DEPS marionette::math)

@@ -21,6 +21,25 @@ TEST(Slerp, PolynomialSineMatchesTheLibraryOnAQuarterTurn) {
   }
 }
 
+TEST(Slerp, ShortSeriesIsExactOnSmallArcs) {
+  for (int i = 0; i <= 1000; ++i) {
+    const double x = 0.125 * i / 1000.0;
+    EXPECT_NEAR(sin_small(Eigen::Array2d(x, x))[0], std::sin(x), 4e-17);  // rounding only
+  }
+}
+
+TEST(Slerp, MatchesEigenSlerpOnSmallArcs) {
+  std::mt19937 rng(4);
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Quaterniond a = random_rotation(rng);
+    const Eigen::Vector3d axis = Eigen::Vector3d::Random().normalized();
+    const double angle = 0.25 * (i + 1) / 2000.0;  // arcs up to 0.125 and a little past
+    const Eigen::Quaterniond b = a * Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis));
+    const double t = (i % 7) / 6.0;
+    EXPECT_NEAR(a.angularDistance(slerp_shortest(a, b, t)), angle * t, 1e-14);
+  }
+}
+
 TEST(Slerp, MatchesEigenSlerpAlongTheShortestPath) {
   std::mt19937 rng(3);
   for (int i = 0; i < 2000; ++i) {

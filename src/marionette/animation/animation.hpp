@@ -24,7 +24,13 @@ class Animation {
 
   // Frame f of joint j. Consecutive frames of a joint lie in one hemisphere (dot >= 0).
   const Eigen::Quaterniond& rotation(int f, int j) const { return rotations_[index(f, j)]; }
-  const Eigen::Vector3d& translation(int f, int j) const { return translations_[index(f, j)]; }
+  // Only joints with position channels have a translation track; the others keep their OFFSET.
+  bool has_translation_track(int j) const { return translation_track_[j] >= 0; }
+  const Eigen::Vector3d& translation(int f, int j) const {
+    const int track = translation_track_[j];
+    return track < 0 ? rest_translations_[j]
+                     : translations_[static_cast<std::size_t>(f) * translation_track_count_ + track];
+  }
   // The arc from frame f to f + 1 of joint j.
   const SlerpArc& arc(int f, int j) const { return arcs_[index(f, j)]; }
 
@@ -35,7 +41,10 @@ class Animation {
   int frame_count_ = 0;
   double frame_time_ = 1.0 / 30.0;
   std::vector<Eigen::Quaterniond> rotations_;
-  std::vector<Eigen::Vector3d> translations_;
+  std::vector<int> translation_track_;  // per joint: its track, or -1
+  int translation_track_count_ = 0;
+  std::vector<Eigen::Vector3d> rest_translations_;
+  std::vector<Eigen::Vector3d> translations_;  // frame-major, translation_track_count_ per frame
   std::vector<SlerpArc> arcs_;
 };
 

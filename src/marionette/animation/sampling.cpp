@@ -44,7 +44,9 @@ bool SamplingJob::run() const {
   const double t = at.alpha;
   for (int j = 0; j < n; ++j) {
     output->rotations[j] = slerp(a.rotation(at.frame, j), a.rotation(at.frame + 1, j), a.arc(at.frame, j), t);
-    output->translations[j] = (1.0 - t) * a.translation(at.frame, j) + t * a.translation(at.frame + 1, j);
+    output->translations[j] = a.has_translation_track(j)
+                                  ? Eigen::Vector3d((1.0 - t) * a.translation(at.frame, j) + t * a.translation(at.frame + 1, j))
+                                  : a.translation(at.frame, j);
   }
   return true;
 }

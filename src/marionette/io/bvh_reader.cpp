@@ -52,7 +52,8 @@ class BvhParser {
       name.remove_suffix(1);
       while (!name.empty() && TextCursor::is_blank(name.back())) name.remove_suffix(1);
     }
-    if (name.empty()) in_.fail(at, "a joint name", brace_on_same_line ? "\"{\"" : "end of line");
+    if (name.empty())
+      in_.fail(at, "a joint name", brace_on_same_line ? "\"{\"" : in_.at_end() ? "end of file" : "end of line");
     std::string unique(name);
     for (int n = 2; out_.skeleton.find(unique); ++n) unique = fmt::format("{}_{}", name, n);
     if (unique != name)
@@ -165,14 +166,18 @@ class BvhParser {
 
   void parse_motion() {
     expect_word("Frames:");
+    in_.skip_whitespace();
+    const TextLocation frames_at = in_.location();
+    const std::string_view frames_token = in_.peek_word();
     const long long frames = in_.integer("a frame count (a whole number from 0 to 2147483647)", 0,
                                          std::numeric_limits<int>::max());
     expect_word("Frame");
     expect_word("Time:");
     in_.skip_whitespace();
     const TextLocation time_at = in_.location();
+    const std::string_view time_token = in_.peek_word();
     const double frame_time = in_.number("a frame time in seconds");
-    if (!(frame_time > 0.0)) in_.fail(time_at, "a positive frame time", TextCursor::quote(fmt::format("{}", frame_time)));
+    if (!(frame_time > 0.0)) in_.fail(time_at, "a positive frame time", TextCursor::quote(time_token));
     in_.skip_blanks();
     if (!in_.at_line_end()) in_.fail_expected("end of line after the frame time");
 
@@ -182,6 +187,17 @@ class BvhParser {
     clip.channel_count = out_.skeleton.channel_count();
     const auto width = static_cast<std::size_t>(clip.channel_count);
     if (width == 0) {
+      // Rows without channels are empty lines (as the writer writes them), so only the lines that follow can
+      // back the count: a header must not declare billions of frames that later code allocates for.
+      long long lines = 1;
+      const std::string_view rest(in_.data() + in_.offset(), in_.remaining());
+      for (std::size_t i = 0; i < rest.size(); ++i)
+        lines += rest[i] == '\n' || (rest[i] == '\r' && (i + 1 == rest.size() || rest[i + 1] != '\n'));
+      if (frames > lines)
+        in_.fail(frames_at,
+                 fmt::format("a frame count of at most {} for a skeleton without channels (one line per frame)",
+                             lines),
+                 TextCursor::quote(frames_token));
       in_.skip_whitespace();
       if (!in_.at_end()) in_.fail_expected("end of file (the skeleton has no channels)");
       return;
@@ -221,7 +237,7 @@ class BvhParser {
         if (t == tokens.size()) {
           if (last_chunk)
             fail_at(block.size(), fmt::format("{} motion rows (\"Frames: {}\")", frames, frames),
-                    fmt::format("end of file after {} rows", f));
+                    fmt::format("end of file after {} row{}", f, f == 1 ? "" : "s"));
           break;
         }
         while (k < breaks.size() && breaks[k] < tokens[t]) ++k;

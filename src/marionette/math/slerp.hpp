@@ -27,6 +27,18 @@ inline Eigen::Array2d sin_quarter_turn(const Eigen::Array2d& x) {
   return x * p;
 }
 
+// sin(x) for x in [0, 1/8] by its Taylor series to x^9: the truncation error (below 3e-18) is under rounding. Consecutive mocap frames are
+// this close, so most arcs take this shorter form.
+inline Eigen::Array2d sin_small(const Eigen::Array2d& x) {
+  const Eigen::Array2d x2 = x * x;
+  Eigen::Array2d p = Eigen::Array2d::Constant(1.0 / 362880.0);  // 1/9!
+  p = p * x2 - 1.0 / 5040.0;                                    // 1/7!
+  p = p * x2 + 1.0 / 120.0;                                     // 1/5!
+  p = p * x2 - 1.0 / 6.0;                                       // 1/3!
+  p = p * x2 + 1.0;
+  return x * p;
+}
+
 // The arc from a to b, both unit and with a.dot(b) >= 0 (same hemisphere).
 SlerpArc slerp_arc(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
 
@@ -34,7 +46,8 @@ SlerpArc slerp_arc(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
 inline Eigen::Quaterniond slerp(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b, const SlerpArc& arc,
                                 double t) {
   if (arc.inv_sin == 0.0) return Eigen::Quaterniond(((1.0 - t) * a.coeffs() + t * b.coeffs()).normalized());
-  const Eigen::Array2d w = sin_quarter_turn(Eigen::Array2d(1.0 - t, t) * arc.angle) * arc.inv_sin;
+  const Eigen::Array2d x = Eigen::Array2d(1.0 - t, t) * arc.angle;
+  const Eigen::Array2d w = (arc.angle <= 0.125 ? sin_small(x) : sin_quarter_turn(x)) * arc.inv_sin;
   return Eigen::Quaterniond(w[0] * a.coeffs() + w[1] * b.coeffs());
 }
 

@@ -16,10 +16,13 @@ bool LocalToModelJob::run() const {
   for (std::size_t i = 0; i < parents.size(); ++i) {
     const Eigen::Matrix3d rotation = pose->rotations[i].toRotationMatrix();
     const int parent = parents[i];
-    const Transform& above = parent < 0 ? root : output[parent];
-    Transform& world = output[i];
-    world.linear().noalias() = above.linear() * rotation;
-    world.translation().noalias() = above.linear() * pose->translations[i] + above.translation();
+    const Eigen::Matrix<double, 3, 4>& above = (parent < 0 ? root : output[parent]).matrix();
+    Eigen::Matrix<double, 3, 4>& world = output[i].matrix();
+    const Eigen::Vector3d& t = pose->translations[i];
+    // Column by column: each is a combination of the parent's columns, which Eigen vectorises.
+    for (int c = 0; c < 3; ++c)
+      world.col(c) = above.col(0) * rotation(0, c) + above.col(1) * rotation(1, c) + above.col(2) * rotation(2, c);
+    world.col(3) = above.col(0) * t.x() + above.col(1) * t.y() + above.col(2) * t.z() + above.col(3);
   }
   return true;
 }

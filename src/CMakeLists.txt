@@ -13,6 +13,7 @@ marionette_library(skeleton SOURCES marionette/skeleton/skeleton.cpp marionette/
                    marionette/skeleton/local_to_model.cpp marionette/skeleton/normalization.cpp
                    DEPS marionette::math fmt::fmt)
 marionette_library(animation SOURCES marionette/animation/animation.cpp marionette/animation/sampling.cpp
+                   marionette/animation/keyframe_sampling.cpp marionette/animation/clip.cpp
                    DEPS marionette::skeleton)
 marionette_library(io SOURCES marionette/io/text_cursor.cpp marionette/io/file.cpp
                    marionette/io/token_index.cpp marionette/io/bvh_reader.cpp marionette/io/bvh_writer.cpp

@@ -20,7 +20,8 @@ enum class Work { Sampling, SamplingAndFk, EulerSamplingAndFk };
 void Run(benchmark::State& state, const std::string& spec, Work work) {
   if (spec != "builtin:" && !std::filesystem::exists(spec)) return state.SkipWithError("shared data not found");
   const Character c = load_character(spec);
-  const Animation animation(c.skeleton, c.clips[0]);
+  const ChannelClip& clip = *c.clips[0].channels();
+  const Animation animation(c.skeleton, clip);
   Pose pose(c.skeleton.joint_count());
   std::vector<Transform> model(c.skeleton.joint_count());
   const double step = animation.frame_time() * 1.37;  // lands between frames
@@ -29,7 +30,7 @@ void Run(benchmark::State& state, const std::string& spec, Work work) {
     time += step;
     if (time > animation.duration()) time -= animation.duration();
     if (work == Work::EulerSamplingAndFk)
-      EulerSamplingJob{&c.skeleton, &c.clips[0], time, WrapMode::Clamp, &pose}.run();
+      EulerSamplingJob{&c.skeleton, &clip, time, WrapMode::Clamp, &pose}.run();
     else
       SamplingJob{&animation, time, WrapMode::Clamp, &pose}.run();
     if (work != Work::Sampling) LocalToModelJob{&c.skeleton, &pose, Transform::Identity(), model}.run();

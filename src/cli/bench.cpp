@@ -51,10 +51,11 @@ void bench_parse(const std::string& file, double seconds) {
 
 void bench_fk(const std::string& spec, double seconds) {
   const Character c = load_for_command(spec);
-  if (c.clips.empty() || c.clips[0].frame_count < 2)
-    throw UsageError(fmt::format("bench fk: {} has no clip of two or more frames", spec));
+  const ChannelClip* clip = c.clips.empty() ? nullptr : c.clips[0].channels();
+  if (clip == nullptr || clip->frame_count < 2)
+    throw UsageError(fmt::format("bench fk: {} has no BVH clip of two or more frames", spec));
   const Skeleton& s = c.skeleton;
-  const Animation animation(s, c.clips[0]);
+  const Animation animation(s, *clip);
   Pose pose(s.joint_count());
   std::vector<Transform> model(s.joint_count());
   // Times between frames, so every joint is interpolated; enough of them that one sample is well above the

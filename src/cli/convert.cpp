@@ -24,7 +24,10 @@ void run_convert(const ConvertOptions& o) {
   empty.channel_count = c.skeleton.channel_count();
   if (!c.clips.empty() && (o.clip < 0 || o.clip >= static_cast<int>(c.clips.size())))
     throw UsageError(fmt::format("convert: {} has {} clips, no clip {}", o.in, c.clips.size(), o.clip));
-  write_bvh(out, c.skeleton, c.clips.empty() ? empty : c.clips[o.clip]);
+  const ChannelClip* motion = c.clips.empty() ? &empty : c.clips[o.clip].channels();
+  if (motion == nullptr)
+    throw UsageError(fmt::format("convert: clip {} of {} is keyframed; BVH output takes channel motion", o.clip, o.in));
+  write_bvh(out, c.skeleton, *motion);
 }
 
 }  // namespace

@@ -7,8 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "marionette/animation/animation.hpp"
-#include "marionette/animation/sampling.hpp"
+#include "marionette/animation/clip.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
 #include "marionette/skeleton/normalization.hpp"
 
@@ -65,22 +64,26 @@ void run_info(const std::string& spec, bool json) {
   out["height"] = rest.isEmpty() ? 0.0 : rest.sizes().y();
   out["rest_bounds"] = box_json(rest);
   nlohmann::ordered_json clips = nlohmann::ordered_json::array();
-  for (const ChannelClip& clip : c.clips) {
-    nlohmann::ordered_json j = {{"name", clip.name},
-                                {"frames", clip.frame_count},
-                                {"frame_time", clip.frame_time},
-                                {"fps", 1.0 / clip.frame_time},
-                                {"duration", clip.duration()}};
-    if (clip.frame_count > 0) {
-      const Animation animation(s, clip);
-      Pose pose(s.joint_count());
-      Eigen::AlignedBox3d motion;
-      for (int f = 0; f < clip.frame_count; ++f) {
-        SamplingJob{&animation, f * clip.frame_time, WrapMode::Clamp, &pose}.run();
-        motion.extend(posed_bounds(s, pose));
-      }
-      j["motion_bounds"] = box_json(motion);
+  for (const Clip& clip : c.clips) {
+    nlohmann::ordered_json j = {{"name", clip.name()}, {"duration", clip.duration()}};
+    // Motion bounds over the frames, or over 60 samples a second of a keyframe clip.
+    double step = 1.0 / 60.0;
+    if (const ChannelClip* channels = clip.channels()) {
+      j["frames"] = channels->frame_count;
+      j["frame_time"] = channels->frame_time;
+      j["fps"] = 1.0 / channels->frame_time;
+      step = channels->frame_time;
+    } else {
+      j["keyframed"] = true;
     }
+    const ClipPlayer player(s, clip);
+    Pose pose(s.joint_count());
+    Eigen::AlignedBox3d motion;
+    for (int i = 0; i * step <= clip.duration() + 1e-9; ++i) {
+      player.sample(i * step, WrapMode::Clamp, pose);
+      motion.extend(posed_bounds(s, pose));
+    }
+    j["motion_bounds"] = box_json(motion);
     clips.push_back(std::move(j));
   }
   out["clips"] = clips;
@@ -101,9 +104,13 @@ void run_info(const std::string& spec, bool json) {
   if (!rest.isEmpty())
     fmt::print("bounds:     ({:.6g}, {:.6g}, {:.6g}) to ({:.6g}, {:.6g}, {:.6g})\n", rest.min().x(),
                rest.min().y(), rest.min().z(), rest.max().x(), rest.max().y(), rest.max().z());
-  for (const ChannelClip& clip : c.clips)
-    fmt::print("clip:       \"{}\": {} frames at {:.6g} fps, {:.6g} s\n", clip.name, clip.frame_count,
-               1.0 / clip.frame_time, clip.duration());
+  for (const Clip& clip : c.clips) {
+    if (const ChannelClip* channels = clip.channels())
+      fmt::print("clip:       \"{}\": {} frames at {:.6g} fps, {:.6g} s\n", clip.name(), channels->frame_count,
+                 1.0 / channels->frame_time, clip.duration());
+    else
+      fmt::print("clip:       \"{}\": keyframed, {:.6g} s\n", clip.name(), clip.duration());
+  }
   fmt::print("joint list:\n");
   for (int j = 0; j < s.joint_count(); ++j) {
     const Joint& joint = s.joint(j);

@@ -7,8 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "marionette/animation/animation.hpp"
-#include "marionette/animation/sampling.hpp"
+#include "marionette/animation/clip.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
 #include "marionette/skeleton/normalization.hpp"
 
@@ -19,6 +18,7 @@ struct PoseOptions {
   std::string spec;
   std::string frames;
   int clip = 0;
+  double fps = 30.0;
   bool end_sites = false;
   bool normalized = false;
 };
@@ -44,18 +44,24 @@ std::vector<std::pair<std::string, double>> parse_frames(const std::string& list
 void run_pose(const PoseOptions& o) {
   const Character c = load_for_command(o.spec);
   const Skeleton& s = c.skeleton;
-  if (o.clip < 0 || o.clip >= static_cast<int>(c.clips.size()) || c.clips[o.clip].frame_count == 0)
-    throw UsageError(fmt::format("{} has no clip {} with frames", o.spec, o.clip));
-  const ChannelClip& clip = c.clips[o.clip];
-  const auto frames = parse_frames(o.frames, clip.frame_count);
-  const Animation animation(s, clip);
+  if (o.clip < 0 || o.clip >= static_cast<int>(c.clips.size()))
+    throw UsageError(fmt::format("{} has {} clips, no clip {}", o.spec, c.clips.size(), o.clip));
+  const Clip& clip = c.clips[o.clip];
+  // Channel clips have frames; keyframe clips are read as frames at --fps.
+  const ChannelClip* channels = clip.channels();
+  const double frame_time = channels ? channels->frame_time : 1.0 / o.fps;
+  const int frame_count =
+      channels ? channels->frame_count : static_cast<int>(std::floor(clip.duration() / frame_time + 1e-9)) + 1;
+  if (frame_count == 0) throw UsageError(fmt::format("{}: clip {} has no frames", o.spec, o.clip));
+  const auto frames = parse_frames(o.frames, frame_count);
+  const ClipPlayer player(s, clip);
   const std::vector<HierarchyItem> order = file_order(s);
 
   Pose pose(s.joint_count());
   std::vector<Transform> model(s.joint_count());
   std::vector<Eigen::Vector3d> tips(s.end_sites().size());
   auto pose_at = [&](double frame, const Transform& root) {
-    SamplingJob{&animation, frame * clip.frame_time, WrapMode::Clamp, &pose}.run();
+    player.sample(frame * frame_time, WrapMode::Clamp, pose);
     LocalToModelJob{&s, &pose, root, model}.run();
     end_site_positions(s, model, tips);
   };
@@ -73,8 +79,8 @@ void run_pose(const PoseOptions& o) {
     else if (o.end_sites) names.push_back(end_site_name(s, item.index));
   }
   out["joints"] = names;
-  out["frame_time"] = clip.frame_time;
-  out["frame_count"] = clip.frame_count;
+  out["frame_time"] = frame_time;
+  out["frame_count"] = frame_count;
   nlohmann::ordered_json by_frame = nlohmann::ordered_json::object();
   for (const auto& [key, frame] : frames) {
     pose_at(frame, root);
@@ -99,6 +105,8 @@ void add_pose_command(CLI::App& app) {
   cmd->add_option("--frames", o->frames, "comma-separated frame numbers; fractions interpolate (0,10,100.5)")
       ->required();
   cmd->add_option("--clip", o->clip, "clip index (default 0)");
+  cmd->add_option("--fps", o->fps, "frame rate at which keyframed clips (glTF, FBX) are read (default 30)")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--end-sites", o->end_sites, "include End Sites (named <parent>_End)");
   cmd->add_flag("--normalized", o->normalized,
                 "apply the object-to-world normalisation of frame 0 (power-of-ten scale, centred, feet at y=0)");

@@ -48,7 +48,8 @@ TEST(Builtin, AHumanoidInCentimetres) {
 TEST(Builtin, WalkLoopsSeamlesslyAndMovesTheFeet) {
   const Character c = builtin_character();
   ASSERT_EQ(c.clips.size(), 1u);
-  const ChannelClip& walk = c.clips[0];
+  ASSERT_NE(c.clips[0].channels(), nullptr);
+  const ChannelClip& walk = *c.clips[0].channels();
   EXPECT_GE(walk.duration(), 2.0);
   EXPECT_LE(walk.duration(), 5.0);
   const auto first = walk.frame(0), last = walk.frame(walk.frame_count - 1);

@@ -34,6 +34,7 @@ bool SamplingJob::run() const {
   const Animation& a = *animation;
   const FramePosition at = frame_position(time, a.frame_time(), a.frame_count(), wrap);
   const int n = a.joint_count();
+  output->scales.clear();
   if (at.alpha == 0.0) {
     for (int j = 0; j < n; ++j) {
       output->rotations[j] = a.rotation(at.frame, j);
@@ -75,6 +76,7 @@ bool EulerSamplingJob::run() const {
     }
   }
   pose_from_channels(*skeleton, row, *output);
+  output->scales.clear();
   return true;
 }
 

@@ -89,7 +89,7 @@ Character builtin_character() {
   constexpr double kStride = 1.1;  // seconds per full gait cycle
   constexpr int kFps = 30;
   constexpr int kCycles = 2;
-  ChannelClip& walk = c.clips.emplace_back();
+  ChannelClip walk;
   walk.name = "walk";
   walk.frame_time = 1.0 / kFps;
   walk.channel_count = s.channel_count();
@@ -129,6 +129,7 @@ Character builtin_character() {
     set_rotation(s, row, "RightLeg", 0, right.knee, 0);
     set_rotation(s, row, "RightFoot", 0, -right.ankle, 0);
   }
+  c.clips.push_back({std::move(walk)});
   return c;
 }
 

@@ -23,7 +23,7 @@ Character load_character(std::string_view spec) {
     c.source = std::string(spec);
     c.skeleton = std::move(bvh.skeleton);
     bvh.motion.name = path.stem().string();
-    c.clips.push_back(std::move(bvh.motion));
+    c.clips.push_back({std::move(bvh.motion)});
     c.warnings = std::move(bvh.warnings);
     return c;
   }

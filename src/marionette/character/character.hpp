@@ -4,7 +4,7 @@
 #include <string_view>
 #include <vector>
 
-#include "marionette/animation/channel_clip.hpp"
+#include "marionette/animation/clip.hpp"
 #include "marionette/skeleton/skeleton.hpp"
 
 namespace marionette {
@@ -12,7 +12,7 @@ namespace marionette {
 struct Character {
   std::string source;  // the path it came from, or "builtin:"
   Skeleton skeleton;
-  std::vector<ChannelClip> clips;
+  std::vector<Clip> clips;
   std::vector<std::string> warnings;
 };
 

@@ -116,10 +116,11 @@ class BvhParser {
     const OpenJoint done = stack_.back();
     stack_.pop_back();
     const Joint& joint = out_.skeleton.joint(done.index);
-    if (joint.name == "Site" && joint.channels.empty() && done.children == 0 && done.end_sites == 0) {
+    // A root named Site stays a joint: an End Site needs a parent.
+    if (joint.name == "Site" && joint.parent >= 0 && joint.channels.empty() && done.children == 0 &&
+        done.end_sites == 0) {
       const EndSite site{joint.parent, joint.offset};
       out_.skeleton.pop_joint();
-      if (site.parent < 0) return;  // a lone root named Site: nothing to draw
       out_.skeleton.add_end_site(site);
       if (!stack_.empty()) {
         --stack_.back().children;
@@ -164,16 +165,23 @@ class BvhParser {
     }
   }
 
+  // The value of "Frames:" or "Frame Time:" must be on the keyword's line: otherwise a missing one would be
+  // taken from the next line (the first motion value).
+  void expect_value_on_this_line(std::string_view what) {
+    in_.skip_blanks();
+    if (in_.at_line_end()) in_.fail(in_.location(), what, in_.describe_next());
+  }
+
   void parse_motion() {
+    constexpr std::string_view kFrameCount = "a frame count (a whole number from 0 to 2147483647)";
     expect_word("Frames:");
-    in_.skip_whitespace();
+    expect_value_on_this_line(kFrameCount);
     const TextLocation frames_at = in_.location();
     const std::string_view frames_token = in_.peek_word();
-    const long long frames = in_.integer("a frame count (a whole number from 0 to 2147483647)", 0,
-                                         std::numeric_limits<int>::max());
+    const long long frames = in_.integer(kFrameCount, 0, std::numeric_limits<int>::max());
     expect_word("Frame");
     expect_word("Time:");
-    in_.skip_whitespace();
+    expect_value_on_this_line("a frame time in seconds");
     const TextLocation time_at = in_.location();
     const std::string_view time_token = in_.peek_word();
     const double frame_time = in_.number("a frame time in seconds");

@@ -8,7 +8,15 @@ namespace marionette {
 
 Pose rest_pose(const Skeleton& skeleton) {
   Pose pose(skeleton.joint_count());
-  for (int i = 0; i < skeleton.joint_count(); ++i) pose.translations[i] = skeleton.joint(i).offset;
+  bool scaled = false;
+  for (int i = 0; i < skeleton.joint_count(); ++i) {
+    const Joint& joint = skeleton.joint(i);
+    pose.translations[i] = joint.offset;
+    pose.rotations[i] = joint.rest_rotation;
+    scaled = scaled || joint.rest_scale != Eigen::Vector3d::Ones();
+  }
+  if (scaled)
+    for (int i = 0; i < skeleton.joint_count(); ++i) pose.scales.push_back(skeleton.joint(i).rest_scale);
   return pose;
 }
 

@@ -12,13 +12,17 @@ namespace marionette {
 struct Pose {
   std::vector<Eigen::Quaterniond> rotations;
   std::vector<Eigen::Vector3d> translations;
+  // Empty for a pose without scale (all of BVH), so that its forward kinematics does no scaling; otherwise
+  // one per joint, P_i = [R_i S_i | t_i].
+  std::vector<Eigen::Vector3d> scales;
 
   explicit Pose(int joint_count = 0)
       : rotations(joint_count, Eigen::Quaterniond::Identity()), translations(joint_count, Eigen::Vector3d::Zero()) {}
   int joint_count() const { return static_cast<int>(rotations.size()); }
 };
 
-// Every rotation zero, every translation the joint's OFFSET: the BVH bind pose.
+// Every joint at its rest transform: for BVH every rotation zero and every translation the OFFSET, the bind
+// pose. Scales are filled only when some joint's rest scale is not one.
 Pose rest_pose(const Skeleton& skeleton);
 
 // The pose a motion row describes (degrees and file units): R = R(a1) R(a2) R(a3) over the joint's rotation

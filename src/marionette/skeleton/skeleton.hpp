@@ -8,7 +8,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "marionette/math/euler.hpp"
 
@@ -25,7 +25,10 @@ struct Joint {
   std::string name;
   int parent = -1;                   // -1 for a root
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // rest translation relative to the parent
-  std::vector<Channel> channels;     // in the order a motion row lists them
+  std::vector<Channel> channels;     // in the order a motion row lists them (BVH)
+  // The rest of the rest transform: identity for BVH; glTF, FBX and COLLADA nodes have their own.
+  Eigen::Quaterniond rest_rotation = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d rest_scale = Eigen::Vector3d::Ones();
 };
 
 // A bone tip with no channels of its own (BVH "End Site"): drawn, never animated.

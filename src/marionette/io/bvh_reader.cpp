@@ -9,7 +9,7 @@
 #include "marionette/io/file.hpp"
 #include "marionette/io/number.hpp"
 #include "marionette/io/text_cursor.hpp"
-#include "marionette/io/token_index.hpp"
+#include "marionette/io/bvh_motion.hpp"
 
 namespace marionette {
 namespace {
@@ -186,6 +186,9 @@ class BvhParser {
     const std::string_view time_token = in_.peek_word();
     const double frame_time = in_.number("a frame time in seconds");
     if (!(frame_time > 0.0)) in_.fail(time_at, "a positive frame time", TextCursor::quote(time_token));
+    // Later code divides by the frame time and multiplies it by the frame count.
+    if (!std::isfinite(1.0 / frame_time) || !std::isfinite(frame_time * static_cast<double>(std::max(frames - 1, 0LL))))
+      in_.fail(time_at, "a frame time with a finite frame rate and duration", TextCursor::quote(time_token));
     in_.skip_blanks();
     if (!in_.at_line_end()) in_.fail_expected("end of line after the frame time");
 
@@ -213,71 +216,57 @@ class BvhParser {
     read_rows(static_cast<int>(frames), width);
   }
 
-  // The motion rows. Rows are the non-blank lines. The text is indexed a chunk at a time (a chunk holds whole
-  // rows; one too long for it doubles it), so the index stays in cache; locations for messages are found
-  // from byte offsets only when a message is needed.
+  // The motion rows: the non-blank lines. The fast path (bvh_motion) reads well-formed rows; when it declines,
+  // the rows are read again one by one to say what is wrong and where, or to accept what only this path reads
+  // (a leading '+'). Locations are found from byte offsets only when a message is needed.
   void read_rows(int frames, std::size_t width) {
     const std::size_t base = in_.offset();
     const std::string_view block(in_.data() + base, in_.remaining());
-    const char* const text_end = block.data() + block.size();
+    bvh_motion::Rows rows;
+    const std::size_t after = bvh_motion::find_rows(block, static_cast<std::size_t>(frames), rows);
+    const std::size_t found = rows.begin.size();
+    std::vector<double>& values = out_.motion.values;
+    // Each value takes at least two bytes: rows that claim more than the text holds go straight to the careful
+    // path, which fails on the first short row before allocating for the rest.
+    const bool plausible = found * width <= block.size() / 2 + width;
+    if (plausible) values.resize(found * width);
+    if (!plausible || !bvh_motion::parse_rows(block, rows, width, values.data())) {
+      values.clear();
+      for (std::size_t r = 0; r < found; ++r) read_row(block, base, rows.begin[r], rows.end[r], r, width);
+    }
+    if (found < static_cast<std::size_t>(frames))
+      in_.fail(in_.location_at(base + block.size()), fmt::format("{} motion rows (\"Frames: {}\")", frames, frames),
+               fmt::format("end of file after {} row{}", found, found == 1 ? "" : "s"));
+    warn_about_extra_rows(block, base, after, frames);
+  }
+
+  // One row, with a message for anything wrong in it.
+  void read_row(std::string_view block, std::size_t base, std::size_t begin, std::size_t end, std::size_t row,
+                std::size_t width) {
     const auto fail_at = [&](std::size_t offset, std::string_view expected, std::string_view found) {
       in_.fail(in_.location_at(base + offset), expected, found);
     };
-    std::vector<double>& values = out_.motion.values;
-    // No more than the bytes could hold: a header that declares billions of frames allocates nothing it has
-    // not seen.
-    values.reserve(std::min(static_cast<std::size_t>(frames) * width, block.size() / 2 + 1));
-
-    TokenIndex index;
-    std::size_t chunk_size = std::size_t{1} << 16;
-    std::size_t begin = 0;  // offset in block of the first row not yet read
-    int f = 0;
-    while (f < frames) {
-      const std::size_t end = std::min(block.size(), begin + chunk_size);
-      const bool last_chunk = end == block.size();
-      const std::string_view chunk = block.substr(begin, end - begin);
-      index.build(chunk);
-      const std::span<const std::uint32_t> tokens = index.token_starts();
-      const std::span<const std::uint32_t> breaks = index.line_breaks();
-      std::size_t t = 0, k = 0;
-      const std::size_t rows_before = static_cast<std::size_t>(f);
-      for (; f < frames; ++f) {
-        if (t == tokens.size()) {
-          if (last_chunk)
-            fail_at(block.size(), fmt::format("{} motion rows (\"Frames: {}\")", frames, frames),
-                    fmt::format("end of file after {} row{}", f, f == 1 ? "" : "s"));
-          break;
-        }
-        while (k < breaks.size() && breaks[k] < tokens[t]) ++k;
-        if (k == breaks.size() && !last_chunk) break;  // the row goes on past the chunk
-        const std::size_t row_end = k < breaks.size() ? breaks[k] : chunk.size();
-        std::size_t c = 0;
-        while (c < width && t + c < tokens.size() && tokens[t + c] < row_end) ++c;
-        if (c < width)
-          fail_at(begin + row_end, fmt::format("{} values in motion row {}", width, f + 1),
-                  fmt::format("{} value{}", c, c == 1 ? "" : "s"));
-        if (t + width < tokens.size() && tokens[t + width] < row_end)
-          fail_at(begin + tokens[t + width], fmt::format("end of motion row {} after {} values", f + 1, width),
-                  TextCursor::quote(token_at(chunk, tokens[t + width])));
-        values.resize(values.size() + width);
-        double* row = values.data() + static_cast<std::size_t>(f) * width;
-        for (std::size_t i = 0; i < width; ++i) {
-          const char* p = chunk.data() + tokens[t + i];
-          if (*p == '+' && p + 1 < text_end && p[1] != '-') ++p;
-          const char* const stop = parse_number(p, text_end, row[i]);
-          if (stop == nullptr || (stop < text_end && !TextCursor::is_space(*stop)) || !std::isfinite(row[i]))
-            fail_at(begin + tokens[t + i], "a number", TextCursor::quote(token_at(chunk, tokens[t + i])));
-        }
-        t += width;
-      }
-      if (f == frames) {
-        begin += t < tokens.size() ? tokens[t] : chunk.size();
-        break;
-      }
-      if (static_cast<std::size_t>(f) == rows_before) chunk_size *= 2;  // not one whole row fitted
-      begin += t < tokens.size() ? tokens[t] : chunk.size();
+    const char* const text = block.data();
+    const char* const text_end = text + block.size();
+    std::size_t p = begin;
+    for (std::size_t c = 0; c < width; ++c) {
+      while (p < end && TextCursor::is_blank(text[p])) ++p;
+      if (p == end)
+        fail_at(end, fmt::format("{} values in motion row {}", width, row + 1),
+                fmt::format("{} value{}", c, c == 1 ? "" : "s"));
+      const char* digits = text + p;
+      if (*digits == '+' && digits + 1 < text_end && digits[1] != '-') ++digits;
+      double v = 0.0;
+      const char* const stop = parse_number(digits, text_end, v);
+      if (stop == nullptr || (stop < text + end && !TextCursor::is_blank(*stop)) || !std::isfinite(v))
+        fail_at(p, "a number", TextCursor::quote(token_at(block, p)));
+      out_.motion.values.push_back(v);
+      p = static_cast<std::size_t>(stop - text);
     }
-    warn_about_extra_rows(block, base, begin, frames);
+    while (p < end && TextCursor::is_blank(text[p])) ++p;
+    if (p != end)
+      fail_at(p, fmt::format("end of motion row {} after {} values", row + 1, width),
+              TextCursor::quote(token_at(block, p)));
   }
 
   // Rows after the declared frames are ignored, with a warning that counts them.

@@ -1,0 +1,81 @@
+#include "marionette/io/bvh_motion.hpp"
+
+#include <bit>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+#include "marionette/io/bvh_motion_loop.hpp"
+#include "marionette/io/number.hpp"
+
+namespace marionette::bvh_motion {
+
+// In bvh_motion_sse41.cpp, compiled with -msse4.1.
+bool parse_rows_sse41(const char* text, std::size_t size, const std::uint32_t* begin, const std::uint32_t* end,
+                      std::size_t rows, std::size_t width, double* values);
+
+// A number that must be finite (BVH motion has no use for inf or nan). Also the SSE4.1 unit's way to the rare
+// cases (exponents, long mantissas, the end of the buffer), so that it includes no inline library code.
+const char* parse_number_portable(const char* p, const char* end, double& out) {
+  const char* q = parse_number(p, end, out);
+  return q != nullptr && out - out == 0.0 ? q : nullptr;
+}
+
+namespace {
+
+inline bool is_line_break(char c) { return c == '\n' || c == '\r'; }
+inline bool is_space(char c) { return is_line_break(c) || is_blank(c); }
+
+std::size_t find_line_break(const char* text, std::size_t from, std::size_t size) {
+  std::size_t i = from;
+#if defined(__SSE2__)
+  const __m128i lf = _mm_set1_epi8('\n'), cr = _mm_set1_epi8('\r');
+  for (; i + 16 <= size; i += 16) {
+    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(text + i));
+    const auto bits =
+        static_cast<unsigned>(_mm_movemask_epi8(_mm_or_si128(_mm_cmpeq_epi8(v, lf), _mm_cmpeq_epi8(v, cr))));
+    if (bits != 0) return i + static_cast<std::size_t>(std::countr_zero(bits));
+  }
+#endif
+  while (i < size && !is_line_break(text[i])) ++i;
+  return i;
+}
+
+bool has_sse41() {
+#if defined(__x86_64__) || defined(__i386__)
+  static const bool supported = __builtin_cpu_supports("sse4.1");
+  return supported;
+#else
+  return false;
+#endif
+}
+
+}  // namespace
+
+std::size_t find_rows(std::string_view block, std::size_t max_rows, Rows& out) {
+  out.begin.clear();
+  out.end.clear();
+  const char* const text = block.data();
+  const std::size_t size = block.size();
+  std::size_t pos = 0;
+  while (out.begin.size() < max_rows) {
+    while (pos < size && is_space(text[pos])) ++pos;
+    if (pos == size) break;
+    const std::size_t stop = find_line_break(text, pos, size);
+    out.begin.push_back(static_cast<std::uint32_t>(pos));
+    out.end.push_back(static_cast<std::uint32_t>(stop));
+    pos = stop;
+  }
+  return pos;
+}
+
+bool parse_rows(std::string_view block, const Rows& rows, std::size_t width, double* values) {
+  if (has_sse41())
+    return parse_rows_sse41(block.data(), block.size(), rows.begin.data(), rows.end.data(), rows.begin.size(),
+                            width, values);
+  return parse_rows_with(block.data(), block.size(), rows.begin.data(), rows.end.data(), rows.begin.size(), width,
+                         values, parse_number_portable);
+}
+
+}  // namespace marionette::bvh_motion

@@ -1,0 +1,27 @@
+#pragma once
+// The fast path for BVH motion rows. Rows are the non-blank lines; each holds `width` numbers. Two rows are
+// parsed at a time, interleaved number by number: each number's parse depends on where the previous one in its
+// row ended, and two independent rows let the CPU overlap that latency. Numbers go through an SSE4.1 parser
+// where the CPU has it (chosen at run time), else the portable one in number.hpp.
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+namespace marionette::bvh_motion {
+
+struct Rows {
+  std::vector<std::uint32_t> begin;  // offset of the row's first non-blank byte
+  std::vector<std::uint32_t> end;    // offset of its line break, or the end of the block
+};
+
+// The first `max_rows` non-blank lines of `block` (shorter than 4 GiB). Returns the offset just after the
+// last one found.
+std::size_t find_rows(std::string_view block, std::size_t max_rows, Rows& out);
+
+// Parses every row into values[row * width + column]. Returns false, with values unspecified, when some row
+// is not exactly `width` plain finite numbers separated by blanks: the caller reads the rows again to say what
+// is wrong and where (and to accept the rare forms this path leaves to it, such as a leading '+').
+bool parse_rows(std::string_view block, const Rows& rows, std::size_t width, double* values);
+
+}  // namespace marionette::bvh_motion

@@ -1,0 +1,182 @@
+// bvh_motion, the fast path for motion rows: find_rows against a plain scan, parse_rows (SSE4.1 where the CPU
+// has it) against std::from_chars, bit for bit, on exact-size buffers so AddressSanitizer sees any overread.
+#include "marionette/io/bvh_motion.hpp"
+
+#include <bit>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+namespace marionette {
+namespace {
+
+bool is_break(char c) { return c == '\n' || c == '\r'; }
+bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\f' || c == '\v'; }
+
+bvh_motion::Rows naive_rows(std::string_view text, std::size_t max_rows, std::size_t& after) {
+  bvh_motion::Rows rows;
+  std::size_t i = 0;
+  while (rows.begin.size() < max_rows) {
+    while (i < text.size() && (is_blank(text[i]) || is_break(text[i]))) ++i;
+    if (i == text.size()) break;
+    std::size_t e = i;
+    while (e < text.size() && !is_break(text[e])) ++e;
+    rows.begin.push_back(static_cast<std::uint32_t>(i));
+    rows.end.push_back(static_cast<std::uint32_t>(e));
+    i = e;
+  }
+  after = i;
+  return rows;
+}
+
+// What parse_rows must do: true when every row is exactly `width` finite numbers that from_chars reads whole
+// (no leading '+'), separated by blanks; the values are from_chars's.
+bool naive_parse(std::string_view text, const bvh_motion::Rows& rows, std::size_t width, std::vector<double>& out) {
+  out.clear();
+  for (std::size_t r = 0; r < rows.begin.size(); ++r) {
+    std::size_t i = rows.begin[r];
+    const std::size_t e = rows.end[r];
+    for (std::size_t c = 0; c < width; ++c) {
+      while (i < e && is_blank(text[i])) ++i;
+      std::size_t j = i;
+      while (j < e && !is_blank(text[j])) ++j;
+      if (i == j || text[i] == '+') return false;
+      double v = 0;
+      const auto [stop, ec] = std::from_chars(text.data() + i, text.data() + j, v);
+      if (ec != std::errc() || stop != text.data() + j || !std::isfinite(v)) return false;
+      out.push_back(v);
+      i = j;
+    }
+    while (i < e && is_blank(text[i])) ++i;
+    if (i != e) return false;
+  }
+  return true;
+}
+
+std::string random_number(std::mt19937_64& rng) {
+  const auto digits = [&](int n) {
+    std::string s;
+    for (int k = 0; k < n; ++k) s += static_cast<char>('0' + rng() % 10);
+    return s;
+  };
+  std::string s = rng() % 2 ? "-" : "";
+  switch (rng() % 8) {
+    case 0: return s + digits(1 + static_cast<int>(rng() % 17));                                 // integers
+    case 1: return s + digits(static_cast<int>(rng() % 9)) + "." + digits(static_cast<int>(rng() % 9));
+    case 2: {  // 13 to 17 digits in all: either side of the 15-digit fast path
+      const int total = 13 + static_cast<int>(rng() % 5);
+      const int point = static_cast<int>(rng() % (total + 1));
+      return s + digits(point) + "." + digits(total - point);
+    }
+    case 3: return s + digits(1 + static_cast<int>(rng() % 4)) + "e" + std::to_string(static_cast<int>(rng() % 60) - 30);
+    case 4: return s + "0.0000";
+    case 5: return s + "." + digits(1 + static_cast<int>(rng() % 15));
+    case 6: return s + digits(1 + static_cast<int>(rng() % 3)) + ".";
+    default: return fmt::format("{}", std::bit_cast<double>(rng() & 0xbfffffffffffffffULL));
+  }
+}
+
+std::string random_bad_token(std::mt19937_64& rng) {
+  const char* bad[] = {"+1", "x", "nan", "-inf", "1.2.3", "--1", "1e", "1e400", "0x1", "1,5", ".", "-", "1e+", "5\x01"};
+  return bad[rng() % (sizeof bad / sizeof bad[0])];
+}
+
+TEST(BvhMotion, FindRowsMatchesAPlainScan) {
+  std::mt19937_64 rng(8);
+  const char* pieces[] = {"1", "-2.5", " ", "\t", "\f", "\v", "\n", "\r\n", "\r", "\n\n", "xyz"};
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::string s;
+    const int n = static_cast<int>(rng() % 80);
+    for (int i = 0; i < n; ++i) s += pieces[rng() % 11];
+    const std::vector<char> text(s.begin(), s.end());
+    const std::string_view view(text.data(), text.size());
+    for (const std::size_t max_rows : {std::size_t{0}, std::size_t{1}, std::size_t{3}, std::size_t{1000}}) {
+      bvh_motion::Rows rows;
+      const std::size_t after = bvh_motion::find_rows(view, max_rows, rows);
+      std::size_t expected_after = 0;
+      const bvh_motion::Rows expected = naive_rows(view, max_rows, expected_after);
+      ASSERT_EQ(rows.begin, expected.begin) << trial;
+      ASSERT_EQ(rows.end, expected.end) << trial;
+      ASSERT_EQ(after, expected_after) << trial;
+    }
+  }
+}
+
+TEST(BvhMotion, ParseRowsMatchesFromChars) {
+  std::mt19937_64 rng(9);
+  const char* blanks[] = {" ", "  ", "\t", " \t", "\f", "\v"};
+  const char* breaks[] = {"\n", "\r\n", "\r", "\n \n"};
+  int accepted = 0, declined = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const std::size_t width = 1 + rng() % 9;
+    const std::size_t row_count = rng() % 12;
+    const bool spoil = rng() % 3 == 0;
+    std::string s;
+    for (std::size_t r = 0; r < row_count; ++r) {
+      if (rng() % 4 == 0) s += blanks[rng() % 6];
+      std::size_t values = width;
+      if (spoil && rng() % 4 == 0) values += rng() % 2 ? 1 : -1;  // a row one value long or short
+      for (std::size_t c = 0; c < values; ++c) {
+        if (c > 0) s += blanks[rng() % 6];
+        s += spoil && rng() % 16 == 0 ? random_bad_token(rng) : random_number(rng);
+      }
+      if (rng() % 4 == 0) s += blanks[rng() % 6];
+      if (r + 1 < row_count || rng() % 2) s += breaks[rng() % 4];
+    }
+    const std::vector<char> text(s.begin(), s.end());  // exactly the text: the last number ends the buffer
+    const std::string_view view(text.data(), text.size());
+    bvh_motion::Rows rows;
+    bvh_motion::find_rows(view, row_count, rows);
+    std::vector<double> got(rows.begin.size() * width, -12345.0);
+    std::vector<double> expected;
+    const bool ok = bvh_motion::parse_rows(view, rows, width, got.data());
+    const bool expected_ok = naive_parse(view, rows, width, expected);
+    ASSERT_EQ(ok, expected_ok) << trial << ": \"" << s << "\"";
+    if (!ok) {
+      ++declined;
+      continue;
+    }
+    ++accepted;
+    ASSERT_EQ(got.size(), expected.size());
+    for (std::size_t i = 0; i < got.size(); ++i)
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(got[i]), std::bit_cast<std::uint64_t>(expected[i]))
+          << trial << " value " << i << ": " << got[i] << " vs " << expected[i] << " in \"" << s << "\"";
+  }
+  EXPECT_GT(accepted, 1000);
+  EXPECT_GT(declined, 500);
+}
+
+TEST(BvhMotion, EveryDigitCountAtEveryDistanceFromTheEnd) {
+  // One row of one number: 1 to 18 digits with the point anywhere, signs, followed by 0 to 40 bytes of
+  // blanks, so the number is read both by the 16-byte path and by the one for the end of the buffer.
+  std::mt19937_64 rng(10);
+  for (int total = 1; total <= 18; ++total)
+    for (int point = -1; point <= total; ++point)
+      for (int pad = 0; pad <= 40; pad += 3) {
+        std::string number = rng() % 2 ? "-" : "";
+        for (int k = 0; k < total; ++k) {
+          if (k == point) number += '.';
+          number += static_cast<char>('0' + rng() % 10);
+        }
+        if (point == total) number += '.';
+        const std::string s = number + std::string(static_cast<std::size_t>(pad), ' ');
+        const std::vector<char> text(s.begin(), s.end());
+        const std::string_view view(text.data(), text.size());
+        bvh_motion::Rows rows;
+        bvh_motion::find_rows(view, 1, rows);
+        double got = 0;
+        ASSERT_TRUE(bvh_motion::parse_rows(view, rows, 1, &got)) << s;
+        double expected = 0;
+        std::from_chars(number.data(), number.data() + number.size(), expected);
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(got), std::bit_cast<std::uint64_t>(expected)) << "\"" << s << "\"";
+      }
+}
+
+}  // namespace
+}  // namespace marionette

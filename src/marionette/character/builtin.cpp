@@ -1,5 +1,7 @@
 #include "marionette/character/builtin.hpp"
 
+#include "marionette/character/builtin_skin.hpp"
+
 #include <cmath>
 #include <numbers>
 
@@ -130,6 +132,9 @@ Character builtin_character() {
     set_rotation(s, row, "RightFoot", 0, -right.ankle, 0);
   }
   c.clips.push_back({std::move(walk)});
+  // The skin depends on nothing but code: build it once per process (about 0.1 s).
+  static const SkinnedMesh skin = build_skin(c.skeleton, builtin_flesh(c.skeleton), 1.2);
+  c.meshes.push_back(skin);
   return c;
 }
 

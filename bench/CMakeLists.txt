@@ -11,3 +11,4 @@ endfunction()
 
 add_subdirectory(io)
 add_subdirectory(animation)
+add_subdirectory(skinning)

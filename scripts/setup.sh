@@ -7,8 +7,18 @@ packages=(
   g++ cmake ninja-build pkg-config clang libclang-rt-14-dev
   # libraries
   libeigen3-dev libcli11-dev libfmt-dev nlohmann-json3-dev libassimp-dev
+  # glTF: tinygltf's header (its implementation is compiled in src/marionette/io/gltf_tinygltf.cpp) and draco
+  libtinygltf-dev libdraco-dev
+  # skinning: Highway (SIMD with run-time dispatch) and oneTBB (threads)
+  libhwy-dev libtbb-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # the window and rendering: GLFW, OpenGL through libepoxy, EGL, Dear ImGui (with its GLFW and OpenGL 3
+  # backends), stb_image_write; Mesa's llvmpipe for machines without a GPU
+  libglfw3-dev libepoxy-dev libegl-dev libgl-dev libimgui-dev libstb-dev libx11-dev
+  libgl1-mesa-dri libegl-mesa0 libglx-mesa0
+  # the app's tests: a virtual display, input events, screenshots; glxinfo and eglinfo to look at drivers
+  xvfb xdotool imagemagick mesa-utils
 )
 
 missing=()

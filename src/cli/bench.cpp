@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,9 @@
 #include "marionette/io/bvh.hpp"
 #include "marionette/io/file.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
+#include "marionette/skinning/packed_skin.hpp"
+#include "marionette/skinning/skinning_job.hpp"
+#include "marionette/skinning/synthetic_skin.hpp"
 
 namespace marionette::cli {
 namespace {
@@ -90,6 +94,55 @@ void bench_fk(const std::string& spec, double seconds) {
   fmt::print("{}\n", out.dump());
 }
 
+struct SkinBenchOptions {
+  std::string file;
+  std::size_t vertices = 0;  // --synthetic
+  int joints = 64;
+  int influences = 4;
+  std::string method = "lbs";
+  int threads = 1;
+  double seconds = 1.0;
+};
+
+// Median time of one SkinningJob per mesh, meshes[i] posed by matrices[i].
+double skin_seconds(std::span<const SkinnedMesh> meshes, std::span<const std::vector<Transform>> matrices,
+                    SkinningMethod method, int threads, double seconds) {
+  const std::vector<PackedSkin> packed(meshes.begin(), meshes.end());
+  std::vector<std::vector<Eigen::Vector3f>> positions, normals;
+  for (const SkinnedMesh& mesh : meshes) {
+    positions.emplace_back(mesh.vertex_count());
+    normals.emplace_back(mesh.vertex_count());
+  }
+  std::vector<SkinningJob> jobs;
+  for (std::size_t m = 0; m < meshes.size(); ++m)
+    jobs.push_back({method, matrices[m], &packed[m], positions[m], normals[m], threads});
+  return median_seconds([&] { for (const SkinningJob& job : jobs) job.run(); }, seconds);
+}
+
+void bench_skin(const SkinBenchOptions& o) {
+  // Skinned files will time the meshes of load_character(FILE) here.
+  if (!o.file.empty())
+    throw UsageError("bench skin FILE: skinned files are not supported yet; use --synthetic VERTICES");
+  if (o.vertices == 0) throw UsageError("bench skin: give FILE or --synthetic VERTICES");
+  if (o.influences > o.joints)
+    throw UsageError(
+        fmt::format("bench skin: {} influences need at least as many joints, not {}", o.influences, o.joints));
+  // Random rigid joints and random weights: every vertex blends joints far apart in the palette.
+  const std::vector<SkinnedMesh> meshes = {synthetic_skinned_mesh(o.vertices, o.joints, o.influences, 1)};
+  const std::vector<std::vector<Transform>> matrices = {random_rigid_transforms(o.joints, 2)};
+  const SkinningMethod method = o.method == "dqs" ? SkinningMethod::DualQuaternion : SkinningMethod::Linear;
+  std::size_t vertices = 0;
+  for (const SkinnedMesh& mesh : meshes) vertices += mesh.vertex_count();
+  const double s = skin_seconds(meshes, matrices, method, o.threads, o.seconds);
+  nlohmann::ordered_json out = {{"ns_per_vertex", s * 1e9 / static_cast<double>(vertices)},
+                                {"vertices", vertices},
+                                {"threads", o.threads},
+                                {"method", o.method},
+                                {"influences", o.influences},
+                                {"joints", o.joints}};
+  fmt::print("{}\n", out.dump());
+}
+
 }  // namespace
 
 void add_bench_command(CLI::App& app) {
@@ -105,6 +158,20 @@ void add_bench_command(CLI::App& app) {
   fk->add_option("FILE", *file, "a .bvh file or builtin:")->required();
   fk->add_option("--seconds", *seconds, "time to spend measuring (default 1)");
   fk->callback([file, seconds] { bench_fk(*file, *seconds); });
+  auto skin = std::make_shared<SkinBenchOptions>();
+  auto* sk = bench->add_subcommand("skin", "Skinning positions and normals on the CPU: {ns_per_vertex, ...}");
+  sk->add_option("FILE", skin->file, "a skinned character (not supported yet)");
+  sk->add_option("--synthetic", skin->vertices, "skin a random mesh of this many vertices")
+      ->check(CLI::PositiveNumber);
+  sk->add_option("--joints", skin->joints, "joints of the synthetic mesh (default 64)")
+      ->check(CLI::Range(1, 65536));
+  sk->add_option("--influences", skin->influences, "influences per vertex of the synthetic mesh (default 4)")
+      ->check(CLI::Range(1, kMaxInfluences));
+  sk->add_option("--method", skin->method, "lbs or dqs (default lbs)")->check(CLI::IsMember({"lbs", "dqs"}));
+  sk->add_option("--threads", skin->threads, "at most this many threads (default 1)")
+      ->check(CLI::PositiveNumber);
+  sk->add_option("--seconds", skin->seconds, "time to spend measuring (default 1)");
+  sk->callback([skin] { bench_skin(*skin); });
 }
 
 }  // namespace marionette::cli

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include <CLI/CLI.hpp>
 
@@ -20,6 +21,15 @@ void add_info_command(CLI::App& app);
 void add_pose_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
+void add_skin_command(CLI::App& app);
+void add_view_command(CLI::App& app);
+void add_render_command(CLI::App& app);
+void add_bench_render_command(CLI::App& app);  // `bench render`, after add_bench_command
+
+// The window on the built-in character: `marionette` with no subcommand.
+void run_default_view();
+// "WxH" as width and height (UsageError otherwise).
+std::pair<int, int> parse_size(const std::string& text);
 
 // load_character, with its warnings on stderr.
 Character load_for_command(std::string_view spec);

@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "marionette/io/bvh.hpp"
+#include "marionette/io/gltf_writer.hpp"
 
 namespace marionette::cli {
 namespace {
@@ -17,9 +18,10 @@ struct ConvertOptions {
 
 void run_convert(const ConvertOptions& o) {
   const std::filesystem::path out(o.out);
-  if (out.extension() != ".bvh")
-    throw UsageError(fmt::format("convert: expected OUT ending in .bvh, found \"{}\"", o.out));
+  if (out.extension() != ".bvh" && out.extension() != ".glb")
+    throw UsageError(fmt::format("convert: expected OUT ending in .bvh or .glb, found \"{}\"", o.out));
   const Character c = load_for_command(o.in);
+  if (out.extension() == ".glb") return write_glb(out, c.skeleton, c.meshes, c.clips);
   ChannelClip empty;
   empty.channel_count = c.skeleton.channel_count();
   if (!c.clips.empty() && (o.clip < 0 || o.clip >= static_cast<int>(c.clips.size())))
@@ -34,10 +36,14 @@ void run_convert(const ConvertOptions& o) {
 
 void add_convert_command(CLI::App& app) {
   auto o = std::make_shared<ConvertOptions>();
-  auto* cmd = app.add_subcommand("convert", "Convert a character: IN (.bvh or builtin:) to OUT (.bvh)");
+  auto* cmd =
+      app.add_subcommand("convert", "Convert a character: IN (any file it reads, or builtin:) to OUT (.bvh or .glb)");
   cmd->add_option("IN", o->in, "input file or builtin:")->required();
-  cmd->add_option("OUT", o->out, "output file (.bvh), written atomically")->required();
-  cmd->add_option("--clip", o->clip, "clip index (default 0)");
+  cmd->add_option("OUT", o->out,
+                  "output file, written atomically: .bvh (skeleton and one channel clip) or .glb (skeleton, "
+                  "skinned meshes and every clip)")
+      ->required();
+  cmd->add_option("--clip", o->clip, "clip index for .bvh output (default 0)");
   cmd->callback([o] { run_convert(*o); });
 }
 

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <map>
 #include <string>
 #include <vector>
@@ -37,6 +38,30 @@ std::string order_name(const Skeleton& s, int joint) {
   return axes.empty() ? "none" : axes;
 }
 
+// Vertices by how many joints weigh them (non-zero weights).
+std::map<int, std::size_t> influence_histogram(const std::vector<SkinnedMesh>& meshes) {
+  std::map<int, std::size_t> histogram;
+  for (const SkinnedMesh& m : meshes)
+    for (std::size_t v = 0; v < m.vertex_count(); ++v) {
+      const auto w = m.vertex_weights(v);
+      ++histogram[static_cast<int>(std::count_if(w.begin(), w.end(), [](float x) { return x > 0.0f; }))];
+    }
+  return histogram;
+}
+
+// Meshes with the same inverse bind matrices share a skin.
+std::size_t skin_count(const std::vector<SkinnedMesh>& meshes) {
+  const auto same = [](const std::vector<Transform>& a, const std::vector<Transform>& b) {
+    return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                      [](const Transform& x, const Transform& y) { return x.matrix() == y.matrix(); });
+  };
+  std::vector<const std::vector<Transform>*> skins;
+  for (const SkinnedMesh& m : meshes)
+    if (std::none_of(skins.begin(), skins.end(), [&](const auto* s) { return same(*s, m.inverse_bind); }))
+      skins.push_back(&m.inverse_bind);
+  return skins.size();
+}
+
 void run_info(const std::string& spec, bool json) {
   const Character c = load_for_command(spec);
   const Skeleton& s = c.skeleton;
@@ -63,12 +88,31 @@ void run_info(const std::string& spec, bool json) {
   out["euler_orders"] = orders;
   out["height"] = rest.isEmpty() ? 0.0 : rest.sizes().y();
   out["rest_bounds"] = box_json(rest);
+  std::size_t vertices = 0, triangles = 0;
+  nlohmann::ordered_json meshes = nlohmann::ordered_json::array();
+  for (const SkinnedMesh& m : c.meshes) {
+    vertices += m.vertex_count();
+    triangles += m.triangles.size();
+    meshes.push_back({{"name", m.name},
+                      {"vertices", m.vertex_count()},
+                      {"triangles", m.triangles.size()},
+                      {"influences_per_vertex", m.influences_per_vertex}});
+  }
+  out["meshes"] = c.meshes.size();
+  out["vertices"] = vertices;
+  out["triangles"] = triangles;
+  out["skins"] = skin_count(c.meshes);
+  const std::map<int, std::size_t> histogram = influence_histogram(c.meshes);
+  nlohmann::ordered_json influences = nlohmann::ordered_json::object();
+  for (const auto& [count, n] : histogram) influences[std::to_string(count)] = n;
+  out["influences"] = std::move(influences);  // vertices by the number of joints that weigh them
   nlohmann::ordered_json clips = nlohmann::ordered_json::array();
   for (const Clip& clip : c.clips) {
     nlohmann::ordered_json j = {{"name", clip.name()}, {"duration", clip.duration()}};
     // Motion bounds over the frames, or over 60 samples a second of a keyframe clip.
     double step = 1.0 / 60.0;
-    if (const ChannelClip* channels = clip.channels()) {
+    const ChannelClip* channels = clip.channels();
+    if (channels) {
       j["frames"] = channels->frame_count;
       j["frame_time"] = channels->frame_time;
       j["fps"] = 1.0 / channels->frame_time;
@@ -79,7 +123,9 @@ void run_info(const std::string& spec, bool json) {
     const ClipPlayer player(s, clip);
     Pose pose(s.joint_count());
     Eigen::AlignedBox3d motion;
-    for (int i = 0; i * step <= clip.duration() + 1e-9; ++i) {
+    // A channel clip by frame index: a loop on time would not end for a frame time of 1e-300.
+    const auto more = [&](int i) { return channels ? i < channels->frame_count : i * step <= clip.duration() + 1e-9; };
+    for (int i = 0; more(i); ++i) {
       player.sample(i * step, WrapMode::Clamp, pose);
       motion.extend(posed_bounds(s, pose));
     }
@@ -88,6 +134,7 @@ void run_info(const std::string& spec, bool json) {
   }
   out["clips"] = clips;
   out["joint_list"] = joints;
+  out["mesh_list"] = std::move(meshes);
 
   if (json) {
     fmt::print("{}\n", out.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
@@ -104,6 +151,13 @@ void run_info(const std::string& spec, bool json) {
   if (!rest.isEmpty())
     fmt::print("bounds:     ({:.6g}, {:.6g}, {:.6g}) to ({:.6g}, {:.6g}, {:.6g})\n", rest.min().x(),
                rest.min().y(), rest.min().z(), rest.max().x(), rest.max().y(), rest.max().z());
+  if (!c.meshes.empty()) {
+    fmt::print("meshes:     {} ({} vertices, {} triangles, {} skin{})\n", c.meshes.size(), vertices, triangles,
+               out["skins"].get<std::size_t>(), out["skins"].get<std::size_t>() == 1 ? "" : "s");
+    std::vector<std::string> counts;
+    for (const auto& [count, n] : histogram) counts.push_back(fmt::format("{} x{}", count, n));
+    fmt::print("influences: {} (vertices by joints weighing them)\n", fmt::join(counts, ", "));
+  }
   for (const Clip& clip : c.clips) {
     if (const ChannelClip* channels = clip.channels())
       fmt::print("clip:       \"{}\": {} frames at {:.6g} fps, {:.6g} s\n", clip.name(), channels->frame_count,
@@ -117,15 +171,19 @@ void run_info(const std::string& spec, bool json) {
     fmt::print("  {:<28} parent {:<24} {} [{}]\n", joint.name, joint.parent < 0 ? "-" : s.joint(joint.parent).name,
                order_name(s, j), channel_list(joint));
   }
+  if (!c.meshes.empty()) fmt::print("mesh list:\n");
+  for (const SkinnedMesh& m : c.meshes)
+    fmt::print("  {:<28} {} vertices, {} triangles, {} influence{} per vertex\n", m.name, m.vertex_count(),
+               m.triangles.size(), m.influences_per_vertex, m.influences_per_vertex == 1 ? "" : "s");
 }
 
 }  // namespace
 
 void add_info_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("info", "Describe a character: joints, channels, orders, clips, bounds");
+  auto* cmd = app.add_subcommand("info", "Describe a character: joints, channels, orders, meshes, clips, bounds");
   auto spec = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
-  cmd->add_option("FILE", *spec, "a .bvh file or builtin:")->required();
+  cmd->add_option("FILE", *spec, "a character file (.bvh, .gltf, .glb, ...) or builtin:")->required();
   cmd->add_flag("--json", *json, "print JSON");
   cmd->callback([spec, json] { run_info(*spec, *json); });
 }

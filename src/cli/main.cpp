@@ -18,14 +18,19 @@ Character load_for_command(std::string_view spec) {
 
 int main(int argc, char** argv) {
   using namespace marionette;
-  CLI::App app{"Marionette: skeletal character animation. FILE is a .bvh file or \"builtin:\"."};
-  app.require_subcommand(1);
+  CLI::App app{"Marionette: skeletal character animation. FILE is a .bvh, .gltf or .glb file or \"builtin:\"."};
+  app.require_subcommand(0, 1);
   cli::add_info_command(app);
   cli::add_pose_command(app);
   cli::add_convert_command(app);
   cli::add_bench_command(app);
+  cli::add_skin_command(app);
+  cli::add_view_command(app);
+  cli::add_render_command(app);
+  cli::add_bench_render_command(app);
   try {
     app.parse(argc, argv);
+    if (app.get_subcommands().empty()) cli::run_default_view();
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;

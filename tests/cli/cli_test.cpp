@@ -1,1 +1,391 @@
+// The marionette program, run as a child process (its path from MARIONETTE_BIN, which CTest sets): exit
+// codes, messages, and the JSON of info and pose.
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+#include <string>
+#include <vector>
+
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "io/bvh_test_support.hpp"
+#include "marionette/io/bvh.hpp"
+#include "marionette/io/file.hpp"
+#include "support/shared_data.hpp"
+
+extern char** environ;
+
+namespace marionette {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+// A fresh folder under the system temp folder, removed afterwards.
+class TempDir {
+ public:
+  TempDir() {
+    std::string pattern = (fs::temp_directory_path() / "marionette-cli-test-XXXXXX").string();
+    if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+    path_ = pattern;
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  const fs::path& path() const { return path_; }
+  fs::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  fs::path path_;
+};
+
+// Runs the program with `args`, stdout and stderr captured through files. An alarm (kept across exec) ends a
+// run that hangs.
+Result run(const std::vector<std::string>& args) {
+  const char* bin = std::getenv("MARIONETTE_BIN");
+  if (bin == nullptr) {
+    ADD_FAILURE() << "MARIONETTE_BIN is not set (ctest sets it to the marionette program)";
+    return {};
+  }
+  const TempDir dir;
+  const std::string out_path = dir / "out", err_path = dir / "err";
+  std::vector<std::string> argv_storage = {bin};
+  argv_storage.insert(argv_storage.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : argv_storage) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int out = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    const int err = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    if (out < 0 || err < 0 || dup2(out, 1) < 0 || dup2(err, 2) < 0) _exit(126);
+    alarm(60);
+    execve(bin, argv.data(), environ);
+    _exit(127);
+  }
+  Result r;
+  if (pid < 0) {
+    ADD_FAILURE() << "fork failed";
+    return r;
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  EXPECT_NE(r.code, 127) << "cannot run " << bin;
+  EXPECT_NE(r.code, 128 + SIGALRM) << "timed out: " << bin;
+  r.out = read_file(out_path);
+  r.err = read_file(err_path);
+  return r;
+}
+
+json parse_json(const Result& r) {
+  json j = json::parse(r.out, nullptr, false);
+  EXPECT_FALSE(j.is_discarded()) << "stdout is not JSON: " << r.out.substr(0, 200);
+  return j;
+}
+
+Eigen::Vector3d point(const json& p) { return {p.at(0).get<double>(), p.at(1).get<double>(), p.at(2).get<double>()}; }
+
+// Two joints and an End Site, positions easy to work out by hand (see Pose).
+constexpr std::string_view kTwoJoints =
+    "HIERARCHY\n"
+    "ROOT Root\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n"
+    "\tJOINT Child\n\t{\n\t\tOFFSET 0 10 0\n\t\tCHANNELS 1 Xrotation\n"
+    "\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 5 0\n\t\t}\n\t}\n}\n"
+    "MOTION\nFrames: 2\nFrame Time: 0.5\n"
+    "1 2 3 0 0 0 0\n"
+    "3 2 3 90 0 0 90\n";
+
+TEST(Cli, HelpExitsZero) {
+  const Result r = run({"--help"});
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("pose"), std::string::npos);
+}
+
+TEST(Cli, UsageErrorsExitTwo) {
+  const std::vector<std::vector<std::string>> cases = {
+      {},                                          // no subcommand
+      {"dance", "builtin:"},                       // unknown subcommand
+      {"info", "builtin:", "--bogus"},             // unknown option
+      {"info"},                                    // missing FILE
+      {"pose", "builtin:"},                        // missing --frames
+      {"pose", "builtin:", "--frames"},            // --frames without its value
+      {"convert", "builtin:"},                     // missing OUT
+      {"pose", "builtin:", "--frames", "0", "--clip", "x"},
+      {"pose", "builtin:", "--frames", "0", "--clip", "1"},  // builtin: has one clip
+      {"convert", "builtin:", "out.txt"},          // OUT must end in .bvh
+  };
+  for (const auto& args : cases) {
+    const Result r = run(args);
+    std::string joined;
+    for (const std::string& a : args) joined += a + " ";
+    EXPECT_EQ(r.code, 2) << joined << "\n" << r.err;
+    EXPECT_FALSE(r.err.empty()) << joined;
+  }
+}
+
+TEST(Cli, BadFramesValuesExitTwo) {
+  for (const char* frames : {"abc", "-1", "67", "66.5", "1,,2", "", "0,", "nan", "inf", "1e400", "0x10", " 1", "+1"}) {
+    const Result r = run({"pose", "builtin:", "--frames", frames});
+    EXPECT_EQ(r.code, 2) << "--frames \"" << frames << "\": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << frames;
+  }
+  const Result r = run({"pose", "builtin:", "--frames", "0,abc"});
+  EXPECT_EQ(r.err, "marionette: --frames: expected frame numbers from 0 to 66, found \"abc\"\n");
+}
+
+TEST(Cli, MalformedFileExitsOneWithItsLocation) {
+  const fs::path bad = testing::test_data("bvh_malformed/offset_not_a_number.bvh");
+  const std::string expected = read_file(testing::test_data("bvh_malformed/offset_not_a_number.expected"));
+  for (const char* command : {"info", "pose", "convert"}) {
+    std::vector<std::string> args = {command, bad.string()};
+    if (std::string(command) == "pose") args.insert(args.end(), {"--frames", "0"});
+    const TempDir dir;
+    if (std::string(command) == "convert") args.push_back((dir / "out.bvh").string());
+    const Result r = run(args);
+    EXPECT_EQ(r.code, 1) << command;
+    EXPECT_EQ(r.err, bad.string() + ":" + expected) << command;  // FILE:LINE:COL: expected X, found Y
+    EXPECT_TRUE(r.out.empty()) << command;
+    EXPECT_TRUE(fs::is_empty(dir.path())) << command;
+  }
+}
+
+TEST(Cli, UnreadableInputsExitOne) {
+  const TempDir dir;
+  Result r = run({"info", (dir / "missing.bvh").string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err, (dir / "missing.bvh").string() + ": cannot open: No such file or directory\n");
+  write_file_atomically(dir / "notes.txt", "hello");
+  r = run({"info", (dir / "notes.txt").string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("expected a file ending in .bvh"), std::string::npos) << r.err;
+  r = run({"convert", "builtin:", (dir / "no" / "such" / "dir.bvh").string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err, (dir / "no" / "such" / "dir.bvh").string() + ": cannot write: No such file or directory\n");
+}
+
+TEST(Cli, PoseKeysAreTheFramesAsGiven) {
+  const Result r = run({"pose", "builtin:", "--frames", "0,10,30.5,010,66,0.50"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = parse_json(r);
+  EXPECT_EQ(j.at("frame_count"), 67);
+  std::vector<std::string> keys;
+  for (const auto& [key, value] : j.at("frames").items()) keys.push_back(key);
+  EXPECT_EQ(keys, (std::vector<std::string>{"0", "10", "30.5", "010", "66", "0.50"}));
+  const std::size_t joints = j.at("joints").size();
+  EXPECT_EQ(joints, 22u);
+  for (const auto& [key, positions] : j.at("frames").items()) {
+    ASSERT_EQ(positions.size(), joints) << key;
+    for (const json& p : positions) ASSERT_EQ(p.size(), 3u);
+  }
+  EXPECT_EQ(j.at("frames").at("10"), j.at("frames").at("010"));  // the same frame, two keys
+  EXPECT_NE(j.at("frames").at("0"), j.at("frames").at("10"));
+  EXPECT_EQ(j.at("joints").at(0), "Hips");
+  EXPECT_EQ(r.err, "");
+}
+
+TEST(Cli, PosePositionsWorkedOutByHand) {
+  const TempDir dir;
+  const fs::path path = dir / "two.bvh";
+  write_file_atomically(path, kTwoJoints);
+  const Result r = run({"pose", path.string(), "--frames", "0,1,0.5", "--end-sites"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = parse_json(r);
+  EXPECT_EQ(j.at("joints"), json({"Root", "Child", "Child_End"}));
+  EXPECT_EQ(j.at("frame_time"), 0.5);
+  const auto near = [](const json& p, Eigen::Vector3d expected) { return (point(p) - expected).norm() < 1e-9; };
+  const json& f0 = j.at("frames").at("0");
+  EXPECT_TRUE(near(f0.at(0), {1, 2, 3}));
+  EXPECT_TRUE(near(f0.at(1), {1, 12, 3}));
+  EXPECT_TRUE(near(f0.at(2), {1, 17, 3}));
+  // Frame 1: root at (3,2,3) turned 90 degrees about z; the child turned 90 about x on top of that.
+  const json& f1 = j.at("frames").at("1");
+  EXPECT_TRUE(near(f1.at(0), {3, 2, 3}));
+  EXPECT_TRUE(near(f1.at(1), {-7, 2, 3}));  // Rz(90) (0,10,0) = (-10,0,0)
+  EXPECT_TRUE(near(f1.at(2), {-7, 2, 8}));  // Rz(90) Rx(90) (0,5,0) = (0,0,5)
+  // Halfway: translation halfway, rotations halfway along the arc (45 degrees each).
+  const json& half = j.at("frames").at("0.5");
+  const double h = std::sqrt(0.5);
+  EXPECT_TRUE(near(half.at(0), {2, 2, 3}));
+  EXPECT_TRUE(near(half.at(1), {2 - 10 * h, 2 + 10 * h, 3}));
+  EXPECT_TRUE(near(half.at(2), {2 - 10 * h - 5 * h * h, 2 + 10 * h + 5 * h * h, 3 + 5 * h}));
+}
+
+TEST(Cli, EndSitesAddNamesEndingInEnd) {
+  const Result plain = run({"pose", "builtin:", "--frames", "0"});
+  const Result with = run({"pose", "builtin:", "--frames", "0", "--end-sites"});
+  ASSERT_EQ(plain.code, 0);
+  ASSERT_EQ(with.code, 0);
+  const json a = parse_json(plain), b = parse_json(with);
+  std::vector<std::string> added;
+  std::vector<std::string> kept;
+  for (const json& name : b.at("joints")) {
+    const std::string n = name.get<std::string>();
+    (n.size() > 4 && n.ends_with("_End") ? added : kept).push_back(n);
+  }
+  EXPECT_EQ(kept, a.at("joints").get<std::vector<std::string>>());
+  EXPECT_EQ(std::set<std::string>(added.begin(), added.end()),
+            (std::set<std::string>{"Head_End", "LeftHand_End", "RightHand_End", "LeftToeBase_End", "RightToeBase_End"}));
+  // Each tip is listed after its joint, in file order: Head, Head_End, ...
+  const auto names = b.at("joints").get<std::vector<std::string>>();
+  const auto head = std::find(names.begin(), names.end(), "Head");
+  ASSERT_NE(head, names.end());
+  EXPECT_EQ(*(head + 1), "Head_End");
+  EXPECT_EQ(b.at("frames").at("0").size(), 27u);
+  // The joints' positions do not change.
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i].ends_with("_End")) continue;
+    EXPECT_EQ(b.at("frames").at("0").at(i), a.at("frames").at("0").at(k++)) << names[i];
+  }
+}
+
+TEST(Cli, NormalizedFrameZero) {
+  for (const char* spec : {"builtin:", "tests/data/bvh_valid/multi_root.bvh"}) {
+    SCOPED_TRACE(spec);
+    const std::string path = std::string(spec) == "builtin:" ? spec : testing::test_data("bvh_valid/multi_root.bvh").string();
+    const Result n = run({"pose", path, "--frames", "0,1", "--end-sites", "--normalized"});
+    const Result raw = run({"pose", path, "--frames", "0,1", "--end-sites"});
+    ASSERT_EQ(n.code, 0) << n.err;
+    ASSERT_EQ(raw.code, 0) << raw.err;
+    const json jn = parse_json(n), jr = parse_json(raw);
+    Eigen::AlignedBox3d box;
+    for (const json& p : jn.at("frames").at("0")) box.extend(point(p));
+    const double longest = box.sizes().maxCoeff();
+    EXPECT_GE(longest, 1.0);
+    EXPECT_LT(longest, 10.0);
+    EXPECT_NEAR(box.min().y(), 0.0, 1e-9);
+    EXPECT_NEAR(box.center().x(), 0.0, 1e-9);
+    EXPECT_NEAR(box.center().z(), 0.0, 1e-9);
+    // One similarity for every frame, fixed at frame 0: p' = s p + t, s a power of ten.
+    const Eigen::Vector3d a0 = point(jr["frames"]["0"][0]), b0 = point(jr["frames"]["0"][1]);
+    const double s = (point(jn["frames"]["0"][1]) - point(jn["frames"]["0"][0])).norm() / (b0 - a0).norm();
+    EXPECT_NEAR(std::log10(s), std::round(std::log10(s)), 1e-9);
+    const Eigen::Vector3d t = point(jn["frames"]["0"][0]) - s * a0;
+    for (std::size_t i = 0; i < jr["frames"]["1"].size(); ++i)
+      EXPECT_LT((point(jn["frames"]["1"][i]) - (s * point(jr["frames"]["1"][i]) + t)).norm(), 1e-9) << i;
+  }
+}
+
+TEST(Cli, WarningsGoToStderrAndJsonStaysClean) {
+  const fs::path path = testing::test_data("bvh_valid/names_and_braces.bvh");
+  const Result r = run({"pose", path.string(), "--frames", "0"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, path.string() + ":18:11: warning: joint name \"Left Upper Arm\" repeats; renamed \"Left Upper Arm_2\"\n");
+  const json j = parse_json(r);
+  EXPECT_EQ(j.at("joints").at(0), "mixamorig:Hips");
+  EXPECT_EQ(j.at("joints").at(3), "Left Upper Arm_2");
+}
+
+TEST(Cli, ConvertBvhToBvhReadsBackEqual) {
+  const TempDir dir;
+  for (const char* name : {"multi_root", "joint_site_end_sites", "crlf_channel_orders", "cr_only_numbers"}) {
+    const fs::path in = testing::test_data(std::string("bvh_valid/") + name + ".bvh");
+    const fs::path out = dir / (std::string(name) + ".bvh");
+    const Result r = run({"convert", in.string(), out.string()});
+    ASSERT_EQ(r.code, 0) << name << ": " << r.err;
+    EXPECT_TRUE(r.out.empty());
+    EXPECT_TRUE(testing::same_bvh(read_bvh(out), read_bvh(in))) << name;
+  }
+  // Converting again over the same output replaces it; nothing else is left in the folder.
+  const fs::path out = dir / "multi_root.bvh";
+  ASSERT_EQ(run({"convert", testing::test_data("bvh_valid/crlf_channel_orders.bvh").string(), out.string()}).code, 0);
+  EXPECT_TRUE(testing::same_bvh(read_bvh(out), read_bvh(testing::test_data("bvh_valid/crlf_channel_orders.bvh"))));
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator()), 4);
+}
+
+TEST(Cli, ConvertBuiltinMatchesItsInfo) {
+  const TempDir dir;
+  const fs::path out = dir / "builtin.bvh";
+  ASSERT_EQ(run({"convert", "builtin:", out.string()}).code, 0);
+  const json a = parse_json(run({"info", "builtin:", "--json"}));
+  const json b = parse_json(run({"info", out.string(), "--json"}));
+  for (const char* key : {"roots", "joints", "end_sites", "channels", "euler_orders", "joint_list", "rest_bounds"})
+    EXPECT_EQ(a.at(key), b.at(key)) << key;
+  EXPECT_EQ(a.at("clips").at(0).at("frames"), b.at("clips").at(0).at("frames"));
+  EXPECT_EQ(a.at("clips").at(0).at("frame_time"), b.at("clips").at(0).at("frame_time"));
+}
+
+TEST(Cli, InfoJsonFields) {
+  const fs::path path = testing::test_data("bvh_valid/multi_root.bvh");
+  const Result r = run({"info", path.string(), "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = parse_json(r);
+  EXPECT_EQ(j.at("source"), path.string());
+  EXPECT_EQ(j.at("roots"), json({"Body", "Prop", "Camera"}));
+  EXPECT_EQ(j.at("joints"), 4);
+  EXPECT_EQ(j.at("end_sites"), 1);
+  EXPECT_EQ(j.at("channels"), 12);
+  EXPECT_EQ(j.at("euler_orders"), json({{"ZXY", 2}, {"none", 2}}));
+  EXPECT_EQ(j.at("height"), 170.0);  // rest pose: y from 0 (Prop) to 170 (Head's tip)
+  EXPECT_EQ(j.at("rest_bounds"), json({{"min", {0.0, 0.0, -300.0}}, {"max", {50.0, 170.0, 0.0}}}));
+  ASSERT_EQ(j.at("clips").size(), 1u);
+  const json& clip = j.at("clips").at(0);
+  EXPECT_EQ(clip.at("name"), "multi_root");
+  EXPECT_EQ(clip.at("frames"), 3);
+  EXPECT_EQ(clip.at("frame_time"), 0.04);
+  EXPECT_NEAR(clip.at("fps").get<double>(), 25.0, 1e-12);
+  EXPECT_NEAR(clip.at("duration").get<double>(), 0.08, 1e-15);
+  // Over the three frames the root goes from y 90 to 91, Prop's y from 0 to 2; the head's tip stays above.
+  EXPECT_EQ(clip.at("motion_bounds").at("min").at(1), 0.0);
+  ASSERT_EQ(j.at("joint_list").size(), 4u);
+  EXPECT_EQ(j.at("joint_list").at(0),
+            json({{"name", "Body"},
+                  {"parent", nullptr},
+                  {"channels", "Xposition Yposition Zposition Zrotation Xrotation Yrotation"},
+                  {"order", "ZXY"}}));
+  EXPECT_EQ(j.at("joint_list").at(1).at("parent"), "Body");
+  EXPECT_EQ(j.at("joint_list").at(2).at("order"), "none");
+  EXPECT_EQ(j.at("joint_list").at(3).at("channels"), "");
+}
+
+TEST(Cli, InfoSamplesChannelClipsByFrame) {
+  // 3 frames 1e-300 s apart: sampling by time in steps of the frame time, with an epsilon in seconds, would not
+  // end.
+  const TempDir dir;
+  write_file_atomically(dir / "tiny.bvh", "HIERARCHY\nROOT R\n{\nOFFSET 0 0 0\nCHANNELS 1 Xposition\n}\n"
+                                          "MOTION\nFrames: 3\nFrame Time: 1e-300\n1\n2\n-3\n");
+  const Result r = run({"info", (dir / "tiny.bvh").string(), "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = parse_json(r);
+  EXPECT_NEAR(j.at("clips").at(0).at("fps").get<double>() / 1e300, 1.0, 1e-15);
+  EXPECT_EQ(j.at("clips").at(0).at("motion_bounds"), json({{"min", {-3.0, 0.0, 0.0}}, {"max", {2.0, 0.0, 0.0}}}));
+}
+
+TEST(Cli, InfoOfBuiltin) {
+  const Result r = run({"info", "builtin:", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = parse_json(r);
+  EXPECT_EQ(j.at("source"), "builtin:");
+  EXPECT_EQ(j.at("joints"), 22);
+  EXPECT_EQ(j.at("end_sites"), 5);
+  EXPECT_EQ(j.at("clips").at(0).at("frames"), 67);
+  const Result text = run({"info", "builtin:"});
+  EXPECT_EQ(text.code, 0);
+  EXPECT_NE(text.out.find("joints:     22 (5 end sites"), std::string::npos) << text.out;
+}
+
+TEST(Cli, SharedFilePose) {
+  MARIONETTE_REQUIRE_SHARED_DATA();
+  const fs::path boxing = testing::shared_data("bvh/misc/Boxing_Toes.bvh");
+  const Result r = run({"pose", boxing.string(), "--frames", "0,3068"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, boxing.string() + ":3199:1: warning: 1 motion row after the 3069 declared by \"Frames:\" ignored\n");
+  const json j = parse_json(r);
+  EXPECT_EQ(j.at("frame_count"), 3069);
+  EXPECT_EQ(j.at("frames").at("0").at(0), json({-6.101614, 91.753342, 50.165031}));  // the root: its position channels
+}
+
+}  // namespace
+}  // namespace marionette

@@ -12,6 +12,7 @@
 #include "bvh_test_support.hpp"
 #include "marionette/io/bvh.hpp"
 #include "marionette/io/input_error.hpp"
+#include "support/shared_data.hpp"
 
 namespace marionette {
 namespace {
@@ -56,23 +57,6 @@ constexpr std::string_view kSample =
 // A hierarchy wrapped around one joint body, for tests about a single joint.
 std::string one_root(std::string_view body, std::string_view motion = "MOTION\nFrames: 0\nFrame Time: 1\n") {
   return fmt::format("HIERARCHY\nROOT R\n{{\n{}\n}}\n{}", body, motion);
-}
-
-std::vector<double> values_of(std::string_view row) {
-  std::vector<double> out;
-  std::size_t i = 0;
-  while (i < row.size()) {
-    while (i < row.size() && row[i] == ' ') ++i;
-    std::size_t j = i;
-    while (j < row.size() && row[j] != ' ') ++j;
-    if (j > i) {
-      double v = 0;
-      std::from_chars(row.data() + i, row.data() + j, v);
-      out.push_back(v);
-    }
-    i = j;
-  }
-  return out;
 }
 
 TEST(BvhReader, ReadsTheSampleExactly) {
@@ -177,6 +161,17 @@ TEST(BvhReader, JointSiteWithAChildStaysAJoint) {
   EXPECT_EQ(f.skeleton.joint(1).name, "Site");
   ASSERT_EQ(f.skeleton.end_sites().size(), 1u);
   EXPECT_EQ(f.skeleton.end_sites()[0].parent, 1);
+}
+
+TEST(BvhReader, RootNamedSiteStaysAJoint) {
+  // An End Site needs a parent, so a childless, channel-less root named Site is kept as a joint.
+  const BvhFile f = parse_bvh("HIERARCHY\nROOT Site\n{\nOFFSET 1 2 3\nCHANNELS 0\n}\n"
+                              "MOTION\nFrames: 1\nFrame Time: 1\n",
+                              "t.bvh");
+  ASSERT_EQ(f.skeleton.joint_count(), 1);
+  EXPECT_EQ(f.skeleton.joint(0).name, "Site");
+  EXPECT_EQ(f.skeleton.joint(0).offset, Eigen::Vector3d(1, 2, 3));
+  EXPECT_TRUE(f.skeleton.end_sites().empty());
 }
 
 TEST(BvhReader, EndSiteMayListNoChannels) {
@@ -358,6 +353,14 @@ TEST(BvhReader, BraceOnTheSameLineAsTheName) {
   EXPECT_EQ(f.skeleton.joint(2).parent, 0);
 }
 
+TEST(BvhReader, OnlyTheLastBraceIsTheJointsBrace) {
+  const BvhFile f = read_bvh(testing::test_data("bvh_valid/brace_names.bvh"));
+  ASSERT_EQ(f.skeleton.joint_count(), 2);
+  EXPECT_EQ(f.skeleton.joint(0).name, "a{");
+  EXPECT_EQ(f.skeleton.joint(1).name, "{");
+  EXPECT_EQ(f.motion.values, (std::vector<double>{10, 20, -10, -20}));
+}
+
 TEST(BvhReader, RepeatedNamesAreRenamedWithAWarning) {
   const BvhFile f = parse_bvh(
       "HIERARCHY\nROOT Arm\n{\nOFFSET 0 0 0\nCHANNELS 0\n"
@@ -422,8 +425,8 @@ TEST(BvhReader, DeepChainLoadsWithoutRecursion) {
   std::string text = "HIERARCHY\nROOT j0\n{\nOFFSET 0 0 0\nCHANNELS 1 Zrotation\n";
   for (int i = 1; i < kDepth; ++i) fmt::format_to(std::back_inserter(text), "JOINT j{}\n{{\nOFFSET 0 1 0\n", i);
   text += "End Site\n{\nOFFSET 0 1 0\n}\n";
-  text.append(static_cast<std::size_t>(kDepth), '}');
-  text += "\nMOTION\nFrames: 1\nFrame Time: 1\n45\n";
+  for (int i = 0; i < kDepth; ++i) text += "}\n";
+  text += "MOTION\nFrames: 1\nFrame Time: 1\n45\n";
   const BvhFile f = parse_bvh(text, "deep.bvh");
   ASSERT_EQ(f.skeleton.joint_count(), kDepth);
   EXPECT_EQ(f.skeleton.joint(kDepth - 1).name, fmt::format("j{}", kDepth - 1));
@@ -436,14 +439,14 @@ TEST(BvhReader, DeepChainLoadsWithoutRecursion) {
 TEST(BvhReader, FrameCountBeyondIntFailsCleanly) {
   EXPECT_EQ(parse_error(one_root("OFFSET 0 0 0\nCHANNELS 1 Xrotation",
                                  "MOTION\nFrames: 99999999999\nFrame Time: 1\n1\n")),
-            "6:9: expected a frame count (a whole number from 0 to 2147483647), found \"99999999999\"");
+            "8:9: expected a frame count (a whole number from 0 to 2147483647), found \"99999999999\"");
 }
 
 TEST(BvhReader, HugeDeclaredFrameCountAllocatesOnlyWhatTheTextHolds) {
   const std::string text = one_root("OFFSET 0 0 0\nCHANNELS 3 Xrotation Yrotation Zrotation",
                                     "MOTION\nFrames: 2000000000\nFrame Time: 1\n1 2 3\n");
   testing::reset_largest_allocation();
-  EXPECT_EQ(parse_error(text), "9:1: expected 2000000000 motion rows (\"Frames: 2000000000\"), found end of file "
+  EXPECT_EQ(parse_error(text), "11:1: expected 2000000000 motion rows (\"Frames: 2000000000\"), found end of file "
                                "after 1 row");
   // 6e9 values were declared; a few KiB is all this text can justify.
   EXPECT_LT(testing::largest_allocation(), std::size_t{1} << 20);
@@ -452,7 +455,7 @@ TEST(BvhReader, HugeDeclaredFrameCountAllocatesOnlyWhatTheTextHolds) {
 TEST(BvhReader, HugeFrameCountWithoutChannelsIsRejected) {
   // Rows of a skeleton without channels are empty, so only the lines after the frame time back the count.
   const std::string text = one_root("OFFSET 0 0 0\nCHANNELS 0", "MOTION\nFrames: 2000000000\nFrame Time: 1\n\n");
-  EXPECT_EQ(parse_error(text), "6:9: expected a frame count of at most 2 for a skeleton without channels (one "
+  EXPECT_EQ(parse_error(text), "8:9: expected a frame count of at most 3 for a skeleton without channels (one "
                                "line per frame), found \"2000000000\"");
 }
 
@@ -511,13 +514,13 @@ TEST(BvhReader, MotionErrorsFarIntoTheFileNameTheirLine) {
   // A bad value past the first chunk: the message's line and column count every line before it.
   std::string text = one_root("OFFSET 0 0 0\nCHANNELS 3 Xrotation Yrotation Zrotation",
                               "MOTION\r\nFrames: 30000\r\nFrame Time: 1\r\n");
-  const int header_lines = 11;
+  const int first_row_line = 10;
   for (int f = 0; f < 30000; ++f) text += f == 25000 ? "1.25 -2.5 1.2.3\r" : "1.25 -2.5 3.75\r";
-  EXPECT_EQ(parse_error(text), fmt::format("{}:11: expected a number, found \"1.2.3\"", header_lines + 25000));
+  EXPECT_EQ(parse_error(text), fmt::format("{}:11: expected a number, found \"1.2.3\"", first_row_line + 25000));
   std::string short_row = text;
   short_row.replace(short_row.find("1.2.3"), 5, "");
   EXPECT_EQ(parse_error(short_row),
-            fmt::format("{}:11: expected 3 values in motion row 25001, found 2 values", header_lines + 25000));
+            fmt::format("{}:11: expected 3 values in motion row 25001, found 2 values", first_row_line + 25000));
 }
 
 TEST(BvhReader, FileNameIsTheMessagePrefix) {
@@ -525,7 +528,7 @@ TEST(BvhReader, FileNameIsTheMessagePrefix) {
     parse_bvh("HIERARCHY\nROOT\n", "some/dir/walk.bvh");
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "some/dir/walk.bvh:2:5: expected a joint name, found end of file");
+    EXPECT_STREQ(e.what(), "some/dir/walk.bvh:2:5: expected a joint name, found end of line");
   }
 }
 

@@ -7,10 +7,28 @@
 #include <fmt/format.h>
 
 #include "marionette/character/builtin.hpp"
+#include "marionette/io/assimp_reader.hpp"
 #include "marionette/io/bvh.hpp"
+#include "marionette/io/course_reader.hpp"
+#include "marionette/io/gltf_reader.hpp"
 #include "marionette/io/input_error.hpp"
 
 namespace marionette {
+namespace {
+
+// GltfFile or AssimpScene: a skeleton, meshes, keyframe clips and warnings.
+template <class Imported>
+Character from_imported(std::string_view spec, Imported imported) {
+  Character c;
+  c.source = std::string(spec);
+  c.skeleton = std::move(imported.skeleton);
+  c.meshes = std::move(imported.meshes);
+  for (KeyframeClip& clip : imported.clips) c.clips.push_back({std::move(clip)});
+  c.warnings = std::move(imported.warnings);
+  return c;
+}
+
+}  // namespace
 
 Character load_character(std::string_view spec) {
   if (spec == kBuiltinSpec) return builtin_character();
@@ -25,10 +43,15 @@ Character load_character(std::string_view spec) {
     bvh.motion.name = path.stem().string();
     c.clips.push_back({std::move(bvh.motion)});
     c.warnings = std::move(bvh.warnings);
+    if (const std::optional<CourseFiles> course = find_course_files(path, c.warnings))
+      c.meshes.push_back(read_course_mesh(c.skeleton, *course, c.warnings));
     return c;
   }
-  throw InputError(fmt::format("{}: expected a file ending in .bvh (or \"builtin:\"), found \"{}\"", spec,
-                               ext.empty() ? path.filename().string() : ext));
+  if (ext == ".gltf" || ext == ".glb") return from_imported(spec, read_gltf(path));
+  if (is_assimp_extension(ext)) return from_imported(spec, read_assimp(path));
+  throw InputError(fmt::format(
+      "{}: expected a file ending in .bvh, .gltf, .glb, .fbx or .dae (or \"builtin:\"), found \"{}\"", spec,
+      ext.empty() ? path.filename().string() : ext));
 }
 
 }  // namespace marionette

@@ -46,8 +46,12 @@ std::string format_bvh(const Skeleton& skeleton, const ChannelClip& motion) {
     const Joint& joint = skeleton.joint(j);
     close_until(joint.parent);
     const int depth = static_cast<int>(open.size());
-    fmt::format_to(std::back_inserter(out), "{:\t>{}}{} {}\n{:\t>{}}{{\n", "", depth,
-                   joint.parent < 0 ? "ROOT" : "JOINT", joint.name, "", depth);
+    // The reader takes a name's trailing "{" for the brace, so such a name gets its brace on the same line.
+    const std::string_view keyword = joint.parent < 0 ? "ROOT" : "JOINT";
+    if (!joint.name.empty() && joint.name.back() == '{')
+      fmt::format_to(std::back_inserter(out), "{:\t>{}}{} {} {{\n", "", depth, keyword, joint.name);
+    else
+      fmt::format_to(std::back_inserter(out), "{:\t>{}}{} {}\n{:\t>{}}{{\n", "", depth, keyword, joint.name, "", depth);
     append_offset(out, depth + 1, joint.offset);
     fmt::format_to(std::back_inserter(out), "{:\t>{}}CHANNELS {}", "", depth + 1, joint.channels.size());
     for (Channel c : joint.channels) fmt::format_to(std::back_inserter(out), " {}", channel_name(c));

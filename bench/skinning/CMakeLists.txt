@@ -1,0 +1,1 @@
+marionette_bench(skinning_bench SOURCES skinning_bench.cpp DEPS marionette::skinning)

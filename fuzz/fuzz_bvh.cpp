@@ -1,0 +1,100 @@
+// parse_bvh on arbitrary bytes. InputError is the expected way to fail; anything else (a crash, another
+// exception, a sanitizer report) is a bug. What parses must also survive format_bvh: the text written reads
+// back to the same skeleton and motion, without warnings, and writes the same text again; and it must build an
+// Animation that samples and poses.
+#include <bit>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "marionette/animation/animation.hpp"
+#include "marionette/animation/sampling.hpp"
+#include "marionette/io/bvh.hpp"
+#include "marionette/io/input_error.hpp"
+#include "marionette/skeleton/local_to_model.hpp"
+
+namespace {
+
+using namespace marionette;
+
+[[noreturn]] void bug(const char* what, const std::string& detail = "") {
+  std::fprintf(stderr, "fuzz_bvh: %s %s\n", what, detail.c_str());
+  std::abort();
+}
+
+bool same(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+bool same(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return same(a.x(), b.x()) && same(a.y(), b.y()) && same(a.z(), b.z());
+}
+
+// End sites by parent: the writer lists a joint's end sites after its child joints, whatever the original order.
+std::vector<EndSite> end_sites_by_parent(const Skeleton& s) {
+  std::vector<EndSite> out;
+  for (int j = 0; j < s.joint_count(); ++j)
+    for (const EndSite& e : s.end_sites())
+      if (e.parent == j) out.push_back(e);
+  return out;
+}
+
+void check_equal(const BvhFile& a, const BvhFile& b) {
+  if (a.skeleton.joint_count() != b.skeleton.joint_count()) bug("joint count changed on the round trip");
+  for (int j = 0; j < a.skeleton.joint_count(); ++j) {
+    const Joint& x = a.skeleton.joint(j);
+    const Joint& y = b.skeleton.joint(j);
+    if (x.name != y.name || x.parent != y.parent || x.channels != y.channels || !same(x.offset, y.offset))
+      bug("joint changed on the round trip:", x.name);
+  }
+  const std::vector<EndSite> ea = end_sites_by_parent(a.skeleton), eb = end_sites_by_parent(b.skeleton);
+  if (ea.size() != eb.size()) bug("end site count changed on the round trip");
+  for (std::size_t i = 0; i < ea.size(); ++i)
+    if (ea[i].parent != eb[i].parent || !same(ea[i].offset, eb[i].offset)) bug("end site changed on the round trip");
+  const ChannelClip& m = a.motion;
+  const ChannelClip& n = b.motion;
+  if (m.frame_count != n.frame_count || m.channel_count != n.channel_count || !same(m.frame_time, n.frame_time) ||
+      m.values.size() != n.values.size())
+    bug("motion header changed on the round trip");
+  for (std::size_t i = 0; i < m.values.size(); ++i)
+    if (!same(m.values[i], n.values[i])) bug("motion value changed on the round trip");
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  BvhFile first;
+  try {
+    first = parse_bvh(text, "fuzz.bvh");
+  } catch (const InputError&) {
+    return 0;
+  }
+  const Skeleton& s = first.skeleton;
+  if (first.motion.channel_count != s.channel_count() ||
+      first.motion.values.size() != static_cast<std::size_t>(first.motion.frame_count) * s.channel_count())
+    bug("the motion does not match the skeleton");
+
+  const std::string written = format_bvh(s, first.motion);
+  BvhFile second;
+  try {
+    second = parse_bvh(written, "written.bvh");
+  } catch (const InputError& e) {
+    bug("the written text does not parse:", e.what());
+  }
+  check_equal(first, second);
+  if (!second.warnings.empty()) bug("the written text reads with a warning:", second.warnings[0]);
+  if (format_bvh(second.skeleton, second.motion) != written) bug("writing the read-back text changes it");
+
+  // The runtime form, sampled between and at frames, and posed.
+  if (first.motion.frame_count > 0) {
+    const Animation animation(s, first.motion);
+    Pose pose(s.joint_count());
+    std::vector<Transform> model(s.joint_count());
+    for (const double t : {0.0, 0.5 * first.motion.frame_time, first.motion.duration()}) {
+      if (!SamplingJob{&animation, t, WrapMode::Clamp, &pose}.run()) bug("sampling failed");
+      if (!LocalToModelJob{&s, &pose, Transform::Identity(), model}.run()) bug("posing failed");
+    }
+  }
+  return 0;
+}

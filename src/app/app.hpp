@@ -1,0 +1,27 @@
+#pragma once
+// The interactive app: a GLFW window with OpenGL 3.3 core and a Dear ImGui GUI.
+#include <stdexcept>
+#include <string>
+
+#include "marionette/render/renderer.hpp"
+
+namespace marionette::app {
+
+struct AppOptions {
+  std::string file = "builtin:";
+  int width = 1280, height = 800;
+  View view = View::Skeleton;
+  // > 0: run this many seconds with vsync off, then quit and print the frame rate as JSON on stdout.
+  double quit_after = 0.0;
+};
+
+// No window could be opened: no display, or no OpenGL 3.3 there. The message is one line.
+class WindowError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Runs until the window closes. A file that fails to open shows its error in the GUI.
+void run_app(const AppOptions& options);
+
+}  // namespace marionette::app

@@ -1,0 +1,209 @@
+// `marionette skin`: every skinned mesh of a character posed at one time, written as OBJ, PLY or raw float32.
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "marionette/animation/clip.hpp"
+#include "marionette/io/file.hpp"
+#include "marionette/skeleton/local_to_model.hpp"
+#include "marionette/skinning/packed_skin.hpp"
+#include "marionette/skinning/skinning_job.hpp"
+
+namespace marionette::cli {
+namespace {
+
+// Keyframe clips have no frames of their own; --frame reads them at this rate.
+constexpr double kKeyframeFps = 30.0;
+
+struct SkinOptions {
+  std::string spec;
+  std::string clip;
+  std::optional<double> time;   // exactly one of these two
+  std::optional<double> frame;
+  std::string method = "lbs";
+  std::string out;
+};
+
+struct SkinnedVertices {
+  std::vector<Eigen::Vector3f> positions;
+  std::vector<Eigen::Vector3f> normals;
+};
+
+// The clip --clip names: an index, or a name.
+const Clip& chosen_clip(const Character& c, const std::string& clip) {
+  if (clip.empty()) return c.clips.front();
+  std::size_t index = 0;
+  const auto [end, ec] = std::from_chars(clip.data(), clip.data() + clip.size(), index);
+  if (ec == std::errc() && end == clip.data() + clip.size()) {
+    if (index >= c.clips.size())
+      throw UsageError(fmt::format("skin: {} has {} clips, no clip {}", c.source, c.clips.size(), index));
+    return c.clips[index];
+  }
+  std::vector<std::string> names;
+  for (const Clip& candidate : c.clips) {
+    if (candidate.name() == clip) return candidate;
+    names.push_back(fmt::format("\"{}\"", candidate.name()));
+  }
+  throw UsageError(fmt::format("skin: {} has no clip \"{}\" (its clips: {})", c.source, clip, fmt::join(names, ", ")));
+}
+
+double clip_time(const Clip& clip, const SkinOptions& o) {
+  if (o.time) return *o.time;
+  const ChannelClip* channels = clip.channels();
+  return *o.frame * (channels ? channels->frame_time : 1.0 / kKeyframeFps);
+}
+
+std::vector<SkinnedVertices> skin_meshes(const Character& c, const Pose& pose, SkinningMethod method) {
+  std::vector<Transform> model(c.skeleton.joint_count());
+  LocalToModelJob{&c.skeleton, &pose, Transform::Identity(), model}.run();
+  const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<SkinnedVertices> out;
+  for (const SkinnedMesh& mesh : c.meshes) {
+    std::vector<Transform> matrices(mesh.joint_count());
+    if (!SkinningMatricesJob{model, mesh.inverse_bind, matrices}.run())
+      throw std::logic_error(fmt::format("mesh \"{}\" does not match the skeleton", mesh.name));
+    const PackedSkin packed(mesh);
+    SkinnedVertices v{std::vector<Eigen::Vector3f>(mesh.vertex_count()),
+                      std::vector<Eigen::Vector3f>(mesh.vertex_count())};
+    if (!SkinningJob{method, matrices, &packed, v.positions, v.normals, threads}.run())
+      throw std::logic_error(fmt::format("mesh \"{}\" could not be skinned", mesh.name));
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+
+// Each mesh's world positions as little-endian float32 x y z, meshes in order.
+std::string f32_bytes(const std::vector<SkinnedVertices>& skinned) {
+  std::string out;
+  for (const SkinnedVertices& s : skinned)
+    for (const Eigen::Vector3f& p : s.positions) out.append(reinterpret_cast<const char*>(p.data()), 3 * sizeof(float));
+  return out;
+}
+
+std::string obj_text(const Character& c, const std::vector<SkinnedVertices>& skinned) {
+  std::string out = fmt::format("# marionette skin {}\n", c.source);
+  std::size_t base = 1;  // OBJ indices count from 1 across the file
+  for (std::size_t m = 0; m < skinned.size(); ++m) {
+    out += fmt::format("o {}\n", c.meshes[m].name);
+    for (const Eigen::Vector3f& p : skinned[m].positions) out += fmt::format("v {} {} {}\n", p.x(), p.y(), p.z());
+    for (const Eigen::Vector3f& n : skinned[m].normals) out += fmt::format("vn {} {} {}\n", n.x(), n.y(), n.z());
+    for (const auto& t : c.meshes[m].triangles)
+      out += fmt::format("f {0}//{0} {1}//{1} {2}//{2}\n", t[0] + base, t[1] + base, t[2] + base);
+    base += skinned[m].positions.size();
+  }
+  return out;
+}
+
+template <class T>
+void append_binary(std::string& out, T v) {
+  out.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+
+// Binary little-endian PLY: all meshes as one, positions and normals per vertex.
+std::string ply_bytes(const Character& c, const std::vector<SkinnedVertices>& skinned) {
+  std::size_t vertices = 0, faces = 0;
+  for (std::size_t m = 0; m < skinned.size(); ++m) {
+    vertices += skinned[m].positions.size();
+    faces += c.meshes[m].triangles.size();
+  }
+  std::string out = fmt::format(
+      "ply\nformat binary_little_endian 1.0\ncomment marionette skin {}\nelement vertex {}\nproperty float x\n"
+      "property float y\nproperty float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
+      "element face {}\nproperty list uchar uint vertex_indices\nend_header\n",
+      c.source, vertices, faces);
+  for (const SkinnedVertices& s : skinned)
+    for (std::size_t v = 0; v < s.positions.size(); ++v) {
+      out.append(reinterpret_cast<const char*>(s.positions[v].data()), 3 * sizeof(float));
+      out.append(reinterpret_cast<const char*>(s.normals[v].data()), 3 * sizeof(float));
+    }
+  std::uint32_t base = 0;
+  for (std::size_t m = 0; m < skinned.size(); ++m) {
+    for (const auto& t : c.meshes[m].triangles) {
+      append_binary<std::uint8_t>(out, 3);
+      for (std::uint32_t i : t) append_binary<std::uint32_t>(out, base + i);
+    }
+    base += static_cast<std::uint32_t>(skinned[m].positions.size());
+  }
+  return out;
+}
+
+void run_skin(const SkinOptions& o) {
+  const std::filesystem::path out(o.out);
+  const std::string ext = out.extension().string();
+  if (ext != ".obj" && ext != ".ply" && ext != ".f32")
+    throw UsageError(fmt::format("skin: expected --out ending in .obj, .ply or .f32, found \"{}\"", o.out));
+  if (o.time.has_value() == o.frame.has_value()) throw UsageError("skin: give either --time or --frame");
+  const double when = o.time ? *o.time : *o.frame;
+  if (!std::isfinite(when) || when < 0.0)
+    throw UsageError(fmt::format("skin: expected a time or frame of at least 0, found {}", when));
+
+  const Character c = load_for_command(o.spec);
+  if (c.meshes.empty()) throw UsageError(fmt::format("skin: {} has no skinned meshes", o.spec));
+  // A character without clips keeps its rest pose.
+  if (c.clips.empty() && !o.clip.empty())
+    throw UsageError(fmt::format("skin: {} has no clips, no clip {}", o.spec, o.clip));
+  const Clip* clip = c.clips.empty() ? nullptr : &chosen_clip(c, o.clip);
+  const double time = clip ? clip_time(*clip, o) : 0.0;
+  Pose pose = rest_pose(c.skeleton);
+  if (clip) ClipPlayer(c.skeleton, *clip).sample(time, WrapMode::Clamp, pose);
+
+  const SkinningMethod method = o.method == "dqs" ? SkinningMethod::DualQuaternion : SkinningMethod::Linear;
+  const std::vector<SkinnedVertices> skinned = skin_meshes(c, pose, method);
+  write_file_atomically(out, ext == ".f32" ? f32_bytes(skinned) : ext == ".obj" ? obj_text(c, skinned)
+                                                                                 : ply_bytes(c, skinned));
+
+  nlohmann::ordered_json summary;
+  summary["source"] = c.source;
+  summary["clip"] = clip ? nlohmann::ordered_json(clip->name()) : nlohmann::ordered_json();
+  summary["time"] = time;
+  summary["method"] = o.method;
+  summary["out"] = o.out;
+  nlohmann::ordered_json primitives = nlohmann::ordered_json::array();
+  std::size_t vertices = 0;
+  for (const SkinnedMesh& mesh : c.meshes) {
+    primitives.push_back({{"name", mesh.name}, {"vertices", mesh.vertex_count()}, {"triangles", mesh.triangles.size()}});
+    vertices += mesh.vertex_count();
+  }
+  summary["primitives"] = std::move(primitives);
+  summary["vertices"] = vertices;
+  fmt::print("{}\n", summary.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
+}
+
+}  // namespace
+
+void add_skin_command(CLI::App& app) {
+  auto o = std::make_shared<SkinOptions>();
+  auto* cmd = app.add_subcommand(
+      "skin", "Pose every skinned mesh at one time and write the world-space vertices (OBJ, PLY or float32)");
+  cmd->add_option("FILE", o->spec, "a character with skinned meshes (.gltf, .glb, ...)")->required();
+  cmd->add_option("--clip", o->clip, "clip index or name (default 0); a character without clips keeps its rest pose");
+  auto time = std::make_shared<double>(0.0), frame = std::make_shared<double>(0.0);
+  auto* time_option = cmd->add_option("--time", *time, "seconds into the clip (clamped to its duration)");
+  auto* frame_option = cmd->add_option("--frame", *frame,
+                                       "frame F of a BVH clip; for keyframed clips (glTF, FBX) the time F / 30 s");
+  time_option->excludes(frame_option);
+  cmd->add_option("--method", o->method, "lbs (linear blend, default) or dqs (dual quaternions)")
+      ->check(CLI::IsMember({"lbs", "dqs"}));
+  cmd->add_option("--out", o->out,
+                  "output: .obj, .ply (binary) or .f32 (each mesh's vertices as little-endian float32 x y z, "
+                  "meshes in file order), written atomically")
+      ->required();
+  cmd->callback([=] {
+    if (time_option->count() > 0) o->time = *time;
+    if (frame_option->count() > 0) o->frame = *frame;
+    run_skin(*o);
+  });
+}
+
+}  // namespace marionette::cli

@@ -1,0 +1,306 @@
+// Highway compiles this file once per SIMD target: foreach_target.h includes it again for each.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "marionette/skinning/skinning_kernels.cpp"
+#include <hwy/foreach_target.h>  // before highway.h
+#include <hwy/highway.h>
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <utility>
+
+#include "marionette/skinning/skinning_kernels.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace marionette::detail::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+using D = hn::ScalableTag<float>;
+using V = hn::Vec<D>;
+using BlockJoints = std::array<std::uint16_t, PackedSkin::kBlock>;
+// A group: the N vertices of a block that one vector holds (1 for the portable baseline, HWY_SCALAR).
+constexpr std::size_t N = hn::MaxLanes(D());
+static_assert(PackedSkin::kBlock % N == 0 && (N <= 8 || N == 16));
+
+// One 3-vector per vertex of the group.
+struct Vec3 {
+  V x, y, z;
+};
+
+HWY_INLINE Vec3 Load3(const FloatLanes* attribute, std::size_t lane) {
+  const D d;
+  return {hn::Load(d, attribute[0].lanes.data() + lane), hn::Load(d, attribute[1].lanes.data() + lane),
+          hn::Load(d, attribute[2].lanes.data() + lane)};
+}
+
+// x y z interleaved, as Eigen::Vector3f arrays hold them; `count` vertices of the group.
+HWY_INLINE void Store3(const Vec3& v, float* out, std::size_t count) {
+  const D d;
+  if (count == N) return hn::StoreInterleaved3(v.x, v.y, v.z, d, out);
+  HWY_ALIGN float group[3 * N];
+  hn::StoreInterleaved3(v.x, v.y, v.z, d, group);
+  std::memcpy(out, group, 3 * count * sizeof(float));
+}
+
+HWY_INLINE Vec3 Scale(V s, const Vec3& a) { return {hn::Mul(s, a.x), hn::Mul(s, a.y), hn::Mul(s, a.z)}; }
+// s a + b
+HWY_INLINE Vec3 MulAdd(V s, const Vec3& a, const Vec3& b) {
+  return {hn::MulAdd(s, a.x, b.x), hn::MulAdd(s, a.y, b.y), hn::MulAdd(s, a.z, b.z)};
+}
+// b - s a
+HWY_INLINE Vec3 NegMulAdd(V s, const Vec3& a, const Vec3& b) {
+  return {hn::NegMulAdd(s, a.x, b.x), hn::NegMulAdd(s, a.y, b.y), hn::NegMulAdd(s, a.z, b.z)};
+}
+HWY_INLINE Vec3 Cross(const Vec3& a, const Vec3& b) {
+  return {hn::MulSub(a.y, b.z, hn::Mul(a.z, b.y)), hn::MulSub(a.z, b.x, hn::Mul(a.x, b.z)),
+          hn::MulSub(a.x, b.y, hn::Mul(a.y, b.x))};
+}
+// c + a x b
+HWY_INLINE Vec3 CrossAdd(const Vec3& a, const Vec3& b, const Vec3& c) {
+  return {hn::MulAdd(a.y, b.z, hn::NegMulAdd(a.z, b.y, c.x)),
+          hn::MulAdd(a.z, b.x, hn::NegMulAdd(a.x, b.z, c.y)),
+          hn::MulAdd(a.x, b.y, hn::NegMulAdd(a.y, b.x, c.z))};
+}
+
+// The hardware estimates (12 or 14 bits) refined by one Newton step to about 24 bits.
+HWY_INLINE V ReciprocalSqrt(V x) {
+  const D d;
+  const V r = hn::ApproximateReciprocalSqrt(x);
+  return hn::Mul(r, hn::NegMulAdd(hn::Mul(hn::Set(d, 0.5f), x), hn::Mul(r, r), hn::Set(d, 1.5f)));
+}
+HWY_INLINE V Reciprocal(V x) {
+  const D d;
+  const V r = hn::ApproximateReciprocal(x);
+  return hn::Mul(r, hn::NegMulAdd(x, r, hn::Set(d, 2.0f)));
+}
+
+// A zero vector (a collapsed blend) stays zero.
+HWY_INLINE Vec3 Normalize(const Vec3& n) {
+  const D d;
+  const V length2 = hn::MulAdd(n.x, n.x, hn::MulAdd(n.y, n.y, hn::Mul(n.z, n.z)));
+  return Scale(ReciprocalSqrt(hn::Max(length2, hn::Set(d, 1e-30f))), n);
+}
+
+// v holds N records of R floats laid end to end; afterwards v[e] holds float e of every record. Each round
+// splits the sequence into its even and its odd floats (log2 R rounds of R / 2 two-vector shuffles each).
+// With one lane (HWY_SCALAR, which lacks the shuffles: hence the unqualified calls in a template, looked up
+// only where instantiated) there is nothing to do.
+template <class Vector, std::size_t R>
+HWY_INLINE void Deinterleave(Vector (&v)[R]) {
+  if constexpr (N > 1) {
+    const hn::DFromV<Vector> d;
+    for (std::size_t round = 1; round < R; round *= 2) {
+      Vector split[R];
+      for (std::size_t i = 0; i < R / 2; ++i) {
+        split[i] = ConcatEven(d, v[2 * i + 1], v[2 * i]);
+        split[i + R / 2] = ConcatOdd(d, v[2 * i + 1], v[2 * i]);
+      }
+      for (std::size_t i = 0; i < R; ++i) v[i] = split[i];
+    }
+  }
+}
+
+// [A | t] per vertex of the group, in column order.
+struct Matrix34 {
+  Vec3 c0, c1, c2, t;
+};
+
+// sum_k w_k M_jk for each vertex of the group: the blend is one vector operation per influence on a joint's
+// whole matrix, and the transpose after it puts each entry in a vector of its own.
+template <int K>
+HWY_INLINE Matrix34 BlendMatrices(const FloatLanes* palette, const FloatLanes* weights,
+                                  const BlockJoints* joints, std::size_t lane) {
+  const D d;
+  constexpr std::size_t kParts = 16 / N;  // vectors per matrix
+  V m[16];
+  HWY_UNROLL(16)
+  for (std::size_t v = 0; v < N; ++v) {
+    for (std::size_t part = 0; part < kParts; ++part) {
+      V sum = hn::Mul(hn::Set(d, weights[0].lanes[lane + v]),
+                      hn::Load(d, palette[joints[0][lane + v]].lanes.data() + part * N));
+      for (int k = 1; k < K; ++k)
+        sum = hn::MulAdd(hn::Set(d, weights[k].lanes[lane + v]),
+                         hn::Load(d, palette[joints[k][lane + v]].lanes.data() + part * N), sum);
+      m[v * kParts + part] = sum;
+    }
+  }
+  Deinterleave(m);  // the padding (floats 3, 7, 11, 15) drops out after the second round
+  return {{m[0], m[1], m[2]}, {m[4], m[5], m[6]}, {m[8], m[9], m[10]}, {m[12], m[13], m[14]}};
+}
+
+HWY_INLINE Vec3 Linear(const Matrix34& m, const Vec3& p) {
+  return MulAdd(p.x, m.c0, MulAdd(p.y, m.c1, Scale(p.z, m.c2)));
+}
+HWY_INLINE Vec3 Affine(const Matrix34& m, const Vec3& p) {
+  return MulAdd(p.x, m.c0, MulAdd(p.y, m.c1, MulAdd(p.z, m.c2, m.t)));
+}
+// cof(A) n = n.x (c1 x c2) + n.y (c2 x c0) + n.z (c0 x c1) = c1 x (n.x c2 - n.z c0) + (n.y c2) x c0.
+HWY_INLINE Vec3 CofactorTimes(const Matrix34& m, const Vec3& n) {
+  return CrossAdd(Scale(n.y, m.c2), m.c0, Cross(m.c1, NegMulAdd(n.z, m.c0, Scale(n.x, m.c2))));
+}
+
+// A blend of dual quaternions r + e d, per vertex of the group.
+struct DualQuat {
+  Vec3 rv;
+  V rw;
+  Vec3 dv;
+  V dw;
+};
+
+// The group's joints' dual quaternions (8 floats each), transposed: q[c] holds float c for every vertex.
+template <class Vector>
+HWY_INLINE void GatherDualQuaternions(const FloatLanes* table, const BlockJoints& joints, std::size_t lane,
+                                      Vector (&q)[8]) {
+  const hn::DFromV<Vector> d;
+  const auto record = [&](std::size_t vertex) { return table[joints[lane + vertex]].lanes.data(); };
+  if constexpr (N == 16) {  // two records per vector
+    const hn::Half<decltype(d)> dh;
+    for (std::size_t i = 0; i < 8; ++i)
+      q[i] = Combine(d, hn::Load(dh, record(2 * i + 1)), hn::Load(dh, record(2 * i)));
+  } else {
+    for (std::size_t i = 0; i < 8; ++i) q[i] = hn::Load(d, record(i * N / 8) + i * N % 8);
+  }
+  Deinterleave(q);
+}
+
+// sum_k (+-w_k) q_jk, each influence on the side of the first's real part. The dot products that choose the
+// sides need the quaternions' floats in vectors of their own, so each influence is transposed before the
+// blend.
+template <int K>
+HWY_INLINE DualQuat BlendDualQuaternions(const FloatLanes* table, const FloatLanes* weights,
+                                         const BlockJoints* joints, std::size_t lane) {
+  const D d;
+  V first[8];
+  GatherDualQuaternions(table, joints[0], lane, first);
+  const V w0 = hn::Load(d, weights[0].lanes.data() + lane);
+  V sum[8];
+  for (int c = 0; c < 8; ++c) sum[c] = hn::Mul(w0, first[c]);
+  for (int k = 1; k < K; ++k) {
+    V q[8];
+    GatherDualQuaternions(table, joints[k], lane, q);
+    const V dot = hn::MulAdd(q[0], first[0],
+                             hn::MulAdd(q[1], first[1], hn::MulAdd(q[2], first[2], hn::Mul(q[3], first[3]))));
+    const V w = hn::Xor(hn::Load(d, weights[k].lanes.data() + lane), hn::And(dot, hn::SignBit(d)));
+    for (int c = 0; c < 8; ++c) sum[c] = hn::MulAdd(w, q[c], sum[c]);
+  }
+  return {{sum[0], sum[1], sum[2]}, sum[3], {sum[4], sum[5], sum[6]}, sum[7]};
+}
+
+// Both read the blend q as q / |r| without normalising it: s = 2 / |r|^2.
+// Rotation: p + s rv x (rv x p + rw p). Translation: the vector part of 2 d r* / |r|^2, that is
+// s (rw dv - dw rv + rv x dv).
+HWY_INLINE Vec3 RotateVector(const DualQuat& q, V s, const Vec3& n) {
+  return MulAdd(s, Cross(q.rv, MulAdd(q.rw, n, Cross(q.rv, n))), n);
+}
+HWY_INLINE Vec3 TransformPoint(const DualQuat& q, V s, const Vec3& p) {
+  const Vec3 u = MulAdd(q.rw, p, Cross(q.rv, p));
+  const Vec3 t = CrossAdd(q.rv, q.dv, NegMulAdd(q.dw, q.rv, Scale(q.rw, q.dv)));
+  return MulAdd(s, CrossAdd(q.rv, u, t), p);
+}
+
+// What a group's joints give it: the blended matrix (Linear, the stretch phase), the blended dual quaternion.
+template <KernelMode kMode>
+struct Blend;
+template <>
+struct Blend<KernelMode::Linear> {
+  Matrix34 matrix;
+};
+template <>
+struct Blend<KernelMode::DualQuaternion> {
+  DualQuat dual;
+};
+template <>
+struct Blend<KernelMode::DualQuaternionWithStretch> {
+  Matrix34 matrix;
+  DualQuat dual;
+};
+
+// Group g: vertices [g N, g N + N), in block g N / 16.
+template <KernelMode kMode, int K>
+HWY_INLINE Blend<kMode> BlendGroup(const SkinningKernel& kernel, std::size_t group) {
+  const std::size_t block = group * N / PackedSkin::kBlock, lane = group * N % PackedSkin::kBlock;
+  const FloatLanes* weights = kernel.skin->attributes(block) + 6;
+  const BlockJoints* joints = kernel.skin->joints(block);
+  Blend<kMode> b;
+  if constexpr (kMode != KernelMode::DualQuaternion)
+    b.matrix = BlendMatrices<K>(kernel.matrices, weights, joints, lane);
+  if constexpr (kMode != KernelMode::Linear)
+    b.dual = BlendDualQuaternions<K>(kernel.dual_quaternions, weights, joints, lane);
+  return b;
+}
+
+template <KernelMode kMode>
+HWY_INLINE void SkinGroup(const SkinningKernel& kernel, std::size_t group, const Blend<kMode>& b) {
+  const D d;
+  const std::size_t block = group * N / PackedSkin::kBlock, lane = group * N % PackedSkin::kBlock;
+  const FloatLanes* attributes = kernel.skin->attributes(block);
+  Vec3 p = Load3(attributes, lane);
+  Vec3 n = Load3(attributes + 3, lane);
+  if constexpr (kMode == KernelMode::Linear) {
+    p = Affine(b.matrix, p);
+    n = Normalize(CofactorTimes(b.matrix, n));
+  } else {
+    if constexpr (kMode == KernelMode::DualQuaternionWithStretch) {
+      p = Linear(b.matrix, p);
+      n = CofactorTimes(b.matrix, n);
+    }
+    const DualQuat& q = b.dual;
+    const V r2 = hn::MulAdd(q.rw, q.rw,
+                            hn::MulAdd(q.rv.x, q.rv.x, hn::MulAdd(q.rv.y, q.rv.y, hn::Mul(q.rv.z, q.rv.z))));
+    const V s = hn::Mul(hn::Set(d, 2.0f), Reciprocal(r2));
+    p = TransformPoint(q, s, p);
+    n = RotateVector(q, s, n);
+    if constexpr (kMode == KernelMode::DualQuaternionWithStretch) n = Normalize(n);
+  }
+  const std::size_t first = group * N;
+  const std::size_t count = std::min(N, kernel.skin->vertex_count() - first);
+  Store3(p, kernel.positions + 3 * first, count);
+  Store3(n, kernel.normals + 3 * first, count);
+}
+
+template <KernelMode kMode, int K>
+HWY_NOINLINE void SkinRange(const SkinningKernel& kernel, std::size_t begin, std::size_t end) {
+  constexpr std::size_t kGroupsPerBlock = PackedSkin::kBlock / N;
+  const std::size_t first = begin * kGroupsPerBlock;
+  const std::size_t last = std::min(end * kGroupsPerBlock, (kernel.skin->vertex_count() + N - 1) / N);
+  if (first >= last) return;
+  // Software pipelining: the next group's blend comes before this group's transform in program order, so the
+  // core has independent work (loads, FMAs, shuffles) while the transform's long dependency chains run.
+  Blend<kMode> next = BlendGroup<kMode, K>(kernel, first);
+  for (std::size_t group = first; group < last; ++group) {
+    const Blend<kMode> current = next;
+    if (group + 1 < last) next = BlendGroup<kMode, K>(kernel, group + 1);
+    SkinGroup<kMode>(kernel, group, current);
+  }
+}
+
+using Range = void (*)(const SkinningKernel&, std::size_t, std::size_t);
+
+template <KernelMode kMode, std::size_t... I>
+constexpr std::array<Range, kMaxInfluences> RangesByInfluences(std::index_sequence<I...>) {
+  return {&SkinRange<kMode, static_cast<int>(I + 1)>...};
+}
+
+void SkinBlocks(const SkinningKernel& kernel, std::size_t begin, std::size_t end) {
+  using Indices = std::make_index_sequence<kMaxInfluences>;
+  static constexpr std::array<std::array<Range, kMaxInfluences>, 3> kRanges = {
+      RangesByInfluences<KernelMode::Linear>(Indices{}),
+      RangesByInfluences<KernelMode::DualQuaternion>(Indices{}),
+      RangesByInfluences<KernelMode::DualQuaternionWithStretch>(Indices{})};
+  kRanges[static_cast<std::size_t>(kernel.mode)][kernel.skin->influences() - 1](kernel, begin, end);
+}
+
+}  // namespace marionette::detail::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace marionette::detail {
+
+HWY_EXPORT(SkinBlocks);
+
+void skin_blocks(const SkinningKernel& kernel, std::size_t begin, std::size_t end) {
+  HWY_DYNAMIC_DISPATCH(SkinBlocks)(kernel, begin, end);
+}
+
+}  // namespace marionette::detail
+#endif

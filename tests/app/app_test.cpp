@@ -1,0 +1,311 @@
+// The real app in a real window: each test starts its own Xvfb (Mesa's llvmpipe draws), runs `marionette view`
+// in it, drives it with real input events (xdotool, through XTEST) and real file drops (xdnd_drop, an XDND
+// source), and checks screenshots of the window (ImageMagick's import). Skipped where Xvfb, xdotool or
+// ImageMagick is missing; failed then when CI=true.
+#include <poll.h>
+#include <signal.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <Eigen/Core>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "render_test_support.hpp"
+
+namespace marionette {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using testing::changed_fraction;
+using testing::TempDir;
+
+constexpr int kWidth = 960, kHeight = 640;
+
+std::optional<fs::path> find_program(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  for (std::string_view rest = path != nullptr ? path : ""; !rest.empty();) {
+    const std::size_t colon = std::min(rest.find(':'), rest.size());
+    const fs::path candidate = fs::path(rest.substr(0, colon)) / name;
+    if (::access(candidate.c_str(), X_OK) == 0) return candidate;
+    rest.remove_prefix(std::min(colon + 1, rest.size()));
+  }
+  return std::nullopt;
+}
+
+// Xvfb on a display number it picks itself (-displayfd), killed with the object.
+class Xvfb {
+ public:
+  Xvfb() {
+    int fds[2];
+    if (::pipe(fds) != 0) throw std::runtime_error("pipe failed");
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::close(fds[0]);
+      const std::string fd = std::to_string(fds[1]);
+      ::execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1280x800x24", "-nolisten", "tcp",
+               "-noreset", static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    ::close(fds[1]);
+    std::string number;
+    pollfd p{fds[0], POLLIN, 0};
+    char c = 0;
+    while (::poll(&p, 1, 10000) > 0 && ::read(fds[0], &c, 1) == 1 && c != '\n') number += c;
+    ::close(fds[0]);
+    if (number.empty()) throw std::runtime_error("Xvfb did not start");
+    display_ = ":" + number;
+  }
+  ~Xvfb() {
+    ::kill(pid_, SIGTERM);
+    ::waitpid(pid_, nullptr, 0);
+  }
+  Xvfb(const Xvfb&) = delete;
+  Xvfb& operator=(const Xvfb&) = delete;
+  const std::string& display() const { return display_; }
+
+ private:
+  pid_t pid_ = -1;
+  std::string display_;
+};
+
+class App : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    for (const char* tool : {"Xvfb", "xdotool", "import"})
+      if (!find_program(tool)) {
+        if (testing::running_in_ci()) FAIL() << tool << " is not installed (scripts/setup.sh installs it)";
+        GTEST_SKIP() << tool << " is not installed; scripts/setup.sh installs it";
+      }
+    xvfb_.emplace();
+  }
+
+  void TearDown() override {
+    if (app_ > 0) {
+      ::kill(app_, SIGTERM);
+      ::waitpid(app_, nullptr, 0);
+    }
+  }
+
+  std::vector<std::string> env() const { return {"DISPLAY=" + xvfb_->display(), "XDG_CONFIG_HOME=" + dir_.path().string()}; }
+
+  // Starts the app and waits for its window; the pointer rests in it, so that keys go there.
+  void start(std::vector<std::string> args) {
+    args.insert(args.begin(), {testing::marionette_bin(), "view"});
+    args.insert(args.end(), {"--size", std::to_string(kWidth) + "x" + std::to_string(kHeight)});
+    app_ = testing::spawn(args, env(), dir_ / "app.out", dir_ / "app.err");
+    for (auto deadline = std::chrono::steady_clock::now() + 60s; window_.empty();) {
+      ASSERT_LT(std::chrono::steady_clock::now(), deadline) << "no window; stderr: " << app_err();
+      std::this_thread::sleep_for(100ms);
+      const testing::Result r = xdotool({"search", "--name", "^Marionette"});
+      if (r.code == 0 && !r.out.empty()) window_ = r.out.substr(0, r.out.find('\n'));
+    }
+    xdotool({"mousemove", std::to_string(kWidth / 2 + 150), std::to_string(kHeight / 2)});
+  }
+
+  testing::Result xdotool(std::vector<std::string> args) const {
+    args.insert(args.begin(), "xdotool");
+    return testing::run(args, env());
+  }
+
+  void keys(const std::vector<std::string>& names) const {
+    std::vector<std::string> args = {"key", "--delay", "40"};
+    args.insert(args.end(), names.begin(), names.end());
+    xdotool(args);
+  }
+
+  std::string title() const { return xdotool({"getwindowname", window_}).out; }
+
+  void wait_for_title(const std::string& part) const {
+    const auto deadline = std::chrono::steady_clock::now() + 20s;
+    while (title().find(part) == std::string::npos && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(50ms);
+    EXPECT_NE(title().find(part), std::string::npos) << "title \"" << title() << "\"; stderr: " << app_err();
+  }
+
+  Image screenshot() const {
+    const fs::path file = dir_ / "screen.png";
+    const testing::Result r = testing::run({"import", "-window", window_, file.string()}, env());
+    EXPECT_EQ(r.code, 0) << r.err;
+    return testing::read_png(file);
+  }
+
+  // The window once two screenshots in a row agree: the app has drawn what the last input asked for. Only
+  // with the panels hidden and playback paused, where nothing else changes.
+  Image settled() const {
+    Image last = screenshot();
+    for (auto deadline = std::chrono::steady_clock::now() + 10s; std::chrono::steady_clock::now() < deadline;) {
+      std::this_thread::sleep_for(250ms);
+      Image next = screenshot();
+      if (changed_fraction(last, next, 0) == 0.0) return next;
+      last = std::move(next);
+    }
+    return last;
+  }
+
+  // Paused, panels hidden, in `view` (1-5): only the scene left to compare.
+  Image still(const std::string& view, const std::string& title_part) const {
+    keys({view});
+    wait_for_title(title_part);
+    return settled();
+  }
+
+  void pause_and_hide_panels() const { keys({"space", "Tab"}); }
+
+  std::string app_err() const { return fs::exists(dir_ / "app.err") ? read_file(dir_ / "app.err") : ""; }
+  bool app_running() const { return ::waitpid(app_, nullptr, WNOHANG) == 0; }
+
+  int drop(const fs::path& file) const {
+    return testing::run({MARIONETTE_XDND_DROP, window_, std::to_string(kWidth / 2),
+                         std::to_string(kHeight / 2), fs::absolute(file).string()},
+                        env())
+        .code;
+  }
+
+  TempDir dir_;
+  std::optional<Xvfb> xvfb_;
+  pid_t app_ = -1;
+  std::string window_;
+};
+
+TEST_F(App, NumberKeysSwitchBetweenTheSkeletonAndCpuAndGpuSkinning) {
+  start({"builtin:"});
+  pause_and_hide_panels();
+  const Image skeleton = still("1", "- skeleton");
+  const Image cpu_lbs = still("2", "- CPU LBS");
+  const Image gpu_lbs = still("3", "- GPU LBS");
+  const Image cpu_dqs = still("4", "- CPU DQS");
+  const Image gpu_dqs = still("5", "- GPU DQS");
+  EXPECT_GT(changed_fraction(skeleton, cpu_lbs), 0.05);
+  EXPECT_GT(changed_fraction(skeleton, gpu_dqs), 0.05);
+  // The same skin from either processor: a few pixels of rounding at most.
+  EXPECT_LT(changed_fraction(cpu_lbs, gpu_lbs), 0.002);
+  EXPECT_LT(changed_fraction(cpu_dqs, gpu_dqs), 0.002);
+  keys({"c"});
+  EXPECT_GT(changed_fraction(gpu_dqs, settled()), 0.05) << "C: weight colours";
+}
+
+TEST_F(App, RotatingTheSelectedJointMovesTheSkinAndResetGivesItBack) {
+  start({"builtin:"});
+  pause_and_hide_panels();
+  const Image before = still("3", "- GPU LBS");
+  keys({"w", "w", "w", "w", "w", "w", "w"});  // Hips, Spine, ... to LeftArm, the 8th joint
+  keys({"Up", "Up", "Up", "Up", "Up", "Up", "Up", "Up", "Next", "Next", "Next", "Next"});  // +40 deg X, -20 deg Y
+  const Image rotated = settled();
+  EXPECT_GT(changed_fraction(before, rotated), 0.005);
+  keys({"r"});
+  EXPECT_LT(changed_fraction(before, settled()), 0.001);
+}
+
+// The selected joint is the one red point of the skeleton view (axes off).
+std::optional<Eigen::Vector2d> red_point(const Image& image) {
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  int count = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const std::uint8_t* p = &image.rgba[(static_cast<std::size_t>(y) * image.width + x) * 4];
+      if (p[0] > 200 && p[1] < 60 && p[2] < 60) sum += Eigen::Vector2d(x, y), ++count;
+    }
+  if (count < 10) return std::nullopt;
+  return sum / count;
+}
+
+TEST_F(App, ClickingAJointSelectsIt) {
+  start({"builtin:"});
+  pause_and_hide_panels();
+  keys({"a"});  // no axes: their red would look like the selected joint
+  const std::optional<Eigen::Vector2d> hips = red_point(still("1", "- skeleton"));
+  ASSERT_TRUE(hips.has_value());
+  keys({"w", "w", "w", "w", "w", "w", "w"});
+  const std::optional<Eigen::Vector2d> other = red_point(settled());
+  ASSERT_TRUE(other.has_value());
+  EXPECT_GT((*other - *hips).norm(), 10.0);
+  xdotool({"mousemove", std::to_string(std::lround(hips->x())), std::to_string(std::lround(hips->y()))});
+  xdotool({"click", "1"});
+  const std::optional<Eigen::Vector2d> clicked = red_point(settled());
+  ASSERT_TRUE(clicked.has_value());
+  EXPECT_LT((*clicked - *hips).norm(), 3.0);
+}
+
+TEST_F(App, DroppingAFileOpensIt) {
+  start({"builtin:"});
+  pause_and_hide_panels();
+  const Image builtin = still("3", "- GPU LBS");
+  ASSERT_EQ(drop(testing::test_data("bvh_valid/multi_root.bvh")), 0) << app_err();
+  wait_for_title("multi_root.bvh");
+  EXPECT_GT(changed_fraction(builtin, settled()), 0.02);
+  EXPECT_NE(app_err().find("opened"), std::string::npos) << app_err();
+}
+
+TEST_F(App, ABrokenFileShowsItsErrorAndTheAppGoesOn) {
+  start({"builtin:"});
+  keys({"space"});
+  wait_for_title("- skeleton");
+  const fs::path broken = testing::test_data("bvh_malformed/channels_count_7.bvh");
+  std::this_thread::sleep_for(500ms);
+  const Image before = screenshot();
+  ASSERT_EQ(drop(broken), 0) << app_err();
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  while (app_err().find("expected a channel count") == std::string::npos && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(100ms);
+  EXPECT_NE(app_err().find("channels_count_7.bvh:5:11: expected a channel count from 0 to 6"), std::string::npos)
+      << app_err();
+  std::this_thread::sleep_for(500ms);
+  // The message appears in the File panel.
+  EXPECT_GT(changed_fraction(testing::crop(before, 0, 0, 320, 200), testing::crop(screenshot(), 0, 0, 320, 200)),
+            0.005);
+  EXPECT_TRUE(app_running());
+  keys({"2"});
+  wait_for_title("builtin: - CPU LBS");  // the built-in character is still open, and the app answers
+}
+
+TEST_F(App, ThePathFieldOpensAFile) {
+  start({"builtin:"});
+  wait_for_title("builtin:");
+  const fs::path file = fs::absolute(testing::test_data("bvh_valid/names_and_braces.bvh"));
+  xdotool({"mousemove", "120", "60"});  // the File panel's path field
+  xdotool({"click", "1"});
+  // The field takes the keyboard from the next frame on; then select its text and type over it.
+  std::this_thread::sleep_for(500ms);
+  keys({"ctrl+a"});
+  xdotool({"type", "--delay", "20", file.string()});
+  keys({"Return"});
+  wait_for_title("names_and_braces.bvh");
+  EXPECT_TRUE(app_running());
+}
+
+TEST_F(App, ReportsItsFrameRate) {
+  const testing::Result r = testing::run(
+      {testing::marionette_bin(), "view", "builtin:", "--view", "gpu-lbs", "--quit-after", "2", "--size", "960x640"},
+      env());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["view"], "GPU LBS");
+  EXPECT_GT(j["fps"].get<double>(), 1.0);
+  std::printf("GPU LBS in a %dx%d window under Xvfb: %.1f fps (%s)\n", kWidth, kHeight, j["fps"].get<double>(),
+              j["renderer"].get<std::string>().c_str());
+}
+
+TEST(AppWithoutDisplay, SaysSoInOneLineAndPointsAtRender) {
+  for (const std::vector<std::string>& args : {std::vector<std::string>{testing::marionette_bin()},
+                                               std::vector<std::string>{testing::marionette_bin(), "view"}}) {
+    std::vector<std::string> command = {"env", "-u", "DISPLAY", "-u", "WAYLAND_DISPLAY"};
+    command.insert(command.end(), args.begin(), args.end());
+    const testing::Result result = testing::run(command);
+    EXPECT_EQ(result.code, 2);
+    EXPECT_NE(result.err.find("marionette render"), std::string::npos) << result.err;
+    EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
+  }
+}
+
+}  // namespace
+}  // namespace marionette

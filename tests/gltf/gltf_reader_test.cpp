@@ -1,0 +1,216 @@
+// The glTF files in ../shared/data/skinned/gltf: counts computed independently from their JSON and buffers
+// (a Python script reading accessors), hard-coded here.
+#include "marionette/io/gltf_reader.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "marionette/animation/clip.hpp"
+#include "marionette/skeleton/local_to_model.hpp"
+#include "marionette/skinning/reference_skinning.hpp"
+#include "support/shared_data.hpp"
+
+namespace marionette {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Expected {
+  const char* path;
+  int joints;           // nodes in the skeleton (skinned-mesh-only leaf nodes left out)
+  int meshes;           // triangle primitives of all mesh nodes
+  std::size_t vertices;
+  std::size_t triangles;
+  int influences;       // the most non-zero influences of a vertex, at most 8 (BrainStem's parts are rigid)
+  std::vector<std::pair<const char*, double>> clips;  // name and duration (the last key time)
+};
+
+const std::vector<Expected>& expected_files() {
+  static const std::vector<Expected> files = {
+      {"skinned/gltf/BrainStem/BrainStem.glb", 20, 59, 34239, 61666, 1, {{"animation_0", 34.880001068115234}}},
+      {"skinned/gltf/CesiumMan/cesium_man.gltf", 21, 1, 3273, 4672, 4, {{"animation_0", 2.0}}},
+      {"skinned/gltf/Fox/Fox.glb", 25, 1, 1728, 576, 4,
+       {{"Survey", 3.4166667461395264}, {"Walk", 0.7083333134651184}, {"Run", 1.1583333015441895}}},
+      {"skinned/gltf/Greenman/greenman.glb", 13, 1, 196, 356, 4,
+       {{"0_pose", 0.16666666666666666}, {"1_idle", 2.5}, {"2_move", 1.25}, {"3_attack", 0.8333333333333334}}},
+      {"skinned/gltf/QuadSkin/quad_skin.glb", 22, 1, 4, 2, 8, {}},
+      {"skinned/gltf/RiggedFigure/RiggedFigure.glb", 21, 1, 370, 256, 4, {{"animation_0", 1.25}}},
+      {"skinned/gltf/RiggedSimple/rigged_simple.gltf", 4, 1, 160, 188, 2, {{"animation_0", 2.083333015441895}}},
+      {"skinned/gltf/Robot/robot.glb", 44, 19, 7218, 3238, 4,
+       {{"Robot_Dance", 3.3333333333333335}, {"Robot_Death", 0.9583333333333334},
+        {"Robot_Idle", 3.3333333333333335}, {"Robot_Jump", 0.7083333333333334}, {"Robot_No", 1.6666666666666667},
+        {"Robot_Punch", 0.8333333333333334}, {"Robot_Running", 0.9583333333333334},
+        {"Robot_Sitting", 0.4166666666666667}, {"Robot_Standing", 0.4166666666666667},
+        {"Robot_ThumbsUp", 1.5833333333333333}, {"Robot_Walking", 0.9583333333333334},
+        {"Robot_WalkJump", 0.8333333333333334}, {"Robot_Wave", 1.8333333333333333},
+        {"Robot_Yes", 1.6666666666666667}}},
+      {"skinned/gltf/SimpleSkin/simple_skin.gltf", 3, 1, 10, 8, 2, {{"animation_0", 5.5}}},
+  };
+  return files;
+}
+
+class GltfSharedFile : public ::testing::TestWithParam<Expected> {};
+
+TEST_P(GltfSharedFile, LoadsWithTheRightCounts) {
+  MARIONETTE_REQUIRE_SHARED_DATA();
+  const Expected& e = GetParam();
+  const GltfFile f = read_gltf(testing::shared_data(e.path));
+  EXPECT_EQ(f.skeleton.joint_count(), e.joints);
+  ASSERT_EQ(static_cast<int>(f.meshes.size()), e.meshes);
+  std::size_t vertices = 0, triangles = 0;
+  int influences = 0;
+  for (const SkinnedMesh& m : f.meshes) {
+    vertices += m.vertex_count();
+    triangles += m.triangles.size();
+    influences = std::max(influences, m.influences_per_vertex);
+    EXPECT_EQ(m.joint_count(), static_cast<std::size_t>(e.joints)) << m.name;
+    EXPECT_EQ(m.normals.size(), m.vertex_count()) << m.name;
+  }
+  EXPECT_EQ(vertices, e.vertices);
+  EXPECT_EQ(triangles, e.triangles);
+  EXPECT_EQ(influences, e.influences);
+  ASSERT_EQ(f.clips.size(), e.clips.size());
+  for (std::size_t c = 0; c < e.clips.size(); ++c) {
+    EXPECT_EQ(f.clips[c].name, e.clips[c].first);
+    // Key times are float32 in the file.
+    EXPECT_NEAR(f.clips[c].duration, e.clips[c].second, 1e-6) << f.clips[c].name;
+    EXPECT_EQ(validate_keyframe_clip(f.clips[c], f.skeleton.joint_count()), "");
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedData, GltfSharedFile, ::testing::ValuesIn(expected_files()),
+                         [](const auto& test) {
+                           std::string name = std::filesystem::path(test.param.path).stem().string();
+                           std::replace_if(name.begin(), name.end(), [](char c) { return !std::isalnum(c); }, '_');
+                           return name;
+                         });
+
+GltfFile load(const std::string& relative) { return read_gltf(testing::shared_data(relative)); }
+
+// World positions of mesh m's vertices, the skeleton posed by clip `clip` at `time`, in double precision.
+std::vector<Eigen::Vector3d> skinned(const GltfFile& f, std::size_t m, std::size_t clip, double time,
+                                     SkinningMethod method = SkinningMethod::Linear) {
+  const Clip c{f.clips.at(clip)};
+  Pose pose(f.skeleton.joint_count());
+  ClipPlayer(f.skeleton, c).sample(time, WrapMode::Clamp, pose);
+  std::vector<Transform> model(f.skeleton.joint_count()), matrices(f.skeleton.joint_count());
+  LocalToModelJob{&f.skeleton, &pose, Transform::Identity(), model}.run();
+  SkinningMatricesJob{model, f.meshes.at(m).inverse_bind, matrices}.run();
+  std::vector<Eigen::Vector3d> positions(f.meshes[m].vertex_count()), normals(f.meshes[m].vertex_count());
+  reference_skinning(method, f.meshes[m], matrices, positions, normals);
+  return positions;
+}
+
+void expect_near(const Eigen::Vector3d& actual, const Eigen::Vector3d& expected, double tolerance) {
+  EXPECT_LT((actual - expected).norm(), tolerance) << "actual " << actual.transpose() << ", expected "
+                                                   << expected.transpose();
+}
+
+// simple_skin.gltf: joints node 1 (at y = 1) and its child node 2, whose z rotation is animated; both inverse
+// bind matrices translate by (-0.5, -1, 0); vertex 9 (1, 2, 0) follows node 2 only, vertex 4 (0, 1, 0) both
+// half and half. At t = 1 s the key is (0, 0, 0.707, 0.707): 90 degrees, (x, y) -> (-y, x). So
+// v9 = (0, 1, 0) + R (0.5, 1, 0) = (-1, 1.5, 0) and v4 = ((-0.5, 1, 0) + ((0, 1, 0) + R (-0.5, 0, 0))) / 2.
+TEST(GltfKnownAnswer, SimpleSkinByHand) {
+  MARIONETTE_REQUIRE_SHARED_DATA();
+  const GltfFile f = load("skinned/gltf/SimpleSkin/simple_skin.gltf");
+  const std::vector<Eigen::Vector3d> at_1 = skinned(f, 0, 0, 1.0);
+  expect_near(at_1[0], {-0.5, 0.0, 0.0}, 1e-6);
+  expect_near(at_1[4], {-0.25, 0.75, 0.0}, 1e-6);
+  expect_near(at_1[9], {-1.0, 1.5, 0.0}, 1e-6);
+  // Halfway to the 0.5 s key (0, 0, 0.383, 0.924): slerp to 22.5 degrees, from a separate Python evaluation
+  // of the file's accessors.
+  const std::vector<Eigen::Vector3d> at_quarter = skinned(f, 0, 0, 0.25);
+  expect_near(at_quarter[4], {-0.480946313333407, 0.9042722592050361, 0.0}, 1e-6);
+  expect_near(at_quarter[9], {0.07898166348695779, 2.115240734923556, 0.0}, 1e-6);
+  // One influence: dual quaternions move the vertex as linear blending does.
+  expect_near(skinned(f, 0, 0, 1.0, SkinningMethod::DualQuaternion)[9], {-1.0, 1.5, 0.0}, 1e-6);
+}
+
+// rigged_simple.gltf: two bones under matrix nodes (Z_UP, Armature, Bone), Bone.001's TRS animated; expected
+// positions from a separate Python evaluation of the file (node matrices, LINEAR sampling, LBS).
+TEST(GltfKnownAnswer, RiggedSimpleAgainstAnIndependentEvaluation) {
+  MARIONETTE_REQUIRE_SHARED_DATA();
+  const GltfFile f = load("skinned/gltf/RiggedSimple/rigged_simple.gltf");
+  const std::vector<Eigen::Vector3d> at_1 = skinned(f, 0, 0, 1.0);
+  expect_near(at_1[0], {-4.371138070706215e-08, -4.575077056884766, 0.9999995827674866}, 1e-5);
+  expect_near(at_1[50], {-0.4595910373565257, 0.07248998891108248, 0.09547487107083028}, 1e-5);
+  expect_near(at_1[100], {2.6333272322571255, 3.762089773141821, 0.4158195173382109}, 1e-5);
+  expect_near(at_1[159], {2.344239955132465, 3.949417374692151, 0.41581980292500015}, 1e-5);
+  const std::vector<Eigen::Vector3d> at_13 = skinned(f, 0, 0, 1.3);
+  expect_near(at_13[50], {-0.4674308591828998, 0.05814210305514759, 0.09547487070269606}, 1e-5);
+  expect_near(at_13[100], {2.1520751182571956, 4.0538025457983515, 0.4158194951060363}, 1e-5);
+}
+
+TEST(GltfSharedData, QuadSkinKeepsEightOfTwelveInfluencesWithAWarning) {
+  MARIONETTE_REQUIRE_SHARED_DATA();
+  const GltfFile f = load("skinned/gltf/QuadSkin/quad_skin.glb");
+  ASSERT_EQ(f.meshes.size(), 1u);
+  EXPECT_EQ(f.meshes[0].influences_per_vertex, 8);
+  EXPECT_TRUE(std::any_of(f.warnings.begin(), f.warnings.end(), [](const std::string& w) {
+    return w.find("more than 8 influences") != std::string::npos && w.find("quad_skin.glb") != std::string::npos;
+  }));
+  // Vertex 0 has ten non-zero weights; the eight heaviest stay, renormalised.
+  const auto w = f.meshes[0].vertex_weights(0);
+  EXPECT_NEAR(std::accumulate(w.begin(), w.end(), 0.0), 1.0, 1e-6);
+  EXPECT_GT(w[7], 0.0f);
+}
+
+TEST(GltfSharedData, MissingNormalsAreComputedSmoothAndUnit) {
+  MARIONETTE_REQUIRE_SHARED_DATA();
+  for (const char* path : {"skinned/gltf/Fox/Fox.glb", "skinned/gltf/SimpleSkin/simple_skin.gltf"}) {
+    const GltfFile f = load(path);
+    for (const SkinnedMesh& m : f.meshes) {
+      ASSERT_EQ(m.normals.size(), m.vertex_count()) << path;
+      for (const Eigen::Vector3f& n : m.normals) EXPECT_NEAR(n.norm(), 1.0f, 1e-5f) << path;
+    }
+  }
+  // simple_skin is a flat strip in z = 0, counter-clockwise seen from +z.
+  const GltfFile strip = load("skinned/gltf/SimpleSkin/simple_skin.gltf");
+  for (const Eigen::Vector3f& n : strip.meshes[0].normals)
+    EXPECT_LT((n - Eigen::Vector3f(0, 0, 1)).norm(), 1e-6f);
+}
+
+TEST(GltfSharedData, BrainStemDracoDecodesWithinItsAccessorBounds) {
+  MARIONETTE_REQUIRE_SHARED_DATA();
+  const GltfFile f = load("skinned/gltf/BrainStem/BrainStem.glb");
+  ASSERT_EQ(f.meshes.size(), 59u);
+  // meshes[0].primitives[0]: accessors[80] declares these bounds for the (uncompressed) positions.
+  const Eigen::Vector3f lo(-0.27433979511260986f, -0.15003690123558044f, 1.0480209589004517f);
+  const Eigen::Vector3f hi(0.27433979511260986f, -0.03274767845869064f, 1.4563469886779785f);
+  Eigen::AlignedBox3f box;
+  for (const Eigen::Vector3f& p : f.meshes[0].positions) box.extend(p);
+  EXPECT_LT((box.min() - lo).cwiseAbs().maxCoeff(), 1e-3f);
+  EXPECT_LT((box.max() - hi).cwiseAbs().maxCoeff(), 1e-3f);
+  EXPECT_EQ(f.meshes[0].vertex_count(), 511u);
+  EXPECT_EQ(f.meshes[0].triangles.size(), 2778u / 3);
+  // Its joints live outside the scene (nodes 2 to 20): a second root holds them.
+  EXPECT_EQ(f.skeleton.roots().size(), 2u);
+}
+
+TEST(GltfSharedData, MatrixNodesBecomeTranslationRotationAndScale) {
+  MARIONETTE_REQUIRE_SHARED_DATA();
+  const GltfFile f = load("skinned/gltf/QuadSkin/quad_skin.glb");
+  // "Armature": scale 100, then -90 degrees about x (y -> -z, z -> y).
+  const Joint& armature = f.skeleton.joint(*f.skeleton.find("Armature"));
+  EXPECT_LT((armature.rest_scale - Eigen::Vector3d(100, 100, 100)).norm(), 1e-9);
+  const Eigen::Quaterniond expected(Eigen::AngleAxisd(-kPi / 2, Eigen::Vector3d::UnitX()));
+  EXPECT_GT(std::abs(armature.rest_rotation.dot(expected)), 1.0 - 1e-9);
+}
+
+TEST(GltfSharedData, SkinnedMeshNodesAreNoJoints) {
+  MARIONETTE_REQUIRE_SHARED_DATA();
+  // robot.glb: 58 nodes, 14 of them only hold the skinned meshes (named like the bones they follow).
+  const GltfFile f = load("skinned/gltf/Robot/robot.glb");
+  EXPECT_EQ(f.skeleton.joint_count(), 44);
+  EXPECT_TRUE(f.skeleton.find("RobotArmature"));
+  EXPECT_TRUE(std::none_of(f.warnings.begin(), f.warnings.end(),
+                           [](const std::string& w) { return w.find("used twice") != std::string::npos; }));
+}
+
+}  // namespace
+}  // namespace marionette

@@ -1,0 +1,105 @@
+#include "marionette/skinning/skinning_job.hpp"
+
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <hwy/targets.h>
+
+#include "marionette/skinning/synthetic_skin.hpp"
+#include "skinning_fixtures.hpp"
+
+namespace marionette {
+namespace {
+
+TEST(SkinningMatricesJob, ComposesTheModelTransformWithTheInverseBind) {
+  const std::vector<Transform> model = testing::moderate_pose(5, 1, 3.0);
+  const std::vector<Transform> inverse_bind = testing::stretched_pose(5, 2);
+  std::vector<Transform> out(5);
+  ASSERT_TRUE((SkinningMatricesJob{model, inverse_bind, out}.run()));
+  for (int i = 0; i < 5; ++i) EXPECT_TRUE(out[i].isApprox(model[i] * inverse_bind[i], 1e-15));
+  EXPECT_FALSE((SkinningMatricesJob{model, std::span(inverse_bind).first(4), out}.run()));
+  EXPECT_FALSE((SkinningMatricesJob{model, inverse_bind, std::span(out).first(4)}.validate()));
+}
+
+TEST(SkinningJob, ValidatesItsBuffers) {
+  const PackedSkin skin(synthetic_skinned_mesh(10, 4, 2, 3));
+  const std::vector<Transform> matrices(4, Transform::Identity());
+  std::vector<Eigen::Vector3f> positions(10), normals(10);
+  const SkinningJob good{SkinningMethod::Linear, matrices, &skin, positions, normals, 2};
+  EXPECT_TRUE(good.validate());
+  SkinningJob job = good;
+  job.skin = nullptr;
+  EXPECT_FALSE(job.run());
+  job = good;
+  job.matrices = std::span(matrices).first(3);
+  EXPECT_FALSE(job.validate());
+  job = good;
+  job.positions = std::span(positions).first(9);
+  EXPECT_FALSE(job.validate());
+  job = good;
+  job.normals = {};
+  EXPECT_FALSE(job.validate());
+  job = good;
+  job.threads = 0;
+  EXPECT_FALSE(job.validate());
+}
+
+TEST(PackedSkin, RejectsAMeshThatValidationWouldReject) {
+  SkinnedMesh mesh = synthetic_skinned_mesh(10, 4, 2, 4);
+  mesh.joints[7] = 4;  // past the 4 joints: the jobs would read past the palette
+  EXPECT_THROW(PackedSkin{mesh}, std::invalid_argument);
+  mesh = synthetic_skinned_mesh(10, 4, 2, 4);
+  mesh.normals.clear();
+  EXPECT_THROW(PackedSkin{mesh}, std::invalid_argument);
+}
+
+struct Case {
+  std::string name;
+  SkinningMethod method;
+  bool stretched;  // scale and shear in the joints (the two-phase dual quaternion path)
+};
+
+// Every SIMD target this CPU runs (AVX-512, AVX2, SSE4, SSSE3 and the scalar baseline on a recent x86), every
+// influence count, vertex counts that leave partial SIMD groups and blocks, one thread and two (20011
+// vertices is enough for the job to split the work).
+TEST(SkinningJob, MatchesTheReferenceOnEveryTargetInfluenceCountAndThreadCount) {
+  const std::vector<Case> cases = {
+      {"linear", SkinningMethod::Linear, false},
+      {"linear with scale and shear", SkinningMethod::Linear, true},
+      {"dual quaternion", SkinningMethod::DualQuaternion, false},
+      {"dual quaternion with scale and shear", SkinningMethod::DualQuaternion, true}};
+  constexpr int kJoints = 24;
+  const std::vector<std::int64_t> targets = hwy::SupportedAndGeneratedTargets();
+  ASSERT_FALSE(targets.empty());
+  for (const Case& c : cases)
+    for (int influences = 1; influences <= kMaxInfluences; ++influences)
+      for (std::size_t vertices : {1, 13, 37, 597, 20011}) {
+        const auto seed = static_cast<std::uint32_t>(vertices * 10 + influences);
+        const SkinnedMesh mesh = synthetic_skinned_mesh(vertices, kJoints, influences, seed);
+        // Rotations within 45 degrees of each other blend into well-conditioned matrices (see moderate_pose).
+        const double angle = std::numbers::pi / 4;
+        const std::vector<Transform> pose = c.stretched ? testing::stretched_pose(kJoints, seed, angle)
+                                                        : testing::moderate_pose(kJoints, seed, angle);
+        const testing::Skinned expected =
+            testing::skin(testing::Implementation::Reference, c.method, mesh, pose);
+        for (std::int64_t target : targets) {
+          hwy::SetSupportedTargetsForTest(target);
+          for (int threads : {1, 2}) {
+            SCOPED_TRACE(::testing::Message()
+                         << c.name << ", " << hwy::TargetName(target) << ", " << influences << " influences, "
+                         << vertices << " vertices, " << threads << " threads");
+            const testing::Skinned out =
+                testing::skin(testing::Implementation::Fast, c.method, mesh, pose, threads);
+            EXPECT_LT(testing::relative_error(out.positions, expected.positions), 1e-5);
+            EXPECT_LT(testing::relative_error(out.normals, expected.normals), 1e-5);
+          }
+        }
+        hwy::SetSupportedTargetsForTest(0);
+      }
+}
+
+}  // namespace
+}  // namespace marionette

@@ -3,7 +3,7 @@
 // after the folder: "arm.weights:LINE:COL: expected X, found Y" (bvh_malformed_motion: the BVH reader's).
 #include <algorithm>
 #include <filesystem>
-#include <regex>
+#include <cctype>
 #include <string>
 #include <vector>
 
@@ -43,6 +43,19 @@ fs::path assemble(const std::string& name) {
   return dir;
 }
 
+// "arm.EXT:LINE:COL: expected X, found Y" (no <regex>: GCC 12 warns inside it at -O2 with sanitizers).
+bool has_the_form(const std::string& message) {
+  std::size_t p = message.find(':');
+  const auto number_then_colon = [&] {
+    const std::size_t start = p + 1;
+    p = message.find(':', start);
+    return p != std::string::npos && p > start &&
+           std::all_of(message.begin() + start, message.begin() + p, [](unsigned char c) { return std::isdigit(c); });
+  };
+  return message.rfind("arm.", 0) == 0 && p != std::string::npos && number_then_colon() && number_then_colon() &&
+         message.compare(p, 11, ": expected ") == 0 && message.find(", found ", p) != std::string::npos;
+}
+
 std::string trimmed(std::string s) {
   while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
   return s;
@@ -67,8 +80,7 @@ TEST_P(CourseMalformed, FailsWithTheExpectedMessage) {
   const std::string prefix = dir.string() + "/";
   ASSERT_EQ(message.rfind(prefix, 0), 0u) << message;
   const std::string relative = message.substr(prefix.size());
-  EXPECT_TRUE(std::regex_match(relative, std::regex(R"(arm\.[a-z]+:[0-9]+:[0-9]+: expected .+, found .+)")))
-      << relative;
+  EXPECT_TRUE(has_the_form(relative)) << relative;
   EXPECT_EQ(relative, trimmed(read_file(corpus_dir() / GetParam() / "expected")));
 }
 

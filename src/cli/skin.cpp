@@ -29,7 +29,7 @@ constexpr double kKeyframeFps = 30.0;
 struct SkinOptions {
   std::string spec;
   std::string clip;
-  std::optional<double> time;   // exactly one of these two
+  std::optional<double> time;  // exactly one of these two
   std::optional<double> frame;
   std::string method = "lbs";
   std::string out;
@@ -160,8 +160,9 @@ void run_skin(const SkinOptions& o) {
 
   const SkinningMethod method = o.method == "dqs" ? SkinningMethod::DualQuaternion : SkinningMethod::Linear;
   const std::vector<SkinnedVertices> skinned = skin_meshes(c, pose, method);
-  write_file_atomically(out, ext == ".f32" ? f32_bytes(skinned) : ext == ".obj" ? obj_text(c, skinned)
-                                                                                 : ply_bytes(c, skinned));
+  write_file_atomically(out, ext == ".f32"   ? f32_bytes(skinned)
+                             : ext == ".obj" ? obj_text(c, skinned)
+                                             : ply_bytes(c, skinned));
 
   nlohmann::ordered_json summary;
   summary["source"] = c.source;
@@ -172,7 +173,8 @@ void run_skin(const SkinOptions& o) {
   nlohmann::ordered_json primitives = nlohmann::ordered_json::array();
   std::size_t vertices = 0;
   for (const SkinnedMesh& mesh : c.meshes) {
-    primitives.push_back({{"name", mesh.name}, {"vertices", mesh.vertex_count()}, {"triangles", mesh.triangles.size()}});
+    primitives.push_back(
+        {{"name", mesh.name}, {"vertices", mesh.vertex_count()}, {"triangles", mesh.triangles.size()}});
     vertices += mesh.vertex_count();
   }
   summary["primitives"] = std::move(primitives);
@@ -190,8 +192,8 @@ void add_skin_command(CLI::App& app) {
   cmd->add_option("--clip", o->clip, "clip index or name (default 0); a character without clips keeps its rest pose");
   auto time = std::make_shared<double>(0.0), frame = std::make_shared<double>(0.0);
   auto* time_option = cmd->add_option("--time", *time, "seconds into the clip (clamped to its duration)");
-  auto* frame_option = cmd->add_option("--frame", *frame,
-                                       "frame F of a BVH clip; for keyframed clips (glTF, FBX) the time F / 30 s");
+  auto* frame_option =
+      cmd->add_option("--frame", *frame, "frame F of a BVH clip; for keyframed clips (glTF, FBX) the time F / 30 s");
   time_option->excludes(frame_option);
   cmd->add_option("--method", o->method, "lbs (linear blend, default) or dqs (dual quaternions)")
       ->check(CLI::IsMember({"lbs", "dqs"}));

@@ -295,6 +295,16 @@ TEST_F(App, ReportsItsFrameRate) {
               j["renderer"].get<std::string>().c_str());
 }
 
+TEST_F(App, RenderFallsBackToAHiddenWindowWhereThereIsADisplay) {
+  const fs::path out = dir_ / "glfw.png";
+  const testing::Result r = testing::run({testing::marionette_bin(), "render", "builtin:", "--context", "glfw",
+                                          "--size", "200x150", "--out", out.string()},
+                                         env());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"glfw: "), std::string::npos) << r.out;
+  EXPECT_GT(testing::covered_fraction(testing::read_png(out)), 0.05);
+}
+
 TEST(AppWithoutDisplay, SaysSoInOneLineAndPointsAtRender) {
   for (const std::vector<std::string>& args : {std::vector<std::string>{testing::marionette_bin()},
                                                std::vector<std::string>{testing::marionette_bin(), "view"}}) {

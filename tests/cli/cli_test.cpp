@@ -97,6 +97,9 @@ json parse_json(const Result& r) {
 
 Eigen::Vector3d point(const json& p) { return {p.at(0).get<double>(), p.at(1).get<double>(), p.at(2).get<double>()}; }
 
+// A small valid file (3 frames) for checks that need the program to load something.
+const std::string kSmall = MARIONETTE_TEST_DATA_DIR "/bvh_valid/multi_root.bvh";
+
 // Two joints and an End Site, positions easy to work out by hand (see Pose).
 constexpr std::string_view kTwoJoints =
     "HIERARCHY\n"
@@ -123,7 +126,7 @@ TEST(Cli, UsageErrorsExitTwo) {
       {"pose", "builtin:", "--frames"},            // --frames without its value
       {"convert", "builtin:"},                     // missing OUT
       {"pose", "builtin:", "--frames", "0", "--clip", "x"},
-      {"pose", "builtin:", "--frames", "0", "--clip", "1"},  // builtin: has one clip
+      {"pose", kSmall, "--frames", "0", "--clip", "1"},  // a BVH file has one clip
       {"convert", "builtin:", "out.txt"},          // OUT must end in .bvh
   };
   for (const auto& args : cases) {
@@ -136,13 +139,15 @@ TEST(Cli, UsageErrorsExitTwo) {
 }
 
 TEST(Cli, BadFramesValuesExitTwo) {
-  for (const char* frames : {"abc", "-1", "67", "66.5", "1,,2", "", "0,", "nan", "inf", "1e400", "0x10", " 1", "+1"}) {
-    const Result r = run({"pose", "builtin:", "--frames", frames});
+  // A small file (3 frames) keeps this quick: the frames are checked after loading.
+  const std::string small = kSmall;
+  for (const char* frames : {"abc", "-1", "3", "2.5", "1,,2", "", "0,", "nan", "inf", "1e400", "0x1", " 1", "+1"}) {
+    const Result r = run({"pose", small, "--frames", frames});
     EXPECT_EQ(r.code, 2) << "--frames \"" << frames << "\": " << r.err;
     EXPECT_TRUE(r.out.empty()) << frames;
   }
-  const Result r = run({"pose", "builtin:", "--frames", "0,abc"});
-  EXPECT_EQ(r.err, "marionette: --frames: expected frame numbers from 0 to 66, found \"abc\"\n");
+  EXPECT_EQ(run({"pose", small, "--frames", "0,2,x"}).err,
+            "marionette: --frames: expected frame numbers from 0 to 2, found \"x\"\n");
 }
 
 TEST(Cli, MalformedFileExitsOneWithItsLocation) {
@@ -170,29 +175,49 @@ TEST(Cli, UnreadableInputsExitOne) {
   r = run({"info", (dir / "notes.txt").string()});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("expected a file ending in .bvh"), std::string::npos) << r.err;
-  r = run({"convert", "builtin:", (dir / "no" / "such" / "dir.bvh").string()});
+  r = run({"convert", kSmall, (dir / "no" / "such" / "dir.bvh").string()});
   EXPECT_EQ(r.code, 1);
   EXPECT_EQ(r.err, (dir / "no" / "such" / "dir.bvh").string() + ": cannot write: No such file or directory\n");
 }
 
-TEST(Cli, PoseKeysAreTheFramesAsGiven) {
-  const Result r = run({"pose", "builtin:", "--frames", "0,10,30.5,010,66,0.50"});
+// builtin: is loaded twice only (it takes seconds in a Debug build): a pose, and a conversion whose output the
+// other checks read.
+TEST(Cli, BuiltinPoseKeysAndConversion) {
+  const std::vector<std::string> pose_args = {"--frames", "0,10,30.5,010,66,0.50"};
+  std::vector<std::string> args = {"pose", "builtin:"};
+  args.insert(args.end(), pose_args.begin(), pose_args.end());
+  const Result r = run(args);
   ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
   const json j = parse_json(r);
   EXPECT_EQ(j.at("frame_count"), 67);
   std::vector<std::string> keys;
   for (const auto& [key, value] : j.at("frames").items()) keys.push_back(key);
-  EXPECT_EQ(keys, (std::vector<std::string>{"0", "10", "30.5", "010", "66", "0.50"}));
+  EXPECT_EQ(keys, (std::vector<std::string>{"0", "10", "30.5", "010", "66", "0.50"}));  // as given, in order
   const std::size_t joints = j.at("joints").size();
   EXPECT_EQ(joints, 22u);
+  EXPECT_EQ(j.at("joints").at(0), "Hips");
   for (const auto& [key, positions] : j.at("frames").items()) {
     ASSERT_EQ(positions.size(), joints) << key;
     for (const json& p : positions) ASSERT_EQ(p.size(), 3u);
   }
   EXPECT_EQ(j.at("frames").at("10"), j.at("frames").at("010"));  // the same frame, two keys
   EXPECT_NE(j.at("frames").at("0"), j.at("frames").at("10"));
-  EXPECT_EQ(j.at("joints").at(0), "Hips");
-  EXPECT_EQ(r.err, "");
+
+  // builtin: as a BVH file poses the same, to the last bit.
+  const TempDir dir;
+  const fs::path out = dir / "builtin.bvh";
+  const Result converted = run({"convert", "builtin:", out.string()});
+  ASSERT_EQ(converted.code, 0) << converted.err;
+  args = {"pose", out.string()};
+  args.insert(args.end(), pose_args.begin(), pose_args.end());
+  const json again = parse_json(run(args));
+  EXPECT_EQ(again.at("joints"), j.at("joints"));
+  EXPECT_EQ(again.at("frames"), j.at("frames"));
+  const json info = parse_json(run({"info", out.string(), "--json"}));
+  EXPECT_EQ(info.at("joints"), 22);
+  EXPECT_EQ(info.at("end_sites"), 5);
+  EXPECT_EQ(info.at("clips").at(0).at("frames"), 67);
 }
 
 TEST(Cli, PosePositionsWorkedOutByHand) {
@@ -223,38 +248,37 @@ TEST(Cli, PosePositionsWorkedOutByHand) {
 }
 
 TEST(Cli, EndSitesAddNamesEndingInEnd) {
-  const Result plain = run({"pose", "builtin:", "--frames", "0"});
-  const Result with = run({"pose", "builtin:", "--frames", "0", "--end-sites"});
-  ASSERT_EQ(plain.code, 0);
-  ASSERT_EQ(with.code, 0);
+  // Hips > Spine > (JOINT Site), Hips > Leg > (End Site, JOINT Site), and a root named Site.
+  const std::string path = testing::test_data("bvh_valid/joint_site_end_sites.bvh").string();
+  const Result plain = run({"pose", path, "--frames", "0,1"});
+  const Result with = run({"pose", path, "--frames", "0,1", "--end-sites"});
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  ASSERT_EQ(with.code, 0) << with.err;
   const json a = parse_json(plain), b = parse_json(with);
-  std::vector<std::string> added;
-  std::vector<std::string> kept;
-  for (const json& name : b.at("joints")) {
-    const std::string n = name.get<std::string>();
-    (n.size() > 4 && n.ends_with("_End") ? added : kept).push_back(n);
+  EXPECT_EQ(a.at("joints"), json({"Hips", "Spine", "Leg", "Site"}));
+  // Each joint's tips follow its child joints, in file order.
+  EXPECT_EQ(b.at("joints"), json({"Hips", "Spine", "Spine_End", "Leg", "Leg_End", "Leg_End", "Site"}));
+  for (const char* frame : {"0", "1"}) {
+    const json& with_tips = b.at("frames").at(frame);
+    const json& joints_only = a.at("frames").at(frame);
+    ASSERT_EQ(with_tips.size(), 7u);
+    // The joints' positions are the same with or without the tips.
+    EXPECT_EQ(with_tips.at(0), joints_only.at(0));
+    EXPECT_EQ(with_tips.at(1), joints_only.at(1));
+    EXPECT_EQ(with_tips.at(3), joints_only.at(2));
+    EXPECT_EQ(with_tips.at(6), joints_only.at(3));
   }
-  EXPECT_EQ(kept, a.at("joints").get<std::vector<std::string>>());
-  EXPECT_EQ(std::set<std::string>(added.begin(), added.end()),
-            (std::set<std::string>{"Head_End", "LeftHand_End", "RightHand_End", "LeftToeBase_End", "RightToeBase_End"}));
-  // Each tip is listed after its joint, in file order: Head, Head_End, ...
-  const auto names = b.at("joints").get<std::vector<std::string>>();
-  const auto head = std::find(names.begin(), names.end(), "Head");
-  ASSERT_NE(head, names.end());
-  EXPECT_EQ(*(head + 1), "Head_End");
-  EXPECT_EQ(b.at("frames").at("0").size(), 27u);
-  // The joints' positions do not change.
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    if (names[i].ends_with("_End")) continue;
-    EXPECT_EQ(b.at("frames").at("0").at(i), a.at("frames").at("0").at(k++)) << names[i];
-  }
+  // Each tip lies its OFFSET's length from its joint, whatever the joint's rotation.
+  const json& f0 = b.at("frames").at("0");
+  EXPECT_NEAR((point(f0.at(2)) - point(f0.at(1))).norm(), 20.0, 1e-12);
+  EXPECT_NEAR((point(f0.at(4)) - point(f0.at(3))).norm(), 40.0, 1e-12);
+  EXPECT_NEAR((point(f0.at(5)) - point(f0.at(3))).norm(), std::hypot(45.0, 5.0), 1e-12);
 }
 
 TEST(Cli, NormalizedFrameZero) {
-  for (const char* spec : {"builtin:", "tests/data/bvh_valid/multi_root.bvh"}) {
-    SCOPED_TRACE(spec);
-    const std::string path = std::string(spec) == "builtin:" ? spec : testing::test_data("bvh_valid/multi_root.bvh").string();
+  for (const char* name : {"multi_root.bvh", "joint_site_end_sites.bvh", "crlf_channel_orders.bvh"}) {
+    SCOPED_TRACE(name);
+    const std::string path = testing::test_data(std::string("bvh_valid/") + name).string();
     const Result n = run({"pose", path, "--frames", "0,1", "--end-sites", "--normalized"});
     const Result raw = run({"pose", path, "--frames", "0,1", "--end-sites"});
     ASSERT_EQ(n.code, 0) << n.err;
@@ -305,18 +329,6 @@ TEST(Cli, ConvertBvhToBvhReadsBackEqual) {
   EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator()), 4);
 }
 
-TEST(Cli, ConvertBuiltinMatchesItsInfo) {
-  const TempDir dir;
-  const fs::path out = dir / "builtin.bvh";
-  ASSERT_EQ(run({"convert", "builtin:", out.string()}).code, 0);
-  const json a = parse_json(run({"info", "builtin:", "--json"}));
-  const json b = parse_json(run({"info", out.string(), "--json"}));
-  for (const char* key : {"roots", "joints", "end_sites", "channels", "euler_orders", "joint_list", "rest_bounds"})
-    EXPECT_EQ(a.at(key), b.at(key)) << key;
-  EXPECT_EQ(a.at("clips").at(0).at("frames"), b.at("clips").at(0).at("frames"));
-  EXPECT_EQ(a.at("clips").at(0).at("frame_time"), b.at("clips").at(0).at("frame_time"));
-}
-
 TEST(Cli, InfoJsonFields) {
   const fs::path path = testing::test_data("bvh_valid/multi_root.bvh");
   const Result r = run({"info", path.string(), "--json"});
@@ -361,19 +373,6 @@ TEST(Cli, InfoSamplesChannelClipsByFrame) {
   const json j = parse_json(r);
   EXPECT_NEAR(j.at("clips").at(0).at("fps").get<double>() / 1e300, 1.0, 1e-15);
   EXPECT_EQ(j.at("clips").at(0).at("motion_bounds"), json({{"min", {-3.0, 0.0, 0.0}}, {"max", {2.0, 0.0, 0.0}}}));
-}
-
-TEST(Cli, InfoOfBuiltin) {
-  const Result r = run({"info", "builtin:", "--json"});
-  ASSERT_EQ(r.code, 0) << r.err;
-  const json j = parse_json(r);
-  EXPECT_EQ(j.at("source"), "builtin:");
-  EXPECT_EQ(j.at("joints"), 22);
-  EXPECT_EQ(j.at("end_sites"), 5);
-  EXPECT_EQ(j.at("clips").at(0).at("frames"), 67);
-  const Result text = run({"info", "builtin:"});
-  EXPECT_EQ(text.code, 0);
-  EXPECT_NE(text.out.find("joints:     22 (5 end sites"), std::string::npos) << text.out;
 }
 
 TEST(Cli, SharedFilePose) {

@@ -36,9 +36,8 @@ class GltfCli : public ::testing::Test {
     const char* bin = std::getenv("MARIONETTE_BIN");
     if (bin == nullptr) GTEST_SKIP() << "MARIONETTE_BIN is not set (ctest sets it to the marionette program)";
     bin_ = bin;
-    dir_ = fs::temp_directory_path() / fmt::format("marionette-gltf-cli-{}", ::testing::UnitTest::GetInstance()
-                                                                                 ->current_test_info()
-                                                                                 ->name());
+    dir_ = fs::temp_directory_path() /
+           fmt::format("marionette-gltf-cli-{}", ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
   }
   void TearDown() override {
@@ -113,8 +112,7 @@ TEST_F(GltfCli, SkinReadsFrameNOfAKeyframeClipAsTimeNOver30) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_DOUBLE_EQ(nlohmann::json::parse(r.out)["time"].get<double>(), 0.3);
   const Character c = load_character(fox);
-  expect_f32_positions(read_file(path("fox.f32")), expected_positions(c, 2, 0.3, SkinningMethod::DualQuaternion),
-                       1e-4);
+  expect_f32_positions(read_file(path("fox.f32")), expected_positions(c, 2, 0.3, SkinningMethod::DualQuaternion), 1e-4);
 }
 
 TEST_F(GltfCli, SkinKeepsTheRestPoseWithoutClips) {
@@ -123,8 +121,8 @@ TEST_F(GltfCli, SkinKeepsTheRestPoseWithoutClips) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(nlohmann::json::parse(r.out)["clip"].is_null());
   EXPECT_NE(r.err.find("more than 8 influences"), std::string::npos);
-  expect_f32_positions(read_file(path("quad.f32")), expected_positions(load_character(quad), -1, 0.0,
-                                                                       SkinningMethod::Linear), 1e-5);
+  expect_f32_positions(read_file(path("quad.f32")),
+                       expected_positions(load_character(quad), -1, 0.0, SkinningMethod::Linear), 1e-5);
 }
 
 TEST_F(GltfCli, SkinWritesObjAndPly) {
@@ -157,8 +155,8 @@ TEST_F(GltfCli, SkinRejectsBadUsageAndBadInput) {
   EXPECT_EQ(unknown_clip.code, 2);
   EXPECT_NE(unknown_clip.err.find("\"Survey\", \"Walk\", \"Run\""), std::string::npos) << unknown_clip.err;
   EXPECT_EQ(run({"skin", fox, "--time", "-1", "--out", path("fox.obj")}).code, 2);
-  const Result malformed = run({"skin", testing::test_data("gltf_malformed/nan_position.gltf").string(), "--time",
-                                "0", "--out", path("x.obj")});
+  const Result malformed = run(
+      {"skin", testing::test_data("gltf_malformed/nan_position.gltf").string(), "--time", "0", "--out", path("x.obj")});
   EXPECT_EQ(malformed.code, 1);
   EXPECT_NE(malformed.err.find("expected finite numbers"), std::string::npos) << malformed.err;
   EXPECT_FALSE(fs::exists(path("fox.obj")));

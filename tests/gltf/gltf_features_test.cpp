@@ -45,7 +45,8 @@ class GltfBuilder {
   template <class T>
   int accessor(const std::vector<T>& values, const char* type, int component_type, bool normalized = false) {
     bin_.append((4 - bin_.size() % 4) % 4, '\0');
-    doc_["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", bin_.size()}, {"byteLength", values.size() * sizeof(T)}});
+    doc_["bufferViews"].push_back(
+        {{"buffer", 0}, {"byteOffset", bin_.size()}, {"byteLength", values.size() * sizeof(T)}});
     bin_.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
     const int components = std::string(type) == "SCALAR" ? 1 : type[3] - '0';
     doc_["accessors"].push_back({{"bufferView", doc_["bufferViews"].size() - 1},
@@ -111,12 +112,13 @@ TEST(GltfFeatures, NormalizedIntegerWeightsAndSeveralSets) {
   json& attributes = b.doc()["meshes"][0]["primitives"][0]["attributes"];
   // Vertex 0: 128/255 on joint 0 and 127/255 on joint 1; vertex 1 all on joint 1; vertex 2 half each, by a
   // second set in UNSIGNED_SHORT.
-  attributes["JOINTS_0"] = b.accessor(std::vector<std::uint8_t>{0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0}, "VEC4", kUnsignedByte);
+  attributes["JOINTS_0"] =
+      b.accessor(std::vector<std::uint8_t>{0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0}, "VEC4", kUnsignedByte);
   attributes["WEIGHTS_0"] =
       b.accessor(std::vector<std::uint8_t>{128, 127, 0, 0, 255, 0, 0, 0, 0, 0, 0, 0}, "VEC4", kUnsignedByte, true);
   attributes["JOINTS_1"] = b.accessor(std::vector<std::uint16_t>(12, 1), "VEC4", kUnsignedShort);
-  attributes["WEIGHTS_1"] = b.accessor(std::vector<std::uint16_t>{0, 0, 0, 0, 0, 0, 0, 0, 65535, 0, 0, 0}, "VEC4",
-                                       kUnsignedShort, true);
+  attributes["WEIGHTS_1"] =
+      b.accessor(std::vector<std::uint16_t>{0, 0, 0, 0, 0, 0, 0, 0, 65535, 0, 0, 0}, "VEC4", kUnsignedShort, true);
   const SkinnedMesh mesh = b.read().meshes[0];
   ASSERT_EQ(mesh.influences_per_vertex, 2);
   EXPECT_NEAR(mesh.vertex_weights(0)[0], 128.0f / 255.0f, 1e-6f);
@@ -136,10 +138,10 @@ TEST(GltfFeatures, SparseAccessorsReplaceListedElements) {
   const int values = b.accessor(std::vector<float>{5, 6, 7, 8, 9, 10}, "VEC3", kFloat);
   json& positions = b.doc()["accessors"][0];
   positions.erase("bufferView");
-  positions["sparse"] = {{"count", 2},
-                         {"indices", {{"bufferView", b.doc()["accessors"][indices]["bufferView"]},
-                                      {"componentType", kUnsignedShort}}},
-                         {"values", {{"bufferView", b.doc()["accessors"][values]["bufferView"]}}}};
+  positions["sparse"] = {
+      {"count", 2},
+      {"indices", {{"bufferView", b.doc()["accessors"][indices]["bufferView"]}, {"componentType", kUnsignedShort}}},
+      {"values", {{"bufferView", b.doc()["accessors"][values]["bufferView"]}}}};
   const SkinnedMesh mesh = b.read().meshes[0];
   EXPECT_EQ(mesh.positions, (std::vector<Eigen::Vector3f>{{0, 0, 0}, {5, 6, 7}, {8, 9, 10}}));
 }
@@ -154,14 +156,13 @@ TEST(GltfFeatures, StepAndCubicSplineTracks) {
   const int cubic = b.accessor(std::vector<float>{0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0,  //
                                                   0, 0, 0, 0, 0, 0, h, h, 0, 0, 0, 0},
                                "VEC4", kFloat);
-  b.doc()["animations"] = {
-      {{"name", "bend"},
-       {"samplers",
-        {{{"input", times}, {"output", steps}, {"interpolation", "STEP"}},
-         {{"input", times}, {"output", cubic}, {"interpolation", "CUBICSPLINE"}}}},
-       {"channels",
-        {{{"sampler", 0}, {"target", {{"node", 1}, {"path", "translation"}}}},
-         {{"sampler", 1}, {"target", {{"node", 1}, {"path", "rotation"}}}}}}}};
+  b.doc()["animations"] = {{{"name", "bend"},
+                            {"samplers",
+                             {{{"input", times}, {"output", steps}, {"interpolation", "STEP"}},
+                              {{"input", times}, {"output", cubic}, {"interpolation", "CUBICSPLINE"}}}},
+                            {"channels",
+                             {{{"sampler", 0}, {"target", {{"node", 1}, {"path", "translation"}}}},
+                              {{"sampler", 1}, {"target", {{"node", 1}, {"path", "rotation"}}}}}}}};
   const GltfFile f = b.read();
   ASSERT_EQ(f.clips.size(), 1u);
   const JointTracks& knee = f.clips[0].joints[1];
@@ -238,7 +239,8 @@ TEST(GltfFeatures, WhatIsLeftOutIsWarnedAbout) {
   EXPECT_NE(all.find("meshes[0].primitives[0]: 1 morph targets ignored"), std::string::npos) << all;
   EXPECT_NE(all.find("meshes[0].primitives[1]: points and lines are not skinned"), std::string::npos) << all;
   EXPECT_NE(all.find("animations[0]: 1 morph-target weights channels ignored"), std::string::npos) << all;
-  EXPECT_NE(all.find("nodes[1].name: \\\"hip\\\" is used twice; this joint is \\\"hip_2\\\""), std::string::npos) << all;
+  EXPECT_NE(all.find("nodes[1].name: \\\"hip\\\" is used twice; this joint is \\\"hip_2\\\""), std::string::npos)
+      << all;
 }
 
 TEST(GltfFeatures, WithoutScenesEveryRootIsRead) {

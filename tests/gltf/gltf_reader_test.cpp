@@ -22,11 +22,11 @@ constexpr double kPi = 3.14159265358979323846;
 
 struct Expected {
   const char* path;
-  int joints;           // nodes in the skeleton (skinned-mesh-only leaf nodes left out)
-  int meshes;           // triangle primitives of all mesh nodes
+  int joints;  // nodes in the skeleton (skinned-mesh-only leaf nodes left out)
+  int meshes;  // triangle primitives of all mesh nodes
   std::size_t vertices;
   std::size_t triangles;
-  int influences;       // the most non-zero influences of a vertex, at most 8 (BrainStem's parts are rigid)
+  int influences;  // the most non-zero influences of a vertex, at most 8 (BrainStem's parts are rigid)
   std::vector<std::pair<const char*, double>> clips;  // name and duration (the last key time)
 };
 
@@ -34,20 +34,42 @@ const std::vector<Expected>& expected_files() {
   static const std::vector<Expected> files = {
       {"skinned/gltf/BrainStem/BrainStem.glb", 20, 59, 34239, 61666, 1, {{"animation_0", 34.880001068115234}}},
       {"skinned/gltf/CesiumMan/cesium_man.gltf", 21, 1, 3273, 4672, 4, {{"animation_0", 2.0}}},
-      {"skinned/gltf/Fox/Fox.glb", 25, 1, 1728, 576, 4,
+      {"skinned/gltf/Fox/Fox.glb",
+       25,
+       1,
+       1728,
+       576,
+       4,
        {{"Survey", 3.4166667461395264}, {"Walk", 0.7083333134651184}, {"Run", 1.1583333015441895}}},
-      {"skinned/gltf/Greenman/greenman.glb", 13, 1, 196, 356, 4,
+      {"skinned/gltf/Greenman/greenman.glb",
+       13,
+       1,
+       196,
+       356,
+       4,
        {{"0_pose", 0.16666666666666666}, {"1_idle", 2.5}, {"2_move", 1.25}, {"3_attack", 0.8333333333333334}}},
       {"skinned/gltf/QuadSkin/quad_skin.glb", 22, 1, 4, 2, 8, {}},
       {"skinned/gltf/RiggedFigure/RiggedFigure.glb", 21, 1, 370, 256, 4, {{"animation_0", 1.25}}},
       {"skinned/gltf/RiggedSimple/rigged_simple.gltf", 4, 1, 160, 188, 2, {{"animation_0", 2.083333015441895}}},
-      {"skinned/gltf/Robot/robot.glb", 44, 19, 7218, 3238, 4,
-       {{"Robot_Dance", 3.3333333333333335}, {"Robot_Death", 0.9583333333333334},
-        {"Robot_Idle", 3.3333333333333335}, {"Robot_Jump", 0.7083333333333334}, {"Robot_No", 1.6666666666666667},
-        {"Robot_Punch", 0.8333333333333334}, {"Robot_Running", 0.9583333333333334},
-        {"Robot_Sitting", 0.4166666666666667}, {"Robot_Standing", 0.4166666666666667},
-        {"Robot_ThumbsUp", 1.5833333333333333}, {"Robot_Walking", 0.9583333333333334},
-        {"Robot_WalkJump", 0.8333333333333334}, {"Robot_Wave", 1.8333333333333333},
+      {"skinned/gltf/Robot/robot.glb",
+       44,
+       19,
+       7218,
+       3238,
+       4,
+       {{"Robot_Dance", 3.3333333333333335},
+        {"Robot_Death", 0.9583333333333334},
+        {"Robot_Idle", 3.3333333333333335},
+        {"Robot_Jump", 0.7083333333333334},
+        {"Robot_No", 1.6666666666666667},
+        {"Robot_Punch", 0.8333333333333334},
+        {"Robot_Running", 0.9583333333333334},
+        {"Robot_Sitting", 0.4166666666666667},
+        {"Robot_Standing", 0.4166666666666667},
+        {"Robot_ThumbsUp", 1.5833333333333333},
+        {"Robot_Walking", 0.9583333333333334},
+        {"Robot_WalkJump", 0.8333333333333334},
+        {"Robot_Wave", 1.8333333333333333},
         {"Robot_Yes", 1.6666666666666667}}},
       {"skinned/gltf/SimpleSkin/simple_skin.gltf", 3, 1, 10, 8, 2, {{"animation_0", 5.5}}},
   };
@@ -83,12 +105,12 @@ TEST_P(GltfSharedFile, LoadsWithTheRightCounts) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(SharedData, GltfSharedFile, ::testing::ValuesIn(expected_files()),
-                         [](const auto& test) {
-                           std::string name = std::filesystem::path(test.param.path).stem().string();
-                           std::replace_if(name.begin(), name.end(), [](char c) { return !std::isalnum(c); }, '_');
-                           return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(SharedData, GltfSharedFile, ::testing::ValuesIn(expected_files()), [](const auto& test) {
+  std::string name = std::filesystem::path(test.param.path).stem().string();
+  std::replace_if(
+      name.begin(), name.end(), [](char c) { return !std::isalnum(c); }, '_');
+  return name;
+});
 
 GltfFile load(const std::string& relative) { return read_gltf(testing::shared_data(relative)); }
 
@@ -107,8 +129,8 @@ std::vector<Eigen::Vector3d> skinned(const GltfFile& f, std::size_t m, std::size
 }
 
 void expect_near(const Eigen::Vector3d& actual, const Eigen::Vector3d& expected, double tolerance) {
-  EXPECT_LT((actual - expected).norm(), tolerance) << "actual " << actual.transpose() << ", expected "
-                                                   << expected.transpose();
+  EXPECT_LT((actual - expected).norm(), tolerance)
+      << "actual " << actual.transpose() << ", expected " << expected.transpose();
 }
 
 // simple_skin.gltf: joints node 1 (at y = 1) and its child node 2, whose z rotation is animated; both inverse
@@ -171,8 +193,7 @@ TEST(GltfSharedData, MissingNormalsAreComputedSmoothAndUnit) {
   }
   // simple_skin is a flat strip in z = 0, counter-clockwise seen from +z.
   const GltfFile strip = load("skinned/gltf/SimpleSkin/simple_skin.gltf");
-  for (const Eigen::Vector3f& n : strip.meshes[0].normals)
-    EXPECT_LT((n - Eigen::Vector3f(0, 0, 1)).norm(), 1e-6f);
+  for (const Eigen::Vector3f& n : strip.meshes[0].normals) EXPECT_LT((n - Eigen::Vector3f(0, 0, 1)).norm(), 1e-6f);
 }
 
 TEST(GltfSharedData, BrainStemDracoDecodesWithinItsAccessorBounds) {

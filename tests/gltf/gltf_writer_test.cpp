@@ -122,12 +122,10 @@ TEST_P(GltfRoundTrip, ReadsBackTheSameCharacter) {
 INSTANTIATE_TEST_SUITE_P(SharedData, GltfRoundTrip,
                          ::testing::Values("skinned/gltf/BrainStem/BrainStem.glb",
                                            "skinned/gltf/CesiumMan/cesium_man.gltf", "skinned/gltf/Fox/Fox.glb",
-                                           "skinned/gltf/Greenman/greenman.glb",
-                                           "skinned/gltf/QuadSkin/quad_skin.glb",
+                                           "skinned/gltf/Greenman/greenman.glb", "skinned/gltf/QuadSkin/quad_skin.glb",
                                            "skinned/gltf/RiggedFigure/RiggedFigure.glb",
                                            "skinned/gltf/RiggedSimple/rigged_simple.gltf",
-                                           "skinned/gltf/Robot/robot.glb",
-                                           "skinned/gltf/SimpleSkin/simple_skin.gltf"),
+                                           "skinned/gltf/Robot/robot.glb", "skinned/gltf/SimpleSkin/simple_skin.gltf"),
                          [](const auto& test) { return fs::path(test.param).stem().string(); });
 
 // BVH motion becomes LINEAR tracks at the frame times: the same poses at and between frames. Positions are in

@@ -459,9 +459,9 @@ TEST(BvhReader, HugeFrameCountWithoutChannelsIsRejected) {
                                "line per frame), found \"2000000000\"");
 }
 
-// Motion rows of random layout and number forms against a naive reader, in sizes that cross the reader's
-// 64 KiB chunks (and one row longer than a chunk).
-TEST(BvhReader, MotionMatchesANaiveReaderAcrossChunks) {
+// Motion rows of random layout and number forms against a naive reader: many short rows, and rows of 12 000
+// values (over 64 KiB each).
+TEST(BvhReader, MotionMatchesANaiveReader) {
   std::mt19937_64 rng(12345);
   for (const int channels : {1, 3, 7, 12000}) {
     SCOPED_TRACE(channels);
@@ -511,7 +511,7 @@ TEST(BvhReader, MotionMatchesANaiveReaderAcrossChunks) {
 }
 
 TEST(BvhReader, MotionErrorsFarIntoTheFileNameTheirLine) {
-  // A bad value past the first chunk: the message's line and column count every line before it.
+  // A bad value 25 000 CR-ended rows in: the message's line and column count every line before it.
   std::string text = one_root("OFFSET 0 0 0\nCHANNELS 3 Xrotation Yrotation Zrotation",
                               "MOTION\r\nFrames: 30000\r\nFrame Time: 1\r\n");
   const int first_row_line = 10;

@@ -73,8 +73,7 @@ void decode(const std::uint8_t* data, std::size_t count, std::size_t stride, int
       return decode_typed<std::uint16_t>(data, count, stride, components, normalized, out);
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
       return decode_typed<std::uint32_t>(data, count, stride, components, normalized, out);
-    default:
-      return decode_typed<float>(data, count, stride, components, normalized, out);
+    default: return decode_typed<float>(data, count, stride, components, normalized, out);
   }
 }
 
@@ -88,8 +87,8 @@ std::span<const std::uint8_t> element_bytes(const Source& source, std::span<cons
   const std::uint64_t end = end_of(offset, count, stride, element_size);
   if (end > view.size())
     source.fail(at,
-                fmt::format("{} elements of {} bytes, {} apart, within bufferViews[{}] ({} bytes)", count,
-                            element_size, stride, view_index, view.size()),
+                fmt::format("{} elements of {} bytes, {} apart, within bufferViews[{}] ({} bytes)", count, element_size,
+                            stride, view_index, view.size()),
                 fmt::format("bytes {} to {}", offset, end));
   return view.subspan(static_cast<std::size_t>(offset), static_cast<std::size_t>(end - offset));
 }
@@ -128,9 +127,9 @@ void apply_sparse(const Source& source, const tinygltf::Accessor& a, const std::
   const std::size_t element_size = out.components * component_size(a.componentType);
   const std::span<const std::uint8_t> value_view =
       view_bytes(source, sparse.values.bufferView, at_sparse + ".values.bufferView");
-  const auto value_data = element_bytes(source, value_view, sparse.values.bufferView,
-                                        static_cast<std::uint64_t>(sparse.values.byteOffset), n, element_size,
-                                        element_size, at_sparse + ".values");
+  const auto value_data =
+      element_bytes(source, value_view, sparse.values.bufferView, static_cast<std::uint64_t>(sparse.values.byteOffset),
+                    n, element_size, element_size, at_sparse + ".values");
   Elements values{out.components, std::vector<double>(n * out.components)};
   decode(value_data.data(), n, element_size, a.componentType, out.components, a.normalized, values.values.data());
 
@@ -196,8 +195,7 @@ const tinygltf::Accessor& checked_accessor(const Source& source, int index, cons
     if (rule.normalization == Normalization::Never && a.normalized)
       source.fail(at, "integers that are not normalized", "normalized: true");
     if (rule.normalization == Normalization::Required && !a.normalized)
-      source.fail(at, fmt::format("normalized {} values", component_type_name(a.componentType)),
-                  "normalized: false");
+      source.fail(at, fmt::format("normalized {} values", component_type_name(a.componentType)), "normalized: false");
   }
   if (a.count < 1) source.fail(at, "a count of at least 1", "0");
   return a;

@@ -25,8 +25,8 @@ std::vector<std::uint8_t> convert(const Source& source, const draco::Mesh& mesh,
       source.fail(at, fmt::format("value indices below {}", attribute.size()),
                   fmt::format("{} at vertex {}", index.value(), p.value()));
     if (!attribute.ConvertValue<T>(index, static_cast<std::int8_t>(components), value.data()))
-      source.fail(at, "values that fit the accessor's componentType", fmt::format("one that does not at vertex {}",
-                                                                                 p.value()));
+      source.fail(at, "values that fit the accessor's componentType",
+                  fmt::format("one that does not at vertex {}", p.value()));
     std::memcpy(bytes.data() + p.value() * element_size, value.data(), element_size);
   }
   return bytes;

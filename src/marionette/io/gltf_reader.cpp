@@ -36,21 +36,21 @@ constexpr int kFloat = TINYGLTF_COMPONENT_TYPE_FLOAT;
 
 // What each use of an accessor allows: glTF 2.0's tables, widened by KHR_mesh_quantization (integer
 // positions, normals, texture coordinates, translations and scales).
-const AccessorRule kPositions{{TINYGLTF_TYPE_VEC3}, {kFloat, kByte, kUnsignedByte, kShort, kUnsignedShort},
-                              Normalization::Either};
+const AccessorRule kPositions{
+    {TINYGLTF_TYPE_VEC3}, {kFloat, kByte, kUnsignedByte, kShort, kUnsignedShort}, Normalization::Either};
 const AccessorRule kNormals{{TINYGLTF_TYPE_VEC3}, {kFloat, kByte, kShort}, Normalization::Required};
-const AccessorRule kTexcoords{{TINYGLTF_TYPE_VEC2}, {kFloat, kByte, kUnsignedByte, kShort, kUnsignedShort},
-                              Normalization::Either};
+const AccessorRule kTexcoords{
+    {TINYGLTF_TYPE_VEC2}, {kFloat, kByte, kUnsignedByte, kShort, kUnsignedShort}, Normalization::Either};
 const AccessorRule kJoints{{TINYGLTF_TYPE_VEC4}, {kUnsignedByte, kUnsignedShort}, Normalization::Never};
 const AccessorRule kWeights{{TINYGLTF_TYPE_VEC4}, {kFloat, kUnsignedByte, kUnsignedShort}, Normalization::Required};
-const AccessorRule kIndices{{TINYGLTF_TYPE_SCALAR}, {kUnsignedByte, kUnsignedShort, kUnsignedInt},
-                            Normalization::Never};
+const AccessorRule kIndices{
+    {TINYGLTF_TYPE_SCALAR}, {kUnsignedByte, kUnsignedShort, kUnsignedInt}, Normalization::Never};
 const AccessorRule kInverseBinds{{TINYGLTF_TYPE_MAT4}, {kFloat}, Normalization::Never};
 const AccessorRule kTimes{{TINYGLTF_TYPE_SCALAR}, {kFloat}, Normalization::Never};
-const AccessorRule kVectors{{TINYGLTF_TYPE_VEC3}, {kFloat, kByte, kUnsignedByte, kShort, kUnsignedShort},
-                            Normalization::Either};
-const AccessorRule kRotations{{TINYGLTF_TYPE_VEC4}, {kFloat, kByte, kUnsignedByte, kShort, kUnsignedShort},
-                              Normalization::Required};
+const AccessorRule kVectors{
+    {TINYGLTF_TYPE_VEC3}, {kFloat, kByte, kUnsignedByte, kShort, kUnsignedShort}, Normalization::Either};
+const AccessorRule kRotations{
+    {TINYGLTF_TYPE_VEC4}, {kFloat, kByte, kUnsignedByte, kShort, kUnsignedShort}, Normalization::Required};
 
 constexpr std::string_view kDraco = "KHR_draco_mesh_compression";
 constexpr std::uint32_t kJsonChunk = 0x4E4F534A;  // "JSON"
@@ -184,8 +184,9 @@ tinygltf::Model load_model(std::string_view bytes, const std::string& file, cons
                                         length, base_dir.string())
           : loader.LoadASCIIFromString(&model, &err, &warn, input.data(), length, base_dir.string());
   for (const std::string& w : lines(warn)) warnings.push_back(fmt::format("{}: warning: {}", file, w));
-  if (!ok) throw InputError(fmt::format("{}: expected a glTF 2.0 {} file, found one tinygltf rejects: {}", file,
-                                        is_glb(input) ? "GLB" : "JSON", first_problem(err)));
+  if (!ok)
+    throw InputError(fmt::format("{}: expected a glTF 2.0 {} file, found one tinygltf rejects: {}", file,
+                                 is_glb(input) ? "GLB" : "JSON", first_problem(err)));
   return model;
 }
 
@@ -247,8 +248,8 @@ std::vector<int> node_parents(const Source& source) {
       check_index(source, child, nodes.size(), "node", path);
       if (child == static_cast<int>(n)) source.fail(path, "another node", "the node itself");
       if (parent[child] != -1)
-        source.fail(path, "a node with one parent", fmt::format("node {}, already a child of node {}", child,
-                                                               parent[child]));
+        source.fail(path, "a node with one parent",
+                    fmt::format("node {}, already a child of node {}", child, parent[child]));
       parent[child] = static_cast<int>(n);
     }
   return parent;
@@ -428,8 +429,7 @@ SkinBinding read_skin(const Source& source, int index, const std::vector<int>& j
   if (skin.inverseBindMatrices == -1) return binding;
   const Elements matrices = gltf::read_accessor(source, skin.inverseBindMatrices, kInverseBinds, path);
   if (matrices.count() < skin.joints.size())
-    source.fail(path, fmt::format("{} matrices, one per joint", skin.joints.size()),
-                std::to_string(matrices.count()));
+    source.fail(path, fmt::format("{} matrices, one per joint", skin.joints.size()), std::to_string(matrices.count()));
   for (std::size_t k = 0; k < skin.joints.size(); ++k)
     binding.inverse_bind[binding.joints[k]] =
         affine_from_column_major(source, matrices[k], fmt::format("{} element {}", path, k));
@@ -504,8 +504,7 @@ std::vector<Triangle> triangles_from(const Source& source, int mode, const std::
                                      const std::string& path) {
   std::vector<Triangle> out;
   if (mode == TINYGLTF_MODE_TRIANGLES) {
-    if (v.size() % 3 != 0)
-      source.fail(path, "a multiple of 3 indices for TRIANGLES", std::to_string(v.size()));
+    if (v.size() % 3 != 0) source.fail(path, "a multiple of 3 indices for TRIANGLES", std::to_string(v.size()));
     for (std::size_t i = 0; i + 2 < v.size(); i += 3) out.push_back({v[i], v[i + 1], v[i + 2]});
     return out;
   }
@@ -660,8 +659,8 @@ SamplerKeys read_sampler_keys(const Source& source, const tinygltf::AnimationSam
   return keys;
 }
 
-Elements read_sampler_values(const Source& source, const tinygltf::AnimationSampler& sampler,
-                             const AccessorRule& rule, const SamplerKeys& keys, const std::string& path) {
+Elements read_sampler_values(const Source& source, const tinygltf::AnimationSampler& sampler, const AccessorRule& rule,
+                             const SamplerKeys& keys, const std::string& path) {
   Elements values = gltf::read_accessor(source, sampler.output, rule, path + ".output");
   if (values.count() != keys.value_count)
     source.fail(path + ".output",
@@ -684,9 +683,9 @@ Track<Eigen::Quaterniond> rotation_track(const Source& source, const SamplerKeys
     const auto q = values[i];
     // Cubic tangents are not rotations; only key values are unit quaternions.
     const bool tangent = keys.interpolation == Interpolation::CubicSpline && i % 3 != 1;
-    track.values.push_back(tangent ? Eigen::Quaterniond(q[3], q[0], q[1], q[2])
-                                   : unit_quaternion(source, q[0], q[1], q[2], q[3],
-                                                     fmt::format("{}.output element {}", path, i)));
+    track.values.push_back(
+        tangent ? Eigen::Quaterniond(q[3], q[0], q[1], q[2])
+                : unit_quaternion(source, q[0], q[1], q[2], q[3], fmt::format("{}.output element {}", path, i)));
   }
   return track;
 }
@@ -699,8 +698,8 @@ double last_key(const JointTracks& t) {
   return last;
 }
 
-KeyframeClip read_animation(const Source& source, int index, const std::vector<int>& joint_of_node,
-                            int joint_count, std::vector<std::string>& warnings) {
+KeyframeClip read_animation(const Source& source, int index, const std::vector<int>& joint_of_node, int joint_count,
+                            std::vector<std::string>& warnings) {
   const tinygltf::Animation& animation = source.model.animations[index];
   const std::string path = fmt::format("animations[{}]", index);
   KeyframeClip clip;
@@ -735,12 +734,12 @@ KeyframeClip read_animation(const Source& source, int index, const std::vector<i
                           : property == "rotation"  ? !tracks.rotation.empty()
                                                     : !tracks.scale.empty();
     if (repeated)
-      warnings.push_back(warning(source, channel_path,
-                                 fmt::format("a second {} channel for node {}; this one is used", property,
-                                             channel.target_node)));
+      warnings.push_back(
+          warning(source, channel_path,
+                  fmt::format("a second {} channel for node {}; this one is used", property, channel.target_node)));
     if (property == "rotation")
-      tracks.rotation = rotation_track(source, keys, read_sampler_values(source, sampler, kRotations, keys,
-                                                                         sampler_path), sampler_path);
+      tracks.rotation = rotation_track(
+          source, keys, read_sampler_values(source, sampler, kRotations, keys, sampler_path), sampler_path);
     else if (property == "translation")
       tracks.translation = vector_track(keys, read_sampler_values(source, sampler, kVectors, keys, sampler_path));
     else

@@ -94,7 +94,8 @@ void add_joint_nodes(Document& d, const Skeleton& skeleton) {
   std::vector<std::vector<int>> children(skeleton.joint_count());
   for (int j = 0; j < skeleton.joint_count(); ++j)
     if (skeleton.joint(j).parent >= 0) children[skeleton.joint(j).parent].push_back(j);
-  for (int j = 0; j < skeleton.joint_count(); ++j) d.array("nodes").push_back(joint_node(skeleton.joint(j), children[j]));
+  for (int j = 0; j < skeleton.joint_count(); ++j)
+    d.array("nodes").push_back(joint_node(skeleton.joint(j), children[j]));
 }
 
 // ---- Skins ----
@@ -102,13 +103,12 @@ void add_joint_nodes(Document& d, const Skeleton& skeleton) {
 // Meshes that share inverse bind matrices, and the joints their skin lists.
 struct SkinGroup {
   const std::vector<Transform>* inverse_bind;
-  std::vector<int> joints;                   // skeleton joints, increasing
+  std::vector<int> joints;                    // skeleton joints, increasing
   std::vector<std::uint16_t> index_of_joint;  // skeleton joint -> position in `joints`
 };
 
 bool same_binds(const std::vector<Transform>& a, const std::vector<Transform>& b) {
-  return a.size() == b.size() &&
-         std::equal(a.begin(), a.end(), b.begin(), [](const Transform& x, const Transform& y) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](const Transform& x, const Transform& y) {
            return x.matrix() == y.matrix();
          });
 }
@@ -215,18 +215,18 @@ class AnimationBuilder {
   void add(int node, const char* path, Interpolation interpolation, const std::vector<double>& times,
            const std::vector<float>& values, int components) {
     const int input = input_for(times);
-    samplers_.push_back({{"input", input},
-                         {"interpolation", interpolation_name(interpolation)},
-                         {"output", d_.add_accessor(values, components, components == 4 ? "VEC4" : "VEC3",
-                                                    std::nullopt)}});
+    samplers_.push_back(
+        {{"input", input},
+         {"interpolation", interpolation_name(interpolation)},
+         {"output", d_.add_accessor(values, components, components == 4 ? "VEC4" : "VEC3", std::nullopt)}});
     channels_.push_back({{"sampler", Document::last(samplers_)}, {"target", {{"node", node}, {"path", path}}}});
   }
 
   // Appends the animation, unless it has no channel.
   void finish(const std::string& name) {
     if (channels_.empty()) return;
-    d_.array("animations").push_back(
-        {{"name", name}, {"samplers", std::move(samplers_)}, {"channels", std::move(channels_)}});
+    d_.array("animations")
+        .push_back({{"name", name}, {"samplers", std::move(samplers_)}, {"channels", std::move(channels_)}});
   }
 
  private:
@@ -245,31 +245,34 @@ class AnimationBuilder {
   std::vector<std::pair<std::vector<double>, int>> inputs_;
 };
 
-std::vector<float> vector_values(const std::vector<Eigen::Vector3d>& values) {
+std::vector<float> flat(const std::vector<Eigen::Vector3d>& values) {
   std::vector<float> out;
   for (const Eigen::Vector3d& v : values)
     for (int c = 0; c < 3; ++c) out.push_back(static_cast<float>(v[c]));
   return out;
 }
 
-std::vector<float> quaternion_values(const std::vector<Eigen::Quaterniond>& values) {
+// x y z w: glTF's order.
+std::vector<float> flat(const std::vector<Eigen::Quaterniond>& values) {
   std::vector<float> out;
   for (const Eigen::Quaterniond& q : values)
     for (double c : {q.x(), q.y(), q.z(), q.w()}) out.push_back(static_cast<float>(c));
   return out;
 }
 
+template <class Value>
+void add_track(AnimationBuilder& a, int node, const char* path, const Track<Value>& track) {
+  constexpr int components = std::is_same_v<Value, Eigen::Quaterniond> ? 4 : 3;
+  if (!track.empty()) a.add(node, path, track.interpolation, track.times, flat(track.values), components);
+}
+
 void add_keyframe_clip(Document& d, const KeyframeClip& clip) {
   AnimationBuilder a(d);
   for (std::size_t j = 0; j < clip.joints.size(); ++j) {
-    const JointTracks& t = clip.joints[j];
     const int node = static_cast<int>(j);
-    if (!t.translation.empty())
-      a.add(node, "translation", t.translation.interpolation, t.translation.times, vector_values(t.translation.values), 3);
-    if (!t.rotation.empty())
-      a.add(node, "rotation", t.rotation.interpolation, t.rotation.times, quaternion_values(t.rotation.values), 4);
-    if (!t.scale.empty())
-      a.add(node, "scale", t.scale.interpolation, t.scale.times, vector_values(t.scale.values), 3);
+    add_track(a, node, "translation", clip.joints[j].translation);
+    add_track(a, node, "rotation", clip.joints[j].rotation);
+    add_track(a, node, "scale", clip.joints[j].scale);
   }
   a.finish(clip.name);
 }
@@ -284,26 +287,25 @@ bool has_channel(const Joint& joint, bool rotation) {
 void add_channel_clip(Document& d, const Skeleton& skeleton, const ChannelClip& clip) {
   const int n = skeleton.joint_count();
   std::vector<double> times(clip.frame_count);
-  std::vector<std::vector<Eigen::Quaterniond>> rotations(n);
-  std::vector<std::vector<Eigen::Vector3d>> translations(n);
+  for (int f = 0; f < clip.frame_count; ++f) times[f] = f * clip.frame_time;
+  std::vector<Track<Eigen::Quaterniond>> rotations(n, {Interpolation::Linear, times, {}});
+  std::vector<Track<Eigen::Vector3d>> translations(n, {Interpolation::Linear, times, {}});
   Pose pose(n);
   for (int f = 0; f < clip.frame_count; ++f) {
-    times[f] = f * clip.frame_time;
     pose_from_channels(skeleton, clip.frame(f), pose);
     for (int j = 0; j < n; ++j) {
+      std::vector<Eigen::Quaterniond>& keys = rotations[j].values;
       Eigen::Quaterniond q = pose.rotations[j];
       // Neighbouring keys in one hemisphere, so that any player's slerp takes the short way.
-      if (!rotations[j].empty() && rotations[j].back().dot(q) < 0.0) q.coeffs() = -q.coeffs();
-      rotations[j].push_back(q);
-      translations[j].push_back(pose.translations[j]);
+      if (!keys.empty() && keys.back().dot(q) < 0.0) q.coeffs() = -q.coeffs();
+      keys.push_back(q);
+      translations[j].values.push_back(pose.translations[j]);
     }
   }
   AnimationBuilder a(d);
-  for (int j = 0; j < n && clip.frame_count > 0; ++j) {
-    if (has_channel(skeleton.joint(j), false))
-      a.add(j, "translation", Interpolation::Linear, times, vector_values(translations[j]), 3);
-    if (has_channel(skeleton.joint(j), true))
-      a.add(j, "rotation", Interpolation::Linear, times, quaternion_values(rotations[j]), 4);
+  for (int j = 0; j < n; ++j) {
+    if (has_channel(skeleton.joint(j), false)) add_track(a, j, "translation", translations[j]);
+    if (has_channel(skeleton.joint(j), true)) add_track(a, j, "rotation", rotations[j]);
   }
   a.finish(clip.name);
 }
@@ -321,7 +323,7 @@ void append_chunk(std::string& out, std::string data, char pad, std::uint32_t ty
 
 std::string glb(const std::string& json, const std::string& bin) {
   std::string chunks;
-  append_chunk(chunks, json, ' ', 0x4E4F534A);                   // "JSON"
+  append_chunk(chunks, json, ' ', 0x4E4F534A);                    // "JSON"
   if (!bin.empty()) append_chunk(chunks, bin, '\0', 0x004E4942);  // "BIN\0"
   std::string out = "glTF";
   append_u32(out, 2);
@@ -350,8 +352,10 @@ std::string format_glb(const Skeleton& skeleton, std::span<const SkinnedMesh> me
   d.json["scenes"] = Json::array({{{"nodes", roots}}});
 
   for (const Clip& clip : clips) {
-    if (const ChannelClip* channels = clip.channels()) add_channel_clip(d, skeleton, *channels);
-    else add_keyframe_clip(d, *clip.keyframes());
+    if (const ChannelClip* channels = clip.channels())
+      add_channel_clip(d, skeleton, *channels);
+    else
+      add_keyframe_clip(d, *clip.keyframes());
   }
   if (!d.bin.empty()) {
     d.bin.append((4 - d.bin.size() % 4) % 4, '\0');

@@ -142,7 +142,7 @@ TEST(BuiltinSkin, WalkDeformsWellWithLbsAndDqs) {
       worst_volume = std::max(worst_volume, std::abs(volume(mesh, p) / rest_volume - 1.0));
     }
     std::sort(ratios.begin(), ratios.end());
-    const auto at = [&](double q) { return ratios[static_cast<std::size_t>(q * (ratios.size() - 1))]; };
+    const auto at = [&](double q) { return ratios[static_cast<std::size_t>(q * static_cast<double>(ratios.size() - 1))]; };
     std::printf("method %d: edge length ratios min %.3f, 1%% %.3f, 50%% %.3f, 99%% %.3f, max %.3f; volume %.2f%%\n",
                 static_cast<int>(method), at(0), at(0.01), at(0.5), at(0.99), at(1), 100 * worst_volume);
     // The arms hang 72 degrees below the T-pose they were bound in, so the armpits fold: a few edges there

@@ -120,14 +120,13 @@ TEST_P(JointsAgainstAssimp, WorldMatricesAtTimeZero) {
   EXPECT_GT(compared, f.skeleton.joint_count() / 2);
 }
 
-// Not BrainStem.glb: assimp leaves out its joints, which are outside the scene. Not yet cesium_man,
-// RiggedFigure and simple_skin: at t = 0 our joints and assimp's first keys disagree there, and who is right
-// is still to be found (an open item in the closing note).
+// Not BrainStem.glb: assimp leaves out its joints, which are outside the scene.
 INSTANTIATE_TEST_SUITE_P(SharedData, JointsAgainstAssimp,
-                         ::testing::Values("skinned/gltf/Fox/Fox.glb", "skinned/gltf/Greenman/greenman.glb",
-                                           "skinned/gltf/QuadSkin/quad_skin.glb",
+                         ::testing::Values("skinned/gltf/CesiumMan/cesium_man.gltf", "skinned/gltf/Fox/Fox.glb",
+                                           "skinned/gltf/Greenman/greenman.glb", "skinned/gltf/QuadSkin/quad_skin.glb",
+                                           "skinned/gltf/RiggedFigure/RiggedFigure.glb",
                                            "skinned/gltf/RiggedSimple/rigged_simple.gltf",
-                                           "skinned/gltf/Robot/robot.glb"),
+                                           "skinned/gltf/Robot/robot.glb", "skinned/gltf/SimpleSkin/simple_skin.gltf"),
                          test_name);
 
 class BindPoseAgainstAssimp : public GltfAgainstAssimp {};

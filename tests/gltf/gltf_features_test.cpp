@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include "marionette/animation/clip.hpp"
@@ -73,7 +74,10 @@ class GltfBuilder {
 
   // Writes f.gltf and f.bin into a fresh folder and reads them back.
   GltfFile read() {
-    const fs::path dir = fs::temp_directory_path() / "marionette-gltf-features-test";
+    // One folder per process and test: ctest runs the tests of this binary in parallel processes.
+    const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
+    const fs::path dir = fs::temp_directory_path() / ("marionette-gltf-features-" + std::to_string(::getpid()) +
+                                                      "-" + test->test_suite_name() + "." + test->name());
     fs::remove_all(dir);
     fs::create_directories(dir);
     doc_["buffers"] = {{{"uri", "f.bin"}, {"byteLength", bin_.size()}}};

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include "marionette/character/character.hpp"
@@ -191,7 +192,7 @@ TEST(GltfWriter, MoreThanFourInfluencesTakeASecondSet) {
 }
 
 TEST(GltfWriter, WritesAtomically) {
-  const fs::path dir = fs::temp_directory_path() / "marionette-gltf-writer-test";
+  const fs::path dir = fs::temp_directory_path() / ("marionette-gltf-writer-test-" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path path = dir / "out.glb";
   write_file_atomically(path, "old");

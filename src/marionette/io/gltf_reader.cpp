@@ -10,6 +10,7 @@
 #include <span>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include "marionette/io/file.hpp"
@@ -223,14 +224,13 @@ void check_references(const Source& source) {
     if (node.skin != -1) check_index(source, node.skin, m.skins.size(), "skin", fmt::format("nodes[{}].skin", n));
   }
   for (std::size_t s = 0; s < m.skins.size(); ++s) {
-    std::vector<int> seen;
+    std::vector<bool> seen(m.nodes.size(), false);
     const std::vector<int>& joints = m.skins[s].joints;
     for (std::size_t k = 0; k < joints.size(); ++k) {
       const std::string path = fmt::format("skins[{}].joints[{}]", s, k);
       check_index(source, joints[k], m.nodes.size(), "node", path);
-      if (std::find(seen.begin(), seen.end(), joints[k]) != seen.end())
-        source.fail(path, "each joint once", fmt::format("node {} again", joints[k]));
-      seen.push_back(joints[k]);
+      if (seen[joints[k]]) source.fail(path, "each joint once", fmt::format("node {} again", joints[k]));
+      seen[joints[k]] = true;
     }
     if (joints.empty()) source.fail(fmt::format("skins[{}].joints", s), "at least one joint", "none");
   }
@@ -255,8 +255,14 @@ std::vector<int> node_parents(const Source& source) {
   return parent;
 }
 
-int root_of(const std::vector<int>& parents, int node) {
-  while (parents[node] != -1) node = parents[node];
+// The root above `node`; fails where climbing meets a cycle instead (nodes outside every scene can form one).
+int root_of(const Source& source, const std::vector<int>& parents, int node) {
+  const int start = node;
+  for (std::size_t steps = 0; parents[node] != -1; ++steps) {
+    if (steps == parents.size())
+      source.fail(fmt::format("nodes[{}]", start), "a node whose ancestors end at a root", "a cycle above it");
+    node = parents[node];
+  }
   return node;
 }
 
@@ -306,7 +312,7 @@ std::vector<int> skeleton_nodes(const Source& source, const std::vector<int>& pa
     const tinygltf::Node& node = m.nodes[order[i]];
     if (node.mesh == -1 || node.skin == -1) continue;
     for (int joint : m.skins[node.skin].joints)
-      if (!included[joint]) append_tree(m, root_of(parents, joint), order, included);
+      if (!included[joint]) append_tree(m, root_of(source, parents, joint), order, included);
   }
   return order;
 }
@@ -329,10 +335,11 @@ TrsDecomposition decompose(const Source& source, const std::vector<double>& m, c
   return trs;
 }
 
-Eigen::Quaterniond unit_quaternion(const Source& source, double x, double y, double z, double w,
-                                   const std::string& path) {
-  const Eigen::Quaterniond q(w, x, y, z);
-  if (!(q.norm() > 1e-6)) source.fail(path, "a unit quaternion", fmt::format("[{}, {}, {}, {}]", x, y, z, w));
+// glTF's [x, y, z, w], normalised; fails for a zero one. `path` gives the JSON path, built only for a message.
+template <class Path>
+Eigen::Quaterniond unit_quaternion(const Source& source, std::span<const double> xyzw, const Path& path) {
+  const Eigen::Quaterniond q(xyzw[3], xyzw[0], xyzw[1], xyzw[2]);
+  if (!(q.norm() > 1e-6)) source.fail(path(), "a unit quaternion", fmt::format("[{}]", fmt::join(xyzw, ", ")));
   return q.normalized();
 }
 
@@ -355,8 +362,7 @@ TrsDecomposition node_rest_transform(const Source& source, int index) {
   TrsDecomposition t;
   if (!node.translation.empty()) t.translation = Eigen::Vector3d(node.translation.data());
   if (!node.rotation.empty())
-    t.rotation = unit_quaternion(source, node.rotation[0], node.rotation[1], node.rotation[2], node.rotation[3],
-                                 path + ".rotation");
+    t.rotation = unit_quaternion(source, node.rotation, [&] { return path + ".rotation"; });
   if (!node.scale.empty()) t.scale = Eigen::Vector3d(node.scale.data());
   return t;
 }
@@ -685,7 +691,7 @@ Track<Eigen::Quaterniond> rotation_track(const Source& source, const SamplerKeys
     const bool tangent = keys.interpolation == Interpolation::CubicSpline && i % 3 != 1;
     track.values.push_back(
         tangent ? Eigen::Quaterniond(q[3], q[0], q[1], q[2])
-                : unit_quaternion(source, q[0], q[1], q[2], q[3], fmt::format("{}.output element {}", path, i)));
+                : unit_quaternion(source, q, [&] { return fmt::format("{}.output element {}", path, i); }));
   }
   return track;
 }

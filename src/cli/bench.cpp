@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "marionette/animation/animation.hpp"
+#include "marionette/animation/clip.hpp"
 #include "marionette/animation/sampling.hpp"
 #include "marionette/io/bvh.hpp"
 #include "marionette/io/file.hpp"
@@ -119,17 +120,42 @@ double skin_seconds(std::span<const SkinnedMesh> meshes, std::span<const std::ve
   return median_seconds([&] { for (const SkinningJob& job : jobs) job.run(); }, seconds);
 }
 
+// The character's meshes posed half way through its first clip (the rest pose without clips).
+void posed_meshes(const std::string& spec, std::vector<SkinnedMesh>& meshes,
+                  std::vector<std::vector<Transform>>& matrices, int& joints, int& influences) {
+  const Character c = load_for_command(spec);
+  if (c.meshes.empty()) throw UsageError(fmt::format("bench skin: {} has no skinned meshes", spec));
+  Pose pose = rest_pose(c.skeleton);
+  if (!c.clips.empty()) ClipPlayer(c.skeleton, c.clips[0]).sample(c.clips[0].duration() / 2, WrapMode::Clamp, pose);
+  std::vector<Transform> model(c.skeleton.joint_count());
+  LocalToModelJob{&c.skeleton, &pose, Transform::Identity(), model}.run();
+  joints = c.skeleton.joint_count();
+  influences = 0;
+  for (const SkinnedMesh& mesh : c.meshes) {
+    std::vector<Transform> m(mesh.joint_count());
+    SkinningMatricesJob{model, mesh.inverse_bind, m}.run();
+    matrices.push_back(std::move(m));
+    influences = std::max(influences, mesh.influences_per_vertex);
+  }
+  meshes = c.meshes;
+}
+
 void bench_skin(const SkinBenchOptions& o) {
-  // Skinned files will time the meshes of load_character(FILE) here.
-  if (!o.file.empty())
-    throw UsageError("bench skin FILE: skinned files are not supported yet; use --synthetic VERTICES");
-  if (o.vertices == 0) throw UsageError("bench skin: give FILE or --synthetic VERTICES");
-  if (o.influences > o.joints)
-    throw UsageError(
-        fmt::format("bench skin: {} influences need at least as many joints, not {}", o.influences, o.joints));
-  // Random rigid joints and random weights: every vertex blends joints far apart in the palette.
-  const std::vector<SkinnedMesh> meshes = {synthetic_skinned_mesh(o.vertices, o.joints, o.influences, 1)};
-  const std::vector<std::vector<Transform>> matrices = {random_rigid_transforms(o.joints, 2)};
+  std::vector<SkinnedMesh> meshes;
+  std::vector<std::vector<Transform>> matrices;
+  int joints = o.joints, influences = o.influences;
+  if (!o.file.empty()) {
+    if (o.vertices != 0) throw UsageError("bench skin: give FILE or --synthetic VERTICES, not both");
+    posed_meshes(o.file, meshes, matrices, joints, influences);
+  } else {
+    if (o.vertices == 0) throw UsageError("bench skin: give FILE or --synthetic VERTICES");
+    if (o.influences > o.joints)
+      throw UsageError(
+          fmt::format("bench skin: {} influences need at least as many joints, not {}", o.influences, o.joints));
+    // Random rigid joints and random weights: every vertex blends joints far apart in the palette.
+    meshes = {synthetic_skinned_mesh(o.vertices, o.joints, o.influences, 1)};
+    matrices = {random_rigid_transforms(o.joints, 2)};
+  }
   const SkinningMethod method = o.method == "dqs" ? SkinningMethod::DualQuaternion : SkinningMethod::Linear;
   std::size_t vertices = 0;
   for (const SkinnedMesh& mesh : meshes) vertices += mesh.vertex_count();
@@ -138,8 +164,8 @@ void bench_skin(const SkinBenchOptions& o) {
                                 {"vertices", vertices},
                                 {"threads", o.threads},
                                 {"method", o.method},
-                                {"influences", o.influences},
-                                {"joints", o.joints}};
+                                {"influences", influences},
+                                {"joints", joints}};
   fmt::print("{}\n", out.dump());
 }
 
@@ -160,7 +186,7 @@ void add_bench_command(CLI::App& app) {
   fk->callback([file, seconds] { bench_fk(*file, *seconds); });
   auto skin = std::make_shared<SkinBenchOptions>();
   auto* sk = bench->add_subcommand("skin", "Skinning positions and normals on the CPU: {ns_per_vertex, ...}");
-  sk->add_option("FILE", skin->file, "a skinned character (not supported yet)");
+  sk->add_option("FILE", skin->file, "a skinned character (its meshes, posed half way through its first clip)");
   sk->add_option("--synthetic", skin->vertices, "skin a random mesh of this many vertices")
       ->check(CLI::PositiveNumber);
   sk->add_option("--joints", skin->joints, "joints of the synthetic mesh (default 64)")

@@ -434,6 +434,18 @@ TEST(BvhReader, DeepChainLoadsWithoutRecursion) {
   ASSERT_EQ(f.skeleton.end_sites().size(), 1u);
   EXPECT_EQ(f.skeleton.end_sites()[0].parent, kDepth - 1);
   EXPECT_EQ(f.motion.values, std::vector<double>{45});
+  // Written back, it stays small: indentation is capped, not quadratic in the depth.
+  const std::string written = format_bvh(f.skeleton, f.motion);
+  EXPECT_LT(written.size(), 250u * kDepth);  // about 160 bytes a joint
+  EXPECT_EQ(parse_bvh(written, "deep_again.bvh").skeleton.joint_count(), kDepth);
+}
+
+TEST(BvhReader, Utf8ByteOrderMarkIsSkipped) {
+  const BvhFile f = parse_bvh("\xEF\xBB\xBFHIERARCHY\nROOT a\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n}\nMOTION\n"
+                              "Frames: 1\nFrame Time: 0.5\n7\n",
+                              "bom.bvh");
+  EXPECT_EQ(f.skeleton.joint(0).name, "a");
+  EXPECT_EQ(f.motion.values, std::vector<double>{7});
 }
 
 TEST(BvhReader, FrameCountBeyondIntFailsCleanly) {

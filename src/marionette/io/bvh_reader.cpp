@@ -300,7 +300,11 @@ class BvhParser {
 
 }  // namespace
 
-BvhFile parse_bvh(std::string_view text, std::string_view file) { return BvhParser(text, file).parse(); }
+BvhFile parse_bvh(std::string_view text, std::string_view file) {
+  // Windows editors write a UTF-8 byte-order mark; it carries nothing here.
+  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
+  return BvhParser(text, file).parse();
+}
 
 BvhFile read_bvh(const std::filesystem::path& path) {
   const std::string text = read_file(path);

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -10,8 +11,12 @@
 namespace marionette {
 namespace {
 
+// Tabs for a nesting depth, capped: indentation is for people, and a very deep chain (the reader takes any
+// depth) must not write tabs quadratic in its length.
+int tabs(int depth) { return std::min(depth, 24); }
+
 void append_offset(std::string& out, int depth, const Eigen::Vector3d& v) {
-  fmt::format_to(std::back_inserter(out), "{:\t>{}}OFFSET {} {} {}\n", "", depth, v.x(), v.y(), v.z());
+  fmt::format_to(std::back_inserter(out), "{:\t>{}}OFFSET {} {} {}\n", "", tabs(depth), v.x(), v.y(), v.z());
 }
 
 }  // namespace
@@ -34,12 +39,12 @@ std::string format_bvh(const Skeleton& skeleton, const ChannelClip& motion) {
       const int j = open.back();
       const int depth = static_cast<int>(open.size());
       for (int s : sites_of[j]) {
-        fmt::format_to(std::back_inserter(out), "{:\t>{}}End Site\n{:\t>{}}{{\n", "", depth, "", depth);
+        fmt::format_to(std::back_inserter(out), "{:\t>{}}End Site\n{:\t>{}}{{\n", "", tabs(depth), "", tabs(depth));
         append_offset(out, depth + 1, skeleton.end_sites()[s].offset);
-        fmt::format_to(std::back_inserter(out), "{:\t>{}}}}\n", "", depth);
+        fmt::format_to(std::back_inserter(out), "{:\t>{}}}}\n", "", tabs(depth));
       }
       open.pop_back();
-      fmt::format_to(std::back_inserter(out), "{:\t>{}}}}\n", "", depth - 1);
+      fmt::format_to(std::back_inserter(out), "{:\t>{}}}}\n", "", tabs(depth - 1));
     }
   };
   for (int j = 0; j < n; ++j) {
@@ -49,11 +54,12 @@ std::string format_bvh(const Skeleton& skeleton, const ChannelClip& motion) {
     // The reader takes a name's trailing "{" for the brace, so such a name gets its brace on the same line.
     const std::string_view keyword = joint.parent < 0 ? "ROOT" : "JOINT";
     if (!joint.name.empty() && joint.name.back() == '{')
-      fmt::format_to(std::back_inserter(out), "{:\t>{}}{} {} {{\n", "", depth, keyword, joint.name);
+      fmt::format_to(std::back_inserter(out), "{:\t>{}}{} {} {{\n", "", tabs(depth), keyword, joint.name);
     else
-      fmt::format_to(std::back_inserter(out), "{:\t>{}}{} {}\n{:\t>{}}{{\n", "", depth, keyword, joint.name, "", depth);
+      fmt::format_to(std::back_inserter(out), "{:\t>{}}{} {}\n{:\t>{}}{{\n", "", tabs(depth), keyword, joint.name, "",
+                     tabs(depth));
     append_offset(out, depth + 1, joint.offset);
-    fmt::format_to(std::back_inserter(out), "{:\t>{}}CHANNELS {}", "", depth + 1, joint.channels.size());
+    fmt::format_to(std::back_inserter(out), "{:\t>{}}CHANNELS {}", "", tabs(depth + 1), joint.channels.size());
     for (Channel c : joint.channels) fmt::format_to(std::back_inserter(out), " {}", channel_name(c));
     out += '\n';
     open.push_back(j);

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <filesystem>
 #include <optional>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -60,13 +59,25 @@ struct Shot {
   std::string path;
 };
 
-// The one %d (or %0Nd) in OUT, replaced by `index`.
+// Where OUT numbers a sequence: the first "%d" or "%0Nd" in it.
+struct NumberField {
+  std::size_t begin = std::string::npos, end = 0;
+  int width = 0;
+};
+
+NumberField number_field(const std::string& pattern) {
+  for (std::size_t p = pattern.find('%'); p != std::string::npos; p = pattern.find('%', p + 1)) {
+    std::size_t q = p + 1;
+    while (q < pattern.size() && pattern[q] >= '0' && pattern[q] <= '9') ++q;
+    if (q < pattern.size() && pattern[q] == 'd')
+      return {p, q + 1, q > p + 1 ? parse_int(std::string_view(pattern).substr(p + 1, q - p - 1)).value_or(0) : 0};
+  }
+  return {};
+}
+
 std::string sequence_path(const std::string& pattern, int index) {
-  static const std::regex number("%(0?[0-9]*)d");
-  std::smatch m;
-  std::regex_search(pattern, m, number);
-  return m.prefix().str() + fmt::format("{:0>{}}", index, m[1].length() > 0 ? std::stoi(m[1].str()) : 0) +
-         m.suffix().str();
+  const NumberField f = number_field(pattern);
+  return pattern.substr(0, f.begin) + fmt::format("{:0{}}", index, f.width) + pattern.substr(f.end);
 }
 
 double frame_time(const Character& c, int clip) {
@@ -76,7 +87,7 @@ double frame_time(const Character& c, int clip) {
 
 std::vector<Shot> plan_shots(const RenderOptions& o, const Character& c) {
   const bool sequence = !o.frames.empty() || o.turntable > 0;
-  const bool numbered = std::regex_search(o.out, std::regex("%0?[0-9]*d"));
+  const bool numbered = number_field(o.out).begin != std::string::npos;
   if (sequence && !numbered)
     throw UsageError(fmt::format("render: a sequence needs a %04d in --out for the number, found \"{}\"", o.out));
   if (!sequence && numbered) throw UsageError("render: a %d in --out needs --frames or --turntable");

@@ -50,7 +50,7 @@ marionette_library(gltf SOURCES marionette/io/gltf_reader.cpp marionette/io/gltf
 target_link_libraries(marionette_gltf PRIVATE draco::draco nlohmann_json::nlohmann_json)
 
 # The SSE4.1 number parser; bvh_motion.cpp calls it only where the CPU has SSE4.1.
-set_source_files_properties(marionette/io/bvh_motion_sse41.cpp PROPERTIES COMPILE_OPTIONS "-msse4.1")
+set_source_files_properties(marionette/io/bvh_motion_sse41.cpp PROPERTIES COMPILE_OPTIONS "-msse4.1;-mpopcnt")
 
 # Drawing: OpenGL 3.3 core through libepoxy (GLX or EGL), windowless contexts, PNG; then the GLFW + Dear ImGui
 # app. Imported targets' headers (imgui, stb) are SYSTEM includes.

@@ -31,7 +31,10 @@ void run_default_view();
 // "WxH" as width and height (UsageError otherwise).
 std::pair<int, int> parse_size(const std::string& text);
 
-// load_character, with its warnings on stderr.
-Character load_for_command(std::string_view spec);
+// load_character, with its warnings on stderr. With a clip file, that file's clips replace the character's
+// (matched to its joints by name), so --clip counts them.
+Character load_for_command(std::string_view spec, const std::string& clip_file = {});
+// The --clip-file option of the commands that play clips.
+void add_clip_file_option(CLI::App& command, std::string& clip_file);
 
 }  // namespace marionette::cli

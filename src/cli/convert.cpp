@@ -14,13 +14,14 @@ struct ConvertOptions {
   std::string in;
   std::string out;
   int clip = 0;
+  std::string clip_file;
 };
 
 void run_convert(const ConvertOptions& o) {
   const std::filesystem::path out(o.out);
   if (out.extension() != ".bvh" && out.extension() != ".glb")
     throw UsageError(fmt::format("convert: expected OUT ending in .bvh or .glb, found \"{}\"", o.out));
-  const Character c = load_for_command(o.in);
+  const Character c = load_for_command(o.in, o.clip_file);
   if (out.extension() == ".glb") return write_glb(out, c.skeleton, c.meshes, c.clips);
   ChannelClip empty;
   empty.channel_count = c.skeleton.channel_count();
@@ -44,6 +45,7 @@ void add_convert_command(CLI::App& app) {
                   "skinned meshes and every clip)")
       ->required();
   cmd->add_option("--clip", o->clip, "clip index for .bvh output (default 0)");
+  add_clip_file_option(*cmd, o->clip_file);
   cmd->callback([o] { run_convert(*o); });
 }
 

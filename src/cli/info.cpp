@@ -62,8 +62,8 @@ std::size_t skin_count(const std::vector<SkinnedMesh>& meshes) {
   return skins.size();
 }
 
-void run_info(const std::string& spec, bool json) {
-  const Character c = load_for_command(spec);
+void run_info(const std::string& spec, const std::string& clip_file, bool json) {
+  const Character c = load_for_command(spec, clip_file);
   const Skeleton& s = c.skeleton;
   const Eigen::AlignedBox3d rest = posed_bounds(s, rest_pose(s));
 
@@ -183,9 +183,11 @@ void add_info_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("info", "Describe a character: joints, channels, orders, meshes, clips, bounds");
   auto spec = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
+  auto clip_file = std::make_shared<std::string>();
   cmd->add_option("FILE", *spec, "a character file (.bvh, .gltf, .glb, ...) or builtin:")->required();
+  add_clip_file_option(*cmd, *clip_file);
   cmd->add_flag("--json", *json, "print JSON");
-  cmd->callback([spec, json] { run_info(*spec, *json); });
+  cmd->callback([spec, clip_file, json] { run_info(*spec, *clip_file, *json); });
 }
 
 }  // namespace marionette::cli

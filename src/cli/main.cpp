@@ -4,14 +4,24 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "marionette/character/clip_file.hpp"
 #include "marionette/io/input_error.hpp"
 
 namespace marionette::cli {
 
-Character load_for_command(std::string_view spec) {
+Character load_for_command(std::string_view spec, const std::string& clip_file) {
   Character c = load_character(spec);
+  if (!clip_file.empty()) {
+    c.clips.clear();
+    load_clip_onto(c, clip_file);
+  }
   for (const std::string& w : c.warnings) fmt::print(stderr, "{}\n", w);
   return c;
+}
+
+void add_clip_file_option(CLI::App& command, std::string& clip_file) {
+  command.add_option("--clip-file", clip_file,
+                     "play the clips of this file instead, matched to FILE's joints by name (walk.fbx on arnaud.fbx)");
 }
 
 }  // namespace marionette::cli

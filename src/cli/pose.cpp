@@ -8,7 +8,6 @@
 
 #include "commands.hpp"
 #include "marionette/animation/clip.hpp"
-#include "marionette/character/clip_file.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
 #include "marionette/skeleton/normalization.hpp"
 
@@ -44,14 +43,7 @@ std::vector<std::pair<std::string, double>> parse_frames(const std::string& list
 }
 
 void run_pose(const PoseOptions& o) {
-  Character c = load_for_command(o.spec);
-  if (!o.clip_file.empty()) {
-    // That file's clips replace the character's, so --clip counts them.
-    const std::size_t printed = c.warnings.size();
-    c.clips.clear();
-    load_clip_onto(c, o.clip_file);
-    for (std::size_t w = printed; w < c.warnings.size(); ++w) fmt::print(stderr, "{}\n", c.warnings[w]);
-  }
+  const Character c = load_for_command(o.spec, o.clip_file);
   const Skeleton& s = c.skeleton;
   if (o.clip < 0 || o.clip >= static_cast<int>(c.clips.size()))
     throw UsageError(fmt::format("{} has {} clips, no clip {}", o.spec, c.clips.size(), o.clip));
@@ -114,8 +106,7 @@ void add_pose_command(CLI::App& app) {
   cmd->add_option("--frames", o->frames, "comma-separated frame numbers; fractions interpolate (0,10,100.5)")
       ->required();
   cmd->add_option("--clip", o->clip, "clip index (default 0)");
-  cmd->add_option("--clip-file", o->clip_file,
-                  "play the clips of this file instead, matched to FILE's joints by name (walk.fbx on arnaud.fbx)");
+  add_clip_file_option(*cmd, o->clip_file);
   cmd->add_option("--fps", o->fps, "frame rate at which keyframed clips (glTF, FBX) are read (default 30)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--end-sites", o->end_sites, "include End Sites (named <parent>_End)");

@@ -38,6 +38,7 @@ std::optional<int> parse_int(std::string_view text) {
 struct RenderOptions {
   std::string file;
   int clip = 0;
+  std::string clip_file;
   std::optional<double> time;
   std::optional<double> frame;
   std::string frames;  // A:B:STEP
@@ -134,7 +135,7 @@ std::optional<ContextKind> context_kind(const std::string& name) {
 
 void run_render(const RenderOptions& o) {
   const auto [width, height] = parse_size(o.size);
-  AnimatedCharacter character(load_for_command(o.file));
+  AnimatedCharacter character(load_for_command(o.file, o.clip_file));
   const Character& c = character.character();
   if (!c.clips.empty() && (o.clip < 0 || o.clip >= static_cast<int>(c.clips.size())))
     throw UsageError(fmt::format("render: {} has {} clips, no clip {}", o.file, c.clips.size(), o.clip));
@@ -284,6 +285,7 @@ void add_render_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("render", "Render FILE to PNG without a window (EGL, or a hidden GLFW window)");
   cmd->add_option("FILE", o->file, "any supported file, or builtin:")->required();
   cmd->add_option("--clip", o->clip, "clip index (default 0)");
+  add_clip_file_option(*cmd, o->clip_file);
   auto time_value = std::make_shared<double>(0.0), frame_value = std::make_shared<double>(0.0);
   auto* time = cmd->add_option("--time", *time_value, "seconds into the clip (default 0; clamped to its duration)");
   auto* frame = cmd->add_option("--frame", *frame_value,

@@ -29,6 +29,7 @@ constexpr double kKeyframeFps = 30.0;
 struct SkinOptions {
   std::string spec;
   std::string clip;
+  std::string clip_file;
   std::optional<double> time;  // exactly one of these two
   std::optional<double> frame;
   std::string method = "lbs";
@@ -148,7 +149,7 @@ void run_skin(const SkinOptions& o) {
   if (!std::isfinite(when) || when < 0.0)
     throw UsageError(fmt::format("skin: expected a time or frame of at least 0, found {}", when));
 
-  const Character c = load_for_command(o.spec);
+  const Character c = load_for_command(o.spec, o.clip_file);
   if (c.meshes.empty()) throw UsageError(fmt::format("skin: {} has no skinned meshes", o.spec));
   // A character without clips keeps its rest pose.
   if (c.clips.empty() && !o.clip.empty())
@@ -190,6 +191,7 @@ void add_skin_command(CLI::App& app) {
       "skin", "Pose every skinned mesh at one time and write the world-space vertices (OBJ, PLY or float32)");
   cmd->add_option("FILE", o->spec, "a character with skinned meshes (.gltf, .glb, ...)")->required();
   cmd->add_option("--clip", o->clip, "clip index or name (default 0); a character without clips keeps its rest pose");
+  add_clip_file_option(*cmd, o->clip_file);
   auto time = std::make_shared<double>(0.0), frame = std::make_shared<double>(0.0);
   auto* time_option = cmd->add_option("--time", *time, "seconds into the clip (clamped to its duration)");
   auto* frame_option =

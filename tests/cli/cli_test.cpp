@@ -9,10 +9,13 @@
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <set>
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -384,6 +387,37 @@ TEST(Cli, SharedFilePose) {
   const json j = parse_json(r);
   EXPECT_EQ(j.at("frame_count"), 3069);
   EXPECT_EQ(j.at("frames").at("0").at(0), json({-6.101614, 91.753342, 50.165031}));  // the root: its position channels
+}
+
+// --clip-file puts another file's clips on the character for every command that plays clips: info lists them,
+// skin poses with them (walk.fbx is animation only, on arnaud.fbx's skeleton).
+TEST(Cli, ClipFileOnInfoAndSkin) {
+  MARIONETTE_REQUIRE_SHARED_DATA();
+  const std::string arnaud = testing::shared_data("skinned/other/ozz_pab/arnaud.fbx").string();
+  const std::string walk = testing::shared_data("skinned/other/ozz_pab/walk.fbx").string();
+  const Result info = run({"info", arnaud, "--clip-file", walk, "--json"});
+  ASSERT_EQ(info.code, 0) << info.err;
+  const json clips = parse_json(info).at("clips");
+  ASSERT_EQ(clips.size(), 1u);
+  EXPECT_EQ(clips.at(0).at("name"), "walk");
+  EXPECT_GT(clips.at(0).at("duration").get<double>(), 0.5);
+
+  const fs::path dir = fs::temp_directory_path() / fmt::format("marionette-cli-clip-file-{}", ::getpid());
+  fs::create_directories(dir);
+  const auto skinned = [&](const std::vector<std::string>& extra) {
+    std::vector<std::string> args = {"skin", arnaud, "--time", "0.5", "--out", (dir / "out.f32").string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const Result r = run(args);
+    EXPECT_EQ(r.code, 0) << r.err;
+    std::ifstream in(dir / "out.f32", std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string own = skinned({}), walking = skinned({"--clip-file", walk});
+  EXPECT_EQ(own.size(), walking.size());
+  EXPECT_NE(own, walking);
+  EXPECT_EQ(run({"skin", arnaud, "--time", "0", "--clip-file", (dir / "none.fbx").string(), "--out",
+                 (dir / "x.obj").string()}).code, 1);
+  fs::remove_all(dir);
 }
 
 }  // namespace

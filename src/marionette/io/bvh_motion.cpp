@@ -1,6 +1,8 @@
 #include "marionette/io/bvh_motion.hpp"
 
+#include <algorithm>
 #include <bit>
+#include <vector>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -13,7 +15,7 @@ namespace marionette::bvh_motion {
 
 // In bvh_motion_sse41.cpp, compiled with -msse4.1.
 bool parse_rows_sse41(const char* text, std::size_t size, const std::uint32_t* begin, const std::uint32_t* end,
-                      std::size_t rows, std::size_t width, double* values);
+                      std::size_t rows, std::size_t width, double* values, std::uint64_t* starts);
 
 // A number that must be finite (BVH motion has no use for inf or nan). Also the SSE4.1 unit's way to the rare
 // cases (exponents, long mantissas, the end of the buffer), so that it includes no inline library code.
@@ -44,7 +46,7 @@ std::size_t find_line_break(const char* text, std::size_t from, std::size_t size
 
 bool has_sse41() {
 #if defined(__x86_64__) || defined(__i386__)
-  static const bool supported = __builtin_cpu_supports("sse4.1");
+  static const bool supported = __builtin_cpu_supports("sse4.1") && __builtin_cpu_supports("popcnt");
   return supported;
 #else
   return false;
@@ -71,9 +73,13 @@ std::size_t find_rows(std::string_view block, std::size_t max_rows, Rows& out) {
 }
 
 bool parse_rows(std::string_view block, const Rows& rows, std::size_t width, double* values) {
-  if (has_sse41())
+  if (has_sse41()) {
+    std::size_t longest = 0;
+    for (std::size_t r = 0; r < rows.begin.size(); ++r) longest = std::max<std::size_t>(longest, rows.end[r] - rows.begin[r]);
+    std::vector<std::uint64_t> starts(longest / 64 + 1);  // a bit per byte of a row
     return parse_rows_sse41(block.data(), block.size(), rows.begin.data(), rows.end.data(), rows.begin.size(),
-                            width, values);
+                            width, values, starts.data());
+  }
   return parse_rows_with(block.data(), block.size(), rows.begin.data(), rows.end.data(), rows.begin.size(), width,
                          values, parse_number_portable);
 }

@@ -1,8 +1,8 @@
 #pragma once
-// The fast path for BVH motion rows. Rows are the non-blank lines; each holds `width` numbers. Two rows are
-// parsed at a time, interleaved number by number: each number's parse depends on where the previous one in its
-// row ended, and two independent rows let the CPU overlap that latency. Numbers go through an SSE4.1 parser
-// where the CPU has it (chosen at run time), else the portable one in number.hpp.
+// The fast path for BVH motion rows. Rows are the non-blank lines; each holds `width` numbers. Where the CPU
+// has SSE4.1 and POPCNT (chosen at run time), a blank mask marks where every number of a row starts, so the
+// numbers parse independently of each other and the CPU overlaps them; elsewhere four rows are parsed
+// interleaved with the portable parser of number.hpp, each number starting where the previous one ended.
 #include <cstddef>
 #include <cstdint>
 #include <string_view>

@@ -33,10 +33,13 @@ constexpr double kPowersOfTen[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 
 
 // A plain decimal of at most 15 digits that ends inside one 16-byte window: the digits are gathered (the dot
 // shuffled out) into 16 right-aligned lanes and summed by multiply-adds, then m / 10^k is one correctly rounded
-// division, as from_chars would round. Anything else goes to the portable parser.
+// division, as from_chars would round. Anything else goes to the portable parser. Returns the end of the
+// number, or p itself where there is none (a leading '+' included): the caller checks how much was read.
+// kChecked: p may lie within 32 bytes of the end of the text.
+template <bool kChecked>
 [[gnu::always_inline]] inline const char* parse_number_sse41(const char* p, const char* end, double& out) {
   const char* const start = p;
-  if (end - p >= 32) {
+  if (!kChecked || end - p >= 32) {
     const bool negative = *p == '-';
     p += negative;
     const __m128i bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
@@ -65,14 +68,85 @@ constexpr double kPowersOfTen[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 
       return p + length;
     }
   }
-  return parse_number_portable(start, end, out);
+  const char* const q = *start == '+' ? nullptr : parse_number_portable(start, end, out);
+  return q == nullptr ? start : q;
+}
+
+// The blank bytes (space, tab, vertical tab, form feed: a row holds no line breaks) of the 16 at p, as bits.
+inline unsigned blank_bits(const char* p) {
+  const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+  const __m128i space = _mm_cmpeq_epi8(v, _mm_set1_epi8(' '));
+  const __m128i from_tab = _mm_sub_epi8(v, _mm_set1_epi8('\t'));  // '\t' 9 to '\f' 12
+  const __m128i control = _mm_cmpeq_epi8(_mm_min_epu8(from_tab, _mm_set1_epi8(3)), from_tab);
+  return static_cast<unsigned>(_mm_movemask_epi8(_mm_or_si128(space, control)));
+}
+
+struct RowNumbers {
+  std::size_t count = 0;      // numbers: runs of non-blank bytes
+  std::size_t non_blank = 0;  // bytes in them
+};
+
+// Marks where the numbers of row [begin, end) start (a non-blank byte after a blank one), one bit per byte in
+// `starts`, 64 bytes a word.
+inline RowNumbers mark_numbers(const char* text, std::size_t size, std::size_t begin, std::size_t end,
+                               std::uint64_t* starts) {
+  RowNumbers row;
+  std::uint64_t before = 1;  // the byte before the row counts as blank
+  for (std::size_t i = begin; i < end; i += 64) {
+    std::uint64_t blanks = 0;
+    if (i + 64 <= size) {
+      for (int k = 0; k < 4; ++k) blanks |= std::uint64_t{blank_bits(text + i + 16 * k)} << (16 * k);
+    } else {
+      for (std::size_t k = 0; k < 64 && i + k < size; ++k) blanks |= std::uint64_t{is_blank(text[i + k])} << k;
+    }
+    if (end - i < 64) blanks |= ~0ull << (end - i);  // past the row: blank
+    const std::uint64_t first = ~blanks & (blanks << 1 | before);
+    before = blanks >> 63;
+    row.count += static_cast<std::size_t>(__builtin_popcountll(first));
+    row.non_blank += static_cast<std::size_t>(__builtin_popcountll(~blanks));
+    *starts++ = first;
+  }
+  return row;
+}
+
+// Parses the `width` numbers that `starts` marks in the row at `begin`. A number never reads past a blank, so
+// the row is well formed exactly when the numbers read cover every non-blank byte: one sum per row instead of
+// a check per number.
+template <bool kChecked>
+inline bool parse_numbers(const char* text, std::size_t size, std::size_t begin, const std::uint64_t* starts,
+                          const RowNumbers& row, double* values) {
+  const char* const text_end = text + size;
+  const char* base = text + begin;
+  std::uint64_t word = *starts;
+  std::size_t read = 0;
+  for (std::size_t c = 0; c < row.count; ++c) {
+    while (word == 0) {  // the next word: every eighth number or so
+      word = *++starts;
+      base += 64;
+    }
+    const char* const p = base + __builtin_ctzll(word);
+    word &= word - 1;
+    read += static_cast<std::size_t>(parse_number_sse41<kChecked>(p, text_end, values[c]) - p);
+  }
+  return read == row.non_blank;
 }
 
 }  // namespace
 
+// Where each number starts comes from a blank mask, not from where the previous one ended, so the numbers of
+// a row parse independently and the CPU overlaps them. `starts` holds a bit per byte of the longest row.
 bool parse_rows_sse41(const char* text, std::size_t size, const std::uint32_t* begin, const std::uint32_t* end,
-                      std::size_t rows, std::size_t width, double* values) {
-  return parse_rows_with(text, size, begin, end, rows, width, values, parse_number_sse41);
+                      std::size_t rows, std::size_t width, double* values, std::uint64_t* starts) {
+  for (std::size_t r = 0; r < rows; ++r) {
+    const RowNumbers row = mark_numbers(text, size, begin[r], end[r], starts);
+    if (row.count != width) return false;
+    double* const v = values + r * width;
+    // Numbers read 16 bytes beyond their start; only the last rows need the bound checked.
+    const bool ok = end[r] + 32 <= size ? parse_numbers<false>(text, size, begin[r], starts, row, v)
+                                        : parse_numbers<true>(text, size, begin[r], starts, row, v);
+    if (!ok) return false;
+  }
+  return true;
 }
 
 }  // namespace marionette::bvh_motion

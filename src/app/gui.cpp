@@ -149,6 +149,11 @@ void joint_section(AppState& state) {
   ImGui::BeginDisabled(state.overrides.empty());
   if (ImGui::Button("Reset all")) state.overrides.clear();
   ImGui::EndDisabled();
+  if (state.draw.shading == Shading::Weights && is_skin_view(state.draw.view)) {
+    ImGui::SameLine();
+    const Eigen::Vector3f c = joint_colour(selected);
+    ImGui::ColorButton("its weight colour", ImVec4(c.x(), c.y(), c.z(), 1.0f));
+  }
 }
 
 void main_panel(AppState& state, const GuiContext& context) {

@@ -123,6 +123,14 @@ class App : public ::testing::Test {
     xdotool(args);
   }
 
+  // Holds a key down for a while: Dear ImGui 1.86 polls key state once a frame, so a press and release
+  // within one (slow) frame would never reach a text field.
+  void hold(const std::string& key) const {
+    xdotool({"keydown", key});
+    std::this_thread::sleep_for(300ms);
+    xdotool({"keyup", key});
+  }
+
   std::string title() const { return xdotool({"getwindowname", window_}).out; }
 
   void wait_for_title(const std::string& part) const {
@@ -276,9 +284,9 @@ TEST_F(App, ThePathFieldOpensAFile) {
   xdotool({"click", "1"});
   // The field takes the keyboard from the next frame on; then select its text and type over it.
   std::this_thread::sleep_for(500ms);
-  keys({"ctrl+a"});
+  hold("ctrl+a");
   xdotool({"type", "--delay", "20", file.string()});
-  keys({"Return"});
+  hold("Return");
   wait_for_title("names_and_braces.bvh");
   EXPECT_TRUE(app_running());
 }

@@ -24,19 +24,23 @@ ctest --preset asan
 
 echo "== fuzzing, ${fuzz_seconds} s per harness"
 cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz
-for harness in build/fuzz/fuzz/fuzz_*; do
-  [ -x "$harness" ] || continue
-  name=$(basename "$harness")
+harnesses=()
+for source in fuzz/fuzz_*.cpp; do harnesses+=("$(basename "$source" .cpp)"); done
+cmake --build --preset fuzz --target "${harnesses[@]}"  # only what the harnesses link, not the app
+for name in "${harnesses[@]}"; do
+  harness="build/fuzz/fuzz/$name"
   corpus="build/fuzz/corpus/$name"  # new inputs go here, never into the repository
   mkdir -p "$corpus"
   seeds=()
   for dir in fuzz/seeds/"${name#fuzz_}" tests/data/*; do [ -d "$dir" ] && seeds+=("$dir"); done
+  options=()
+  dict="fuzz/${name#fuzz_}.dict"
+  [ -f "$dict" ] && options+=("-dict=$dict")
   log="build/fuzz/$name.log"
   if ! "$harness" -max_total_time="$fuzz_seconds" -max_len=8192 -timeout=10 -rss_limit_mb=2048 \
-      -print_final_stats=1 "$corpus" "${seeds[@]}" >"$log" 2>&1; then
+      -artifact_prefix=build/fuzz/ -print_final_stats=1 "${options[@]}" "$corpus" "${seeds[@]}" >"$log" 2>&1; then
     tail -n 60 "$log"
-    echo "fuzz: $name found a failure (the input is saved as crash-*/timeout-*/oom-* here)"
+    echo "fuzz: $name found a failure (the input is saved as build/fuzz/crash-*, timeout-* or oom-*)"
     exit 1
   fi
   grep -E "stat::number_of_executed_units|DONE" "$log" | sed "s/^/$name: /"

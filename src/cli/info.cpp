@@ -87,6 +87,7 @@ void run_info(const std::string& spec, const std::string& clip_file, bool json) 
   }
   out["euler_orders"] = orders;
   out["height"] = rest.isEmpty() ? 0.0 : rest.sizes().y();
+  if (c.unit_scale_factor) out["unit_scale_factor"] = *c.unit_scale_factor;
   out["rest_bounds"] = box_json(rest);
   std::size_t vertices = 0, triangles = 0;
   nlohmann::ordered_json meshes = nlohmann::ordered_json::array();
@@ -148,6 +149,7 @@ void run_info(const std::string& spec, const std::string& clip_file, bool json) 
   for (const auto& [name, count] : orders) order_counts.push_back(fmt::format("{} x{}", name, count));
   fmt::print("orders:     {}\n", fmt::join(order_counts, ", "));
   fmt::print("height:     {:.6g} (rest pose, file units)\n", out["height"].get<double>());
+  if (c.unit_scale_factor) fmt::print("units:      {:.6g} cm per unit (FBX UnitScaleFactor)\n", *c.unit_scale_factor);
   if (!rest.isEmpty())
     fmt::print("bounds:     ({:.6g}, {:.6g}, {:.6g}) to ({:.6g}, {:.6g}, {:.6g})\n", rest.min().x(),
                rest.min().y(), rest.min().z(), rest.max().x(), rest.max().y(), rest.max().z());

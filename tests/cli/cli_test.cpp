@@ -390,14 +390,16 @@ TEST(Cli, SharedFilePose) {
 }
 
 // --clip-file puts another file's clips on the character for every command that plays clips: info lists them,
-// skin poses with them (walk.fbx is animation only, on arnaud.fbx's skeleton).
+// skin poses with them (walk.fbx is animation only, on arnaud.fbx's skeleton). info also gives FBX units.
 TEST(Cli, ClipFileOnInfoAndSkin) {
   MARIONETTE_REQUIRE_SHARED_DATA();
   const std::string arnaud = testing::shared_data("skinned/other/ozz_pab/arnaud.fbx").string();
   const std::string walk = testing::shared_data("skinned/other/ozz_pab/walk.fbx").string();
   const Result info = run({"info", arnaud, "--clip-file", walk, "--json"});
   ASSERT_EQ(info.code, 0) << info.err;
-  const json clips = parse_json(info).at("clips");
+  const json description = parse_json(info);
+  EXPECT_EQ(description.at("unit_scale_factor"), 1.0);  // arnaud.fbx is in centimetres
+  const json clips = description.at("clips");
   ASSERT_EQ(clips.size(), 1u);
   EXPECT_EQ(clips.at(0).at("name"), "walk");
   EXPECT_GT(clips.at(0).at("duration").get<double>(), 0.5);

@@ -1,5 +1,6 @@
 #pragma once
 // A character: a skeleton, its skinned meshes and its clips, from a file or built in.
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -16,6 +17,9 @@ struct Character {
   std::vector<SkinnedMesh> meshes;  // bound to `skeleton` (inverse_bind has one matrix per joint)
   std::vector<Clip> clips;
   std::vector<std::string> warnings;
+  // FBX: the file's unit in centimetres (GlobalSettings UnitScaleFactor), where it says; positions stay in
+  // file units.
+  std::optional<double> unit_scale_factor;
 };
 
 // "builtin:" or a path (.bvh, .gltf, .glb, .fbx, .dae; a .bvh with NAME.bvhobj, NAME.names and NAME.weights

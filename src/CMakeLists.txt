@@ -15,14 +15,22 @@ marionette_library(skeleton SOURCES marionette/skeleton/skeleton.cpp marionette/
                    DEPS marionette::math fmt::fmt)
 marionette_library(animation SOURCES marionette/animation/animation.cpp marionette/animation/sampling.cpp
                    marionette/animation/keyframe_sampling.cpp marionette/animation/clip.cpp
-                   marionette/animation/retarget.cpp
+                   marionette/animation/retarget.cpp marionette/animation/keys.cpp
                    DEPS marionette::skeleton)
 marionette_library(io SOURCES marionette/io/text_cursor.cpp marionette/io/file.cpp
                    marionette/io/bvh_motion.cpp marionette/io/bvh_motion_sse41.cpp marionette/io/bvh_reader.cpp marionette/io/bvh_writer.cpp
                    DEPS marionette::animation fmt::fmt)
+find_package(nlohmann_json 3 REQUIRED)
+# Inverse kinematics: damped least squares over the chains' Euler angles, and joint limits stored as JSON.
+marionette_library(ik SOURCES marionette/ik/ik_solve_job.cpp marionette/ik/joint_limits.cpp marionette/ik/ik_problems.cpp
+                   DEPS marionette::skeleton marionette::io)
+target_link_libraries(marionette_ik PRIVATE nlohmann_json::nlohmann_json)
 marionette_library(character SOURCES marionette/character/character.cpp marionette/character/builtin.cpp
                    marionette/character/builtin_skin.cpp marionette/character/clip_file.cpp
                    DEPS marionette::io marionette::skin_io marionette::assimp_import marionette::gltf)
+# Animation projects (keys on a character) live beside load_character, which opens them too.
+target_sources(marionette_character PRIVATE marionette/io/project.cpp)
+target_link_libraries(marionette_character PRIVATE nlohmann_json::nlohmann_json)
 
 find_package(TBB REQUIRED)
 find_package(hwy REQUIRED)
@@ -64,7 +72,7 @@ marionette_library(render SOURCES marionette/render/gl.cpp marionette/render/con
                    marionette/render/shaders.cpp marionette/render/renderer.cpp marionette/render/offscreen.cpp
                    marionette/render/timers.cpp
                    DEPS marionette::character marionette::skinning PkgConfig::EPOXY PkgConfig::STB glfw)
-marionette_library(app SOURCES app/app.cpp app/controls.cpp app/files.cpp app/gui.cpp
-                   DEPS marionette::render PkgConfig::IMGUI glfw nlohmann_json::nlohmann_json)
+marionette_library(app SOURCES app/app.cpp app/controls.cpp app/files.cpp app/gui.cpp app/ik_tool.cpp app/timeline.cpp
+                   DEPS marionette::render marionette::ik PkgConfig::IMGUI glfw nlohmann_json::nlohmann_json)
 
 add_subdirectory(cli)

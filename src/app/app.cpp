@@ -19,6 +19,7 @@
 #include "app/files.hpp"
 #include "app/gui.hpp"
 #include "app/state.hpp"
+#include "app/timeline.hpp"
 #include "marionette/character/builtin.hpp"
 #include "marionette/character/character.hpp"
 #include "marionette/render/timers.hpp"
@@ -100,17 +101,20 @@ void install_callbacks(GLFWwindow* window) {
     double x = 0.0, y = 0.0;
     glfwGetCursorPos(w, &x, &y);
     if (action == GLFW_PRESS && !ImGui::GetIO().WantCaptureMouse) {
-      on_mouse_press(s.pointer, button, x, y);
+      // The right button on a joint drags it (IK); elsewhere it dollies as before.
+      if (button != GLFW_MOUSE_BUTTON_RIGHT || !ik_begin_drag(s.state, x, y)) on_mouse_press(s.pointer, button, x, y);
     } else if (action == GLFW_RELEASE && s.pointer.button == button) {
       on_mouse_release(s.state, s.pointer);
     }
+    if (action == GLFW_RELEASE && button == GLFW_MOUSE_BUTTON_RIGHT) ik_end_drag(s.state);
   });
   glfwSetCursorPosCallback(window, [](GLFWwindow* w, double x, double y) {
     Session& s = session(w);
-    on_mouse_move(s.state, s.pointer, x, y);
+    const bool shift = glfwGetKey(w, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS || glfwGetKey(w, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS;
+    if (!ik_drag_to(s.state, x, y, shift)) on_mouse_move(s.state, s.pointer, x, y);
   });
   glfwSetScrollCallback(window, [](GLFWwindow* w, double, double dy) {
-    if (!ImGui::GetIO().WantCaptureMouse) on_scroll(session(w).state, dy);
+    if (!ImGui::GetIO().WantCaptureMouse && !ik_push(session(w).state, dy)) on_scroll(session(w).state, dy);
   });
   glfwSetDropCallback(window, [](GLFWwindow* w, int count, const char** paths) {
     if (count > 0) session(w).state.open_request = paths[0];
@@ -124,9 +128,11 @@ void open_file(AppState& state, Renderer& renderer, const std::string& spec) {
     renderer.set_character(*character);
     state.character = std::move(character);
     state.overrides.clear();
+    ik_on_character_changed(state);
     state.selected_joint = 0;
     state.playback.clip = 0;
     state.playback.time = 0.0;
+    timeline_on_character_changed(state, spec);
     state.frame_camera = true;
     state.error.clear();
     state.path_field = spec;
@@ -142,7 +148,7 @@ void open_file(AppState& state, Renderer& renderer, const std::string& spec) {
 
 void advance(AppState& state, double seconds) {
   Playback& p = state.playback;
-  const double duration = state.character->clip_duration(p.clip);
+  const double duration = playback_duration(state);
   if (!p.animate || duration <= 0.0) return;
   p.time += seconds * std::exp2(p.speed_exponent);
   if (p.loop) {
@@ -157,7 +163,7 @@ void advance(AppState& state, double seconds) {
 double pose_character(AppState& state) {
   AnimatedCharacter& c = *state.character;
   c.update({state.playback.clip, state.playback.time, state.playback.loop ? WrapMode::Loop : WrapMode::Clamp,
-            state.bind_pose, &state.overrides});
+            state.bind_pose, &state.overrides, &state.timeline.clip});
   const View view = state.draw.view;
   if (!is_skin_view(view) || is_gpu_view(view) || c.meshes().empty()) return 0.0;
   return 1e3 * c.skin_on_cpu(view_method(view));
@@ -223,6 +229,9 @@ class SceneView {
   GpuTimer timer_;
 };
 
+// The renderer's clear colour, for the parts of the window around the scene.
+const ImVec4 kSceneBackground(0.17f, 0.18f, 0.20f, 1.0f);
+
 void clear(const Viewport& area, const ImVec4& colour) {
   glScissor(area.x, area.y, area.width, area.height);
   glEnable(GL_SCISSOR_TEST);
@@ -235,17 +244,21 @@ void draw_frame(AppState& state, Renderer& renderer, SceneView& scene, GLFWwindo
                 double seconds) {
   glfwGetWindowSize(window, &context.width, &context.height);
   const int panel = state.show_gui ? std::min(kPanelWidth, context.width / 2) : 0;
-  state.scene = {panel, 0, context.width - panel, context.height};
+  // The scene: right of the panel, above the timeline strip (as tall as it was last frame).
+  const int strip = state.show_gui && state.character ? std::min(state.timeline.strip_height, context.height / 2) : 0;
+  state.scene = {panel, 0, context.width - panel, context.height - strip};
   // The panel draws no background of its own: its column is cleared in its colour, which on llvmpipe saves
   // blending a third of the window every frame.
   clear(framebuffer_viewport(window, {0, 0, panel, context.height}), ImGui::GetStyle().Colors[ImGuiCol_WindowBg]);
+  clear(framebuffer_viewport(window, {panel, state.scene.height, state.scene.width, strip}), kSceneBackground);
   if (state.character && state.scene.width > 0 && state.scene.height > 0) {
     advance(state, seconds);
     place_camera(state);
+    ik_solve_drag(state);
     context.difference_range = renderer.difference_range();
     scene.draw(state, renderer, framebuffer_viewport(window, state.scene));
   } else {
-    clear(framebuffer_viewport(window, state.scene), ImVec4(0.17f, 0.18f, 0.20f, 1.0f));
+    clear(framebuffer_viewport(window, state.scene), kSceneBackground);
   }
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplGlfw_NewFrame();

@@ -20,9 +20,17 @@ const auto kControlList = std::to_array<Control>({
     {"PgUp / PgDn", "... about its third Euler axis (5 degrees a press)"},
     {"R", "give the selected joint back to the clip"},
     {"Space", "play / pause"},
+    {"K", "key the pose on screen at the playhead (timeline)"},
+    {"Del / D", "delete / duplicate the selected key (at the playhead)"},
+    {", / .", "jump to the previous / next key"},
+    {"Ctrl+S", "save the keys to the timeline's project path"},
+    {"Click, drag the strip", "select and move keys (snapping to frames), scrub elsewhere"},
     {"[ / ]", "half / double speed (1/16x to 16x)"},
     {"Left drag", "orbit the camera"},
-    {"Right drag, wheel", "dolly in and out"},
+    {"Right drag a joint", "IK: move it in the view plane (the chain follows; pins hold)"},
+    {"Shift+right drag, wheel", "IK: ... along the viewing direction, while dragging"},
+    {"P", "pin / unpin the joint under the cursor (or the selected one)"},
+    {"Right drag, wheel", "elsewhere: dolly in and out"},
     {"Middle drag", "move the camera up and down"},
     {"Home / End", "turn the camera left / right"},
     {"F", "frame the character"},
@@ -71,7 +79,7 @@ void toggle_playback(AppState& state) {
   Playback& p = state.playback;
   p.animate = !p.animate;
   // A clip that stopped at its end plays again from the start.
-  if (p.animate && !p.loop && state.character && p.time >= state.character->clip_duration(p.clip)) p.time = 0.0;
+  if (p.animate && !p.loop && state.character && p.time >= playback_duration(state)) p.time = 0.0;
 }
 
 void turn_camera(AppState& state, double degrees) {
@@ -87,6 +95,7 @@ bool on_key(AppState& state, int key, int mods) {
   if (control) {
     if (key == GLFW_KEY_Q) state.quit = true;
     else if (key == GLFW_KEY_O) state.show_browser = !state.show_browser;
+    else if (key == GLFW_KEY_S) save_project(state);
     else return false;
     return true;
   }
@@ -94,6 +103,7 @@ bool on_key(AppState& state, int key, int mods) {
     state.draw.view = static_cast<View>(key - GLFW_KEY_1);
     return true;
   }
+  if (timeline_on_key(state, key)) return true;
   switch (key) {
     case GLFW_KEY_Q: select_joint(state, state.selected_joint - 1); break;
     case GLFW_KEY_W: select_joint(state, state.selected_joint + 1); break;
@@ -104,6 +114,7 @@ bool on_key(AppState& state, int key, int mods) {
     case GLFW_KEY_PAGE_UP: rotate_joint(state, 2, kRotationStep); break;
     case GLFW_KEY_PAGE_DOWN: rotate_joint(state, 2, -kRotationStep); break;
     case GLFW_KEY_R: reset_joint(state); break;
+    case GLFW_KEY_P: ik_toggle_pin(state); break;
     case GLFW_KEY_SPACE: toggle_playback(state); break;
     case GLFW_KEY_LEFT_BRACKET: state.playback.speed_exponent = std::max(state.playback.speed_exponent - 1, -4); break;
     case GLFW_KEY_RIGHT_BRACKET: state.playback.speed_exponent = std::min(state.playback.speed_exponent + 1, 4); break;
@@ -123,27 +134,8 @@ bool on_key(AppState& state, int key, int mods) {
   return true;
 }
 
-int pick_joint(const AppState& state, double x, double y) {
-  const Viewport& v = state.scene;
-  if (!state.character || v.width <= 0 || v.height <= 0) return -1;
-  constexpr double kReach = 12.0;  // pixels
-  x -= v.x;
-  y -= v.y;
-  const double width = v.width, height = v.height;
-  const Eigen::Matrix4d to_clip = state.camera.view_projection(v.aspect()).cast<double>() *
-      Eigen::Affine3d(state.character->normalization()).matrix();
-  int best = -1;
-  double best_distance = kReach;
-  const std::span<const Transform> model = state.character->model();
-  for (int j = 0; j < static_cast<int>(model.size()); ++j) {
-    const Eigen::Vector4d clip = to_clip * model[j].translation().homogeneous();
-    if (clip.w() <= 0.0) continue;  // behind the camera
-    const double sx = (clip.x() / clip.w() + 1.0) / 2.0 * width, sy = (1.0 - clip.y() / clip.w()) / 2.0 * height;
-    const double d = std::hypot(sx - x, sy - y);
-    if (d < best_distance) best = j, best_distance = d;
-  }
-  return best;
-}
+// Depth-aware since inverse kinematics came (ik_tool.hpp): the same picking for clicks and drags.
+int pick_joint(const AppState& state, double x, double y) { return pick_joint_in_depth(state, x, y); }
 
 void on_mouse_press(Pointer& pointer, int button, double x, double y) { pointer = {button, x, y, 0.0}; }
 

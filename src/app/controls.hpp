@@ -31,7 +31,8 @@ void cycle_shading(AppState& state);
 // GLFW key codes; returns whether the key did something.
 bool on_key(AppState& state, int key, int mods);
 
-// The joint nearest to window point (x, y) in state.scene, within a few pixels; -1 when none is.
+// The joint nearest to window point (x, y) in state.scene, within a few pixels (of joints that overlap, the
+// one nearest the camera); -1 when none is.
 int pick_joint(const AppState& state, double x, double y);
 
 // Mouse buttons as GLFW numbers them (0 left, 1 right, 2 middle); window coordinates.

@@ -97,7 +97,7 @@ void playback_section(AppState& state) {
   if (bool animate = p.animate; ImGui::Checkbox("Animate", &animate)) toggle_playback(state);
   ImGui::SameLine();
   ImGui::Checkbox("Loop", &p.loop);
-  const double duration = state.character->clip_duration(p.clip);
+  const double duration = playback_duration(state);
   const double zero = 0.0;
   ImGui::SetNextItemWidth(-50.0f);
   ImGui::SliderScalar("Time", ImGuiDataType_Double, &p.time, &zero, &duration, "%.3f s");
@@ -170,6 +170,7 @@ void main_panel(AppState& state, const GuiContext& context) {
     if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) view_section(state, context);
     if (ImGui::CollapsingHeader("Playback", ImGuiTreeNodeFlags_DefaultOpen)) playback_section(state);
     if (ImGui::CollapsingHeader("Joint", ImGuiTreeNodeFlags_DefaultOpen)) joint_section(state);
+    if (ImGui::CollapsingHeader("Inverse kinematics")) ik_section(state);
   }
   ImGui::Separator();
   if (ImGui::Button(state.show_help ? "Hide help (H)" : "Help (H)")) state.show_help = !state.show_help;
@@ -201,9 +202,10 @@ void stats_overlay(const AppState& state, const GuiContext& context) {
   ImGui::End();
 }
 
-void status_bar(const AppState& state, const GuiContext& context) {
+void status_bar(const AppState& state) {
   if (!state.character || state.character->skeleton().joint_count() == 0) return;
-  overlay("##status", ImVec2(static_cast<float>(kPanelWidth) + 8.0f, static_cast<float>(context.height) - 8.0f), ImVec2(0.0f, 1.0f));
+  overlay("##status", ImVec2(static_cast<float>(state.scene.x) + 8.0f, static_cast<float>(state.scene.y + state.scene.height) - 8.0f),
+          ImVec2(0.0f, 1.0f));
   const int j = state.selected_joint;
   const Skeleton& s = state.character->skeleton();
   const Eigen::Vector3d a = joint_angles(state);
@@ -232,7 +234,12 @@ void help_window(AppState& state) {
   ImGui::TextUnformatted(
       "Posing: an edited joint is an override on top of the clip. It replaces that joint's sampled rotation "
       "with the Euler angles you give it (in the joint's own channel order), and holds them while the other "
-      "joints play; R or Reset gives the joint back to the clip. The skin views skin the pose on the CPU "
+      "joints play; R or Reset gives the joint back to the clip. Right-dragging a joint solves inverse "
+      "kinematics every frame: its ancestors (Chain) turn so it follows the cursor, pinned joints (P) hold "
+      "still, and the solved angles become overrides like any other. Keys (K, the timeline strip) hold the "
+      "whole pose on screen; while a character has keys they drive its pose and override its clip (Clear "
+      "keys gives the clip back; Clip to keys turns the clip into keys), edited joints hold on top until "
+      "keyed. The skin views skin the pose on the CPU "
       "(2, 4) or in the vertex shader (3, 5); Difference colours |LBS - DQS| per vertex.");
   ImGui::PopTextWrapPos();
   ImGui::End();
@@ -268,10 +275,12 @@ void browser_window(AppState& state) {
 }  // namespace
 
 void draw_gui(AppState& state, const GuiContext& context) {
+  draw_ik_overlay(state);
+  draw_timeline(state);
   if (!state.show_gui) return;
   main_panel(state, context);
   stats_overlay(state, context);
-  status_bar(state, context);
+  status_bar(state);
   if (state.show_help) help_window(state);
   if (state.show_browser) browser_window(state);
 }

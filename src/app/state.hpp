@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "app/files.hpp"
+#include "app/timeline.hpp"
+#include "app/ik_tool.hpp"
 #include "marionette/render/animated_character.hpp"
 #include "marionette/render/camera.hpp"
 #include "marionette/render/renderer.hpp"
@@ -31,6 +33,8 @@ struct Timings {  // milliseconds, smoothed
 struct AppState {
   std::unique_ptr<AnimatedCharacter> character;
   JointOverrides overrides;
+  Timeline timeline;  // keys laid on the character: while there are any, they drive the pose
+  IkTool ik;  // right-drag inverse kinematics, pins and joint limits
   int selected_joint = 0;
   Playback playback;
   bool bind_pose = false;

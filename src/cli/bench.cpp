@@ -3,6 +3,7 @@
 #include <chrono>
 #include <filesystem>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -13,9 +14,12 @@
 #include "marionette/animation/animation.hpp"
 #include "marionette/animation/clip.hpp"
 #include "marionette/animation/sampling.hpp"
+#include "marionette/ik/ik_problems.hpp"
+#include "marionette/ik/ik_solve_job.hpp"
 #include "marionette/io/bvh.hpp"
 #include "marionette/io/file.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
+#include "marionette/skeleton/normalization.hpp"
 #include "marionette/skinning/packed_skin.hpp"
 #include "marionette/skinning/skinning_job.hpp"
 #include "marionette/skinning/synthetic_skin.hpp"
@@ -169,6 +173,58 @@ void bench_skin(const SkinBenchOptions& o) {
   fmt::print("{}\n", out.dump());
 }
 
+// One solve of `problem` from its start with a kept workspace (so nothing is allocated but the result):
+// the median time, and the iterations it takes.
+struct IkTiming {
+  double seconds = 0.0;
+  IkResult result;
+};
+IkTiming time_ik(const Skeleton& s, const IkProblem& problem, double tolerance, double seconds) {
+  IkWorkspace workspace;
+  Pose out = problem.start;
+  const IkSolveJob job = ik_problem_job(s, problem, tolerance, workspace, out);
+  IkTiming t;
+  t.result = job.run();
+  if (!t.result.valid) throw UsageError("bench ik: the problem does not validate");
+  t.seconds = median_seconds([&] { job.run(); }, seconds);
+  return t;
+}
+
+void bench_ik(const std::string& spec, double seconds) {
+  const Character c = load_for_command(spec);
+  const Skeleton& s = c.skeleton;
+  Pose start = rest_pose(s);
+  if (!c.clips.empty()) ClipPlayer(s, c.clips[0]).sample(c.clips[0].duration() / 2, WrapMode::Clamp, start);
+  // 1 mm: the built-in character is in centimetres; other files are taken to be 1.75 m tall.
+  std::vector<Transform> model(static_cast<std::size_t>(s.joint_count()));
+  const Pose rest = rest_pose(s);
+  LocalToModelJob{&s, &rest, Transform::Identity(), model}.run();
+  const double height = skeleton_bounds(s, model).sizes().maxCoeff();
+  const double millimetre = spec == "builtin:" ? 0.1 : height / 1750.0;
+  IkProblem chain, body;
+  try {
+    chain = arm_chain_problem(s, start, 7, 1);
+    body = full_body_problem(s, start, 2);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(fmt::format("bench ik: {}: {}", spec, e.what()));
+  }
+  // The chain runs to a tight tolerance so that one solve is many iterations: their mean is the figure.
+  const IkTiming chain_time = time_ik(s, chain, 1e-9 * height, seconds);
+  const IkTiming body_time = time_ik(s, body, millimetre, seconds);
+  nlohmann::ordered_json out = {
+      {"file", spec},
+      {"chain_dofs", chain_time.result.degrees_of_freedom},
+      {"chain_iterations", chain_time.result.iterations},
+      {"us_per_iteration", chain_time.seconds * 1e6 / std::max(1, chain_time.result.iterations)},
+      {"full_body_effectors", body.effectors.size()},
+      {"full_body_dofs", body_time.result.degrees_of_freedom},
+      {"full_body_tolerance", millimetre},
+      {"full_body_iterations", body_time.result.iterations},
+      {"full_body_converged", body_time.result.converged},
+      {"full_body_ms", body_time.seconds * 1e3}};
+  fmt::print("{}\n", out.dump());
+}
+
 }  // namespace
 
 void add_bench_command(CLI::App& app) {
@@ -198,6 +254,12 @@ void add_bench_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   sk->add_option("--seconds", skin->seconds, "time to spend measuring (default 1)");
   sk->callback([skin] { bench_skin(*skin); });
+  auto ik_file = std::make_shared<std::string>("builtin:");
+  auto* ik = bench->add_subcommand(
+      "ik", "Inverse kinematics: {us_per_iteration} on a ~20-DOF arm, {full_body_ms} for hands and feet to 1 mm");
+  ik->add_option("FILE", *ik_file, "a humanoid .bvh file or builtin: (default)");
+  ik->add_option("--seconds", *seconds, "time to spend measuring (default 1)");
+  ik->callback([ik_file, seconds] { bench_ik(*ik_file, *seconds); });
 }
 
 }  // namespace marionette::cli

@@ -38,6 +38,8 @@ int main(int argc, char** argv) {
   cli::add_view_command(app);
   cli::add_render_command(app);
   cli::add_bench_render_command(app);
+  cli::add_bake_command(app);
+  cli::add_ik_command(app);
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) cli::run_default_view();

@@ -244,6 +244,43 @@ TEST_F(App, ClickingAJointSelectsIt) {
   EXPECT_LT((*clicked - *hips).norm(), 3.0);
 }
 
+TEST_F(App, RightDraggingAHandMovesItByInverseKinematicsWhileAPinnedHeadHolds) {
+  start({"builtin:"});
+  pause_and_hide_panels();
+  keys({"a"});  // no axes: their red would look like the selected joint
+  still("1", "- skeleton");
+  keys({"w", "w", "w", "w", "w"});  // Head, the 6th joint
+  const std::optional<Eigen::Vector2d> head = red_point(settled());
+  keys({"w", "w", "w", "w"});  // LeftHand, the 10th
+  const std::optional<Eigen::Vector2d> hand = red_point(settled());
+  ASSERT_TRUE(head.has_value() && hand.has_value());
+  const auto move = [&](const Eigen::Vector2d& p) {
+    xdotool({"mousemove", std::to_string(std::lround(p.x())), std::to_string(std::lround(p.y()))});
+  };
+  move(*head);
+  std::this_thread::sleep_for(200ms);
+  keys({"p"});  // pins the joint under the cursor
+  // Up and towards the body, in steps, so the app sees the drag.
+  const Eigen::Vector2d goal = *hand + Eigen::Vector2d(-25.0, -45.0);
+  move(*hand);
+  std::this_thread::sleep_for(200ms);
+  xdotool({"mousedown", "3"});
+  for (int i = 1; i <= 10; ++i) {
+    move(*hand + (goal - *hand) * (i / 10.0));
+    std::this_thread::sleep_for(60ms);
+  }
+  std::this_thread::sleep_for(500ms);
+  xdotool({"mouseup", "3"});
+  const std::optional<Eigen::Vector2d> dragged = red_point(settled());  // the dragged joint is selected
+  ASSERT_TRUE(dragged.has_value());
+  EXPECT_GT((*dragged - *hand).norm(), 30.0);
+  EXPECT_LT((*dragged - goal).norm(), 6.0) << "hand at " << dragged->transpose() << ", cursor at " << goal.transpose();
+  keys({"q", "q", "q", "q"});  // back to Head
+  const std::optional<Eigen::Vector2d> held = red_point(settled());
+  ASSERT_TRUE(held.has_value());
+  EXPECT_LT((*held - *head).norm(), 3.0);
+}
+
 TEST_F(App, DroppingAFileOpensIt) {
   start({"builtin:"});
   pause_and_hide_panels();

@@ -1,1 +1,1 @@
-marionette_test(character_test SOURCES builtin_test.cpp DEPS marionette::character)
+marionette_test(character_test SOURCES builtin_test.cpp project_test.cpp DEPS marionette::character)

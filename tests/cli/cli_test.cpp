@@ -1,12 +1,7 @@
 // The marionette program, run as a child process (its path from MARIONETTE_BIN, which CTest sets): exit
 // codes, messages, and the JSON of info and pose.
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
-#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -22,9 +17,8 @@
 #include "io/bvh_test_support.hpp"
 #include "marionette/io/bvh.hpp"
 #include "marionette/io/file.hpp"
+#include "support/program.hpp"
 #include "support/shared_data.hpp"
-
-extern char** environ;
 
 namespace marionette {
 namespace {
@@ -32,65 +26,9 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-// A fresh folder under the system temp folder, removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "marionette-cli-test-XXXXXX").string();
-    if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
-};
-
-// Runs the program with `args`, stdout and stderr captured through files. An alarm (kept across exec) ends a
-// run that hangs.
-Result run(const std::vector<std::string>& args) {
-  const char* bin = std::getenv("MARIONETTE_BIN");
-  if (bin == nullptr) {
-    ADD_FAILURE() << "MARIONETTE_BIN is not set (ctest sets it to the marionette program)";
-    return {};
-  }
-  const TempDir dir;
-  const std::string out_path = dir / "out", err_path = dir / "err";
-  std::vector<std::string> argv_storage = {bin};
-  argv_storage.insert(argv_storage.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : argv_storage) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int out = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    const int err = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    if (out < 0 || err < 0 || dup2(out, 1) < 0 || dup2(err, 2) < 0) _exit(126);
-    alarm(60);
-    execve(bin, argv.data(), environ);
-    _exit(127);
-  }
-  Result r;
-  if (pid < 0) {
-    ADD_FAILURE() << "fork failed";
-    return r;
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  EXPECT_NE(r.code, 127) << "cannot run " << bin;
-  EXPECT_NE(r.code, 128 + SIGALRM) << "timed out: " << bin;
-  r.out = read_file(out_path);
-  r.err = read_file(err_path);
-  return r;
-}
+using testing::Result;
+using testing::TempDir;
+Result run(const std::vector<std::string>& args) { return testing::run_marionette(args); }
 
 json parse_json(const Result& r) {
   json j = json::parse(r.out, nullptr, false);
@@ -404,8 +342,7 @@ TEST(Cli, ClipFileOnInfoAndSkin) {
   EXPECT_EQ(clips.at(0).at("name"), "walk");
   EXPECT_GT(clips.at(0).at("duration").get<double>(), 0.5);
 
-  const fs::path dir = fs::temp_directory_path() / fmt::format("marionette-cli-clip-file-{}", ::getpid());
-  fs::create_directories(dir);
+  const TempDir dir;
   const auto skinned = [&](const std::vector<std::string>& extra) {
     std::vector<std::string> args = {"skin", arnaud, "--time", "0.5", "--out", (dir / "out.f32").string()};
     args.insert(args.end(), extra.begin(), extra.end());
@@ -419,7 +356,6 @@ TEST(Cli, ClipFileOnInfoAndSkin) {
   EXPECT_NE(own, walking);
   EXPECT_EQ(run({"skin", arnaud, "--time", "0", "--clip-file", (dir / "none.fbx").string(), "--out",
                  (dir / "x.obj").string()}).code, 1);
-  fs::remove_all(dir);
 }
 
 }  // namespace

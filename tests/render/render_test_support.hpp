@@ -1,10 +1,6 @@
 #pragma once
 // For the render and app tests: child processes, temporary folders, PNG comparison, and an OpenGL context
 // without a window (tests skip without one, and fail when CI=true, where Mesa's EGL must be there).
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -19,74 +15,10 @@
 #include "marionette/io/file.hpp"
 #include "marionette/render/context.hpp"
 #include "marionette/render/offscreen.hpp"
+#include "support/program.hpp"
 #include "support/shared_data.hpp"
 
-extern char** environ;
-
 namespace marionette::testing {
-
-// A fresh folder under the system temp folder, removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (std::filesystem::temp_directory_path() / "marionette-render-test-XXXXXX").string();
-    if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() { std::filesystem::remove_all(path_); }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  std::filesystem::path path_;
-};
-
-inline std::string marionette_bin() {
-  const char* bin = std::getenv("MARIONETTE_BIN");
-  return bin != nullptr ? bin : "";
-}
-
-// Starts `args` with `env` added to the environment, stdout and stderr into the given files. Returns the pid.
-inline pid_t spawn(const std::vector<std::string>& args, const std::vector<std::string>& env,
-                   const std::filesystem::path& out, const std::filesystem::path& err) {
-  std::vector<std::string> environment = env;
-  for (char** e = environ; *e != nullptr; ++e) environment.emplace_back(*e);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(o, 1);
-    ::dup2(e, 2);
-    std::vector<char*> argv, envp;
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    for (const std::string& v : environment) envp.push_back(const_cast<char*>(v.c_str()));
-    argv.push_back(nullptr);
-    envp.push_back(nullptr);
-    ::alarm(300);  // a child that hangs ends
-    ::execvpe(argv[0], argv.data(), envp.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-inline Result run(const std::vector<std::string>& args, const std::vector<std::string>& env = {}) {
-  TempDir dir;
-  const pid_t pid = spawn(args, env, dir / "out", dir / "err");
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = read_file(dir / "out");
-  r.err = read_file(dir / "err");
-  return r;
-}
 
 inline Image read_png(const std::filesystem::path& path) {
   int w = 0, h = 0, channels = 0;

@@ -12,6 +12,7 @@
 #include "marionette/io/course_reader.hpp"
 #include "marionette/io/gltf_reader.hpp"
 #include "marionette/io/input_error.hpp"
+#include "marionette/io/project.hpp"
 
 namespace marionette {
 namespace {
@@ -50,8 +51,21 @@ Character load_character(std::string_view spec) {
   }
   if (ext == ".gltf" || ext == ".glb") return from_imported(spec, read_gltf(path));
   if (is_assimp_extension(ext)) return from_imported(spec, read_assimp(path));
+  if (ext == ".json") {
+    // An animation project: its character with the keys, sampled as a cubic spline, as the first clip.
+    Project project = read_project(path);
+    Character c = std::move(project.character);
+    c.source = std::string(spec);
+    // At the project's frame rate, or at most 20 000 samples (a few hundred MB for a hundred joints) where a
+    // long clip would make more.
+    const double fps = std::min(project.clip.fps, 2e4 / std::max(project.clip.duration(), 1.0));
+    c.clips.insert(c.clips.begin(),
+                   Clip{keys_to_keyframe_clip(c.skeleton, project.clip, fps, Interpolation::CubicSpline)});
+    return c;
+  }
   throw InputError(fmt::format(
-      "{}: expected a file ending in .bvh, .gltf, .glb, .fbx or .dae (or \"builtin:\"), found \"{}\"", spec,
+      "{}: expected a file ending in .bvh, .gltf, .glb, .fbx, .dae or .json (an animation project), or \"builtin:\", "
+      "found \"{}\"", spec,
       ext.empty() ? path.filename().string() : ext));
 }
 

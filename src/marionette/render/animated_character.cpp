@@ -9,10 +9,6 @@
 
 namespace marionette {
 
-EulerOrder editing_order(const Skeleton& skeleton, int joint) {
-  return skeleton.euler_order(joint).value_or(EulerOrder{{Axis::X, Axis::Y, Axis::Z}});
-}
-
 AnimatedCharacter::AnimatedCharacter(Character character)
     : character_(std::move(character)),
       pose_(character_.skeleton.joint_count()),
@@ -58,7 +54,9 @@ void AnimatedCharacter::update(const PoseRequest& request) {
     for (int j = 0; j < s.joint_count(); ++j) model_[j] = inverse_bind[j].inverse();
   } else {
     pose_ = rest_pose(s);
-    if (request.clip >= 0 && request.clip < static_cast<int>(players_.size()))
+    if (request.keys != nullptr && !request.keys->keys.empty())
+      KeyedSamplingJob{&s, request.keys, request.time, &pose_}.run();
+    else if (request.clip >= 0 && request.clip < static_cast<int>(players_.size()))
       players_[request.clip].sample(request.time, request.wrap, pose_);
     if (request.overrides != nullptr)
       for (const auto& [joint, degrees] : *request.overrides)

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "marionette/animation/clip.hpp"
+#include "marionette/animation/keys.hpp"
 #include "marionette/character/character.hpp"
 #include "marionette/math/euler.hpp"
 #include "marionette/skinning/packed_skin.hpp"
@@ -18,7 +19,7 @@
 namespace marionette {
 
 // Edited joints: each replaces its sampled local rotation with these Euler angles (degrees, in the joint's
-// editing_order), while the other joints play the clip.
+// editing_order, declared in skeleton.hpp), while the other joints play the clip.
 using JointOverrides = std::map<int, Eigen::Vector3d>;
 
 struct PoseRequest {
@@ -29,10 +30,10 @@ struct PoseRequest {
   // and the overrides.
   bool bind_pose = false;
   const JointOverrides* overrides = nullptr;
+  // Keys laid on the character: while there are any they drive the pose instead of the clip (the overrides
+  // still apply on top).
+  const KeyedClip* keys = nullptr;
 };
-
-// The joint's Euler order when its rotation channels form one (BVH), else XYZ (glTF, FBX, COLLADA).
-EulerOrder editing_order(const Skeleton& skeleton, int joint);
 
 class AnimatedCharacter {
  public:

@@ -111,4 +111,8 @@ std::string end_site_name(const Skeleton& skeleton, int end_site) {
   return skeleton.joint(skeleton.end_sites()[end_site].parent).name + "_End";
 }
 
+EulerOrder editing_order(const Skeleton& skeleton, int joint) {
+  return skeleton.euler_order(joint).value_or(EulerOrder{{Axis::X, Axis::Y, Axis::Z}});
+}
+
 }  // namespace marionette

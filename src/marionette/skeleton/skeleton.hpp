@@ -83,6 +83,9 @@ struct HierarchyItem {
   int index = 0;  // into joints() or end_sites()
 };
 std::vector<HierarchyItem> file_order(const Skeleton& skeleton);
+// The Euler order in which a joint's rotation is edited (the app's overrides, inverse kinematics): its
+// rotation channels' order when they form one (BVH), else XYZ (glTF, FBX, COLLADA).
+EulerOrder editing_order(const Skeleton& skeleton, int joint);
 // "<parent>_End", the name of an end site in listings (as Blender names bone tips).
 std::string end_site_name(const Skeleton& skeleton, int end_site);
 

@@ -1,0 +1,77 @@
+// `marionette bake PROJECT.json [--fps N] --out CLIP.bvh|CLIP.glb`: keys sampled into a file other tools play.
+#include <cmath>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "marionette/animation/keys.hpp"
+#include "marionette/io/bvh.hpp"
+#include "marionette/io/gltf_writer.hpp"
+#include "marionette/io/project.hpp"
+
+namespace marionette::cli {
+namespace {
+
+struct BakeOptions {
+  std::string project;
+  std::string out;
+  std::optional<double> fps;
+  std::string interpolation = "cubicspline";
+};
+
+void run_bake(const BakeOptions& o) {
+  const std::filesystem::path out(o.out);
+  if (out.extension() != ".bvh" && out.extension() != ".glb")
+    throw UsageError(fmt::format("bake: expected --out ending in .bvh or .glb, found \"{}\"", o.out));
+  if (o.fps && !(std::isfinite(*o.fps) && *o.fps > 0.0 && *o.fps <= 10000.0))
+    throw UsageError(fmt::format("bake: expected --fps in (0, 10000], found {}", *o.fps));
+  const Project project = read_project(o.project);
+  for (const std::string& w : project.character.warnings) fmt::print(stderr, "{}\n", w);
+  const Character& character = project.character;
+  const double fps = o.fps.value_or(project.clip.fps);
+  if (project.clip.duration() * fps >= kMaxBakedSamples)
+    throw UsageError(fmt::format("bake: {} s at {} fps is more than {} samples; give a lower --fps",
+                                 project.clip.duration(), fps, kMaxBakedSamples));
+  nlohmann::ordered_json summary;
+  summary["out"] = o.out;
+  summary["keys"] = project.clip.keys.size();
+  summary["duration"] = project.clip.duration();
+  summary["fps"] = fps;
+  if (out.extension() == ".bvh") {
+    const Skeleton skeleton = bvh_export_skeleton(character.skeleton, project.clip);
+    const ChannelClip motion = keys_to_channel_clip(character.skeleton, project.clip, skeleton, fps);
+    write_bvh(out, skeleton, motion);
+    summary["frames"] = motion.frame_count;
+  } else {
+    const Interpolation interpolation =
+        o.interpolation == "linear" ? Interpolation::Linear : Interpolation::CubicSpline;
+    const Clip clip{keys_to_keyframe_clip(character.skeleton, project.clip, fps, interpolation)};
+    write_glb(out, character.skeleton, character.meshes, std::span<const Clip>(&clip, 1));
+    summary["frames"] = clip.keyframes()->joints.empty() ? 0 : clip.keyframes()->joints[0].rotation.times.size();
+    summary["interpolation"] = o.interpolation;
+  }
+  fmt::print("{}\n", summary.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
+}
+
+}  // namespace
+
+void add_bake_command(CLI::App& app) {
+  auto o = std::make_shared<BakeOptions>();
+  auto* cmd = app.add_subcommand("bake", "Sample an animation project's keys into a BVH or glTF clip");
+  cmd->add_option("PROJECT", o->project, "animation project (.json)")->required();
+  cmd->add_option("--fps", o->fps, "samples per second (default: the project's fps)");
+  cmd->add_option("--out", o->out,
+                  "output, written atomically: .bvh (the character's skeleton, each joint in its own channel "
+                  "order) or .glb (the character, its skin and the clip)")
+      ->required();
+  cmd->add_option("--interpolation", o->interpolation,
+                  ".glb tracks: cubicspline (samples with their velocities, default) or linear")
+      ->check(CLI::IsMember({"cubicspline", "linear"}));
+  cmd->callback([o] { run_bake(*o); });
+}
+
+}  // namespace marionette::cli

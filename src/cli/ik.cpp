@@ -1,0 +1,226 @@
+// `marionette ik`: inverse kinematics from one frame of a BVH clip, written as a one-frame BVH.
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "marionette/animation/clip.hpp"
+#include "marionette/ik/ik_solve_job.hpp"
+#include "marionette/ik/joint_limits.hpp"
+#include "marionette/io/bvh.hpp"
+#include "marionette/skeleton/local_to_model.hpp"
+#include "marionette/skeleton/normalization.hpp"
+
+namespace marionette::cli {
+namespace {
+
+struct IkCommandOptions {
+  std::string spec;
+  int frame = 0;
+  std::vector<std::string> targets;
+  std::vector<std::string> pins;
+  int chain = 0;
+  int max_iterations = 100;
+  double tolerance = -1.0;  // < 0: 1e-5 of the skeleton's height
+  bool root_translation = false;
+  std::string limits;
+  bool no_limits = false;
+  std::string out;
+};
+
+int find_joint(const Skeleton& s, const std::string& name, std::string_view option) {
+  const std::optional<int> j = s.find(name);
+  if (!j) throw UsageError(fmt::format("{}: no joint named \"{}\" (marionette info FILE lists them)", option, name));
+  return *j;
+}
+
+// "JOINT=x,y,z"; the last '=' splits, so joint names may hold '=' and ','.
+IkEffector parse_target(const Skeleton& s, const std::string& text) {
+  const std::size_t equals = text.rfind('=');
+  if (equals == std::string::npos || equals == 0)
+    throw UsageError(fmt::format("--target: expected JOINT=x,y,z, found \"{}\"", text));
+  IkEffector e;
+  e.joint = find_joint(s, text.substr(0, equals), "--target");
+  const char* p = text.data() + equals + 1;
+  const char* end = text.data() + text.size();
+  for (int k = 0; k < 3; ++k) {
+    double v = 0.0;
+    const auto [next, ec] = std::from_chars(p, end, v);
+    if (ec != std::errc() || !std::isfinite(v))
+      throw UsageError(fmt::format("--target: expected JOINT=x,y,z with three finite numbers, found \"{}\"", text));
+    e.target(k) = v;
+    p = next;
+    if (k < 2) {
+      if (p == end || *p != ',')
+        throw UsageError(fmt::format("--target: expected JOINT=x,y,z with three finite numbers, found \"{}\"", text));
+      ++p;
+    }
+  }
+  if (p != end) throw UsageError(fmt::format("--target: expected JOINT=x,y,z, found \"{}\"", text));
+  return e;
+}
+
+// The skeleton's motion row for `pose`: the start row, with the solved joints' rotation channels (in their own
+// order) and the root's position channels replaced.
+void write_solved_channels(const Skeleton& s, const Pose& pose, std::span<const Eigen::Vector3d> degrees,
+                           std::span<const int> moved, bool root_translation, std::span<double> row) {
+  for (int j : moved) {
+    const Joint& joint = s.joint(j);
+    int k = 0;
+    for (std::size_t c = 0; c < joint.channels.size(); ++c)
+      if (is_rotation(joint.channels[c]))
+        row[static_cast<std::size_t>(s.channel_offset(j)) + c] = degrees[static_cast<std::size_t>(j)](k++);
+  }
+  if (!root_translation) return;
+  for (int r : s.roots()) {
+    const Joint& joint = s.joint(r);
+    for (std::size_t c = 0; c < joint.channels.size(); ++c)
+      if (!is_rotation(joint.channels[c]))
+        row[static_cast<std::size_t>(s.channel_offset(r)) + c] =
+            pose.translations[static_cast<std::size_t>(r)](static_cast<int>(channel_axis(joint.channels[c])));
+  }
+}
+
+bool has_all_position_channels(const Joint& joint) {
+  int found = 0;
+  for (Channel c : joint.channels)
+    if (!is_rotation(c)) found |= 1 << static_cast<int>(channel_axis(c));
+  return found == 7;
+}
+
+nlohmann::ordered_json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+void run_ik(const IkCommandOptions& o) {
+  const Character c = load_for_command(o.spec);
+  const Skeleton& s = c.skeleton;
+  if (s.channel_count() == 0)
+    throw UsageError(fmt::format("ik: {} has no BVH channels, and --out writes BVH", o.spec));
+  const ChannelClip* clip = c.clips.empty() ? nullptr : c.clips[0].channels();
+  if (!c.clips.empty() && clip == nullptr)
+    throw UsageError(fmt::format("ik: the first clip of {} is keyframed; BVH output takes channel motion", o.spec));
+  const int frame_count = clip != nullptr ? clip->frame_count : 0;
+  if (o.frame < 0 || (frame_count > 0 && o.frame >= frame_count) || (frame_count == 0 && o.frame != 0))
+    throw UsageError(fmt::format("--frame: expected a frame from 0 to {}, found {}", std::max(0, frame_count - 1),
+                                 o.frame));
+
+  std::vector<IkEffector> effectors;
+  for (const std::string& t : o.targets) effectors.push_back(parse_target(s, t));
+  std::vector<int> pins;
+  for (const std::string& name : o.pins) pins.push_back(find_joint(s, name, "--pin"));
+  if (o.root_translation)
+    for (int r : s.roots())
+      if (!has_all_position_channels(s.joint(r)))
+        throw UsageError(fmt::format("--root-translation: root \"{}\" has no X, Y and Z position channels to write",
+                                     s.joint(r).name));
+
+  // The start: that frame's row exactly, so that unsolved channels are written back as they were.
+  std::vector<double> row(static_cast<std::size_t>(s.channel_count()), 0.0);
+  Pose start = rest_pose(s);
+  if (clip != nullptr) {
+    const std::span<const double> values = clip->frame(o.frame);
+    row.assign(values.begin(), values.end());
+  }
+  pose_from_channels(s, row, start);
+
+  std::vector<Transform> model(static_cast<std::size_t>(s.joint_count()));
+  LocalToModelJob{&s, &start, Transform::Identity(), model}.run();
+  const Eigen::AlignedBox3d bounds = skeleton_bounds(s, model);
+  const double height = bounds.isEmpty() ? 1.0 : std::max(bounds.sizes().maxCoeff(), 1e-12);
+
+  JointLimits limits;
+  std::string limits_file;
+  if (!o.no_limits) {
+    limits_file = o.limits.empty() ? joint_limits_path(o.spec).string() : o.limits;
+    if (!o.limits.empty() || std::filesystem::exists(limits_file)) limits = read_joint_limits(s, limits_file);
+    else limits_file.clear();
+  }
+
+  Pose solved;
+  std::vector<Eigen::Vector3d> degrees(static_cast<std::size_t>(s.joint_count()), Eigen::Vector3d::Zero());
+  IkSolveJob job;
+  job.skeleton = &s;
+  job.start = &start;
+  job.effectors = effectors;
+  job.pins = pins;
+  job.chain_length = o.chain;
+  job.limits = limits_file.empty() ? nullptr : &limits;
+  job.output = &solved;
+  job.output_degrees = degrees;
+  job.options.max_iterations = o.max_iterations;
+  job.options.tolerance = o.tolerance >= 0.0 ? o.tolerance : 1e-5 * height;
+  job.options.solve_root_translation = o.root_translation;
+  if (!job.validate()) throw UsageError("ik: the options do not make a solvable problem");
+  const IkResult result = job.run();
+
+  write_solved_channels(s, solved, degrees, result.moved_joints, o.root_translation, row);
+  ChannelClip pose_clip;
+  pose_clip.name = "ik";
+  pose_clip.frame_time = clip != nullptr ? clip->frame_time : 1.0 / 30.0;
+  pose_clip.frame_count = 1;
+  pose_clip.channel_count = s.channel_count();
+  pose_clip.values = row;
+  write_bvh(o.out, s, pose_clip);
+
+  // Residuals of the pose as written (the channels read back), not of the solver's own numbers.
+  Pose written = rest_pose(s);
+  pose_from_channels(s, row, written);
+  LocalToModelJob{&s, &written, Transform::Identity(), model}.run();
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  std::vector<std::pair<int, Eigen::Vector3d>> all;
+  for (const IkEffector& e : effectors) all.emplace_back(e.joint, e.target);
+  std::vector<Transform> start_model(model.size());
+  LocalToModelJob{&s, &start, Transform::Identity(), start_model}.run();
+  for (int pin : pins)
+    if (std::none_of(effectors.begin(), effectors.end(), [pin](const IkEffector& e) { return e.joint == pin; }))
+      all.emplace_back(pin, start_model[static_cast<std::size_t>(pin)].translation());
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const auto& [j, target] = all[i];
+    const Eigen::Vector3d p = model[static_cast<std::size_t>(j)].translation();
+    list.push_back({{"joint", s.joint(j).name},
+                    {"pinned", i >= effectors.size()},
+                    {"target", vec(target)},
+                    {"position", vec(p)},
+                    {"residual", (p - target).norm()}});
+  }
+  nlohmann::ordered_json out = {{"file", o.spec},
+                                {"frame", o.frame},
+                                {"iterations", result.iterations},
+                                {"converged", result.converged},
+                                {"tolerance", job.options.tolerance},
+                                {"degrees_of_freedom", result.degrees_of_freedom},
+                                {"limits", limits_file.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(limits_file)},
+                                {"effectors", list},
+                                {"out", o.out}};
+  fmt::print("{}\n", out.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
+}
+
+}  // namespace
+
+void add_ik_command(CLI::App& app) {
+  auto o = std::make_shared<IkCommandOptions>();
+  auto* cmd = app.add_subcommand("ik", "Inverse kinematics: move joints to targets from one frame, write a BVH pose");
+  cmd->add_option("FILE", o->spec, "a .bvh file or builtin:")->required();
+  cmd->add_option("--frame", o->frame, "the frame to start from (default 0)");
+  cmd->add_option("--target", o->targets, "JOINT=x,y,z: a joint and where it should be, in file units (repeatable)")
+      ->required()
+      ->allow_extra_args(false);
+  cmd->add_option("--pin", o->pins, "joints that keep their position (one or more names)");
+  cmd->add_option("--chain", o->chain, "ancestors of each effector the solve may turn (default 0: all)");
+  cmd->add_option("--max-iterations", o->max_iterations, "at most this many iterations (default 100)")
+      ->check(CLI::Range(0, 1000000));
+  cmd->add_option("--tolerance", o->tolerance, "stop within this distance, file units (default 1e-5 of the height)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--root-translation", o->root_translation, "let the root move as well as turn");
+  cmd->add_option("--limits", o->limits, "joint limits JSON (default FILE.limits.json where it exists)");
+  cmd->add_flag("--no-limits", o->no_limits, "ignore joint limits");
+  cmd->add_option("--out", o->out, "the pose as a one-frame BVH, written atomically")->required();
+  cmd->callback([o] { run_ik(*o); });
+}
+
+}  // namespace marionette::cli

@@ -1,0 +1,106 @@
+#pragma once
+// Tests that run programs: the `marionette` program (MARIONETTE_BIN, which CTest sets) or any other, as a
+// child process with stdout and stderr captured through files, and fresh temporary folders.
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "marionette/io/file.hpp"
+
+extern char** environ;
+
+namespace marionette::testing {
+
+// A fresh folder under the system temp folder, removed afterwards.
+class TempDir {
+ public:
+  TempDir() {
+    std::string pattern = (std::filesystem::temp_directory_path() / "marionette-test-XXXXXX").string();
+    if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+    path_ = pattern;
+  }
+  ~TempDir() { std::filesystem::remove_all(path_); }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+inline std::string marionette_bin() {
+  const char* bin = std::getenv("MARIONETTE_BIN");
+  return bin != nullptr ? bin : "";
+}
+
+// Starts `args` with `env` added to the environment, stdout and stderr into the given files. Returns the pid.
+// An alarm, kept across exec, ends a child that hangs.
+inline pid_t spawn(const std::vector<std::string>& args, const std::vector<std::string>& env,
+                   const std::filesystem::path& out, const std::filesystem::path& err, unsigned timeout_s = 300) {
+  std::vector<std::string> environment = env;
+  for (char** e = environ; *e != nullptr; ++e) environment.emplace_back(*e);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (o < 0 || e < 0 || ::dup2(o, 1) < 0 || ::dup2(e, 2) < 0) ::_exit(126);
+    std::vector<char*> argv, envp;
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    for (const std::string& v : environment) envp.push_back(const_cast<char*>(v.c_str()));
+    argv.push_back(nullptr);
+    envp.push_back(nullptr);
+    ::alarm(timeout_s);
+    ::execvpe(argv[0], argv.data(), envp.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+struct Result {
+  int code = -1;  // the exit status, or 128 + the signal that ended it
+  std::string out, err;
+};
+
+// Runs `args` (the program first) to its end.
+inline Result run(const std::vector<std::string>& args, const std::vector<std::string>& env = {},
+                  unsigned timeout_s = 300) {
+  const TempDir dir;
+  const pid_t pid = spawn(args, env, dir / "out", dir / "err", timeout_s);
+  Result r;
+  if (pid < 0) {
+    ADD_FAILURE() << "fork failed";
+    return r;
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  EXPECT_NE(r.code, 127) << "cannot run " << args.front();
+  EXPECT_NE(r.code, 128 + SIGALRM) << "timed out: " << args.front();
+  r.out = read_file(dir / "out");
+  r.err = read_file(dir / "err");
+  return r;
+}
+
+// Runs `marionette ARGS...` (within a minute).
+inline Result run_marionette(const std::vector<std::string>& args) {
+  const std::string bin = marionette_bin();
+  if (bin.empty()) {
+    ADD_FAILURE() << "MARIONETTE_BIN is not set (ctest sets it to the marionette program)";
+    return {};
+  }
+  std::vector<std::string> argv = {bin};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return run(argv, {}, 60);
+}
+
+}  // namespace marionette::testing

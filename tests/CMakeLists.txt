@@ -9,11 +9,19 @@ target_compile_definitions(marionette_test_support INTERFACE
 target_link_libraries(marionette_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
 # One test binary per module folder; tests mirror src/marionette/<module>/.
+# OPENGL: the tests open OpenGL (in-process or in the programs they run).
 function(marionette_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "OPENGL" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} marionette_test_support marionette_warnings)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "MARIONETTE_BIN=$<TARGET_FILE:marionette>")
+  set(properties ENVIRONMENT "MARIONETTE_BIN=$<TARGET_FILE:marionette>")
+  if(ARG_OPENGL AND MARIONETTE_SANITIZE)
+    # Mesa unloads its drivers at exit, leaving their allocations to LeakSanitizer as leaks from an
+    # "<unknown module>" that no suppression can name: leak checks are off where OpenGL is used (ASan's
+    # other checks and UBSan stay on).
+    list(APPEND properties ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=set:detect_leaks=0")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()
 
 add_subdirectory(math)

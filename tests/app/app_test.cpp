@@ -160,6 +160,16 @@ class App : public ::testing::Test {
     return last;
   }
 
+  // The settled picture after input that changes it: a slow app (ASan, a loaded machine) shows the change a
+  // few frames late, and two equal screenshots before it would pass for settled.
+  Image settled_change(const Image& before) const {
+    for (auto deadline = std::chrono::steady_clock::now() + 20s; std::chrono::steady_clock::now() < deadline;) {
+      if (changed_fraction(before, screenshot(), 0) > 0.0) break;
+      std::this_thread::sleep_for(100ms);
+    }
+    return settled();
+  }
+
   // Paused, panels hidden, in `view` (1-5): only the scene left to compare.
   Image still(const std::string& view, const std::string& title_part) const {
     keys({view});
@@ -231,15 +241,17 @@ TEST_F(App, ClickingAJointSelectsIt) {
   start({"builtin:"});
   pause_and_hide_panels();
   keys({"a"});  // no axes: their red would look like the selected joint
-  const std::optional<Eigen::Vector2d> hips = red_point(still("1", "- skeleton"));
+  const Image start_image = still("1", "- skeleton");
+  const std::optional<Eigen::Vector2d> hips = red_point(start_image);
   ASSERT_TRUE(hips.has_value());
   keys({"w", "w", "w", "w", "w", "w", "w"});
-  const std::optional<Eigen::Vector2d> other = red_point(settled());
+  const Image other_image = settled_change(start_image);
+  const std::optional<Eigen::Vector2d> other = red_point(other_image);
   ASSERT_TRUE(other.has_value());
   EXPECT_GT((*other - *hips).norm(), 10.0);
   xdotool({"mousemove", std::to_string(std::lround(hips->x())), std::to_string(std::lround(hips->y()))});
   xdotool({"click", "1"});
-  const std::optional<Eigen::Vector2d> clicked = red_point(settled());
+  const std::optional<Eigen::Vector2d> clicked = red_point(settled_change(other_image));
   ASSERT_TRUE(clicked.has_value());
   EXPECT_LT((*clicked - *hips).norm(), 3.0);
 }
@@ -248,11 +260,13 @@ TEST_F(App, RightDraggingAHandMovesItByInverseKinematicsWhileAPinnedHeadHolds) {
   start({"builtin:"});
   pause_and_hide_panels();
   keys({"a"});  // no axes: their red would look like the selected joint
-  still("1", "- skeleton");
+  const Image hips_image = still("1", "- skeleton");
   keys({"w", "w", "w", "w", "w"});  // Head, the 6th joint
-  const std::optional<Eigen::Vector2d> head = red_point(settled());
+  const Image head_image = settled_change(hips_image);
+  const std::optional<Eigen::Vector2d> head = red_point(head_image);
   keys({"w", "w", "w", "w"});  // LeftHand, the 10th
-  const std::optional<Eigen::Vector2d> hand = red_point(settled());
+  const Image hand_image = settled_change(head_image);
+  const std::optional<Eigen::Vector2d> hand = red_point(hand_image);
   ASSERT_TRUE(head.has_value() && hand.has_value());
   const auto move = [&](const Eigen::Vector2d& p) {
     xdotool({"mousemove", std::to_string(std::lround(p.x())), std::to_string(std::lround(p.y()))});
@@ -271,12 +285,13 @@ TEST_F(App, RightDraggingAHandMovesItByInverseKinematicsWhileAPinnedHeadHolds) {
   }
   std::this_thread::sleep_for(500ms);
   xdotool({"mouseup", "3"});
-  const std::optional<Eigen::Vector2d> dragged = red_point(settled());  // the dragged joint is selected
+  const Image dragged_image = settled_change(hand_image);
+  const std::optional<Eigen::Vector2d> dragged = red_point(dragged_image);  // the dragged joint is selected
   ASSERT_TRUE(dragged.has_value());
   EXPECT_GT((*dragged - *hand).norm(), 30.0);
   EXPECT_LT((*dragged - goal).norm(), 6.0) << "hand at " << dragged->transpose() << ", cursor at " << goal.transpose();
   keys({"q", "q", "q", "q"});  // back to Head
-  const std::optional<Eigen::Vector2d> held = red_point(settled());
+  const std::optional<Eigen::Vector2d> held = red_point(settled_change(dragged_image));
   ASSERT_TRUE(held.has_value());
   EXPECT_LT((*held - *head).norm(), 3.0);
 }

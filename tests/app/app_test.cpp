@@ -19,6 +19,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "marionette/io/project.hpp"
 #include "render_test_support.hpp"
 
 namespace marionette {
@@ -294,6 +295,38 @@ TEST_F(App, RightDraggingAHandMovesItByInverseKinematicsWhileAPinnedHeadHolds) {
   const std::optional<Eigen::Vector2d> held = red_point(settled_change(dragged_image));
   ASSERT_TRUE(held.has_value());
   EXPECT_LT((*held - *head).norm(), 3.0);
+}
+
+// The timeline as a user keys a motion: K keys the pose at the playhead, the arrow keys turn the selected
+// joint, Ctrl+S saves the keys beside the character's file, and the project reads back and bakes.
+TEST_F(App, KeyedPosesSaveAsAProjectThatBakes) {
+  const fs::path bvh = dir_ / "walker.bvh", project = dir_ / "walker.keys.json";
+  ASSERT_EQ(testing::run_marionette({"convert", "builtin:", bvh.string()}).code, 0);
+  start({bvh.string()});
+  pause_and_hide_panels();
+  wait_for_title("walker.bvh");
+  keys({"k"});
+  const Image keyed_image = settled();
+  keys({"space"});  // play until the walk has visibly moved (however slow the frames), then pause
+  for (auto deadline = std::chrono::steady_clock::now() + 20s;
+       changed_fraction(keyed_image, screenshot()) == 0.0 && std::chrono::steady_clock::now() < deadline;)
+    std::this_thread::sleep_for(100ms);
+  keys({"space"});
+  keys({"Up", "Up", "Up", "Up"});  // the Hips, 20 degrees about their second axis
+  keys({"k", "ctrl+s"});
+  for (auto deadline = std::chrono::steady_clock::now() + 20s;
+       !fs::exists(project) && std::chrono::steady_clock::now() < deadline;)
+    std::this_thread::sleep_for(100ms);
+  ASSERT_TRUE(fs::exists(project)) << app_err();
+  const Project keyed = read_project(project);
+  ASSERT_EQ(keyed.clip.keys.size(), 2u);
+  const PoseKey& first = keyed.clip.keys[0];
+  const PoseKey& second = keyed.clip.keys[1];
+  EXPECT_GT(second.time, first.time);
+  // The walk turns the hips a few degrees in that time; the keyed edit adds 20.
+  EXPECT_GT(first.pose.rotations[0].angularDistance(second.pose.rotations[0]), 12.0 * M_PI / 180.0);
+  EXPECT_EQ(testing::run_marionette({"bake", project.string(), "--out", (dir_ / "baked.bvh").string()}).code, 0);
+  EXPECT_TRUE(app_running());
 }
 
 TEST_F(App, DroppingAFileOpensIt) {

@@ -111,6 +111,9 @@ class App : public ::testing::Test {
       if (r.code == 0 && !r.out.empty()) window_ = r.out.substr(0, r.out.find('\n'));
     }
     xdotool({"mousemove", std::to_string(kWidth / 2 + 150), std::to_string(kHeight / 2)});
+    // The title names the file once frames are drawn: keys sent before that (a slow start under ASan) can
+    // reach a window that is not mapped yet, and be lost.
+    wait_for_title("Marionette - ");
   }
 
   testing::Result xdotool(std::vector<std::string> args) const {

@@ -17,10 +17,10 @@ marionette_library(animation SOURCES marionette/animation/animation.cpp marionet
                    marionette/animation/keyframe_sampling.cpp marionette/animation/clip.cpp
                    marionette/animation/retarget.cpp marionette/animation/keys.cpp
                    DEPS marionette::skeleton)
-marionette_library(io SOURCES marionette/io/text_cursor.cpp marionette/io/file.cpp
-                   marionette/io/bvh_motion.cpp marionette/io/bvh_motion_sse41.cpp marionette/io/bvh_reader.cpp marionette/io/bvh_writer.cpp
-                   DEPS marionette::animation fmt::fmt)
 find_package(nlohmann_json 3 REQUIRED)
+marionette_library(io SOURCES marionette/io/text_cursor.cpp marionette/io/file.cpp marionette/io/json_input.cpp
+                   marionette/io/bvh_motion.cpp marionette/io/bvh_motion_sse41.cpp marionette/io/bvh_reader.cpp marionette/io/bvh_writer.cpp
+                   DEPS marionette::animation fmt::fmt nlohmann_json::nlohmann_json)
 # Inverse kinematics: damped least squares over the chains' Euler angles, and joint limits stored as JSON.
 marionette_library(ik SOURCES marionette/ik/ik_solve_job.cpp marionette/ik/joint_limits.cpp marionette/ik/ik_problems.cpp
                    DEPS marionette::skeleton marionette::io)

@@ -72,24 +72,18 @@ void BM_Reference(benchmark::State& state) {
 }
 
 // 100 000 vertices stream from memory (48 bytes in, 24 out each); 10 000 stay in the core's cache.
-BENCHMARK(BM_Skin<SkinningMethod::Linear>)
-    ->ArgNames({"vertices", "influences", "threads"})
-    ->Args({100000, 4, 1})
-    ->Args({100000, 4, 2})
-    ->Args({10000, 4, 1})
-    ->Args({100000, 1, 1})
-    ->Args({100000, 8, 1})
-    ->UseRealTime()
-    ->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Skin<SkinningMethod::DualQuaternion>)
-    ->ArgNames({"vertices", "influences", "threads"})
-    ->Args({100000, 4, 1})
-    ->Args({100000, 4, 2})
-    ->Args({10000, 4, 1})
-    ->Args({100000, 1, 1})
-    ->Args({100000, 8, 1})
-    ->UseRealTime()
-    ->Unit(benchmark::kMicrosecond);
+void SkinCases(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"vertices", "influences", "threads"})
+      ->Args({100000, 4, 1})
+      ->Args({100000, 4, 2})
+      ->Args({10000, 4, 1})
+      ->Args({100000, 1, 1})
+      ->Args({100000, 8, 1})
+      ->UseRealTime()
+      ->Unit(benchmark::kMicrosecond);
+}
+BENCHMARK(BM_Skin<SkinningMethod::Linear>)->Apply(SkinCases);
+BENCHMARK(BM_Skin<SkinningMethod::DualQuaternion>)->Apply(SkinCases);
 BENCHMARK(BM_Reference<SkinningMethod::Linear>)
     ->ArgNames({"vertices", "influences"})
     ->Args({100000, 4})

@@ -1,7 +1,6 @@
 #include "app/files.hpp"
 
 #include <algorithm>
-#include <cstdlib>
 #include <sstream>
 
 #include "marionette/io/file.hpp"
@@ -11,11 +10,8 @@ namespace marionette::app {
 namespace {
 
 std::filesystem::path recent_path() {
-  if (const char* config = std::getenv("XDG_CONFIG_HOME"); config != nullptr && *config != '\0')
-    return std::filesystem::path(config) / "marionette" / "recent";
-  if (const char* home = std::getenv("HOME"); home != nullptr && *home != '\0')
-    return std::filesystem::path(home) / ".config" / "marionette" / "recent";
-  return {};
+  const std::filesystem::path folder = user_config_folder();
+  return folder.empty() ? folder : folder / "recent";
 }
 
 }  // namespace

@@ -59,7 +59,8 @@ void expect_error(const std::string& text, const std::string& part) {
 }
 
 TEST(JointLimits, MalformedFilesAreInputErrors) {
-  expect_error("{", "x.limits.json: expected JSON");
+  expect_error("{", "x.limits.json:1:2: expected JSON, found the end of the file");
+  expect_error("{\"joints\": {}\n,}", "x.limits.json:2:2: expected JSON, found \"}\"");
   expect_error("[]", "$: expected an object");
   expect_error(R"({"joints": {"Nobody": {"axes": []}}})", "expected a joint of the skeleton");
   expect_error(R"({"joints": {"LeftArm": {"axes": [{}, {}]}}})", "expected an array of 3 axis limits");

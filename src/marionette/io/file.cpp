@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 
@@ -64,6 +65,14 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
     std::remove(temp.c_str());
     throw InputError(fmt::format("{}: cannot write: {}", path.string(), std::strerror(err)));
   }
+}
+
+std::filesystem::path user_config_folder() {
+  if (const char* config = std::getenv("XDG_CONFIG_HOME"); config != nullptr && *config != '\0')
+    return std::filesystem::path(config) / "marionette";
+  if (const char* home = std::getenv("HOME"); home != nullptr && *home != '\0')
+    return std::filesystem::path(home) / ".config" / "marionette";
+  return {};
 }
 
 }  // namespace marionette

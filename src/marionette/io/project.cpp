@@ -10,6 +10,7 @@
 #include "marionette/character/builtin.hpp"
 #include "marionette/io/file.hpp"
 #include "marionette/io/input_error.hpp"
+#include "marionette/io/json_input.hpp"
 #include "marionette/math/transform.hpp"
 
 namespace marionette {
@@ -18,108 +19,17 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-// What a JSON value is, for "found ..." in messages.
-std::string describe(const json& value) {
-  std::string text = value.dump();
-  if (text.size() > 40) text = text.substr(0, 37) + "...";
-  switch (value.type()) {
-    case json::value_t::null: return "null";
-    case json::value_t::object: return "an object";
-    case json::value_t::array: return fmt::format("an array of {}", value.size());
-    case json::value_t::string: return fmt::format("the string {}", text);
-    case json::value_t::boolean: return text;
-    default: return fmt::format("{} ({})", text, value.type_name());
-  }
-}
-
-// Reads the document's fields, each error naming the file and the JSON path.
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void fail(const std::string& path, std::string_view expected, const std::string& found) const {
-    throw InputError(fmt::format("{}: {}: expected {}, found {}", file_, path, expected, found));
-  }
-
-  const json& field(const json& object, const std::string& path, const char* name) const {
-    const auto it = object.find(name);
-    if (it == object.end()) fail(path, fmt::format("a field \"{}\"", name), "none");
-    return *it;
-  }
-
-  double number(const json& value, const std::string& path) const {
-    if (!value.is_number()) fail(path, "a number", describe(value));
-    const double v = value.get<double>();
-    if (!std::isfinite(v)) fail(path, "a finite number", describe(value));
-    return v;
-  }
-
-  bool boolean(const json& object, const std::string& path, const char* name, bool fallback) const {
-    const auto it = object.find(name);
-    if (it == object.end()) return fallback;
-    if (!it->is_boolean()) fail(path + "." + name, "true or false", describe(*it));
-    return it->get<bool>();
-  }
-
-  const std::string& string(const json& value, const std::string& path) const {
-    if (!value.is_string()) fail(path, "a string", describe(value));
-    return value.get_ref<const std::string&>();
-  }
-
-  template <int N>
-  Eigen::Matrix<double, N, 1> numbers(const json& value, const std::string& path) const {
-    if (!value.is_array() || value.size() != N) fail(path, fmt::format("an array of {} numbers", N), describe(value));
-    Eigen::Matrix<double, N, 1> out;
-    for (int i = 0; i < N; ++i) out[i] = number(value[static_cast<std::size_t>(i)], fmt::format("{}[{}]", path, i));
-    return out;
-  }
-
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
-};
-
-// nlohmann reports the byte just after the token it stopped at; the message wants the line and column where
-// that token starts.
-[[noreturn]] void fail_syntax(std::string_view text, const std::string& file, const json::parse_error& e) {
-  std::size_t last = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
-  std::size_t first = last;
-  std::string found = "the end of the file";
-  if (last < text.size()) {
-    const auto is_literal = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+'; };
-    if (text[last] == '"' && last > 0) {
-      first = text.rfind('"', last - 1);
-      if (first == std::string_view::npos) first = last;
-    } else if (is_literal(text[last])) {
-      while (first > 0 && is_literal(text[first - 1])) --first;
-    }
-    std::string token(text.substr(first, std::min<std::size_t>(last - first + 1, 24)));
-    for (char& c : token)
-      if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
-    found = token.front() == '"' ? fmt::format("the string {}", token) : fmt::format("\"{}\"", token);
-  }
-  int line = 1;
-  std::size_t line_start = 0;
-  for (std::size_t i = 0; i < first && i < text.size(); ++i)
-    if (text[i] == '\n') ++line, line_start = i + 1;
-  // nlohmann's own reason, after its "parse error at line L, column C: " prefix.
-  std::string reason = e.what();
-  if (const std::size_t at = reason.find("syntax error"); at != std::string::npos) reason = reason.substr(at);
-  throw InputError(fmt::format("{}:{}:{}: expected JSON, found {} ({})", file, line, first - line_start + 1, found, reason));
-}
-
-PoseKey read_key(const Reader& r, const json& value, const std::string& path, const Character& character,
+PoseKey read_key(const JsonReader& r, const json& value, const std::string& path, const Character& character,
                  const std::string& character_spec) {
-  if (!value.is_object()) r.fail(path, "a key object", describe(value));
+  if (!value.is_object()) r.fail(path, "a key object", describe_json(value));
   const Skeleton& skeleton = character.skeleton;
   PoseKey key;
   key.time = r.number(r.field(value, path, "time"), path + ".time");
   if (key.time < 0.0 || key.time > kMaxKeyTime)
-    r.fail(path + ".time", fmt::format("a time in [0, {}] seconds", kMaxKeyTime), describe(value["time"]));
+    r.fail(path + ".time", fmt::format("a time in [0, {}] seconds", kMaxKeyTime), describe_json(value["time"]));
   if (const auto it = value.find("interpolation"); it != value.end()) {
     const std::optional<KeyInterpolation> i = parse_key_interpolation(r.string(*it, path + ".interpolation"));
-    if (!i) r.fail(path + ".interpolation", "\"step\", \"linear\" or \"spline\"", describe(*it));
+    if (!i) r.fail(path + ".interpolation", "\"step\", \"linear\" or \"spline\"", describe_json(*it));
     key.interpolation = *i;
   }
   key.ease_in = r.boolean(value, path, "ease_in", false);
@@ -128,18 +38,18 @@ PoseKey read_key(const Reader& r, const json& value, const std::string& path, co
   key.pose.scales.clear();
   const auto joints = value.find("joints");
   if (joints == value.end()) return key;
-  if (!joints->is_object()) r.fail(path + ".joints", "an object of joints by name", describe(*joints));
+  if (!joints->is_object()) r.fail(path + ".joints", "an object of joints by name", describe_json(*joints));
   for (const auto& [name, joint_value] : joints->items()) {
     const std::string joint_path = fmt::format("{}.joints.{}", path, name);
     const std::optional<int> j = skeleton.find(name);
     if (!j) r.fail(joint_path, fmt::format("a joint of {}", character_spec), fmt::format("\"{}\"", name));
-    if (!joint_value.is_object()) r.fail(joint_path, "an object with \"rotation\" or \"euler\"", describe(joint_value));
+    if (!joint_value.is_object()) r.fail(joint_path, "an object with \"rotation\" or \"euler\"", describe_json(joint_value));
     const auto rotation = joint_value.find("rotation"), euler = joint_value.find("euler");
     if (rotation != joint_value.end() && euler != joint_value.end())
       r.fail(joint_path, "\"rotation\" or \"euler\", not both", "both");
     if (rotation != joint_value.end()) {
       const Eigen::Vector4d xyzw = r.numbers<4>(*rotation, joint_path + ".rotation");
-      if (xyzw.norm() < 1e-6) r.fail(joint_path + ".rotation", "a unit quaternion x y z w", describe(*rotation));
+      if (xyzw.norm() < 1e-6) r.fail(joint_path + ".rotation", "a unit quaternion x y z w", describe_json(*rotation));
       // Eigen's coefficients are x y z w too. A unit quaternion is kept bit for bit, so that saving and loading
       // gives the same keys.
       key.pose.rotations[*j] = Eigen::Quaterniond(std::abs(xyzw.norm() - 1.0) < 1e-12 ? xyzw : xyzw.normalized());
@@ -170,20 +80,15 @@ std::string resolve_character_spec(const fs::path& project_path, std::string_vie
 
 Project parse_project(std::string_view text, const fs::path& path) {
   const std::string file = path.string();
-  json doc;
-  try {
-    doc = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    fail_syntax(text, file, e);
-  }
-  const Reader r(file);
-  if (!doc.is_object()) r.fail("(top)", "a project object", describe(doc));
+  const json doc = parse_json_text(text, file);
+  const JsonReader r(file);
+  if (!doc.is_object()) r.fail("(top)", "a project object", describe_json(doc));
   const json& format = r.field(doc, "(top)", "format");
   if (!format.is_string() || format.get<std::string>() != kProjectFormat)
-    r.fail("format", fmt::format("\"{}\"", kProjectFormat), describe(format));
+    r.fail("format", fmt::format("\"{}\"", kProjectFormat), describe_json(format));
   const json& version = r.field(doc, "(top)", "version");
   if (!version.is_number_integer() || version.get<long long>() < 1)
-    r.fail("version", "a version number", describe(version));
+    r.fail("version", "a version number", describe_json(version));
   if (version.get<long long>() > kProjectVersion)
     throw InputError(fmt::format("{}: made by a newer Marionette (version {}), this one reads version {}", file,
                                  version.get<long long>(), kProjectVersion));
@@ -199,14 +104,14 @@ Project parse_project(std::string_view text, const fs::path& path) {
   if (const auto it = doc.find("name"); it != doc.end()) clip.name = r.string(*it, "name");
   clip.length = r.number(r.field(doc, "(top)", "length"), "length");
   if (clip.length < 0.0 || clip.length > kMaxKeyTime)
-    r.fail("length", fmt::format("a length in [0, {}] seconds", kMaxKeyTime), describe(doc["length"]));
+    r.fail("length", fmt::format("a length in [0, {}] seconds", kMaxKeyTime), describe_json(doc["length"]));
   if (const auto it = doc.find("fps"); it != doc.end()) {
     clip.fps = r.number(*it, "fps");
-    if (clip.fps <= 0.0 || clip.fps > 10000.0) r.fail("fps", "a frame rate in (0, 10000]", describe(*it));
+    if (clip.fps <= 0.0 || clip.fps > 10000.0) r.fail("fps", "a frame rate in (0, 10000]", describe_json(*it));
   }
   clip.loop = r.boolean(doc, "(top)", "loop", false);
   const json& keys = r.field(doc, "(top)", "keys");
-  if (!keys.is_array()) r.fail("keys", "an array of keys", describe(keys));
+  if (!keys.is_array()) r.fail("keys", "an array of keys", describe_json(keys));
   for (std::size_t k = 0; k < keys.size(); ++k)
     clip.keys.push_back(read_key(r, keys[k], fmt::format("keys[{}]", k), project.character, project.character_spec));
   sort_keys(clip);

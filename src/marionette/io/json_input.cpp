@@ -1,0 +1,95 @@
+#include "marionette/io/json_input.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+#include "marionette/io/input_error.hpp"
+#include "marionette/io/text_cursor.hpp"
+
+namespace marionette {
+namespace {
+
+using json = nlohmann::json;
+
+// nlohmann reports the byte just after the token it stopped at; the message gives the line and column where
+// that token starts.
+[[noreturn]] void fail_syntax(std::string_view text, const std::string& file, const json::parse_error& e) {
+  const std::size_t last = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
+  std::size_t first = last;
+  std::string found = "the end of the file";
+  if (last < text.size()) {
+    const auto is_literal = [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+';
+    };
+    if (text[last] == '"' && last > 0) {
+      first = text.rfind('"', last - 1);
+      if (first == std::string_view::npos) first = last;
+    } else if (is_literal(text[last])) {
+      while (first > 0 && is_literal(text[first - 1])) --first;
+    }
+    std::string token(text.substr(first, std::min<std::size_t>(last - first + 1, 24)));
+    for (char& c : token)
+      if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
+    found = token.front() == '"' ? fmt::format("the string {}", token) : fmt::format("\"{}\"", token);
+  }
+  // nlohmann's own reason, after its "parse error at line L, column C: " prefix.
+  std::string reason = e.what();
+  if (const std::size_t at = reason.find("syntax error"); at != std::string::npos) reason = reason.substr(at);
+  const TextCursor cursor(text, file);
+  cursor.fail(cursor.location_at(first), "JSON", fmt::format("{} ({})", found, reason));
+}
+
+}  // namespace
+
+json parse_json_text(std::string_view text, const std::string& file) {
+  try {
+    return json::parse(text.begin(), text.end());
+  } catch (const json::parse_error& e) {
+    fail_syntax(text, file, e);
+  }
+}
+
+std::string describe_json(const json& value) {
+  std::string text = value.dump(-1, ' ', false, json::error_handler_t::replace);
+  if (text.size() > 40) text = text.substr(0, 37) + "...";
+  switch (value.type()) {
+    case json::value_t::null: return "null";
+    case json::value_t::object: return "an object";
+    case json::value_t::array: return fmt::format("an array of {}", value.size());
+    case json::value_t::string: return fmt::format("the string {}", text);
+    case json::value_t::boolean: return text;
+    default: return fmt::format("{} ({})", text, value.type_name());
+  }
+}
+
+void JsonReader::fail(const std::string& path, std::string_view expected, std::string_view found) const {
+  throw InputError(fmt::format("{}: {}: expected {}, found {}", file_, path, expected, found));
+}
+
+const json& JsonReader::field(const json& object, const std::string& path, const char* name) const {
+  const auto it = object.find(name);
+  if (it == object.end()) fail(path, fmt::format("a field \"{}\"", name), "none");
+  return *it;
+}
+
+double JsonReader::number(const json& value, const std::string& path) const {
+  if (!value.is_number()) fail(path, "a number", describe_json(value));
+  const double v = value.get<double>();
+  if (!std::isfinite(v)) fail(path, "a finite number", describe_json(value));
+  return v;
+}
+
+bool JsonReader::boolean(const json& object, const std::string& path, const char* name, bool fallback) const {
+  const auto it = object.find(name);
+  if (it == object.end()) return fallback;
+  if (!it->is_boolean()) fail(path + "." + name, "true or false", describe_json(*it));
+  return it->get<bool>();
+}
+
+const std::string& JsonReader::string(const json& value, const std::string& path) const {
+  if (!value.is_string()) fail(path, "a string", describe_json(value));
+  return value.get_ref<const std::string&>();
+}
+
+}  // namespace marionette

@@ -8,18 +8,12 @@
 #include "marionette/animation/retarget.hpp"
 #include "marionette/animation/sampling.hpp"
 #include "marionette/math/transform.hpp"
+#include "support/joints.hpp"
 
 namespace marionette {
 namespace {
 
-Joint joint(std::string name, int parent, const Eigen::Vector3d& offset, std::vector<Channel> channels = {}) {
-  Joint j;
-  j.name = std::move(name);
-  j.parent = parent;
-  j.offset = offset;
-  j.channels = std::move(channels);
-  return j;
-}
+using testing::joint;
 
 // Root (6 channels) -> Arm (Z rotation) -> Hand (no channels).
 Skeleton bvh_arm() {

@@ -16,6 +16,7 @@
 #include "marionette/io/bvh.hpp"
 #include "marionette/io/file.hpp"
 #include "marionette/io/input_error.hpp"
+#include "support/joints.hpp"
 #include "support/shared_data.hpp"
 
 namespace marionette {
@@ -28,14 +29,7 @@ using C = Channel;
 
 BvhFile round_trip(const BvhFile& f) { return parse_bvh(format_bvh(f.skeleton, f.motion), "round-trip.bvh"); }
 
-Joint joint(std::string name, int parent, Eigen::Vector3d offset, std::vector<Channel> channels) {
-  Joint j;
-  j.name = std::move(name);
-  j.parent = parent;
-  j.offset = offset;
-  j.channels = std::move(channels);
-  return j;
-}
+using testing::joint;
 
 TEST(BvhWriter, ExactText) {
   Skeleton s;

@@ -19,7 +19,8 @@ marionette_library(animation SOURCES marionette/animation/animation.cpp marionet
                    DEPS marionette::skeleton)
 find_package(nlohmann_json 3 REQUIRED)
 marionette_library(io SOURCES marionette/io/text_cursor.cpp marionette/io/file.cpp marionette/io/json_input.cpp
-                   marionette/io/bvh_motion.cpp marionette/io/bvh_motion_sse41.cpp marionette/io/bvh_reader.cpp marionette/io/bvh_writer.cpp
+                   marionette/io/bvh_motion.cpp marionette/io/bvh_motion_sse41.cpp marionette/io/bvh_motion_avx512.cpp
+                   marionette/io/bvh_reader.cpp marionette/io/bvh_writer.cpp
                    DEPS marionette::animation fmt::fmt nlohmann_json::nlohmann_json)
 # Inverse kinematics: damped least squares over the chains' Euler angles, and joint limits stored as JSON.
 marionette_library(ik SOURCES marionette/ik/ik_solve_job.cpp marionette/ik/joint_limits.cpp marionette/ik/ik_problems.cpp
@@ -57,8 +58,10 @@ marionette_library(gltf SOURCES marionette/io/gltf_reader.cpp marionette/io/gltf
                    DEPS marionette::skin_io)
 target_link_libraries(marionette_gltf PRIVATE draco::draco nlohmann_json::nlohmann_json)
 
-# The SSE4.1 number parser; bvh_motion.cpp calls it only where the CPU has SSE4.1.
+# The SSE4.1 and AVX-512 row parsers; bvh_motion.cpp calls each only where the CPU has its instructions.
 set_source_files_properties(marionette/io/bvh_motion_sse41.cpp PROPERTIES COMPILE_OPTIONS "-msse4.1;-mpopcnt")
+set_source_files_properties(marionette/io/bvh_motion_avx512.cpp PROPERTIES COMPILE_OPTIONS
+                            "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-mavx512cd;-mavx512vbmi;-mavx512vbmi2;-mpopcnt")
 
 # Drawing: OpenGL 3.3 core through libepoxy (GLX or EGL), windowless contexts, PNG; then the GLFW + Dear ImGui
 # app. Imported targets' headers (imgui, stb) are SYSTEM includes.

@@ -1,5 +1,6 @@
-// bvh_motion, the fast path for motion rows: find_rows against a plain scan, parse_rows (SSE4.1 where the CPU
-// has it) against std::from_chars, bit for bit, on exact-size buffers so AddressSanitizer sees any overread.
+// bvh_motion, the fast path for motion rows: find_rows against a plain scan, parse_rows (each row parser this
+// CPU runs: portable, SSE4.1, AVX-512) against std::from_chars, bit for bit, on exact-size buffers so
+// AddressSanitizer sees any overread.
 #include "marionette/io/bvh_motion.hpp"
 
 #include <bit>
@@ -15,6 +16,13 @@
 
 namespace marionette {
 namespace {
+
+std::vector<bvh_motion::RowParser> row_parsers() {
+  std::vector<bvh_motion::RowParser> parsers;
+  for (const auto p : {bvh_motion::RowParser::Portable, bvh_motion::RowParser::Sse41, bvh_motion::RowParser::Avx512})
+    if (bvh_motion::supported(p)) parsers.push_back(p);
+  return parsers;
+}
 
 bool is_break(char c) { return c == '\n' || c == '\r'; }
 bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\f' || c == '\v'; }
@@ -93,17 +101,19 @@ TEST(BvhMotion, FindRowsMatchesAPlainScan) {
   for (int trial = 0; trial < 3000; ++trial) {
     std::string s;
     const int n = static_cast<int>(rng() % 80);
-    for (int i = 0; i < n; ++i) s += pieces[rng() % 11];
+    for (int i = 0; i < n; ++i) s += rng() % 8 ? pieces[rng() % 11] : std::string(rng() % 90, 'x');  // long lines too
     const std::vector<char> text(s.begin(), s.end());
     const std::string_view view(text.data(), text.size());
     for (const std::size_t max_rows : {std::size_t{0}, std::size_t{1}, std::size_t{3}, std::size_t{1000}}) {
-      bvh_motion::Rows rows;
-      const std::size_t after = bvh_motion::find_rows(view, max_rows, rows);
       std::size_t expected_after = 0;
       const bvh_motion::Rows expected = naive_rows(view, max_rows, expected_after);
-      ASSERT_EQ(rows.begin, expected.begin) << trial;
-      ASSERT_EQ(rows.end, expected.end) << trial;
-      ASSERT_EQ(after, expected_after) << trial;
+      for (const auto parser : row_parsers()) {
+        bvh_motion::Rows rows;
+        const std::size_t after = bvh_motion::find_rows(view, max_rows, rows, parser);
+        ASSERT_EQ(rows.begin, expected.begin) << trial;
+        ASSERT_EQ(rows.end, expected.end) << trial;
+        ASSERT_EQ(after, expected_after) << trial;
+      }
     }
   }
 }
@@ -133,23 +143,73 @@ TEST(BvhMotion, ParseRowsMatchesFromChars) {
     const std::string_view view(text.data(), text.size());
     bvh_motion::Rows rows;
     bvh_motion::find_rows(view, row_count, rows);
-    std::vector<double> got(rows.begin.size() * width, -12345.0);
     std::vector<double> expected;
-    const bool ok = bvh_motion::parse_rows(view, rows, width, got.data());
     const bool expected_ok = naive_parse(view, rows, width, expected);
-    ASSERT_EQ(ok, expected_ok) << trial << ": \"" << s << "\"";
-    if (!ok) {
-      ++declined;
-      continue;
+    for (const auto parser : row_parsers()) {
+      std::vector<double> got(rows.begin.size() * width, -12345.0);
+      const bool ok = bvh_motion::parse_rows(view, rows, width, got.data(), parser);
+      ASSERT_EQ(ok, expected_ok) << "parser " << static_cast<int>(parser) << ", " << trial << ": \"" << s << "\"";
+      if (!ok) {
+        ++declined;
+        continue;
+      }
+      ++accepted;
+      ASSERT_EQ(got.size(), expected.size());
+      for (std::size_t i = 0; i < got.size(); ++i)
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(got[i]), std::bit_cast<std::uint64_t>(expected[i]))
+            << "parser " << static_cast<int>(parser) << ", " << trial << " value " << i << ": " << got[i] << " vs "
+            << expected[i] << " in \"" << s << "\"";
     }
-    ++accepted;
-    ASSERT_EQ(got.size(), expected.size());
-    for (std::size_t i = 0; i < got.size(); ++i)
-      ASSERT_EQ(std::bit_cast<std::uint64_t>(got[i]), std::bit_cast<std::uint64_t>(expected[i]))
-          << trial << " value " << i << ": " << got[i] << " vs " << expected[i] << " in \"" << s << "\"";
   }
   EXPECT_GT(accepted, 1000);
   EXPECT_GT(declined, 500);
+}
+
+// Motion as files hold it: long rows of short decimals, so that the vector paths read most groups of numbers
+// themselves, with some long numbers, exponents and (in spoilt texts) bad tokens mixed in.
+TEST(BvhMotion, LongRowsMatchFromChars) {
+  std::mt19937_64 rng(11);
+  const auto digits = [&](int n) {
+    std::string s;
+    for (int k = 0; k < n; ++k) s += static_cast<char>('0' + rng() % 10);
+    return s;
+  };
+  for (int trial = 0; trial < 300; ++trial) {
+    const std::size_t width = 1 + rng() % 70, row_count = 1 + rng() % 40;
+    const bool spoil = trial % 3 == 0;
+    std::string s;
+    for (std::size_t r = 0; r < row_count; ++r) {
+      for (std::size_t c = 0; c < width; ++c) {
+        if (c > 0) s += rng() % 8 ? " " : "\t  ";
+        std::string number = rng() % 2 ? "-" : "";
+        switch (rng() % 16) {
+          case 0: number += digits(1 + static_cast<int>(rng() % 12)); break;
+          case 1: number += random_number(rng); break;
+          case 2: number += "." + digits(1 + static_cast<int>(rng() % 7)); break;
+          default: number += digits(1 + static_cast<int>(rng() % 3)) + "." + digits(static_cast<int>(rng() % 7));
+        }
+        if (spoil && rng() % 200 == 0) number = random_bad_token(rng);
+        s += number;
+      }
+      s += rng() % 2 ? "\r\n" : "\n";
+    }
+    if (trial % 2) s += std::string(rng() % 300, ' ');  // room after the last rows, or none
+    const std::vector<char> text(s.begin(), s.end());
+    const std::string_view view(text.data(), text.size());
+    bvh_motion::Rows rows;
+    bvh_motion::find_rows(view, row_count, rows);
+    std::vector<double> expected;
+    const bool expected_ok = naive_parse(view, rows, width, expected);
+    for (const auto parser : row_parsers()) {
+      std::vector<double> got(rows.begin.size() * width, -12345.0);
+      ASSERT_EQ(bvh_motion::parse_rows(view, rows, width, got.data(), parser), expected_ok)
+          << "parser " << static_cast<int>(parser) << ", trial " << trial;
+      if (!expected_ok) continue;
+      for (std::size_t i = 0; i < got.size(); ++i)
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(got[i]), std::bit_cast<std::uint64_t>(expected[i]))
+            << "parser " << static_cast<int>(parser) << ", trial " << trial << ", value " << i;
+    }
+  }
 }
 
 TEST(BvhMotion, EveryDigitCountAtEveryDistanceFromTheEnd) {
@@ -170,11 +230,14 @@ TEST(BvhMotion, EveryDigitCountAtEveryDistanceFromTheEnd) {
         const std::string_view view(text.data(), text.size());
         bvh_motion::Rows rows;
         bvh_motion::find_rows(view, 1, rows);
-        double got = 0;
-        ASSERT_TRUE(bvh_motion::parse_rows(view, rows, 1, &got)) << s;
         double expected = 0;
         std::from_chars(number.data(), number.data() + number.size(), expected);
-        ASSERT_EQ(std::bit_cast<std::uint64_t>(got), std::bit_cast<std::uint64_t>(expected)) << "\"" << s << "\"";
+        for (const auto parser : row_parsers()) {
+          double got = 0;
+          ASSERT_TRUE(bvh_motion::parse_rows(view, rows, 1, &got, parser)) << s;
+          ASSERT_EQ(std::bit_cast<std::uint64_t>(got), std::bit_cast<std::uint64_t>(expected))
+              << "parser " << static_cast<int>(parser) << ": \"" << s << "\"";
+        }
       }
 }
 

@@ -1,8 +1,8 @@
 #pragma once
-// The fast path for BVH motion rows. Rows are the non-blank lines; each holds `width` numbers. Where the CPU
-// has SSE4.1 and POPCNT (chosen at run time), a blank mask marks where every number of a row starts, so the
-// numbers parse independently of each other and the CPU overlaps them; elsewhere four rows are parsed
-// interleaved with the portable parser of number.hpp, each number starting where the previous one ended.
+// The fast path for BVH motion rows. Rows are the non-blank lines; each holds `width` numbers. A blank mask
+// marks where every number of a row starts, so the numbers parse independently of each other: with AVX-512,
+// eight numbers to a vector; with SSE4.1, one to a vector, overlapped by the CPU. Without either, four rows
+// are parsed interleaved with the portable parser of number.hpp. The CPU's best is chosen at run time.
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
@@ -15,13 +15,19 @@ struct Rows {
   std::vector<std::uint32_t> end;    // offset of its line break, or the end of the block
 };
 
+
+enum class RowParser { Portable, Sse41, Avx512 };
+bool supported(RowParser parser);
+RowParser best_row_parser();  // the fastest this CPU runs
+
 // The first `max_rows` non-blank lines of `block` (shorter than 4 GiB). Returns the offset just after the
-// last one found.
-std::size_t find_rows(std::string_view block, std::size_t max_rows, Rows& out);
+// last one found. (AVX-512 looks for line breaks 64 bytes at a time, the others 16.)
+std::size_t find_rows(std::string_view block, std::size_t max_rows, Rows& out, RowParser parser = best_row_parser());
 
 // Parses every row into values[row * width + column]. Returns false, with values unspecified, when some row
 // is not exactly `width` plain finite numbers separated by blanks: the caller reads the rows again to say what
 // is wrong and where (and to accept the rare forms this path leaves to it, such as a leading '+').
-bool parse_rows(std::string_view block, const Rows& rows, std::size_t width, double* values);
+bool parse_rows(std::string_view block, const Rows& rows, std::size_t width, double* values,
+                RowParser parser = best_row_parser());
 
 }  // namespace marionette::bvh_motion

@@ -6,7 +6,9 @@
 
 // GCC 12's AVX-512 headers build "undefined" vectors from themselves (__m512i __Y = __Y), which
 // -Wmaybe-uninitialized reports wherever they inline.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <immintrin.h>
 
 namespace marionette::bvh_motion {

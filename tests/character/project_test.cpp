@@ -115,6 +115,25 @@ TEST(Project, TheCharacterPathIsRelativeToTheProject) {
   EXPECT_NE(with_keys.clips[1].channels(), nullptr);
 }
 
+TEST(Project, JointNamesThatAreNotUtf8StillFindTheirJoints) {
+  TempFolder dir;
+  // Latin-1 names, as some exporters write them: JSON holds them with U+FFFD for the stray bytes.
+  write_file_atomically(dir / "latin1.bvh",
+             "HIERARCHY\nROOT H\xFC" "fte\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation "
+             "Xrotation Yrotation\n JOINT Kn\xE9" "e\n {\n  OFFSET 0 -10 0\n  CHANNELS 3 Zrotation Xrotation "
+             "Yrotation\n  End Site\n  {\n   OFFSET 0 -10 0\n  }\n }\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n"
+             "0 0 0 0 0 0 0 0 0\n");
+  const Character c = load_character((dir / "latin1.bvh").string());
+  ASSERT_EQ(c.skeleton.joint(1).name, "Kn\xE9" "e");
+  const KeyedClip keys = some_keys(c.skeleton);
+  write_project(dir / "p.json", (dir / "latin1.bvh").string(), c.skeleton, keys);
+  const Project p = read_project(dir / "p.json");
+  ASSERT_EQ(p.clip.keys.size(), keys.keys.size());
+  for (std::size_t k = 0; k < keys.keys.size(); ++k)
+    for (int j = 0; j < 2; ++j)
+      EXPECT_EQ(p.clip.keys[k].pose.rotations[j].coeffs(), keys.keys[k].pose.rotations[j].coeffs()) << k << " " << j;
+}
+
 TEST(Project, HandWrittenKeysTakeEulerAnglesAndTheRestPose) {
   const std::string text = R"({"format": "marionette-keys", "version": 1, "character": "builtin:", "length": 2,
     "keys": [{"time": 1, "joints": {"LeftArm": {"euler": [90, 0, 0]}}},

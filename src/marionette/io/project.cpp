@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <optional>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -18,6 +19,26 @@ namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
+
+// JSON text of a string, quoted and escaped; bytes that are not UTF-8 (BVH joint names may hold any) become
+// U+FFFD rather than an exception.
+std::string json_string(std::string_view s) {
+  return json(std::string(s)).dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+// The joint a project names. Names that are not UTF-8 were saved with U+FFFD for their stray bytes
+// (json_string), so such a name also matches the one joint whose name reads the same after that replacement.
+std::optional<int> find_joint(const Skeleton& skeleton, const std::string& name) {
+  if (const std::optional<int> j = skeleton.find(name)) return j;
+  const std::string saved = json_string(name);
+  std::optional<int> found;
+  for (int j = 0; j < skeleton.joint_count(); ++j) {
+    if (json_string(skeleton.joint(j).name) != saved) continue;
+    if (found) return std::nullopt;  // two joints read the same: neither is meant more than the other
+    found = j;
+  }
+  return found;
+}
 
 PoseKey read_key(const JsonReader& r, const json& value, const std::string& path, const Character& character,
                  const std::string& character_spec) {
@@ -41,7 +62,7 @@ PoseKey read_key(const JsonReader& r, const json& value, const std::string& path
   if (!joints->is_object()) r.fail(path + ".joints", "an object of joints by name", describe_json(*joints));
   for (const auto& [name, joint_value] : joints->items()) {
     const std::string joint_path = fmt::format("{}.joints.{}", path, name);
-    const std::optional<int> j = skeleton.find(name);
+    const std::optional<int> j = find_joint(skeleton, name);
     if (!j) r.fail(joint_path, fmt::format("a joint of {}", character_spec), fmt::format("\"{}\"", name));
     if (!joint_value.is_object()) r.fail(joint_path, "an object with \"rotation\" or \"euler\"", describe_json(joint_value));
     const auto rotation = joint_value.find("rotation"), euler = joint_value.find("euler");
@@ -61,12 +82,6 @@ PoseKey read_key(const JsonReader& r, const json& value, const std::string& path
       key.pose.translations[*j] = r.numbers<3>(*t, joint_path + ".translation");
   }
   return key;
-}
-
-// JSON text of a string, quoted and escaped; bytes that are not UTF-8 (BVH joint names may hold any) become
-// U+FFFD rather than an exception.
-std::string json_string(std::string_view s) {
-  return json(std::string(s)).dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
 }  // namespace

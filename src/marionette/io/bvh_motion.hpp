@@ -15,7 +15,7 @@ struct Rows {
   std::vector<std::uint32_t> end;    // offset of its line break, or the end of the block
 };
 
-
+// The instruction sets the row loops are written for; tests run each one this CPU supports.
 enum class RowParser { Portable, Sse41, Avx512 };
 bool supported(RowParser parser);
 RowParser best_row_parser();  // the fastest this CPU runs

@@ -67,6 +67,28 @@ bool naive_parse(std::string_view text, const bvh_motion::Rows& rows, std::size_
   return true;
 }
 
+// Every row parser this CPU runs against naive_parse on the rows of `s`, in a buffer of exactly its size.
+// Returns the first disagreement, or "" where they all agree; `accepted`: whether the text is well formed.
+std::string compare_parsers(const std::string& s, std::size_t row_count, std::size_t width, bool& accepted) {
+  const std::vector<char> text(s.begin(), s.end());
+  const std::string_view view(text.data(), text.size());
+  bvh_motion::Rows rows;
+  bvh_motion::find_rows(view, row_count, rows);
+  std::vector<double> expected;
+  accepted = naive_parse(view, rows, width, expected);
+  for (const auto parser : row_parsers()) {
+    const std::string which = fmt::format("parser {}", static_cast<int>(parser));
+    std::vector<double> got(rows.begin.size() * width, -12345.0);
+    if (bvh_motion::parse_rows(view, rows, width, got.data(), parser) != accepted)
+      return which + (accepted ? " declined" : " accepted");
+    if (!accepted) continue;
+    for (std::size_t i = 0; i < got.size(); ++i)
+      if (std::bit_cast<std::uint64_t>(got[i]) != std::bit_cast<std::uint64_t>(expected[i]))
+        return fmt::format("{}: value {} is {} for {}", which, i, got[i], expected[i]);
+  }
+  return "";
+}
+
 std::string random_number(std::mt19937_64& rng) {
   const auto digits = [&](int n) {
     std::string s;
@@ -139,27 +161,9 @@ TEST(BvhMotion, ParseRowsMatchesFromChars) {
       if (rng() % 4 == 0) s += blanks[rng() % 6];
       if (r + 1 < row_count || rng() % 2) s += breaks[rng() % 4];
     }
-    const std::vector<char> text(s.begin(), s.end());  // exactly the text: the last number ends the buffer
-    const std::string_view view(text.data(), text.size());
-    bvh_motion::Rows rows;
-    bvh_motion::find_rows(view, row_count, rows);
-    std::vector<double> expected;
-    const bool expected_ok = naive_parse(view, rows, width, expected);
-    for (const auto parser : row_parsers()) {
-      std::vector<double> got(rows.begin.size() * width, -12345.0);
-      const bool ok = bvh_motion::parse_rows(view, rows, width, got.data(), parser);
-      ASSERT_EQ(ok, expected_ok) << "parser " << static_cast<int>(parser) << ", " << trial << ": \"" << s << "\"";
-      if (!ok) {
-        ++declined;
-        continue;
-      }
-      ++accepted;
-      ASSERT_EQ(got.size(), expected.size());
-      for (std::size_t i = 0; i < got.size(); ++i)
-        ASSERT_EQ(std::bit_cast<std::uint64_t>(got[i]), std::bit_cast<std::uint64_t>(expected[i]))
-            << "parser " << static_cast<int>(parser) << ", " << trial << " value " << i << ": " << got[i] << " vs "
-            << expected[i] << " in \"" << s << "\"";
-    }
+    bool ok = false;
+    ASSERT_EQ(compare_parsers(s, row_count, width, ok), "") << trial << ": \"" << s << "\"";
+    ++(ok ? accepted : declined);
   }
   EXPECT_GT(accepted, 1000);
   EXPECT_GT(declined, 500);
@@ -174,6 +178,7 @@ TEST(BvhMotion, LongRowsMatchFromChars) {
     for (int k = 0; k < n; ++k) s += static_cast<char>('0' + rng() % 10);
     return s;
   };
+  int accepted = 0;
   for (int trial = 0; trial < 300; ++trial) {
     const std::size_t width = 1 + rng() % 70, row_count = 1 + rng() % 40;
     const bool spoil = trial % 3 == 0;
@@ -184,7 +189,7 @@ TEST(BvhMotion, LongRowsMatchFromChars) {
         std::string number = rng() % 2 ? "-" : "";
         switch (rng() % 16) {
           case 0: number += digits(1 + static_cast<int>(rng() % 12)); break;
-          case 1: number += random_number(rng); break;
+          case 1: number = random_number(rng); break;  // signed already
           case 2: number += "." + digits(1 + static_cast<int>(rng() % 7)); break;
           default: number += digits(1 + static_cast<int>(rng() % 3)) + "." + digits(static_cast<int>(rng() % 7));
         }
@@ -194,22 +199,11 @@ TEST(BvhMotion, LongRowsMatchFromChars) {
       s += rng() % 2 ? "\r\n" : "\n";
     }
     if (trial % 2) s += std::string(rng() % 300, ' ');  // room after the last rows, or none
-    const std::vector<char> text(s.begin(), s.end());
-    const std::string_view view(text.data(), text.size());
-    bvh_motion::Rows rows;
-    bvh_motion::find_rows(view, row_count, rows);
-    std::vector<double> expected;
-    const bool expected_ok = naive_parse(view, rows, width, expected);
-    for (const auto parser : row_parsers()) {
-      std::vector<double> got(rows.begin.size() * width, -12345.0);
-      ASSERT_EQ(bvh_motion::parse_rows(view, rows, width, got.data(), parser), expected_ok)
-          << "parser " << static_cast<int>(parser) << ", trial " << trial;
-      if (!expected_ok) continue;
-      for (std::size_t i = 0; i < got.size(); ++i)
-        ASSERT_EQ(std::bit_cast<std::uint64_t>(got[i]), std::bit_cast<std::uint64_t>(expected[i]))
-            << "parser " << static_cast<int>(parser) << ", trial " << trial << ", value " << i;
-    }
+    bool ok = false;
+    ASSERT_EQ(compare_parsers(s, row_count, width, ok), "") << "trial " << trial;
+    accepted += ok;
   }
+  EXPECT_GT(accepted, 150);  // the unspoilt texts
 }
 
 TEST(BvhMotion, EveryDigitCountAtEveryDistanceFromTheEnd) {

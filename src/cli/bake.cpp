@@ -54,7 +54,7 @@ void run_bake(const BakeOptions& o) {
     summary["frames"] = clip.keyframes()->joints.empty() ? 0 : clip.keyframes()->joints[0].rotation.times.size();
     summary["interpolation"] = o.interpolation;
   }
-  fmt::print("{}\n", summary.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
+  print_json(summary);
 }
 
 }  // namespace

@@ -55,7 +55,7 @@ void bench_parse(const std::string& file, double seconds) {
                                 {"bytes", text.size()},
                                 {"median_ms", s * 1e3},
                                 {"mb_per_s", static_cast<double>(text.size()) / 1e6 / s}};
-  fmt::print("{}\n", out.dump());
+  print_json(out);
 }
 
 void bench_fk(const std::string& spec, double seconds) {
@@ -96,7 +96,7 @@ void bench_fk(const std::string& spec, double seconds) {
                                 {"sampling_ns_per_joint", sampling},
                                 {"fk_ns_per_joint", total - sampling},
                                 {"checksum", checksum != checksum ? 0.0 : 1.0}};
-  fmt::print("{}\n", out.dump());
+  print_json(out);
 }
 
 struct SkinBenchOptions {
@@ -170,7 +170,7 @@ void bench_skin(const SkinBenchOptions& o) {
                                 {"method", o.method},
                                 {"influences", influences},
                                 {"joints", joints}};
-  fmt::print("{}\n", out.dump());
+  print_json(out);
 }
 
 // One solve of `problem` from its start with a kept workspace (so nothing is allocated but the result):
@@ -222,7 +222,7 @@ void bench_ik(const std::string& spec, double seconds) {
       {"full_body_iterations", body_time.result.iterations},
       {"full_body_converged", body_time.result.converged},
       {"full_body_ms", body_time.seconds * 1e3}};
-  fmt::print("{}\n", out.dump());
+  print_json(out);
 }
 
 }  // namespace

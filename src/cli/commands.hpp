@@ -7,6 +7,7 @@
 #include <utility>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 #include "marionette/character/character.hpp"
 
@@ -38,5 +39,9 @@ std::pair<int, int> parse_size(const std::string& text);
 Character load_for_command(std::string_view spec, const std::string& clip_file = {});
 // The --clip-file option of the commands that play clips.
 void add_clip_file_option(CLI::App& command, std::string& clip_file);
+
+// A command's result on stdout, as JSON on one line (indent < 0) or indented. Bytes that are not UTF-8 (file
+// and joint names may hold any) become U+FFFD rather than an exception.
+void print_json(const nlohmann::ordered_json& result, int indent = -1);
 
 }  // namespace marionette::cli

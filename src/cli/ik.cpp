@@ -197,7 +197,7 @@ void run_ik(const IkCommandOptions& o) {
                                 {"limits", limits_file.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(limits_file)},
                                 {"effectors", list},
                                 {"out", o.out}};
-  fmt::print("{}\n", out.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
+  print_json(out);
 }
 
 }  // namespace

@@ -138,7 +138,7 @@ void run_info(const std::string& spec, const std::string& clip_file, bool json) 
   out["mesh_list"] = std::move(meshes);
 
   if (json) {
-    fmt::print("{}\n", out.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
+    print_json(out, 2);
     return;
   }
   fmt::print("source:     {}\n", c.source);

@@ -2,6 +2,7 @@
 #include <exception>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "marionette/character/clip_file.hpp"
@@ -22,6 +23,10 @@ Character load_for_command(std::string_view spec, const std::string& clip_file) 
 void add_clip_file_option(CLI::App& command, std::string& clip_file) {
   command.add_option("--clip-file", clip_file,
                      "play the clips of this file instead, matched to FILE's joints by name (walk.fbx on arnaud.fbx)");
+}
+
+void print_json(const nlohmann::ordered_json& result, int indent) {
+  fmt::print("{}\n", result.dump(indent, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
 }
 
 }  // namespace marionette::cli

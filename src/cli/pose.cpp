@@ -94,7 +94,7 @@ void run_pose(const PoseOptions& o) {
     by_frame[key] = std::move(positions);
   }
   out["frames"] = std::move(by_frame);
-  fmt::print("{}\n", out.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
+  print_json(out);
 }
 
 }  // namespace

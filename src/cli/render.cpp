@@ -170,7 +170,7 @@ void run_render(const RenderOptions& o) {
                                           {"size", {width, height}},
                                           {"ms_per_image", 1e3 * seconds / static_cast<double>(shots.size())},
                                           {"files", files}};
-  fmt::print("{}\n", summary.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
+  print_json(summary);
 }
 
 // The built-in humanoid and walk with a skin of about `vertices` vertices: the surface's vertex count goes
@@ -266,7 +266,7 @@ void run_bench_render(const BenchRenderOptions& o) {
                                 {"samples", samples}};
   for (View view : {View::CpuLinear, View::GpuLinear, View::CpuDualQuaternion, View::GpuDualQuaternion, View::Skeleton})
     out[std::string(view_name(view))] = bench_view(character, renderer, target, camera, view, o.seconds);
-  fmt::print("{}\n", out.dump());
+  print_json(out);
 }
 
 }  // namespace

@@ -180,7 +180,7 @@ void run_skin(const SkinOptions& o) {
   }
   summary["primitives"] = std::move(primitives);
   summary["vertices"] = vertices;
-  fmt::print("{}\n", summary.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
+  print_json(summary);
 }
 
 }  // namespace

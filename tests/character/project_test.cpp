@@ -1,7 +1,5 @@
 #include "marionette/io/project.hpp"
 
-#include <unistd.h>
-
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -13,6 +11,7 @@
 #include "marionette/io/bvh.hpp"
 #include "marionette/io/file.hpp"
 #include "marionette/io/input_error.hpp"
+#include "support/program.hpp"
 #include "support/shared_data.hpp"
 
 namespace marionette {
@@ -20,23 +19,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using Eigen::Quaterniond;
+using testing::TempDir;
 using Eigen::Vector3d;
-
-// A fresh folder for this process and test, removed afterwards (ctest runs tests in parallel).
-class TempFolder {
- public:
-  TempFolder() {
-    const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() / ("marionette-project-test-" + std::to_string(::getpid()) + "-" + test->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempFolder() { fs::remove_all(path_); }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
-};
 
 KeyedClip some_keys(const Skeleton& s) {
   KeyedClip c;
@@ -69,7 +53,7 @@ std::string error_of(const std::string& text, const fs::path& path) {
 }
 
 TEST(Project, SaveAndLoadGiveTheSameKeys) {
-  TempFolder dir;
+  TempDir dir;
   const Character c = builtin_character();
   const KeyedClip keys = some_keys(c.skeleton);
   write_project(dir / "p.json", "builtin:", c.skeleton, keys);
@@ -98,7 +82,7 @@ TEST(Project, SaveAndLoadGiveTheSameKeys) {
 }
 
 TEST(Project, TheCharacterPathIsRelativeToTheProject) {
-  TempFolder dir;
+  TempDir dir;
   const Character c = builtin_character();
   fs::create_directories(dir / "projects");
   write_bvh(dir / "walker.bvh", c.skeleton, *c.clips[0].channels());
@@ -116,7 +100,7 @@ TEST(Project, TheCharacterPathIsRelativeToTheProject) {
 }
 
 TEST(Project, JointNamesThatAreNotUtf8StillFindTheirJoints) {
-  TempFolder dir;
+  TempDir dir;
   // Latin-1 names, as some exporters write them: JSON holds them with U+FFFD for the stray bytes.
   write_file_atomically(dir / "latin1.bvh",
              "HIERARCHY\nROOT H\xFC" "fte\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation "

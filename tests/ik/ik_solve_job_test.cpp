@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 #include <set>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,19 @@ Pose frame_pose(const Character& c, double time) {
   Pose pose = rest_pose(c.skeleton);
   if (!c.clips.empty()) ClipPlayer(c.skeleton, c.clips[0]).sample(time, WrapMode::Clamp, pose);
   return pose;
+}
+
+// A solve of `effectors` on `s` from `start` into `out` (every ancestor, unless chain_length says otherwise);
+// tests set pins, limits and options on it as they need.
+IkSolveJob solve_job(const Skeleton& s, const Pose& start, std::span<const IkEffector> effectors, Pose& out,
+                     int chain_length = 0) {
+  IkSolveJob job;
+  job.skeleton = &s;
+  job.start = &start;
+  job.effectors = effectors;
+  job.chain_length = chain_length;
+  job.output = &out;
+  return job;
 }
 
 int joint(const Skeleton& s, const std::string& name) {
@@ -110,12 +124,8 @@ TEST(IkJacobian, MatchesCentralDifferencesOnTheBuiltinWalk) {
   const std::vector<IkEffector> effectors = {{joint(s, "LeftHand"), Eigen::Vector3d(10, 120, 20), 1.0},
                                              {joint(s, "RightFoot"), Eigen::Vector3d(-9, 5, 10), 0.5}};
   const std::vector<int> pins = {joint(s, "Head")};
-  IkSolveJob job;
-  job.skeleton = &s;
-  job.start = &start;
-  job.effectors = effectors;
+  IkSolveJob job = solve_job(s, start, effectors, out);
   job.pins = pins;
-  job.output = &out;
   job.options.solve_root_translation = true;
   expect_jacobian_matches_central_differences(job);
   job.chain_length = 2;
@@ -141,11 +151,7 @@ TEST(IkJacobian, MatchesCentralDifferencesWithRestRotationsAndScale) {
   ASSERT_FALSE(start.scales.empty());
   Pose out;
   const std::vector<IkEffector> effectors = {{5, Eigen::Vector3d(1, 2, 3), 1.0}, {3, Eigen::Vector3d(0, 1, 0), 2.0}};
-  IkSolveJob job;
-  job.skeleton = &s;
-  job.start = &start;
-  job.effectors = effectors;
-  job.output = &out;
+  IkSolveJob job = solve_job(s, start, effectors, out);
   job.options.solve_root_translation = true;
   expect_jacobian_matches_central_differences(job);
 
@@ -183,12 +189,7 @@ void expect_reachable_targets_converge(const ReachCase& rc, std::uint32_t seed) 
   for (IkEffector& e : effectors) e.target = position(s, goal, e.joint);
 
   Pose out;
-  IkSolveJob job;
-  job.skeleton = &s;
-  job.start = &start;
-  job.effectors = effectors;
-  job.chain_length = rc.chain;
-  job.output = &out;
+  IkSolveJob job = solve_job(s, start, effectors, out, rc.chain);
   job.options.tolerance = 1e-5 * height;
   job.options.max_iterations = 200;
   const IkResult r = job.run();
@@ -239,12 +240,8 @@ TEST(IkSolve, PinsHoldWhileAnotherJointIsDragged) {
   const std::vector<IkEffector> effectors = {{hand, position(s, goal, hand), 1.0}};
   const std::vector<int> pins = {joint(s, "RightHand"), joint(s, "Head"), joint(s, "LeftFoot")};
   Pose out;
-  IkSolveJob job;
-  job.skeleton = &s;
-  job.start = &start;
-  job.effectors = effectors;
+  IkSolveJob job = solve_job(s, start, effectors, out);
   job.pins = pins;
-  job.output = &out;
   job.options.tolerance = 1e-5 * height;
   job.options.solve_root_translation = true;
   const IkResult r = job.run();
@@ -270,12 +267,8 @@ TEST(IkSolve, UnreachableTargetsSettleMonotonicallyAndStayFinite) {
       Pose out;
       std::vector<double> history;
       const std::vector<IkEffector> effectors = {{hand, target, 1.0}};
-      IkSolveJob job;
-      job.skeleton = &s;
-      job.start = &start;
-      job.effectors = effectors;
-      job.chain_length = 3;  // LeftForeArm, LeftArm, LeftShoulder: the shoulder joint stays put
-      job.output = &out;
+      // Chain 3: LeftForeArm, LeftArm, LeftShoulder; the shoulder joint stays put.
+      IkSolveJob job = solve_job(s, start, effectors, out, 3);
       job.error_history = &history;
       job.options.max_iterations = 300;
       const IkResult r = job.run();
@@ -315,12 +308,7 @@ TEST(IkSolve, StraightArmIsStable) {
     Pose out;
     std::vector<double> history;
     const std::vector<IkEffector> effectors = {{hand, target, 1.0}};
-    IkSolveJob job;
-    job.skeleton = &s;
-    job.start = &start;
-    job.effectors = effectors;
-    job.chain_length = 3;
-    job.output = &out;
+    IkSolveJob job = solve_job(s, start, effectors, out, 3);
     job.error_history = &history;
     const IkResult r = job.run();
     ASSERT_TRUE(r.valid);
@@ -345,13 +333,8 @@ TEST(IkSolve, JointLimitsHold) {
   Pose out;
   std::vector<Eigen::Vector3d> degrees(static_cast<std::size_t>(s.joint_count()), Eigen::Vector3d::Zero());
   std::vector<double> history;
-  IkSolveJob job;
-  job.skeleton = &s;
-  job.start = &start;
-  job.effectors = effectors;
-  job.chain_length = 2;
+  IkSolveJob job = solve_job(s, start, effectors, out, 2);
   job.limits = &limits;
-  job.output = &out;
   job.output_degrees = degrees;
   job.error_history = &history;
   const IkResult r = job.run();
@@ -413,11 +396,7 @@ TEST(IkSolve, AWorkspaceMakesRepeatedSolvesMatch) {
   const std::vector<IkEffector> effectors = {{joint(s, "RightHand"), Eigen::Vector3d(-40, 150, 30), 1.0}};
   IkWorkspace workspace;
   Pose a, b;
-  IkSolveJob job;
-  job.skeleton = &s;
-  job.start = &start;
-  job.effectors = effectors;
-  job.output = &a;
+  IkSolveJob job = solve_job(s, start, effectors, a);
   const IkResult ra = job.run();
   job.workspace = &workspace;
   job.output = &b;
@@ -439,12 +418,8 @@ TEST(IkSolve, IterationsAllocateNothing) {
   const std::vector<int> pins = {joint(s, "Head")};
   IkWorkspace workspace;
   Pose out = start;
-  IkSolveJob job;
-  job.skeleton = &s;
-  job.start = &start;
-  job.effectors = effectors;
+  IkSolveJob job = solve_job(s, start, effectors, out);
   job.pins = pins;
-  job.output = &out;
   job.workspace = &workspace;
   job.options.solve_root_translation = true;
   job.options.tolerance = 0.0;

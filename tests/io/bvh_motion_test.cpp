@@ -89,25 +89,27 @@ std::string compare_parsers(const std::string& s, std::size_t row_count, std::si
   return "";
 }
 
+std::string digits(std::mt19937_64& rng, int n) {  // n random decimal digits
+  std::string s;
+  for (int k = 0; k < n; ++k) s += static_cast<char>('0' + rng() % 10);
+  return s;
+}
+
 std::string random_number(std::mt19937_64& rng) {
-  const auto digits = [&](int n) {
-    std::string s;
-    for (int k = 0; k < n; ++k) s += static_cast<char>('0' + rng() % 10);
-    return s;
-  };
   std::string s = rng() % 2 ? "-" : "";
   switch (rng() % 8) {
-    case 0: return s + digits(1 + static_cast<int>(rng() % 17));                                 // integers
-    case 1: return s + digits(static_cast<int>(rng() % 9)) + "." + digits(static_cast<int>(rng() % 9));
+    case 0: return s + digits(rng, 1 + static_cast<int>(rng() % 17));  // integers
+    case 1: return s + digits(rng, static_cast<int>(rng() % 9)) + "." + digits(rng, static_cast<int>(rng() % 9));
     case 2: {  // 13 to 17 digits in all: either side of the 15-digit fast path
       const int total = 13 + static_cast<int>(rng() % 5);
       const int point = static_cast<int>(rng() % (total + 1));
-      return s + digits(point) + "." + digits(total - point);
+      return s + digits(rng, point) + "." + digits(rng, total - point);
     }
-    case 3: return s + digits(1 + static_cast<int>(rng() % 4)) + "e" + std::to_string(static_cast<int>(rng() % 60) - 30);
+    case 3:
+      return s + digits(rng, 1 + static_cast<int>(rng() % 4)) + "e" + std::to_string(static_cast<int>(rng() % 60) - 30);
     case 4: return s + "0.0000";
-    case 5: return s + "." + digits(1 + static_cast<int>(rng() % 15));
-    case 6: return s + digits(1 + static_cast<int>(rng() % 3)) + ".";
+    case 5: return s + "." + digits(rng, 1 + static_cast<int>(rng() % 15));
+    case 6: return s + digits(rng, 1 + static_cast<int>(rng() % 3)) + ".";
     default: return fmt::format("{}", std::bit_cast<double>(rng() & 0xbfffffffffffffffULL));
   }
 }
@@ -173,11 +175,6 @@ TEST(BvhMotion, ParseRowsMatchesFromChars) {
 // themselves, with some long numbers, exponents and (in spoilt texts) bad tokens mixed in.
 TEST(BvhMotion, LongRowsMatchFromChars) {
   std::mt19937_64 rng(11);
-  const auto digits = [&](int n) {
-    std::string s;
-    for (int k = 0; k < n; ++k) s += static_cast<char>('0' + rng() % 10);
-    return s;
-  };
   int accepted = 0;
   for (int trial = 0; trial < 300; ++trial) {
     const std::size_t width = 1 + rng() % 70, row_count = 1 + rng() % 40;
@@ -188,10 +185,11 @@ TEST(BvhMotion, LongRowsMatchFromChars) {
         if (c > 0) s += rng() % 8 ? " " : "\t  ";
         std::string number = rng() % 2 ? "-" : "";
         switch (rng() % 16) {
-          case 0: number += digits(1 + static_cast<int>(rng() % 12)); break;
+          case 0: number += digits(rng, 1 + static_cast<int>(rng() % 12)); break;
           case 1: number = random_number(rng); break;  // signed already
-          case 2: number += "." + digits(1 + static_cast<int>(rng() % 7)); break;
-          default: number += digits(1 + static_cast<int>(rng() % 3)) + "." + digits(static_cast<int>(rng() % 7));
+          case 2: number += "." + digits(rng, 1 + static_cast<int>(rng() % 7)); break;
+          default:
+            number += digits(rng, 1 + static_cast<int>(rng() % 3)) + "." + digits(rng, static_cast<int>(rng() % 7));
         }
         if (spoil && rng() % 200 == 0) number = random_bad_token(rng);
         s += number;

@@ -6,6 +6,12 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# ccache (installed by scripts/setup.sh) when present; its cache lives outside the clone (~/.cache/ccache).
+find_program(MARIONETTE_CCACHE ccache)
+if(MARIONETTE_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${MARIONETTE_CCACHE})
+endif()
+
 option(MARIONETTE_WERROR "Treat warnings as errors" OFF)
 option(MARIONETTE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(MARIONETTE_FUZZ "Build libFuzzer harnesses (clang only)" OFF)

@@ -4,7 +4,7 @@ set -euo pipefail
 
 packages=(
   # toolchain
-  g++ cmake ninja-build pkg-config clang libclang-rt-14-dev
+  g++ cmake ninja-build pkg-config clang libclang-rt-14-dev ccache
   # libraries
   libeigen3-dev libcli11-dev libfmt-dev nlohmann-json3-dev libassimp-dev
   # glTF: tinygltf's header (its implementation is compiled in src/marionette/io/gltf_tinygltf.cpp) and draco

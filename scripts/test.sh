@@ -10,19 +10,42 @@ fuzz_seconds="${FUZZ_SECONDS:-60}"
 
 scripts/setup.sh
 
-echo "== release build and tests"
+# ccache: paths relative to the checkout, so clones in other folders share the cache (~/.cache/ccache).
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
+
+# Each stage's time, printed at the end (and when a stage fails).
+stage_names=()
+stage_seconds=()
+stage_started=$SECONDS
+stage() {
+  if [ ${#stage_names[@]} -gt 0 ]; then stage_seconds+=($((SECONDS - stage_started))); fi
+  stage_names+=("$1")
+  stage_started=$SECONDS
+  echo "== $1"
+}
+report_times() {
+  stage_seconds+=($((SECONDS - stage_started)))
+  echo "== stage times"
+  for i in "${!stage_names[@]}"; do printf '%6d s  %s\n' "${stage_seconds[$i]}" "${stage_names[$i]}"; done
+  printf '%6d s  total\n' "$SECONDS"
+}
+trap report_times EXIT
+
+stage "release build"
 cmake --preset release >/dev/null
 cmake --build --preset release
+stage "release tests"
 ctest --preset release
 
 [ "$quick" = 1 ] && exit 0
 
-echo "== AddressSanitizer + UBSan build and tests"
+stage "AddressSanitizer + UBSan build"
 cmake --preset asan >/dev/null
 cmake --build --preset asan
+stage "AddressSanitizer + UBSan tests"
 ctest --preset asan
 
-echo "== fuzzing, ${fuzz_seconds} s per harness"
+stage "fuzzing, ${fuzz_seconds} s per harness"
 cmake --preset fuzz >/dev/null
 harnesses=()
 for source in fuzz/fuzz_*.cpp; do harnesses+=("$(basename "$source" .cpp)"); done

@@ -7,6 +7,7 @@
 #include <benchmark/benchmark.h>
 
 #include "marionette/animation/animation.hpp"
+#include "marionette/animation/keys.hpp"
 #include "marionette/animation/sampling.hpp"
 #include "marionette/character/character.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
@@ -43,6 +44,25 @@ void Run(benchmark::State& state, const std::string& spec, Work work) {
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+// Spline pose keys (one every 1/30 s, made from the clip) sampled between keys: the timeline's playback.
+void RunPoseKeys(benchmark::State& state, const std::string& spec) {
+  if (spec != "builtin:" && !std::filesystem::exists(spec)) return state.SkipWithError("shared data not found");
+  const Character c = load_character(spec);
+  const KeyedClip keys = keys_from_clip(c.skeleton, c.clips[0], 30.0, false);
+  Pose pose(c.skeleton.joint_count());
+  const double step = 1.37 / keys.fps;
+  double time = 0.0;
+  for (auto _ : state) {
+    time += step;
+    if (time > keys.duration()) time -= keys.duration();
+    KeyedSamplingJob{&c.skeleton, &keys, time, &pose}.run();
+    benchmark::DoNotOptimize(pose.rotations.data());
+  }
+  state.counters["ns_per_joint"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * c.skeleton.joint_count()) * 1e-9,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 const std::string kCmu = (std::filesystem::path(MARIONETTE_DATA_DIR) / "bvh/cmu/01_01.bvh").string();
 const std::string kGeno = (std::filesystem::path(MARIONETTE_DATA_DIR) / "bvh/lafan1/Geno_bind.bvh").string();
 
@@ -54,3 +74,4 @@ BENCHMARK_CAPTURE(Run, sampling_cmu_01_01, kCmu, Work::Sampling);
 BENCHMARK_CAPTURE(Run, sampling_fk_cmu_01_01, kCmu, Work::SamplingAndFk);
 BENCHMARK_CAPTURE(Run, sampling_fk_geno_75_joints, kGeno, Work::SamplingAndFk);
 BENCHMARK_CAPTURE(Run, euler_sampling_fk_cmu_01_01, kCmu, Work::EulerSamplingAndFk);
+BENCHMARK_CAPTURE(RunPoseKeys, pose_keys_cmu_01_01, kCmu);

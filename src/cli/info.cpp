@@ -98,6 +98,8 @@ void run_info(const std::string& spec, const std::string& clip_file, bool json) 
                       {"vertices", m.vertex_count()},
                       {"triangles", m.triangles.size()},
                       {"influences_per_vertex", m.influences_per_vertex}});
+    // The GPU skin program reads fewer: say what it draws with.
+    if (m.influences_per_vertex > kGpuInfluences) meshes.back()["gpu_influences_per_vertex"] = kGpuInfluences;
   }
   out["meshes"] = c.meshes.size();
   out["vertices"] = vertices;
@@ -175,8 +177,11 @@ void run_info(const std::string& spec, const std::string& clip_file, bool json) 
   }
   if (!c.meshes.empty()) fmt::print("mesh list:\n");
   for (const SkinnedMesh& m : c.meshes)
-    fmt::print("  {:<28} {} vertices, {} triangles, {} influence{} per vertex\n", m.name, m.vertex_count(),
-               m.triangles.size(), m.influences_per_vertex, m.influences_per_vertex == 1 ? "" : "s");
+    fmt::print("  {:<28} {} vertices, {} triangles, {} influence{} per vertex{}\n", m.name, m.vertex_count(),
+               m.triangles.size(), m.influences_per_vertex, m.influences_per_vertex == 1 ? "" : "s",
+               m.influences_per_vertex > kGpuInfluences
+                   ? fmt::format(" (the GPU path draws the {} heaviest)", kGpuInfluences)
+                   : "");
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <numbers>
 #include <numeric>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "marionette/animation/clip.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
 #include "marionette/skinning/reference_skinning.hpp"
+#include "skinning/skinning_fixtures.hpp"
 #include "support/shared_data.hpp"
 
 namespace marionette {
@@ -26,7 +28,7 @@ struct Expected {
   int meshes;  // triangle primitives of all mesh nodes
   std::size_t vertices;
   std::size_t triangles;
-  int influences;  // the most non-zero influences of a vertex, at most 8 (BrainStem's parts are rigid)
+  int influences;  // the most non-zero influences of a vertex (BrainStem's parts are rigid)
   std::vector<std::pair<const char*, double>> clips;  // name and duration (the last key time)
 };
 
@@ -48,7 +50,7 @@ const std::vector<Expected>& expected_files() {
        356,
        4,
        {{"0_pose", 0.16666666666666666}, {"1_idle", 2.5}, {"2_move", 1.25}, {"3_attack", 0.8333333333333334}}},
-      {"skinned/gltf/QuadSkin/quad_skin.glb", 22, 1, 4, 2, 8, {}},
+      {"skinned/gltf/QuadSkin/quad_skin.glb", 22, 1, 4, 2, 12, {}},
       {"skinned/gltf/RiggedFigure/RiggedFigure.glb", 21, 1, 370, 256, 4, {{"animation_0", 1.25}}},
       {"skinned/gltf/RiggedSimple/rigged_simple.gltf", 4, 1, 160, 188, 2, {{"animation_0", 2.083333015441895}}},
       {"skinned/gltf/Robot/robot.glb",
@@ -168,18 +170,40 @@ TEST(GltfKnownAnswer, RiggedSimpleAgainstAnIndependentEvaluation) {
   expect_near(at_13[100], {2.1520751182571956, 4.0538025457983515, 0.4158194951060363}, 1e-5);
 }
 
-TEST(GltfSharedData, QuadSkinKeepsEightOfTwelveInfluencesWithAWarning) {
+TEST(GltfSharedData, QuadSkinKeepsAllItsInfluencesOnTheCpu) {
   MARIONETTE_REQUIRE_SHARED_DATA();
   const GltfFile f = load("skinned/gltf/QuadSkin/quad_skin.glb");
   ASSERT_EQ(f.meshes.size(), 1u);
-  EXPECT_EQ(f.meshes[0].influences_per_vertex, 8);
-  EXPECT_TRUE(std::any_of(f.warnings.begin(), f.warnings.end(), [](const std::string& w) {
-    return w.find("more than 8 influences") != std::string::npos && w.find("quad_skin.glb") != std::string::npos;
-  }));
-  // Vertex 0 has ten non-zero weights; the eight heaviest stay, renormalised.
-  const auto w = f.meshes[0].vertex_weights(0);
+  const SkinnedMesh& mesh = f.meshes[0];
+  EXPECT_EQ(mesh.influences_per_vertex, 12);
+  EXPECT_TRUE(std::none_of(f.warnings.begin(), f.warnings.end(),
+                           [](const std::string& w) { return w.find("influences") != std::string::npos; }));
+  // Vertex 0 has ten non-zero weights, all kept.
+  const auto w = mesh.vertex_weights(0);
   EXPECT_NEAR(std::accumulate(w.begin(), w.end(), 0.0), 1.0, 1e-6);
-  EXPECT_GT(w[7], 0.0f);
+  EXPECT_GT(w[9], 0.0f);
+  // With the joints turned, the CPU job skins as the reference does with every influence, and the eight
+  // heaviest alone (the GPU's) would not.
+  SkinnedMesh eight = mesh;
+  eight.influences_per_vertex = kGpuInfluences;
+  eight.joints.clear();
+  eight.weights.clear();
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+    eight.joints.insert(eight.joints.end(), mesh.vertex_joints(v).begin(), mesh.vertex_joints(v).begin() + 8);
+    eight.weights.insert(eight.weights.end(), mesh.vertex_weights(v).begin(), mesh.vertex_weights(v).begin() + 8);
+  }
+  std::vector<std::string> warnings;
+  validate_skinned_mesh(eight, warnings);  // renormalises
+  const std::vector<Transform> pose =
+      testing::moderate_pose(static_cast<int>(mesh.joint_count()), 5, std::numbers::pi / 4);
+  for (SkinningMethod method : {SkinningMethod::Linear, SkinningMethod::DualQuaternion}) {
+    const testing::Skinned expected = testing::skin(testing::Implementation::Reference, method, mesh, pose);
+    const testing::Skinned cpu = testing::skin(testing::Implementation::Fast, method, mesh, pose);
+    EXPECT_LT(testing::relative_error(cpu.positions, expected.positions), 1e-5);
+    EXPECT_LT(testing::relative_error(cpu.normals, expected.normals), 1e-5);
+    const testing::Skinned cut = testing::skin(testing::Implementation::Reference, method, eight, pose);
+    EXPECT_GT(testing::relative_error(cut.positions, expected.positions), 1e-3);
+  }
 }
 
 TEST(GltfSharedData, MissingNormalsAreComputedSmoothAndUnit) {

@@ -116,8 +116,8 @@ TEST(ValidateSkinnedMesh, RejectsArraysOfTheWrongSize) {
   mesh.uvs = {Eigen::Vector2f(0, 0)};
   EXPECT_THAT(validation_error(mesh), HasSubstr("1 uvs for 2 vertices"));
   mesh = two_vertices();
-  mesh.influences_per_vertex = 9;
-  EXPECT_THAT(validation_error(mesh), HasSubstr("9 influences per vertex, expected 1 to 8"));
+  mesh.influences_per_vertex = 17;
+  EXPECT_THAT(validation_error(mesh), HasSubstr("17 influences per vertex, expected 1 to 16"));
   mesh = two_vertices();
   mesh.inverse_bind.clear();
   EXPECT_THAT(validation_error(mesh), HasSubstr("0 inverse bind matrices"));
@@ -150,25 +150,42 @@ TEST(SetInfluences, PacksToTheLongestListAndDropsZeroWeights) {
   EXPECT_TRUE(warnings.empty());
 }
 
-TEST(SetInfluences, KeepsTheEightHeaviestWithAWarningAndValidationRenormalises) {
+TEST(SetInfluences, KeepsTwelveInfluences) {
   SkinnedMesh mesh = two_vertices();
   mesh.inverse_bind.assign(12, Transform::Identity());
   std::vector<std::vector<Influence>> lists(2);
-  for (int j = 0; j < 10; ++j) lists[1].push_back({j, static_cast<float>(j + 1)});
+  for (int j = 0; j < 12; ++j) lists[1].push_back({j, 1.0f / 12});
+  lists[0] = {{5, 1.0f}};
+  std::vector<std::string> warnings;
+  set_influences(mesh, lists, warnings);
+  EXPECT_TRUE(warnings.empty());
+  EXPECT_EQ(mesh.influences_per_vertex, 12);
+  validate_skinned_mesh(mesh, warnings);
+  EXPECT_TRUE(warnings.empty());
+  const auto joints = mesh.vertex_joints(1);
+  EXPECT_THAT(std::vector<int>(joints.begin(), joints.end()), ElementsAre(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11));
+}
+
+TEST(SetInfluences, KeepsTheSixteenHeaviestWithAWarningAndValidationRenormalises) {
+  SkinnedMesh mesh = two_vertices();
+  mesh.inverse_bind.assign(20, Transform::Identity());
+  std::vector<std::vector<Influence>> lists(2);
+  for (int j = 0; j < 18; ++j) lists[1].push_back({j, static_cast<float>(j + 1)});
   lists[0] = {{5, 1.0f}};
   std::vector<std::string> warnings;
   set_influences(mesh, lists, warnings);
   ASSERT_EQ(warnings.size(), 1u);
-  EXPECT_THAT(warnings[0], AllOf(HasSubstr("mesh \"arm\""), HasSubstr("more than 8 influences at 1 vertex"),
-                                 HasSubstr("vertex 1: 10 influences"), HasSubstr("kept the 8 heaviest")));
-  EXPECT_EQ(mesh.influences_per_vertex, 8);
+  EXPECT_THAT(warnings[0], AllOf(HasSubstr("mesh \"arm\""), HasSubstr("more than 16 influences at 1 vertex"),
+                                 HasSubstr("vertex 1: 18 influences"), HasSubstr("kept the 16 heaviest")));
+  EXPECT_EQ(mesh.influences_per_vertex, 16);
   validate_skinned_mesh(mesh, warnings);
   const auto joints = mesh.vertex_joints(1);
-  EXPECT_THAT(std::vector<int>(joints.begin(), joints.end()), ElementsAre(9, 8, 7, 6, 5, 4, 3, 2));
+  EXPECT_THAT(std::vector<int>(joints.begin(), joints.end()),
+              ElementsAre(17, 16, 15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2));
   double sum = 0.0;
   for (float w : mesh.vertex_weights(1)) sum += w;
   EXPECT_NEAR(sum, 1.0, 1e-6);
-  EXPECT_FLOAT_EQ(mesh.vertex_weights(1)[0], 10.0f / 52.0f);
+  EXPECT_FLOAT_EQ(mesh.vertex_weights(1)[0], 18.0f / 168.0f);
   EXPECT_EQ(warnings.size(), 2u);  // and the renormalisation
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numeric>
 
 #include "marionette/render/offscreen.hpp"
 #include "marionette/render/shaders.hpp"
@@ -11,12 +12,13 @@
 namespace marionette {
 namespace {
 
-// The static part of a skinned vertex, as the skin program's attributes 0-5 read it.
+// The static part of a skinned vertex, as the skin program's attributes 0-5 read it: at most kGpuInfluences
+// influences (the CPU views skin with all of them).
 struct SkinVertex {
   std::array<float, 3> position;
   std::array<float, 3> normal;
-  std::array<std::uint16_t, kMaxInfluences> joints;
-  std::array<float, kMaxInfluences> weights;
+  std::array<std::uint16_t, kGpuInfluences> joints;
+  std::array<float, kGpuInfluences> weights;
 };
 
 // A vertex of the lines program: grid, bones, joints, axes.
@@ -67,8 +69,12 @@ std::vector<SkinVertex> skin_vertices(const SkinnedMesh& mesh) {
     Eigen::Map<Eigen::Vector3f>(s.normal.data()) = mesh.normals[v];
     s.joints.fill(0);
     s.weights.fill(0.0f);
-    std::ranges::copy(mesh.vertex_joints(v), s.joints.begin());
-    std::ranges::copy(mesh.vertex_weights(v), s.weights.begin());
+    // The heaviest come first (validate_skinned_mesh): those that fit, renormalised.
+    const std::size_t kept = std::min<std::size_t>(mesh.influences_per_vertex, kGpuInfluences);
+    std::ranges::copy(mesh.vertex_joints(v).first(kept), s.joints.begin());
+    std::ranges::copy(mesh.vertex_weights(v).first(kept), s.weights.begin());
+    const float sum = std::accumulate(s.weights.begin(), s.weights.end(), 0.0f);
+    for (float& w : s.weights) w /= sum;
   }
   return out;
 }
@@ -153,7 +159,7 @@ void Renderer::set_character(const AnimatedCharacter& character) {
               gl::make_buffer(), gl::make_texture()};
     mesh.index_count = static_cast<GLsizei>(3 * source.triangles.size());
     mesh.vertex_count = static_cast<GLsizei>(source.vertex_count());
-    mesh.influences = source.influences_per_vertex;
+    mesh.influences = std::min(source.influences_per_vertex, kGpuInfluences);
     glBindVertexArray(mesh.vertex_array.get());
     buffer_data(GL_ARRAY_BUFFER, mesh.vertices, skin_vertices(source), GL_STATIC_DRAW);
     float_attribute(0, 3, sizeof(SkinVertex), offsetof(SkinVertex, position));

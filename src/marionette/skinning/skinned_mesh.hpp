@@ -1,5 +1,5 @@
 #pragma once
-// A triangle mesh bound to a skeleton: per vertex up to 8 joint influences at a fixed stride, and each
+// A triangle mesh bound to a skeleton: per vertex up to 16 joint influences at a fixed stride, and each
 // joint's inverse bind matrix B_i^-1 (model space to the joint's space at bind time).
 #include <array>
 #include <cstdint>
@@ -13,7 +13,12 @@
 
 namespace marionette {
 
-constexpr int kMaxInfluences = 8;
+// Influences a vertex keeps on the CPU: every one the files in use have (QuadSkin has 12), packed by
+// PackedSkin and skinned by kernels specialised for each count up to this.
+constexpr int kMaxInfluences = 16;
+// Influences the GPU skin program reads: two uvec4/vec4 attribute pairs. A mesh with more is drawn on the GPU
+// with its heaviest kGpuInfluences, renormalised (the renderer's skin_vertices); the CPU path keeps all.
+constexpr int kGpuInfluences = 8;
 
 struct SkinnedMesh {
   std::string name;
@@ -47,8 +52,8 @@ struct Influence {
 
 // Packs per-vertex influence lists of any length (as glTF JOINTS_n/WEIGHTS_n sets or FBX clusters give them)
 // into the mesh's fixed stride: influences_per_vertex becomes the longest list after dropping zero weights,
-// at most 8. A longer list keeps its 8 heaviest (one warning for the mesh); validate_skinned_mesh then
-// renormalises. Throws InputError for a joint index outside [0, 65535] or a list count that is not the
+// at most kMaxInfluences. A longer list keeps its kMaxInfluences heaviest (one warning for the mesh);
+// validate_skinned_mesh then renormalises. Throws InputError for a joint index outside [0, 65535] or a list count that is not the
 // vertex count.
 void set_influences(SkinnedMesh& mesh, std::span<const std::vector<Influence>> per_vertex,
                     std::vector<std::string>& warnings);

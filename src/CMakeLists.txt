@@ -16,11 +16,12 @@ marionette_library(skeleton SOURCES marionette/skeleton/skeleton.cpp marionette/
 marionette_library(animation SOURCES marionette/animation/animation.cpp marionette/animation/sampling.cpp
                    marionette/animation/keyframe_sampling.cpp marionette/animation/clip.cpp
                    marionette/animation/retarget.cpp marionette/animation/keys.cpp
+                   marionette/animation/pose_keys_animation.cpp marionette/animation/bake.cpp
                    DEPS marionette::skeleton)
 find_package(nlohmann_json 3 REQUIRED)
 marionette_library(io SOURCES marionette/io/text_cursor.cpp marionette/io/file.cpp marionette/io/json_input.cpp
                    marionette/io/bvh_motion.cpp marionette/io/bvh_motion_sse41.cpp marionette/io/bvh_motion_avx512.cpp
-                   marionette/io/bvh_reader.cpp marionette/io/bvh_writer.cpp
+                   marionette/io/bvh_reader.cpp marionette/io/bvh_writer.cpp marionette/io/bvh_export.cpp
                    DEPS marionette::animation fmt::fmt nlohmann_json::nlohmann_json)
 # Inverse kinematics: damped least squares over the chains' Euler angles, and joint limits stored as JSON.
 marionette_library(ik SOURCES marionette/ik/ik_solve_job.cpp marionette/ik/joint_limits.cpp marionette/ik/ik_problems.cpp

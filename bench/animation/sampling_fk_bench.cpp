@@ -7,7 +7,8 @@
 #include <benchmark/benchmark.h>
 
 #include "marionette/animation/animation.hpp"
-#include "marionette/animation/keys.hpp"
+#include "marionette/animation/bake.hpp"
+#include "marionette/animation/pose_keys_animation.hpp"
 #include "marionette/animation/sampling.hpp"
 #include "marionette/character/character.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
@@ -48,14 +49,15 @@ void Run(benchmark::State& state, const std::string& spec, Work work) {
 void RunPoseKeys(benchmark::State& state, const std::string& spec) {
   if (spec != "builtin:" && !std::filesystem::exists(spec)) return state.SkipWithError("shared data not found");
   const Character c = load_character(spec);
-  const KeyedClip keys = keys_from_clip(c.skeleton, c.clips[0], 30.0, false);
+  const RawPoseKeys keys = keys_from_clip(c.skeleton, c.clips[0], 30.0, false);
+  const PoseKeysAnimation animation = PoseKeysBuilder{}(c.skeleton, keys);
   Pose pose(c.skeleton.joint_count());
   const double step = 1.37 / keys.fps;
   double time = 0.0;
   for (auto _ : state) {
     time += step;
     if (time > keys.duration()) time -= keys.duration();
-    KeyedSamplingJob{&c.skeleton, &keys, time, &pose}.run();
+    PoseKeysSamplingJob{&animation, time, &pose}.run();
     benchmark::DoNotOptimize(pose.rotations.data());
   }
   state.counters["ns_per_joint"] =

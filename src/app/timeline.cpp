@@ -15,6 +15,7 @@
 
 #include "app/controls.hpp"
 #include "app/state.hpp"
+#include "marionette/animation/bake.hpp"
 #include "marionette/character/builtin.hpp"
 #include "marionette/io/project.hpp"
 
@@ -32,7 +33,7 @@ void report(Timeline& t, std::string message, bool error) {
 }
 
 // The frame nearest `time` at the clip's frame rate: keys dragged onto frames bake to BVH exactly.
-double snap_to_frame(const KeyedClip& clip, double time) { return std::round(time * clip.fps) / clip.fps; }
+double snap_to_frame(const RawPoseKeys& clip, double time) { return std::round(time * clip.fps) / clip.fps; }
 
 bool has_clip(const AppState& state) {
   const Character& c = state.character->character();
@@ -279,7 +280,7 @@ void load_project(AppState& state) {
 
 void timeline_on_character_changed(AppState& state, const std::string& spec) {
   Timeline& t = state.timeline;
-  t.clip = KeyedClip{};
+  t.clip = RawPoseKeys{};
   t.selected = -1;
   t.dragging = false;
   t.character_spec = spec;

@@ -15,7 +15,7 @@ namespace marionette::app {
 struct AppState;
 
 struct Timeline {
-  KeyedClip clip;
+  RawPoseKeys clip;
   int selected = -1;           // the selected key, or -1
   bool dragging = false;       // the selected key follows the mouse
   std::string character_spec;  // what a saved project names as its character

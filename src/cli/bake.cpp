@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "marionette/animation/keys.hpp"
+#include "marionette/animation/bake.hpp"
 #include "marionette/io/bvh.hpp"
 #include "marionette/io/gltf_writer.hpp"
 #include "marionette/io/project.hpp"

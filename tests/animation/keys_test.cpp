@@ -2,68 +2,18 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
-#include "marionette/animation/keyframe_sampling.hpp"
+#include "support/pose_keys.hpp"
 
 namespace marionette {
 namespace {
 
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
-using C = Channel;
-
-constexpr double kDeg = std::numbers::pi / 180.0;
-
-// A root with six channels (ZXY rotations), a child in YXZ order and a grandchild without channels (as a glTF
-// node would be).
-Skeleton three_joints() {
-  Skeleton s;
-  s.add_joint({"root", -1, {0, 1, 0}, {C::Xposition, C::Yposition, C::Zposition, C::Zrotation, C::Xrotation, C::Yrotation}});
-  s.add_joint({"arm", 0, {1, 0, 0}, {C::Yrotation, C::Xrotation, C::Zrotation}});
-  s.add_joint({"hand", 1, {1, 0, 0}, {}});
-  s.add_end_site({2, {0.5, 0, 0}});
-  return s;
-}
-
-Quaterniond turn(double degrees, const Vector3d& axis) {
-  return Quaterniond(Eigen::AngleAxisd(degrees * kDeg, axis.normalized()));
-}
-
-PoseKey key_at(const Skeleton& s, double time, const Quaterniond& root, const Vector3d& root_position,
-               const Quaterniond& arm, KeyInterpolation interpolation = KeyInterpolation::Spline) {
-  PoseKey k;
-  k.time = time;
-  k.pose = rest_pose(s);
-  k.pose.rotations[0] = root;
-  k.pose.translations[0] = root_position;
-  k.pose.rotations[1] = arm;
-  k.pose.rotations[2] = turn(20.0 * time, {0, 0, 1});
-  k.interpolation = interpolation;
-  return k;
-}
-
-// Unevenly spaced keys far apart: half turns of the arm about changing axes, the root travelling and turning.
-KeyedClip big_moves(const Skeleton& s) {
-  KeyedClip c;
-  c.length = 4.0;
-  c.keys.push_back(key_at(s, 0.0, turn(0, {0, 1, 0}), {0, 1, 0}, turn(0, {1, 0, 0})));
-  c.keys.push_back(key_at(s, 0.4, turn(80, {0, 1, 0}), {2, 1.5, 0}, turn(150, {1, 1, 0})));
-  c.keys.push_back(key_at(s, 1.5, turn(170, {0, 1, 0.2}), {3, 1, 4}, turn(-120, {0, 0, 1})));
-  c.keys.push_back(key_at(s, 1.9, turn(-100, {0.3, 1, 0}), {-1, 0.5, 2}, turn(100, {1, -1, 1})));
-  c.keys.push_back(key_at(s, 3.2, turn(10, {1, 1, 1}), {0, 1, 0}, turn(10, {0, 1, 0})));
-  c.keys.push_back(key_at(s, 4.0, turn(0, {0, 1, 0}), {0, 1, 0}, turn(0, {1, 0, 0})));
-  return c;
-}
-
-Pose sample(const Skeleton& s, const KeyedClip& c, double t) {
-  Pose p(s.joint_count());
-  EXPECT_TRUE((KeyedSamplingJob{&s, &c, t, &p}.run()));
-  return p;
-}
-
-double rotation_distance(const Quaterniond& a, const Quaterniond& b) { return a.angularDistance(b); }
+using namespace marionette::testing;
 
 // Angular velocity in the joint's frame, from the rotation over [t, t + dt] (dt may be negative).
 Vector3d angular_velocity(const Quaterniond& at_t, const Quaterniond& at_t_plus_dt, double dt) {
@@ -77,7 +27,7 @@ Vector3d angular_velocity(const Quaterniond& at_t, const Quaterniond& at_t_plus_
 TEST(Keys, KeysAreHitExactly) {
   const Skeleton s = three_joints();
   for (bool loop : {false, true}) {
-    KeyedClip c = big_moves(s);
+    RawPoseKeys c = big_moves(s);
     c.loop = loop;
     for (std::size_t k = 0; k < c.keys.size(); ++k) {
       // Looping, the key at the end of the cycle is the first key again.
@@ -94,7 +44,7 @@ TEST(Keys, KeysAreHitExactly) {
 TEST(Keys, VelocityIsContinuousThroughTheKeys) {
   const Skeleton s = three_joints();
   for (bool loop : {false, true}) {
-    KeyedClip c = big_moves(s);
+    RawPoseKeys c = big_moves(s);
     c.loop = loop;
     const double h = 1e-6;
     int moving = 0;  // keys where the arm passes through at speed (where it turns back its velocity is zero)
@@ -118,7 +68,7 @@ TEST(Keys, VelocityIsContinuousThroughTheKeys) {
 
 TEST(Keys, VelocityIsContinuousBetweenKeysAndTheMotionIsSmooth) {
   const Skeleton s = three_joints();
-  const KeyedClip c = big_moves(s);
+  const RawPoseKeys c = big_moves(s);
   // No jumps anywhere: at 1 ms steps no joint turns by more than its peak speed allows.
   Pose previous = sample(s, c, 0.0);
   for (double t = 0.001; t <= 4.0; t += 0.001) {
@@ -130,7 +80,7 @@ TEST(Keys, VelocityIsContinuousBetweenKeysAndTheMotionIsSmooth) {
 
 TEST(Keys, A350DegreeTurnGoesTheWayTheKeysSay) {
   const Skeleton s = three_joints();
-  KeyedClip c;
+  RawPoseKeys c;
   c.length = 5.0;
   const double yaws[] = {0, 90, 180, 270, 350};
   const double times[] = {0, 1, 1.5, 3, 5};
@@ -152,7 +102,7 @@ TEST(Keys, A350DegreeTurnGoesTheWayTheKeysSay) {
 
 TEST(Keys, StepHoldsLinearInterpolatesEaseStopsTheMotion) {
   const Skeleton s = three_joints();
-  KeyedClip c;
+  RawPoseKeys c;
   c.length = 2.0;
   c.keys.push_back(key_at(s, 0.0, turn(0, {0, 1, 0}), {0, 0, 0}, turn(0, {1, 0, 0}), KeyInterpolation::Step));
   c.keys.push_back(key_at(s, 1.0, turn(90, {0, 1, 0}), {2, 0, 0}, turn(0, {1, 0, 0}), KeyInterpolation::Linear));
@@ -173,7 +123,7 @@ TEST(Keys, StepHoldsLinearInterpolatesEaseStopsTheMotion) {
 
 TEST(Keys, LoopWrapsAndAKeyAtTheEndIsTheFirstAgain) {
   const Skeleton s = three_joints();
-  KeyedClip c = big_moves(s);
+  RawPoseKeys c = big_moves(s);
   c.loop = true;
   const Pose a = sample(s, c, 0.7), b = sample(s, c, 0.7 + 4.0), d = sample(s, c, 0.7 - 8.0);
   EXPECT_LT(rotation_distance(a.rotations[1], b.rotations[1]), 1e-9);
@@ -187,23 +137,22 @@ TEST(Keys, LoopWrapsAndAKeyAtTheEndIsTheFirstAgain) {
 
 TEST(Keys, ValidateAndEditing) {
   const Skeleton s = three_joints();
-  KeyedClip c = big_moves(s);
-  EXPECT_EQ(validate_keyed_clip(c, s.joint_count()), "");
-  EXPECT_NE(validate_keyed_clip(c, 2), "");
-  KeyedClip bad = c;
+  RawPoseKeys c = big_moves(s);
+  EXPECT_EQ(validate_pose_keys(c, s.joint_count()), "");
+  EXPECT_NE(validate_pose_keys(c, 2), "");
+  RawPoseKeys bad = c;
   bad.keys[2].time = 0.1;
-  EXPECT_NE(validate_keyed_clip(bad, s.joint_count()), "");
+  EXPECT_NE(validate_pose_keys(bad, s.joint_count()), "");
   bad = c;
   bad.keys[1].pose.translations[0].x() = std::nan("");
-  EXPECT_NE(validate_keyed_clip(bad, s.joint_count()), "");
+  EXPECT_NE(validate_pose_keys(bad, s.joint_count()), "");
   bad = c;
   bad.fps = 0;
-  EXPECT_NE(validate_keyed_clip(bad, s.joint_count()), "");
-  // A pose of the wrong size is refused by the job rather than read out of bounds.
+  EXPECT_NE(validate_pose_keys(bad, s.joint_count()), "");
+  // A pose of the wrong size is refused by the builder rather than read out of bounds.
   bad = c;
   bad.keys[3].pose = Pose(1);
-  Pose out(s.joint_count());
-  EXPECT_FALSE((KeyedSamplingJob{&s, &bad, 1.0, &out}.run()));
+  EXPECT_THROW(PoseKeysBuilder{}(s, bad), std::invalid_argument);
 
   const std::size_t count = c.keys.size();
   EXPECT_EQ(set_key(c, key_at(s, 1.5, turn(1, {0, 1, 0}), {0, 0, 0}, turn(0, {1, 0, 0}))), 2);
@@ -216,12 +165,12 @@ TEST(Keys, ValidateAndEditing) {
   EXPECT_EQ(move_key(c, 0, -5.0), 0);
   EXPECT_EQ(c.keys[0].time, 0.0);
   EXPECT_EQ(move_key(c, 99, 1.0), -1);
-  EXPECT_EQ(validate_keyed_clip(c, s.joint_count()), "");
+  EXPECT_EQ(validate_pose_keys(c, s.joint_count()), "");
   c.keys[0].time = 3.5;
   sort_keys(c);
-  EXPECT_EQ(validate_keyed_clip(c, s.joint_count()), "");
+  EXPECT_EQ(validate_pose_keys(c, s.joint_count()), "");
   // Into an empty clip (the insert reallocates) and in front of a full one.
-  KeyedClip fresh;
+  RawPoseKeys fresh;
   EXPECT_EQ(set_key(fresh, key_at(s, 2.0, turn(1, {0, 1, 0}), {0, 0, 0}, turn(0, {1, 0, 0}))), 0);
   EXPECT_EQ(set_key(fresh, key_at(s, 1.0, turn(1, {0, 1, 0}), {0, 0, 0}, turn(0, {1, 0, 0}))), 0);
   EXPECT_EQ(set_key(fresh, key_at(s, 3.0, turn(1, {0, 1, 0}), {0, 0, 0}, turn(0, {1, 0, 0}))), 2);
@@ -229,63 +178,31 @@ TEST(Keys, ValidateAndEditing) {
   EXPECT_EQ(move_key(fresh, 0, 5.0), 2);
   EXPECT_EQ(fresh.keys[2].time, 5.0);
   // Without keys: the rest pose.
-  KeyedClip none;
+  RawPoseKeys none;
   EXPECT_TRUE(sample(s, none, 1.0).translations[0].isApprox(Vector3d(0, 1, 0)));
 }
 
-TEST(Keys, ChannelClipReproducesTheSampledPosesWithContinuousAngles) {
+TEST(Keys, SameMotionSeesEveryChangeThatPlaysDifferently) {
   const Skeleton s = three_joints();
-  KeyedClip c = big_moves(s);
-  const Skeleton bvh = bvh_export_skeleton(s, c);
-  // Root and arm keep their channels; the hand gets XYZ rotations (its editing order), and no positions, as it
-  // never moves.
-  EXPECT_EQ(bvh.joint(0).channels, s.joint(0).channels);
-  EXPECT_EQ(bvh.joint(1).channels, s.joint(1).channels);
-  EXPECT_EQ(bvh.joint(2).channels, (std::vector<Channel>{C::Xrotation, C::Yrotation, C::Zrotation}));
-  const double fps = 30.0;
-  const ChannelClip clip = keys_to_channel_clip(s, c, bvh, fps);
-  EXPECT_EQ(clip.frame_count, 121);
-  Pose from_channels(s.joint_count());
-  for (int f = 0; f < clip.frame_count; ++f) {
-    pose_from_channels(bvh, clip.frame(f), from_channels);
-    const Pose sampled = sample(s, c, f / fps);
-    for (int j = 0; j < s.joint_count(); ++j) {
-      EXPECT_LT(rotation_distance(from_channels.rotations[j], sampled.rotations[j]), 1e-9) << f << " " << j;
-      EXPECT_LT((from_channels.translations[j] - sampled.translations[j]).norm(), 1e-12) << f << " " << j;
-    }
-    for (int ch = 0; f > 0 && ch < clip.channel_count; ++ch)
-      EXPECT_LT(std::abs(clip.frame(f)[ch] - clip.frame(f - 1)[ch]), 60.0) << "frame " << f << " channel " << ch;
-  }
-}
-
-TEST(Keys, KeyframeClipMatchesTheKeysAtItsSamplesAndInBetween) {
-  const Skeleton s = three_joints();
-  const KeyedClip c = big_moves(s);
-  for (Interpolation interpolation : {Interpolation::Linear, Interpolation::CubicSpline}) {
-    const KeyframeClip k = keys_to_keyframe_clip(s, c, 30.0, interpolation);
-    EXPECT_EQ(validate_keyframe_clip(k, s.joint_count()), "");
-    EXPECT_DOUBLE_EQ(k.duration, 4.0);
-    Pose p(s.joint_count());
-    for (double t = 0.0; t <= 4.0; t += 0.01) {
-      KeyframeSamplingJob{&s, &k, t, WrapMode::Clamp, &p}.run();
-      const Pose expected = sample(s, c, t);
-      const bool on_sample = std::abs(t * 30.0 - std::round(t * 30.0)) < 1e-9;
-      const double tolerance = on_sample ? 1e-9 : interpolation == Interpolation::CubicSpline ? 2e-4 : 2e-2;
-      for (int j = 0; j < s.joint_count(); ++j)
-        EXPECT_LT(rotation_distance(p.rotations[j], expected.rotations[j]), tolerance) << t << " " << j;
-    }
-  }
-}
-
-TEST(Keys, ClipToKeysFollowsTheClip) {
-  const Skeleton s = three_joints();
-  const KeyedClip c = big_moves(s);
-  const Clip clip{keys_to_keyframe_clip(s, c, 30.0, Interpolation::Linear)};
-  const KeyedClip keys = keys_from_clip(s, clip, 10.0, false);
-  EXPECT_EQ(keys.keys.size(), 41u);
-  EXPECT_DOUBLE_EQ(keys.length, 4.0);
-  for (const PoseKey& key : keys.keys)
-    EXPECT_LT(rotation_distance(key.pose.rotations[1], sample(s, c, key.time).rotations[1]), 1e-9);
+  const RawPoseKeys c = big_moves(s);
+  RawPoseKeys other = c;
+  other.name = "renamed";
+  other.fps = 24.0;
+  EXPECT_TRUE(same_motion(c, other));
+  const auto changed = [&](auto edit) {
+    RawPoseKeys d = c;
+    edit(d);
+    return !same_motion(c, d);
+  };
+  EXPECT_TRUE(changed([](RawPoseKeys& d) { d.loop = true; }));
+  EXPECT_TRUE(changed([](RawPoseKeys& d) { d.length = 5.0; }));
+  EXPECT_TRUE(changed([](RawPoseKeys& d) { d.keys.pop_back(); }));
+  EXPECT_TRUE(changed([](RawPoseKeys& d) { d.keys[2].time = 1.6; }));
+  EXPECT_TRUE(changed([](RawPoseKeys& d) { d.keys[2].interpolation = KeyInterpolation::Linear; }));
+  EXPECT_TRUE(changed([](RawPoseKeys& d) { d.keys[2].ease_in = true; }));
+  EXPECT_TRUE(changed([](RawPoseKeys& d) { d.keys[2].ease_out = true; }));
+  EXPECT_TRUE(changed([](RawPoseKeys& d) { d.keys[2].pose.translations[1].x() += 1e-9; }));
+  EXPECT_TRUE(changed([](RawPoseKeys& d) { d.keys[2].pose.rotations[2] = turn(3, {0, 1, 0}); }));
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "marionette/animation/pose_keys_animation.hpp"
 #include "marionette/character/builtin.hpp"
 #include "marionette/io/bvh.hpp"
 #include "marionette/io/file.hpp"
@@ -22,8 +23,8 @@ using Eigen::Quaterniond;
 using testing::TempDir;
 using Eigen::Vector3d;
 
-KeyedClip some_keys(const Skeleton& s) {
-  KeyedClip c;
+RawPoseKeys some_keys(const Skeleton& s) {
+  RawPoseKeys c;
   c.name = "test \"keys\"";
   c.length = 3.0;
   c.fps = 24.0;
@@ -55,7 +56,7 @@ std::string error_of(const std::string& text, const fs::path& path) {
 TEST(Project, SaveAndLoadGiveTheSameKeys) {
   TempDir dir;
   const Character c = builtin_character();
-  const KeyedClip keys = some_keys(c.skeleton);
+  const RawPoseKeys keys = some_keys(c.skeleton);
   write_project(dir / "p.json", "builtin:", c.skeleton, keys);
   const Project p = read_project(dir / "p.json");
   EXPECT_EQ(p.character_spec, "builtin:");
@@ -109,7 +110,7 @@ TEST(Project, JointNamesThatAreNotUtf8StillFindTheirJoints) {
              "0 0 0 0 0 0 0 0 0\n");
   const Character c = load_character((dir / "latin1.bvh").string());
   ASSERT_EQ(c.skeleton.joint(1).name, "Kn\xE9" "e");
-  const KeyedClip keys = some_keys(c.skeleton);
+  const RawPoseKeys keys = some_keys(c.skeleton);
   write_project(dir / "p.json", (dir / "latin1.bvh").string(), c.skeleton, keys);
   const Project p = read_project(dir / "p.json");
   ASSERT_EQ(p.clip.keys.size(), keys.keys.size());
@@ -173,9 +174,10 @@ TEST(Project, TheExampleTurns350DegreesTheWayItsKeysGo) {
   EXPECT_GE(p.clip.keys.size(), 6u);
   EXPECT_GE(p.clip.duration(), 5.0);
   double previous = 0.0;
+  const PoseKeysAnimation animation = PoseKeysBuilder{}(p.character.skeleton, p.clip);
   Pose pose(p.character.skeleton.joint_count());
   for (double t = 0.0; t <= p.clip.duration(); t += 1.0 / 30.0) {
-    KeyedSamplingJob{&p.character.skeleton, &p.clip, t, &pose}.run();
+    PoseKeysSamplingJob{&animation, t, &pose}.run();
     const Quaterniond& q = pose.rotations[0];
     const double yaw = unwrap_angle(2.0 * std::atan2(q.y(), q.w()) * 180.0 / std::numbers::pi, previous, 360.0);
     EXPECT_GE(yaw, previous - 1e-9) << t;

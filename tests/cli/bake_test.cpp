@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "marionette/animation/keyframe_sampling.hpp"
-#include "marionette/animation/keys.hpp"
+#include "marionette/animation/pose_keys_animation.hpp"
 #include "marionette/io/bvh.hpp"
 #include "marionette/io/file.hpp"
 #include "marionette/io/gltf_reader.hpp"
@@ -34,8 +34,9 @@ std::vector<Eigen::Vector3d> world_positions(const Skeleton& s, const Pose& pose
 }
 
 std::vector<Eigen::Vector3d> keyed_positions(const Project& p, double time) {
+  const PoseKeysAnimation animation = PoseKeysBuilder{}(p.character.skeleton, p.clip);
   Pose pose(p.character.skeleton.joint_count());
-  EXPECT_TRUE((KeyedSamplingJob{&p.character.skeleton, &p.clip, time, &pose}.run()));
+  EXPECT_TRUE((PoseKeysSamplingJob{&animation, time, &pose}.run()));
   return world_positions(p.character.skeleton, pose);
 }
 

@@ -1,5 +1,5 @@
 marionette_test(io_test
-  SOURCES bvh_reader_test.cpp bvh_malformed_test.cpp bvh_writer_test.cpp bvh_shared_data_test.cpp
+  SOURCES bvh_reader_test.cpp bvh_malformed_test.cpp bvh_writer_test.cpp bvh_export_test.cpp bvh_shared_data_test.cpp
           number_test.cpp bvh_motion_test.cpp text_cursor_test.cpp allocation_tracker.cpp
   DEPS marionette::io)
 

@@ -1,5 +1,7 @@
 #pragma once
-// Keyed animation: whole poses keyed at times, with smooth motion between them.
+// Pose keys, the editable (raw) form of keyed animation: whole poses keyed at times, with smooth motion between
+// them. PoseKeysBuilder (pose_keys_animation.hpp) turns them into the runtime form that is sampled; bake.hpp
+// samples them into the other clip kinds, and io/bvh.hpp writes them as BVH.
 //
 // A key holds every joint's local rotation and translation (a full Pose) and how to move on to the next key:
 // hold (Step), straight (Linear: lerp and shortest-path slerp) or Spline, C1 through the keys. Spline
@@ -8,17 +10,12 @@
 // angular velocities, so the angular velocity is continuous through a key too. Every neighbouring key pair is
 // joined along its shortest arc: a 350-degree turn keyed in steps under 180 degrees turns the way the keys go.
 // Scales are not keyed: a joint keeps its rest scale.
-#include <span>
+#include <optional>
 #include <string>
 #include <string_view>
-#include <optional>
 #include <vector>
 
-#include "marionette/animation/channel_clip.hpp"
-#include "marionette/animation/clip.hpp"
-#include "marionette/animation/keyframe_clip.hpp"
 #include "marionette/skeleton/pose.hpp"
-#include "marionette/skeleton/skeleton.hpp"
 
 namespace marionette {
 
@@ -26,9 +23,8 @@ enum class KeyInterpolation { Step, Linear, Spline };
 
 // The latest time a key or a clip's length may have, in seconds (a day): it bounds what sampling makes.
 inline constexpr double kMaxKeyTime = 86400.0;
-// The most samples a clip is baked to (keys_to_channel_clip, keys_to_keyframe_clip), so that a long clip at
-// a high rate fails plainly rather than filling memory.
-inline constexpr double kMaxBakedSamples = 2e5;  // half an hour at 100 fps
+// Keys closer than this (seconds) are at one time.
+inline constexpr double kSameKeyTime = 1e-6;
 
 std::string_view key_interpolation_name(KeyInterpolation interpolation);  // "step", "linear", "spline"
 std::optional<KeyInterpolation> parse_key_interpolation(std::string_view name);
@@ -42,15 +38,15 @@ struct PoseKey {
   bool ease_out = false;
 };
 
-// Automatic tangents: where both segments at a key are splines, the velocity there is the derivative of the
-// parabola through the key and its two neighbours (exact for uneven key spacing), limited per component as
-// Fritsch and Carlson do so that the motion does not overshoot a key where it stops or turns back (for
-// rotations, components of the angular velocity in the joint's frame); next to a linear segment
-// it is that segment's velocity, so the join stays C1; next to a hold or at the ends of a clip that does not
-// loop it is zero (the pose holds before the first key and after the last).
+// Automatic tangents (PoseKeysBuilder computes them once): where both segments at a key are splines, the
+// velocity there is the derivative of the parabola through the key and its two neighbours (exact for uneven
+// key spacing), limited per component as Fritsch and Carlson do so that the motion does not overshoot a key
+// where it stops or turns back (for rotations, components of the angular velocity in the joint's frame);
+// next to a linear segment it is that segment's velocity, so the join stays C1; next to a hold or at the ends
+// of a clip that does not loop it is zero (the pose holds before the first key and after the last).
 // Looping: time wraps at `length` and the last key moves on to the first key at first.time + length; a key
 // at exactly first.time + length is the first key again.
-struct KeyedClip {
+struct RawPoseKeys {
   std::string name = "keys";
   double length = 0.0;  // seconds; at least the last key's time
   double fps = 30.0;    // for baking and "clip to keys"
@@ -63,56 +59,18 @@ struct KeyedClip {
 
 // What is wrong (empty when valid): keys must have one rotation and translation per joint, finite values,
 // times in [0, kMaxKeyTime] that are increasing, a length in [0, kMaxKeyTime] and fps in (0, 10000].
-std::string validate_keyed_clip(const KeyedClip& clip, int joint_count);
+std::string validate_pose_keys(const RawPoseKeys& clip, int joint_count);
+
+// Whether two sets of keys play the same motion (same times, poses, interpolations, eases, length and
+// looping): a runtime form built from one plays the other.
+bool same_motion(const RawPoseKeys& a, const RawPoseKeys& b);
 
 // Sorts the keys by time (stable, so keys at one time keep their order).
-void sort_keys(KeyedClip& clip);
+void sort_keys(RawPoseKeys& clip);
 // Adds `key` at its time, replacing a key already within 1e-6 s of it; returns its index.
-int set_key(KeyedClip& clip, PoseKey key);
+int set_key(RawPoseKeys& clip, PoseKey key);
 // Moves key `index` to `time` (clamped to [0, kMaxKeyTime]), keeping the keys in order; returns its new index
 // (-1 for no key).
-int move_key(KeyedClip& clip, int index, double time);
-
-// Samples the keys into a caller-owned pose; without keys, the rest pose.
-struct KeyedSamplingJob {
-  const Skeleton* skeleton = nullptr;
-  const KeyedClip* clip = nullptr;
-  double time = 0.0;  // wraps when clip->loop, else clamps to the first and last key
-  Pose* output = nullptr;
-
-  bool validate() const;
-  // Returns false, writing nothing, when validate() fails.
-  bool run() const;
-};
-
-// The motion-row values (degrees and file units) for `pose` on `skeleton`'s channels, each Euler angle
-// triple in the joint's own channel order and, given the previous row, the solution and turn nearest to it,
-// so that a sampled turn stays continuous. Joints whose rotation channels form no Euler order get the
-// angles of their nearest rotation about the axes they have (exact when the pose only uses those axes).
-std::vector<double> channels_from_pose(const Skeleton& skeleton, const Pose& pose,
-                                       std::span<const double> previous_row = {});
-
-// The skeleton to write the keys to as BVH: each joint keeps its channels when its rotation channels form an
-// Euler order, else gets rotations in its editing_order (X, Y, Z); a joint whose translation the keys move (every root)
-// gets Xposition Yposition Zposition in front unless it has all three. Rest rotations are folded into the
-// channels (BVH has none) and rest scales are dropped.
-Skeleton bvh_export_skeleton(const Skeleton& skeleton, const KeyedClip& clip);
-
-// Sampled every 1/fps seconds from 0 to the last whole frame at or before duration() (BVH frames are evenly
-// spaced), on
-// `export_skeleton`'s channels (see bvh_export_skeleton), angles continuous from frame to frame. Throws
-// std::invalid_argument for more than kMaxBakedSamples frames or an fps that is not positive.
-ChannelClip keys_to_channel_clip(const Skeleton& skeleton, const KeyedClip& clip, const Skeleton& export_skeleton,
-                                 double fps);
-
-// Sampled every 1/fps seconds as glTF tracks: Linear (values) or CubicSpline (values with their one-sided
-// time derivatives as in- and out-tangents, so the curve's velocity survives). Every joint gets a rotation
-// and translation track; duration() is the clip's. Throws as keys_to_channel_clip does.
-KeyframeClip keys_to_keyframe_clip(const Skeleton& skeleton, const KeyedClip& clip, double fps,
-                                   Interpolation interpolation);
-
-// A clip turned into spline keys every 1/fps seconds (and one at its end), length and loop taken from it.
-// Throws as keys_to_channel_clip does.
-KeyedClip keys_from_clip(const Skeleton& skeleton, const Clip& clip, double fps, bool loop);
+int move_key(RawPoseKeys& clip, int index, double time);
 
 }  // namespace marionette

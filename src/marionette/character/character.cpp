@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "marionette/animation/bake.hpp"
 #include "marionette/character/builtin.hpp"
 #include "marionette/io/assimp_reader.hpp"
 #include "marionette/io/bvh.hpp"

@@ -1,11 +1,14 @@
 #pragma once
 // BVH (Biovision Hierarchy) reading and writing.
 #include <filesystem>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "marionette/animation/channel_clip.hpp"
+#include "marionette/animation/keys.hpp"
+#include "marionette/skeleton/pose.hpp"
 #include "marionette/skeleton/skeleton.hpp"
 
 namespace marionette {
@@ -28,5 +31,25 @@ BvhFile read_bvh(const std::filesystem::path& path);
 std::string format_bvh(const Skeleton& skeleton, const ChannelClip& motion);
 // Writes atomically: a temporary file beside `path`, then a rename.
 void write_bvh(const std::filesystem::path& path, const Skeleton& skeleton, const ChannelClip& motion);
+
+// Pose keys as BVH (bvh_export.cpp).
+// The motion-row values (degrees and file units) for `pose` on `skeleton`'s channels, each Euler angle
+// triple in the joint's own channel order and, given the previous row, the solution and turn nearest to it,
+// so that a sampled turn stays continuous. Joints whose rotation channels form no Euler order get the
+// angles of their nearest rotation about the axes they have (exact when the pose only uses those axes).
+std::vector<double> channels_from_pose(const Skeleton& skeleton, const Pose& pose,
+                                       std::span<const double> previous_row = {});
+
+// The skeleton to write the keys to as BVH: each joint keeps its channels when its rotation channels form an
+// Euler order, else gets rotations in its editing_order (X, Y, Z); a joint whose translation the keys move
+// (every root) gets Xposition Yposition Zposition in front unless it has all three. Rest rotations are folded
+// into the channels (BVH has none) and rest scales are dropped.
+Skeleton bvh_export_skeleton(const Skeleton& skeleton, const RawPoseKeys& keys);
+
+// Sampled every 1/fps seconds from 0 to the last whole frame at or before keys.duration() (BVH frames are
+// evenly spaced), on `export_skeleton`'s channels (see bvh_export_skeleton), angles continuous from frame to
+// frame. Throws as baked_frame_count (animation/bake.hpp) does.
+ChannelClip keys_to_channel_clip(const Skeleton& skeleton, const RawPoseKeys& keys, const Skeleton& export_skeleton,
+                                 double fps);
 
 }  // namespace marionette

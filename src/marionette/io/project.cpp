@@ -114,7 +114,7 @@ Project parse_project(std::string_view text, const fs::path& path) {
     r.fail("character", "a character file (.bvh, .gltf, .glb, .fbx, .dae) or \"builtin:\"",
            fmt::format("the project \"{}\"", project.character_spec));
   project.character = load_character(spec);
-  KeyedClip& clip = project.clip;
+  RawPoseKeys& clip = project.clip;
   clip.name = path.stem().string();
   if (const auto it = doc.find("name"); it != doc.end()) clip.name = r.string(*it, "name");
   clip.length = r.number(r.field(doc, "(top)", "length"), "length");
@@ -130,7 +130,7 @@ Project parse_project(std::string_view text, const fs::path& path) {
   for (std::size_t k = 0; k < keys.size(); ++k)
     clip.keys.push_back(read_key(r, keys[k], fmt::format("keys[{}]", k), project.character, project.character_spec));
   sort_keys(clip);
-  if (const std::string problem = validate_keyed_clip(clip, project.character.skeleton.joint_count()); !problem.empty())
+  if (const std::string problem = validate_pose_keys(clip, project.character.skeleton.joint_count()); !problem.empty())
     throw InputError(fmt::format("{}: {}", file, problem));
   return project;
 }
@@ -138,8 +138,8 @@ Project parse_project(std::string_view text, const fs::path& path) {
 Project read_project(const fs::path& path) { return parse_project(read_file(path), path); }
 
 std::string format_project(const fs::path& path, std::string_view character_spec, const Skeleton& skeleton,
-                           const KeyedClip& clip) {
-  if (const std::string problem = validate_keyed_clip(clip, skeleton.joint_count()); !problem.empty())
+                           const RawPoseKeys& clip) {
+  if (const std::string problem = validate_pose_keys(clip, skeleton.joint_count()); !problem.empty())
     throw std::invalid_argument("format_project: " + problem);
   std::string spec(character_spec);
   if (spec != kBuiltinSpec) {
@@ -170,7 +170,7 @@ std::string format_project(const fs::path& path, std::string_view character_spec
 }
 
 void write_project(const fs::path& path, std::string_view character_spec, const Skeleton& skeleton,
-                   const KeyedClip& clip) {
+                   const RawPoseKeys& clip) {
   write_file_atomically(path, format_project(path, character_spec, skeleton, clip));
 }
 

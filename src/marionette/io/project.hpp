@@ -27,7 +27,7 @@ inline constexpr std::string_view kProjectFormat = "marionette-keys";
 struct Project {
   std::string character_spec;  // as the file gives it: "builtin:" or relative to the project's folder
   Character character;         // loaded from it
-  KeyedClip clip;
+  RawPoseKeys clip;
 };
 
 // Reads a project and its character. Throws InputError: "FILE:LINE:COL: expected X, found Y" for broken JSON,
@@ -40,10 +40,10 @@ Project parse_project(std::string_view text, const std::filesystem::path& path);
 // The JSON text. `character_spec` is "builtin:" or a path, relative to the working folder or absolute; it is
 // written relative to the project's folder.
 std::string format_project(const std::filesystem::path& path, std::string_view character_spec,
-                           const Skeleton& skeleton, const KeyedClip& clip);
+                           const Skeleton& skeleton, const RawPoseKeys& clip);
 // Writes format_project atomically (a temporary file beside `path`, then a rename).
 void write_project(const std::filesystem::path& path, std::string_view character_spec, const Skeleton& skeleton,
-                   const KeyedClip& clip);
+                   const RawPoseKeys& clip);
 
 // The character spec a project's character path resolves to from the working folder.
 std::string resolve_character_spec(const std::filesystem::path& project_path, std::string_view spec);

@@ -54,9 +54,13 @@ void AnimatedCharacter::update(const PoseRequest& request) {
     for (int j = 0; j < s.joint_count(); ++j) model_[j] = inverse_bind[j].inverse();
   } else {
     pose_ = rest_pose(s);
-    if (request.keys != nullptr && !request.keys->keys.empty())
-      KeyedSamplingJob{&s, request.keys, request.time, &pose_}.run();
-    else if (request.clip >= 0 && request.clip < static_cast<int>(players_.size()))
+    if (request.keys != nullptr && !request.keys->keys.empty()) {
+      if (!same_motion(*request.keys, built_keys_)) {
+        keys_animation_ = PoseKeysBuilder{}(s, *request.keys);
+        built_keys_ = *request.keys;
+      }
+      PoseKeysSamplingJob{&keys_animation_, request.time, &pose_}.run();
+    } else if (request.clip >= 0 && request.clip < static_cast<int>(players_.size()))
       players_[request.clip].sample(request.time, request.wrap, pose_);
     if (request.overrides != nullptr)
       for (const auto& [joint, degrees] : *request.overrides)

@@ -11,6 +11,7 @@
 
 #include "marionette/animation/clip.hpp"
 #include "marionette/animation/keys.hpp"
+#include "marionette/animation/pose_keys_animation.hpp"
 #include "marionette/character/character.hpp"
 #include "marionette/math/euler.hpp"
 #include "marionette/skinning/packed_skin.hpp"
@@ -32,7 +33,7 @@ struct PoseRequest {
   const JointOverrides* overrides = nullptr;
   // Keys laid on the character: while there are any they drive the pose instead of the clip (the overrides
   // still apply on top).
-  const KeyedClip* keys = nullptr;
+  const RawPoseKeys* keys = nullptr;
 };
 
 class AnimatedCharacter {
@@ -80,6 +81,9 @@ class AnimatedCharacter {
 
   Character character_;
   std::vector<ClipPlayer> players_;
+  // The runtime form of the last keys requested, rebuilt only when they play differently.
+  RawPoseKeys built_keys_;
+  PoseKeysAnimation keys_animation_;
   Pose pose_;
   std::vector<Transform> model_;
   std::vector<Eigen::Vector3d> end_sites_;

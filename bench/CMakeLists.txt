@@ -9,7 +9,7 @@ function(marionette_bench name)
                         marionette_warnings)
 endfunction()
 
-add_subdirectory(io)
+add_subdirectory(bvh)
 add_subdirectory(animation)
 add_subdirectory(skinning)
 add_subdirectory(ik)

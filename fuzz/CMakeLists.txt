@@ -8,6 +8,6 @@ function(marionette_fuzzer name)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
 endfunction()
 
-marionette_fuzzer(bvh marionette::io)
+marionette_fuzzer(bvh marionette::bvh)
 marionette_fuzzer(gltf marionette::gltf)          # .gltf and .glb
-marionette_fuzzer(course marionette::skin_io)     # .bvhobj, .names, .weights
+marionette_fuzzer(course marionette::course)     # .bvhobj, .names, .weights

@@ -12,7 +12,7 @@
 
 #include "marionette/animation/animation.hpp"
 #include "marionette/animation/sampling.hpp"
-#include "marionette/io/bvh.hpp"
+#include "marionette/bvh/bvh.hpp"
 #include "marionette/io/input_error.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
 

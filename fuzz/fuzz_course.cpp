@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-#include "marionette/io/course_reader.hpp"
+#include "marionette/course/course_reader.hpp"
 #include "marionette/io/input_error.hpp"
 
 namespace {

@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-#include "marionette/io/gltf_reader.hpp"
+#include "marionette/gltf/gltf_reader.hpp"
 #include "marionette/io/input_error.hpp"
 
 namespace {
@@ -35,11 +35,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const int joints = file.skeleton.joint_count();
   for (SkinnedMesh& mesh : file.meshes) {
     std::vector<std::string> warnings;
-    try {
-      validate_skinned_mesh(mesh, warnings);
-    } catch (const InputError& e) {
-      bug("a parsed mesh does not validate:", e.what());
-    }
+    if (const MeshProblem problem = validate_skinned_mesh(mesh, warnings))
+      bug("a parsed mesh does not validate:", *problem);
   }
   for (const KeyframeClip& clip : file.clips) {
     const std::string problem = validate_keyframe_clip(clip, joints);

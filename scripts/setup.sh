@@ -7,7 +7,7 @@ packages=(
   g++ cmake ninja-build pkg-config clang libclang-rt-14-dev ccache
   # libraries
   libeigen3-dev libcli11-dev libfmt-dev nlohmann-json3-dev libassimp-dev
-  # glTF: tinygltf's header (its implementation is compiled in src/marionette/io/gltf_tinygltf.cpp) and draco
+  # glTF: tinygltf's header (its implementation is compiled in src/marionette/gltf/gltf_tinygltf.cpp) and draco
   libtinygltf-dev libdraco-dev
   # skinning: Highway (SIMD with run-time dispatch) and oneTBB (threads)
   libhwy-dev libtbb-dev

@@ -7,6 +7,19 @@ function(marionette_library name)
   target_link_libraries(marionette_${name} PUBLIC ${ARG_DEPS} PRIVATE marionette_warnings)
 endfunction()
 
+# The layers, bottom up; nothing below knows what is above it:
+#   math -> skeleton -> animation -> skinning, ik           the core: no files, no JSON, no InputError
+#   -> io                                                   format-independent reading and writing: files,
+#                                                           text and JSON cursors, InputError, the mesh every
+#                                                           importer ends with, joint-limits files
+#   -> bvh, course, gltf, assimp                            one folder per file format
+#   -> character                                            load_character: a character from any of them
+#   -> playback                                             a character's per-frame state (sample, FK, skin)
+#   -> project                                              animation projects (keys on a character) and
+#                                                           open_document, which opens a project or a character
+#   -> render -> app, cli
+# One folder per format rather than one io target, so that assimp (FBX, COLLADA), tinygltf and draco (glTF) are
+# linked only by what reads those files: a BVH tool or the BVH fuzzer stands on io and bvh alone.
 marionette_library(math SOURCES marionette/math/euler.cpp marionette/math/slerp.cpp marionette/math/decompose.cpp
                    DEPS Eigen3::Eigen)
 marionette_library(skeleton SOURCES marionette/skeleton/skeleton.cpp marionette/skeleton/pose.cpp
@@ -17,22 +30,6 @@ marionette_library(animation SOURCES marionette/animation/animation.cpp marionet
                    marionette/animation/keyframe_sampling.cpp marionette/animation/clip.cpp
                    marionette/animation/retarget.cpp marionette/animation/keys.cpp
                    DEPS marionette::skeleton)
-find_package(nlohmann_json 3 REQUIRED)
-marionette_library(io SOURCES marionette/io/text_cursor.cpp marionette/io/file.cpp marionette/io/json_input.cpp
-                   marionette/io/bvh_motion.cpp marionette/io/bvh_motion_sse41.cpp marionette/io/bvh_motion_avx512.cpp
-                   marionette/io/bvh_reader.cpp marionette/io/bvh_writer.cpp
-                   DEPS marionette::animation fmt::fmt nlohmann_json::nlohmann_json)
-# Inverse kinematics: damped least squares over the chains' Euler angles, and joint limits stored as JSON.
-marionette_library(ik SOURCES marionette/ik/ik_solve_job.cpp marionette/ik/joint_limits.cpp marionette/ik/ik_problems.cpp
-                   DEPS marionette::skeleton marionette::io)
-target_link_libraries(marionette_ik PRIVATE nlohmann_json::nlohmann_json)
-marionette_library(character SOURCES marionette/character/character.cpp marionette/character/builtin.cpp
-                   marionette/character/builtin_skin.cpp marionette/character/clip_file.cpp
-                   DEPS marionette::io marionette::skin_io marionette::assimp_import marionette::gltf)
-# Animation projects (keys on a character) live beside load_character, which opens them too.
-target_sources(marionette_character PRIVATE marionette/io/project.cpp)
-target_link_libraries(marionette_character PRIVATE nlohmann_json::nlohmann_json)
-
 find_package(TBB REQUIRED)
 find_package(hwy REQUIRED)
 marionette_library(skinning SOURCES marionette/skinning/skinned_mesh.cpp marionette/skinning/dual_quaternion.cpp
@@ -40,28 +37,44 @@ marionette_library(skinning SOURCES marionette/skinning/skinned_mesh.cpp marione
                    marionette/skinning/skinning_job.cpp marionette/skinning/skinning_kernels.cpp
                    marionette/skinning/synthetic_skin.cpp
                    DEPS marionette::math fmt::fmt TBB::tbb hwy::hwy)
+# Inverse kinematics: damped least squares over the chains' Euler angles, within per-joint limits.
+marionette_library(ik SOURCES marionette/ik/ik_solve_job.cpp marionette/ik/joint_limits.cpp
+                   marionette/ik/ik_problems.cpp
+                   DEPS marionette::skeleton)
 
-# Skinned meshes from files: what every mesh importer ends with, and the course format (BVH + OBJ + weights
-# + names).
-marionette_library(skin_io SOURCES marionette/io/imported_mesh.cpp marionette/io/course_reader.cpp
-                   DEPS marionette::io marionette::skinning)
-# FBX and COLLADA through assimp: the only library that links it.
-find_package(assimp REQUIRED)
-marionette_library(assimp_import SOURCES marionette/io/assimp_reader.cpp DEPS marionette::skin_io)
-target_link_libraries(marionette_assimp_import PRIVATE assimp::assimp)
+find_package(nlohmann_json 3 REQUIRED)
+marionette_library(io SOURCES marionette/io/text_cursor.cpp marionette/io/file.cpp marionette/io/json_input.cpp
+                   marionette/io/imported_mesh.cpp marionette/io/joint_limits_file.cpp
+                   DEPS marionette::skinning marionette::ik fmt::fmt nlohmann_json::nlohmann_json)
+marionette_library(bvh SOURCES marionette/bvh/bvh_motion.cpp marionette/bvh/bvh_motion_sse41.cpp
+                   marionette/bvh/bvh_motion_avx512.cpp marionette/bvh/bvh_reader.cpp marionette/bvh/bvh_writer.cpp
+                   DEPS marionette::io marionette::animation)
+# The SSE4.1 and AVX-512 row parsers; bvh_motion.cpp calls each only where the CPU has its instructions.
+set_source_files_properties(marionette/bvh/bvh_motion_sse41.cpp PROPERTIES COMPILE_OPTIONS "-msse4.1;-mpopcnt")
+set_source_files_properties(marionette/bvh/bvh_motion_avx512.cpp PROPERTIES COMPILE_OPTIONS
+                            "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-mavx512cd;-mavx512vbmi;-mavx512vbmi2;-mpopcnt")
+# The course format's skin: OBJ + weights + names beside a BVH skeleton.
+marionette_library(course SOURCES marionette/course/course_reader.cpp DEPS marionette::io marionette::skeleton)
 # glTF 2.0 through tinygltf (its implementation compiled once, in gltf_tinygltf.cpp) and draco, for
 # KHR_draco_mesh_compression: the only library that links them.
-find_package(nlohmann_json 3 REQUIRED)
 find_package(draco REQUIRED)
-marionette_library(gltf SOURCES marionette/io/gltf_reader.cpp marionette/io/gltf_accessor.cpp
-                   marionette/io/gltf_draco.cpp marionette/io/gltf_tinygltf.cpp marionette/io/gltf_writer.cpp
-                   DEPS marionette::skin_io)
+marionette_library(gltf SOURCES marionette/gltf/gltf_reader.cpp marionette/gltf/gltf_accessor.cpp
+                   marionette/gltf/gltf_draco.cpp marionette/gltf/gltf_tinygltf.cpp marionette/gltf/gltf_writer.cpp
+                   DEPS marionette::io marionette::animation)
 target_link_libraries(marionette_gltf PRIVATE draco::draco nlohmann_json::nlohmann_json)
+# FBX and COLLADA through assimp: the only library that links it.
+find_package(assimp REQUIRED)
+marionette_library(assimp SOURCES marionette/assimp/assimp_reader.cpp DEPS marionette::io marionette::animation)
+target_link_libraries(marionette_assimp PRIVATE assimp::assimp)
 
-# The SSE4.1 and AVX-512 row parsers; bvh_motion.cpp calls each only where the CPU has its instructions.
-set_source_files_properties(marionette/io/bvh_motion_sse41.cpp PROPERTIES COMPILE_OPTIONS "-msse4.1;-mpopcnt")
-set_source_files_properties(marionette/io/bvh_motion_avx512.cpp PROPERTIES COMPILE_OPTIONS
-                            "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-mavx512cd;-mavx512vbmi;-mavx512vbmi2;-mpopcnt")
+marionette_library(character SOURCES marionette/character/character.cpp marionette/character/builtin.cpp
+                   marionette/character/builtin_skin.cpp
+                   DEPS marionette::bvh marionette::course marionette::gltf marionette::assimp)
+marionette_library(playback SOURCES marionette/playback/animated_character.cpp DEPS marionette::character)
+marionette_library(project SOURCES marionette/project/project.cpp marionette/project/document.cpp
+                   marionette/project/clip_file.cpp
+                   DEPS marionette::character)
+target_link_libraries(marionette_project PRIVATE nlohmann_json::nlohmann_json)
 
 # Drawing: OpenGL 3.3 core through libepoxy (GLX or EGL), windowless contexts, PNG; then the GLFW + Dear ImGui
 # app. Imported targets' headers (imgui, stb) are SYSTEM includes.
@@ -71,11 +84,11 @@ pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 marionette_library(render SOURCES marionette/render/gl.cpp marionette/render/context.cpp
-                   marionette/render/camera.cpp marionette/render/animated_character.cpp
-                   marionette/render/shaders.cpp marionette/render/renderer.cpp marionette/render/offscreen.cpp
-                   marionette/render/timers.cpp
-                   DEPS marionette::character marionette::skinning PkgConfig::EPOXY PkgConfig::STB glfw)
+                   marionette/render/camera.cpp marionette/render/shaders.cpp marionette/render/renderer.cpp
+                   marionette/render/offscreen.cpp marionette/render/timers.cpp
+                   DEPS marionette::playback marionette::io PkgConfig::EPOXY PkgConfig::STB glfw)
 marionette_library(app SOURCES app/app.cpp app/controls.cpp app/files.cpp app/gui.cpp app/ik_tool.cpp app/timeline.cpp
-                   DEPS marionette::render marionette::ik PkgConfig::IMGUI glfw nlohmann_json::nlohmann_json)
+                   DEPS marionette::render marionette::project marionette::ik PkgConfig::IMGUI glfw
+                        nlohmann_json::nlohmann_json)
 
 add_subdirectory(cli)

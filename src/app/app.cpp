@@ -21,9 +21,9 @@
 #include "app/state.hpp"
 #include "app/timeline.hpp"
 #include "marionette/character/builtin.hpp"
-#include "marionette/character/character.hpp"
-#include "marionette/render/timers.hpp"
+#include "marionette/project/document.hpp"
 #include "marionette/render/offscreen.hpp"
+#include "marionette/render/timers.hpp"
 
 namespace marionette::app {
 namespace {
@@ -123,7 +123,8 @@ void install_callbacks(GLFWwindow* window) {
 
 void open_file(AppState& state, Renderer& renderer, const std::string& spec) {
   try {
-    auto character = std::make_unique<AnimatedCharacter>(load_character(spec));
+    Document document = open_document(spec);
+    auto character = std::make_unique<AnimatedCharacter>(std::move(document.character));
     for (const std::string& w : character->character().warnings) fmt::print(stderr, "{}\n", w);
     renderer.set_character(*character);
     state.character = std::move(character);
@@ -132,7 +133,7 @@ void open_file(AppState& state, Renderer& renderer, const std::string& spec) {
     state.selected_joint = 0;
     state.playback.clip = 0;
     state.playback.time = 0.0;
-    timeline_on_character_changed(state, spec);
+    timeline_on_character_changed(state, spec, std::move(document.project));
     state.frame_camera = true;
     state.error.clear();
     state.path_field = spec;

@@ -9,6 +9,7 @@
 #include <imgui.h>
 
 #include "app/state.hpp"
+#include "marionette/io/joint_limits_file.hpp"
 
 namespace marionette::app {
 namespace {

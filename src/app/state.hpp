@@ -10,7 +10,7 @@
 #include "app/files.hpp"
 #include "app/timeline.hpp"
 #include "app/ik_tool.hpp"
-#include "marionette/render/animated_character.hpp"
+#include "marionette/playback/animated_character.hpp"
 #include "marionette/render/camera.hpp"
 #include "marionette/render/renderer.hpp"
 

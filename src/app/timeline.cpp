@@ -16,7 +16,7 @@
 #include "app/controls.hpp"
 #include "app/state.hpp"
 #include "marionette/character/builtin.hpp"
-#include "marionette/io/project.hpp"
+#include "marionette/project/project.hpp"
 
 namespace marionette::app {
 namespace {
@@ -277,7 +277,7 @@ void load_project(AppState& state) {
   state.open_request = t.project_path;
 }
 
-void timeline_on_character_changed(AppState& state, const std::string& spec) {
+void timeline_on_character_changed(AppState& state, const std::string& spec, std::optional<ProjectKeys> project) {
   Timeline& t = state.timeline;
   t.clip = KeyedClip{};
   t.selected = -1;
@@ -289,20 +289,15 @@ void timeline_on_character_changed(AppState& state, const std::string& spec) {
   if (!c.clips.empty())
     if (const ChannelClip* channels = c.clips[0].channels(); channels != nullptr && channels->frame_time > 0.0)
       t.clip.fps = 1.0 / channels->frame_time;
-  const std::filesystem::path path(spec);
-  if (spec != kBuiltinSpec && path.extension() == ".json") {
-    try {
-      Project project = read_project(path);
-      t.clip = std::move(project.clip);
-      t.character_spec = resolve_character_spec(path, project.character_spec);
-      t.project_path = spec;
-      set_loop(state, t.clip.loop);
-      report(t, fmt::format("{} keys from {}", t.clip.keys.size(), spec), false);
-    } catch (const std::exception& e) {
-      report(t, e.what(), true);
-    }
+  if (project) {
+    t.clip = std::move(project->clip);
+    t.character_spec = std::move(project->character_spec);
+    t.project_path = spec;
+    set_loop(state, t.clip.loop);
+    report(t, fmt::format("{} keys from {}", t.clip.keys.size(), spec), false);
     return;
   }
+  const std::filesystem::path path(spec);
   t.project_path = spec == kBuiltinSpec ? "builtin.keys.json" : std::filesystem::path(path).replace_extension(".keys.json").string();
 }
 

@@ -6,9 +6,11 @@
 //
 // While a character has keys they drive its pose and override its clip (which stays loaded and plays again
 // once the keys are cleared); "Clip to keys" turns the clip into keys every 1/N seconds instead.
+#include <optional>
 #include <string>
 
 #include "marionette/animation/keys.hpp"
+#include "marionette/project/document.hpp"
 
 namespace marionette::app {
 
@@ -45,8 +47,9 @@ void save_project(AppState& state);
 // Asks the app to open the project in the path field (its character, then its keys).
 void load_project(AppState& state);
 
-// A new character was opened from `spec`: its keys when `spec` is a project, else none.
-void timeline_on_character_changed(AppState& state, const std::string& spec);
+// A new character was opened from `spec` (open_document, whose character is state.character now): the
+// project's keys when it was a project, else none. Nothing is read again.
+void timeline_on_character_changed(AppState& state, const std::string& spec, std::optional<ProjectKeys> project);
 // K, Delete, D, comma and period; returns whether the key did something.
 bool timeline_on_key(AppState& state, int key);
 // ImGui: the strip and its controls, along the bottom of the scene.

@@ -1,7 +1,7 @@
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(marionette main.cpp info.cpp pose.cpp convert.cpp bench.cpp skin.cpp
                view.cpp render.cpp ik.cpp bake.cpp)
-target_link_libraries(marionette PRIVATE marionette::character marionette::skinning marionette::ik marionette::app CLI11::CLI11 nlohmann_json::nlohmann_json
-                      marionette_warnings)
+target_link_libraries(marionette PRIVATE marionette::project marionette::playback marionette::ik marionette::app
+                      CLI11::CLI11 nlohmann_json::nlohmann_json marionette_warnings)
 # build/<preset>/marionette
 set_target_properties(marionette PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

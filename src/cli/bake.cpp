@@ -9,9 +9,9 @@
 
 #include "commands.hpp"
 #include "marionette/animation/keys.hpp"
-#include "marionette/io/bvh.hpp"
-#include "marionette/io/gltf_writer.hpp"
-#include "marionette/io/project.hpp"
+#include "marionette/bvh/bvh.hpp"
+#include "marionette/gltf/gltf_writer.hpp"
+#include "marionette/project/project.hpp"
 
 namespace marionette::cli {
 namespace {

@@ -14,10 +14,11 @@
 #include "marionette/animation/animation.hpp"
 #include "marionette/animation/clip.hpp"
 #include "marionette/animation/sampling.hpp"
+#include "marionette/bvh/bvh.hpp"
 #include "marionette/ik/ik_problems.hpp"
 #include "marionette/ik/ik_solve_job.hpp"
-#include "marionette/io/bvh.hpp"
 #include "marionette/io/file.hpp"
+#include "marionette/playback/animated_character.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
 #include "marionette/skeleton/normalization.hpp"
 #include "marionette/skinning/packed_skin.hpp"
@@ -127,19 +128,16 @@ double skin_seconds(std::span<const SkinnedMesh> meshes, std::span<const std::ve
 // The character's meshes posed half way through its first clip (the rest pose without clips).
 void posed_meshes(const std::string& spec, std::vector<SkinnedMesh>& meshes,
                   std::vector<std::vector<Transform>>& matrices, int& joints, int& influences) {
-  const Character c = load_for_command(spec);
+  AnimatedCharacter posed(load_for_command(spec));
+  const Character& c = posed.character();
   if (c.meshes.empty()) throw UsageError(fmt::format("bench skin: {} has no skinned meshes", spec));
-  Pose pose = rest_pose(c.skeleton);
-  if (!c.clips.empty()) ClipPlayer(c.skeleton, c.clips[0]).sample(c.clips[0].duration() / 2, WrapMode::Clamp, pose);
-  std::vector<Transform> model(c.skeleton.joint_count());
-  LocalToModelJob{&c.skeleton, &pose, Transform::Identity(), model}.run();
+  posed.update({0, posed.clip_duration(0) / 2, WrapMode::Clamp});
   joints = c.skeleton.joint_count();
   influences = 0;
-  for (const SkinnedMesh& mesh : c.meshes) {
-    std::vector<Transform> m(mesh.joint_count());
-    SkinningMatricesJob{model, mesh.inverse_bind, m}.run();
-    matrices.push_back(std::move(m));
-    influences = std::max(influences, mesh.influences_per_vertex);
+  for (std::size_t m = 0; m < c.meshes.size(); ++m) {
+    const std::span<const Transform> skinning = posed.skinning_matrices(m);
+    matrices.emplace_back(skinning.begin(), skinning.end());
+    influences = std::max(influences, c.meshes[m].influences_per_vertex);
   }
   meshes = c.meshes;
 }

@@ -9,7 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json_fwd.hpp>
 
-#include "marionette/character/character.hpp"
+#include "marionette/project/document.hpp"
 
 namespace marionette::cli {
 
@@ -34,7 +34,7 @@ void run_default_view();
 // "WxH" as width and height (UsageError otherwise).
 std::pair<int, int> parse_size(const std::string& text);
 
-// load_character, with its warnings on stderr. With a clip file, that file's clips replace the character's
+// open_document's character, with its warnings on stderr. With a clip file, that file's clips replace the character's
 // (matched to its joints by name), so --clip counts them.
 Character load_for_command(std::string_view spec, const std::string& clip_file = {});
 // The --clip-file option of the commands that play clips.

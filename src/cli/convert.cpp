@@ -4,8 +4,8 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
-#include "marionette/io/bvh.hpp"
-#include "marionette/io/gltf_writer.hpp"
+#include "marionette/bvh/bvh.hpp"
+#include "marionette/gltf/gltf_writer.hpp"
 
 namespace marionette::cli {
 namespace {

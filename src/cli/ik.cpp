@@ -11,9 +11,9 @@
 
 #include "commands.hpp"
 #include "marionette/animation/clip.hpp"
+#include "marionette/bvh/bvh.hpp"
 #include "marionette/ik/ik_solve_job.hpp"
-#include "marionette/ik/joint_limits.hpp"
-#include "marionette/io/bvh.hpp"
+#include "marionette/io/joint_limits_file.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
 #include "marionette/skeleton/normalization.hpp"
 

@@ -5,13 +5,13 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "marionette/character/clip_file.hpp"
 #include "marionette/io/input_error.hpp"
+#include "marionette/project/clip_file.hpp"
 
 namespace marionette::cli {
 
 Character load_for_command(std::string_view spec, const std::string& clip_file) {
-  Character c = load_character(spec);
+  Character c = open_document(spec).character;
   if (!clip_file.empty()) {
     c.clips.clear();
     load_clip_onto(c, clip_file);

@@ -16,9 +16,9 @@
 #include "marionette/character/builtin.hpp"
 #include "marionette/character/builtin_skin.hpp"
 #include "marionette/render/context.hpp"
-#include "marionette/render/timers.hpp"
 #include "marionette/render/offscreen.hpp"
 #include "marionette/render/renderer.hpp"
+#include "marionette/render/timers.hpp"
 
 namespace marionette::cli {
 namespace {

@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <fmt/format.h>
@@ -16,9 +15,7 @@
 #include "commands.hpp"
 #include "marionette/animation/clip.hpp"
 #include "marionette/io/file.hpp"
-#include "marionette/skeleton/local_to_model.hpp"
-#include "marionette/skinning/packed_skin.hpp"
-#include "marionette/skinning/skinning_job.hpp"
+#include "marionette/playback/animated_character.hpp"
 
 namespace marionette::cli {
 namespace {
@@ -36,25 +33,20 @@ struct SkinOptions {
   std::string out;
 };
 
-struct SkinnedVertices {
-  std::vector<Eigen::Vector3f> positions;
-  std::vector<Eigen::Vector3f> normals;
-};
-
-// The clip --clip names: an index, or a name.
-const Clip& chosen_clip(const Character& c, const std::string& clip) {
-  if (clip.empty()) return c.clips.front();
+// The index of the clip --clip names: an index, or a name.
+int chosen_clip(const Character& c, const std::string& clip) {
+  if (clip.empty()) return 0;
   std::size_t index = 0;
   const auto [end, ec] = std::from_chars(clip.data(), clip.data() + clip.size(), index);
   if (ec == std::errc() && end == clip.data() + clip.size()) {
     if (index >= c.clips.size())
       throw UsageError(fmt::format("skin: {} has {} clips, no clip {}", c.source, c.clips.size(), index));
-    return c.clips[index];
+    return static_cast<int>(index);
   }
   std::vector<std::string> names;
-  for (const Clip& candidate : c.clips) {
-    if (candidate.name() == clip) return candidate;
-    names.push_back(fmt::format("\"{}\"", candidate.name()));
+  for (std::size_t i = 0; i < c.clips.size(); ++i) {
+    if (c.clips[i].name() == clip) return static_cast<int>(i);
+    names.push_back(fmt::format("\"{}\"", c.clips[i].name()));
   }
   throw UsageError(fmt::format("skin: {} has no clip \"{}\" (its clips: {})", c.source, clip, fmt::join(names, ", ")));
 }
@@ -65,43 +57,25 @@ double clip_time(const Clip& clip, const SkinOptions& o) {
   return *o.frame * (channels ? channels->frame_time : 1.0 / kKeyframeFps);
 }
 
-std::vector<SkinnedVertices> skin_meshes(const Character& c, const Pose& pose, SkinningMethod method) {
-  std::vector<Transform> model(c.skeleton.joint_count());
-  LocalToModelJob{&c.skeleton, &pose, Transform::Identity(), model}.run();
-  const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::vector<SkinnedVertices> out;
-  for (const SkinnedMesh& mesh : c.meshes) {
-    std::vector<Transform> matrices(mesh.joint_count());
-    if (!SkinningMatricesJob{model, mesh.inverse_bind, matrices}.run())
-      throw std::logic_error(fmt::format("mesh \"{}\" does not match the skeleton", mesh.name));
-    const PackedSkin packed(mesh);
-    SkinnedVertices v{std::vector<Eigen::Vector3f>(mesh.vertex_count()),
-                      std::vector<Eigen::Vector3f>(mesh.vertex_count())};
-    if (!SkinningJob{method, matrices, &packed, v.positions, v.normals, threads}.run())
-      throw std::logic_error(fmt::format("mesh \"{}\" could not be skinned", mesh.name));
-    out.push_back(std::move(v));
-  }
-  return out;
-}
-
 // Each mesh's world positions as little-endian float32 x y z, meshes in order.
-std::string f32_bytes(const std::vector<SkinnedVertices>& skinned) {
+std::string f32_bytes(const AnimatedCharacter& skinned) {
   std::string out;
-  for (const SkinnedVertices& s : skinned)
-    for (const Eigen::Vector3f& p : s.positions) out.append(reinterpret_cast<const char*>(p.data()), 3 * sizeof(float));
+  for (std::size_t m = 0; m < skinned.meshes().size(); ++m)
+    for (const Eigen::Vector3f& p : skinned.cpu_positions(m))
+      out.append(reinterpret_cast<const char*>(p.data()), 3 * sizeof(float));
   return out;
 }
 
-std::string obj_text(const Character& c, const std::vector<SkinnedVertices>& skinned) {
-  std::string out = fmt::format("# marionette skin {}\n", c.source);
+std::string obj_text(const AnimatedCharacter& skinned) {
+  std::string out = fmt::format("# marionette skin {}\n", skinned.character().source);
   std::size_t base = 1;  // OBJ indices count from 1 across the file
-  for (std::size_t m = 0; m < skinned.size(); ++m) {
-    out += fmt::format("o {}\n", c.meshes[m].name);
-    for (const Eigen::Vector3f& p : skinned[m].positions) out += fmt::format("v {} {} {}\n", p.x(), p.y(), p.z());
-    for (const Eigen::Vector3f& n : skinned[m].normals) out += fmt::format("vn {} {} {}\n", n.x(), n.y(), n.z());
-    for (const auto& t : c.meshes[m].triangles)
+  for (std::size_t m = 0; m < skinned.meshes().size(); ++m) {
+    out += fmt::format("o {}\n", skinned.meshes()[m].name);
+    for (const Eigen::Vector3f& p : skinned.cpu_positions(m)) out += fmt::format("v {} {} {}\n", p.x(), p.y(), p.z());
+    for (const Eigen::Vector3f& n : skinned.cpu_normals(m)) out += fmt::format("vn {} {} {}\n", n.x(), n.y(), n.z());
+    for (const auto& t : skinned.meshes()[m].triangles)
       out += fmt::format("f {0}//{0} {1}//{1} {2}//{2}\n", t[0] + base, t[1] + base, t[2] + base);
-    base += skinned[m].positions.size();
+    base += skinned.cpu_positions(m).size();
   }
   return out;
 }
@@ -112,29 +86,26 @@ void append_binary(std::string& out, T v) {
 }
 
 // Binary little-endian PLY: all meshes as one, positions and normals per vertex.
-std::string ply_bytes(const Character& c, const std::vector<SkinnedVertices>& skinned) {
-  std::size_t vertices = 0, faces = 0;
-  for (std::size_t m = 0; m < skinned.size(); ++m) {
-    vertices += skinned[m].positions.size();
-    faces += c.meshes[m].triangles.size();
-  }
+std::string ply_bytes(const AnimatedCharacter& skinned) {
+  std::size_t faces = 0;
+  for (const SkinnedMesh& mesh : skinned.meshes()) faces += mesh.triangles.size();
   std::string out = fmt::format(
       "ply\nformat binary_little_endian 1.0\ncomment marionette skin {}\nelement vertex {}\nproperty float x\n"
       "property float y\nproperty float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
       "element face {}\nproperty list uchar uint vertex_indices\nend_header\n",
-      c.source, vertices, faces);
-  for (const SkinnedVertices& s : skinned)
-    for (std::size_t v = 0; v < s.positions.size(); ++v) {
-      out.append(reinterpret_cast<const char*>(s.positions[v].data()), 3 * sizeof(float));
-      out.append(reinterpret_cast<const char*>(s.normals[v].data()), 3 * sizeof(float));
+      skinned.character().source, skinned.vertex_count(), faces);
+  for (std::size_t m = 0; m < skinned.meshes().size(); ++m)
+    for (std::size_t v = 0; v < skinned.cpu_positions(m).size(); ++v) {
+      out.append(reinterpret_cast<const char*>(skinned.cpu_positions(m)[v].data()), 3 * sizeof(float));
+      out.append(reinterpret_cast<const char*>(skinned.cpu_normals(m)[v].data()), 3 * sizeof(float));
     }
   std::uint32_t base = 0;
-  for (std::size_t m = 0; m < skinned.size(); ++m) {
-    for (const auto& t : c.meshes[m].triangles) {
+  for (std::size_t m = 0; m < skinned.meshes().size(); ++m) {
+    for (const auto& t : skinned.meshes()[m].triangles) {
       append_binary<std::uint8_t>(out, 3);
       for (std::uint32_t i : t) append_binary<std::uint32_t>(out, base + i);
     }
-    base += static_cast<std::uint32_t>(skinned[m].positions.size());
+    base += static_cast<std::uint32_t>(skinned.cpu_positions(m).size());
   }
   return out;
 }
@@ -149,21 +120,20 @@ void run_skin(const SkinOptions& o) {
   if (!std::isfinite(when) || when < 0.0)
     throw UsageError(fmt::format("skin: expected a time or frame of at least 0, found {}", when));
 
-  const Character c = load_for_command(o.spec, o.clip_file);
+  AnimatedCharacter skinned(load_for_command(o.spec, o.clip_file));
+  const Character& c = skinned.character();
   if (c.meshes.empty()) throw UsageError(fmt::format("skin: {} has no skinned meshes", o.spec));
   // A character without clips keeps its rest pose.
   if (c.clips.empty() && !o.clip.empty())
     throw UsageError(fmt::format("skin: {} has no clips, no clip {}", o.spec, o.clip));
-  const Clip* clip = c.clips.empty() ? nullptr : &chosen_clip(c, o.clip);
+  const int clip_index = c.clips.empty() ? -1 : chosen_clip(c, o.clip);
+  const Clip* clip = clip_index < 0 ? nullptr : &c.clips[clip_index];
   const double time = clip ? clip_time(*clip, o) : 0.0;
-  Pose pose = rest_pose(c.skeleton);
-  if (clip) ClipPlayer(c.skeleton, *clip).sample(time, WrapMode::Clamp, pose);
-
-  const SkinningMethod method = o.method == "dqs" ? SkinningMethod::DualQuaternion : SkinningMethod::Linear;
-  const std::vector<SkinnedVertices> skinned = skin_meshes(c, pose, method);
+  skinned.update({clip_index, time, WrapMode::Clamp});
+  skinned.skin_on_cpu(o.method == "dqs" ? SkinningMethod::DualQuaternion : SkinningMethod::Linear);
   write_file_atomically(out, ext == ".f32"   ? f32_bytes(skinned)
-                             : ext == ".obj" ? obj_text(c, skinned)
-                                             : ply_bytes(c, skinned));
+                             : ext == ".obj" ? obj_text(skinned)
+                                             : ply_bytes(skinned));
 
   nlohmann::ordered_json summary;
   summary["source"] = c.source;
@@ -172,14 +142,11 @@ void run_skin(const SkinOptions& o) {
   summary["method"] = o.method;
   summary["out"] = o.out;
   nlohmann::ordered_json primitives = nlohmann::ordered_json::array();
-  std::size_t vertices = 0;
-  for (const SkinnedMesh& mesh : c.meshes) {
+  for (const SkinnedMesh& mesh : c.meshes)
     primitives.push_back(
         {{"name", mesh.name}, {"vertices", mesh.vertex_count()}, {"triangles", mesh.triangles.size()}});
-    vertices += mesh.vertex_count();
-  }
   summary["primitives"] = std::move(primitives);
-  summary["vertices"] = vertices;
+  summary["vertices"] = skinned.vertex_count();
   print_json(summary);
 }
 

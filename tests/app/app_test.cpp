@@ -19,7 +19,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "marionette/io/project.hpp"
+#include "marionette/project/project.hpp"
 #include "render_test_support.hpp"
 
 namespace marionette {

@@ -15,7 +15,7 @@
 
 #include "assimp_oracle.hpp"
 #include "marionette/animation/clip.hpp"
-#include "marionette/io/assimp_reader.hpp"
+#include "marionette/assimp/assimp_reader.hpp"
 #include "marionette/io/input_error.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
 #include "support/posed_skin.hpp"

@@ -1,1 +1,2 @@
-marionette_test(character_test SOURCES builtin_test.cpp project_test.cpp DEPS marionette::character)
+# The built-in character; its walk is posed through playback's AnimatedCharacter.
+marionette_test(character_test SOURCES builtin_test.cpp DEPS marionette::character marionette::playback)

@@ -10,10 +10,10 @@
 #include "marionette/animation/animation.hpp"
 #include "marionette/animation/sampling.hpp"
 #include "marionette/io/input_error.hpp"
+#include "marionette/playback/animated_character.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
 #include "marionette/skeleton/normalization.hpp"
 #include "marionette/skinning/reference_skinning.hpp"
-#include "marionette/skinning/skinning_job.hpp"
 
 namespace marionette {
 namespace {
@@ -105,7 +105,7 @@ TEST(BuiltinSkin, SmoothClosedAndWeighted) {
   EXPECT_GE(mesh.triangles.size(), 20000u);
   EXPECT_TRUE(closed(mesh));
   std::vector<std::string> warnings;
-  validate_skinned_mesh(mesh, warnings);
+  ASSERT_EQ(validate_skinned_mesh(mesh, warnings), std::nullopt);
   EXPECT_TRUE(warnings.empty()) << warnings.front();
   for (const auto& n : mesh.normals) ASSERT_NEAR(n.norm(), 1.0f, 1e-5f);
   // Outward: the enclosed volume is positive, and about a person's (65 litres = 65 000 cm^3, give or take).
@@ -117,11 +117,8 @@ TEST(BuiltinSkin, SmoothClosedAndWeighted) {
 
 // Over the walk, with both methods: no edge stretches or shrinks far, and the volume holds.
 TEST(BuiltinSkin, WalkDeformsWellWithLbsAndDqs) {
-  const Character c = builtin_character();
-  const SkinnedMesh& mesh = c.meshes[0];
-  const ClipPlayer player(c.skeleton, c.clips[0]);
-  Pose pose(c.skeleton.joint_count());
-  std::vector<Transform> model(c.skeleton.joint_count()), matrices(c.skeleton.joint_count());
+  AnimatedCharacter walker(builtin_character());
+  const SkinnedMesh& mesh = walker.meshes()[0];
   std::vector<Eigen::Vector3d> rest(mesh.positions.size()), p(rest.size()), n(rest.size());
   for (std::size_t v = 0; v < rest.size(); ++v) rest[v] = mesh.positions[v].cast<double>();
   const double rest_volume = volume(mesh, rest);
@@ -129,10 +126,8 @@ TEST(BuiltinSkin, WalkDeformsWellWithLbsAndDqs) {
     std::vector<double> ratios;
     double worst_volume = 0.0;
     for (int i = 0; i < 12; ++i) {
-      player.sample(i * player.duration() / 12, WrapMode::Loop, pose);
-      LocalToModelJob{&c.skeleton, &pose, Transform::Identity(), model}.run();
-      SkinningMatricesJob{model, mesh.inverse_bind, matrices}.run();
-      reference_skinning(method, mesh, matrices, p, n);
+      walker.update({0, i * walker.clip_duration(0) / 12, WrapMode::Loop});
+      reference_skinning(method, mesh, walker.skinning_matrices(0), p, n);
       for (const auto& t : mesh.triangles)
         for (int e = 0; e < 3; ++e) {
           const double rest_length = (rest[t[e]] - rest[t[(e + 1) % 3]]).norm();

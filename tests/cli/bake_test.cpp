@@ -9,10 +9,10 @@
 
 #include "marionette/animation/keyframe_sampling.hpp"
 #include "marionette/animation/keys.hpp"
-#include "marionette/io/bvh.hpp"
+#include "marionette/bvh/bvh.hpp"
+#include "marionette/gltf/gltf_reader.hpp"
 #include "marionette/io/file.hpp"
-#include "marionette/io/gltf_reader.hpp"
-#include "marionette/io/project.hpp"
+#include "marionette/project/project.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
 #include "render_test_support.hpp"
 

@@ -15,7 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/bvh_test_support.hpp"
-#include "marionette/io/bvh.hpp"
+#include "marionette/bvh/bvh.hpp"
 #include "marionette/io/file.hpp"
 #include "support/program.hpp"
 #include "support/shared_data.hpp"

@@ -9,8 +9,8 @@
 
 #include <gtest/gtest.h>
 
-#include "marionette/io/bvh.hpp"
-#include "marionette/io/course_reader.hpp"
+#include "marionette/bvh/bvh.hpp"
+#include "marionette/course/course_reader.hpp"
 #include "marionette/io/file.hpp"
 #include "marionette/io/input_error.hpp"
 #include "marionette/skeleton/pose.hpp"

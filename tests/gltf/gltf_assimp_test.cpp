@@ -10,7 +10,7 @@
 #include <assimp/Importer.hpp>
 
 #include "marionette/animation/clip.hpp"
-#include "marionette/io/gltf_reader.hpp"
+#include "marionette/gltf/gltf_reader.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
 #include "marionette/skinning/reference_skinning.hpp"
 #include "support/shared_data.hpp"

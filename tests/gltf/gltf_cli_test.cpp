@@ -13,9 +13,9 @@
 #include <nlohmann/json.hpp>
 
 #include "marionette/character/character.hpp"
+#include "marionette/gltf/gltf_reader.hpp"
 #include "marionette/io/file.hpp"
-#include "marionette/io/gltf_reader.hpp"
-#include "marionette/skeleton/local_to_model.hpp"
+#include "marionette/playback/animated_character.hpp"
 #include "marionette/skinning/reference_skinning.hpp"
 #include "support/shared_data.hpp"
 
@@ -67,17 +67,16 @@ class GltfCli : public ::testing::Test {
 
 std::string data(const std::string& relative) { return testing::shared_data(relative).string(); }
 
-// Every mesh's vertices posed by clip `clip` at `time`, in double precision: what the .f32 file must hold.
-std::vector<Eigen::Vector3d> expected_positions(const Character& c, int clip, double time, SkinningMethod method) {
-  Pose pose = rest_pose(c.skeleton);
-  if (clip >= 0) ClipPlayer(c.skeleton, c.clips[clip]).sample(time, WrapMode::Clamp, pose);
-  std::vector<Transform> model(c.skeleton.joint_count()), matrices(model.size());
-  LocalToModelJob{&c.skeleton, &pose, Transform::Identity(), model}.run();
+// Every mesh's vertices posed by clip `clip` at `time`, skinned in double precision: what the .f32 file must
+// hold.
+std::vector<Eigen::Vector3d> expected_positions(Character c, int clip, double time, SkinningMethod method) {
+  AnimatedCharacter posed(std::move(c));
+  posed.update({clip, time, WrapMode::Clamp});
   std::vector<Eigen::Vector3d> all;
-  for (const SkinnedMesh& mesh : c.meshes) {
-    SkinningMatricesJob{model, mesh.inverse_bind, matrices}.run();
+  for (std::size_t m = 0; m < posed.meshes().size(); ++m) {
+    const SkinnedMesh& mesh = posed.meshes()[m];
     std::vector<Eigen::Vector3d> positions(mesh.vertex_count()), normals(mesh.vertex_count());
-    reference_skinning(method, mesh, matrices, positions, normals);
+    reference_skinning(method, mesh, posed.skinning_matrices(m), positions, normals);
     all.insert(all.end(), positions.begin(), positions.end());
   }
   return all;

@@ -11,8 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "marionette/animation/clip.hpp"
+#include "marionette/gltf/gltf_reader.hpp"
 #include "marionette/io/file.hpp"
-#include "marionette/io/gltf_reader.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
 
 namespace marionette {

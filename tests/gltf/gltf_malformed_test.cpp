@@ -7,8 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "marionette/gltf/gltf_reader.hpp"
 #include "marionette/io/file.hpp"
-#include "marionette/io/gltf_reader.hpp"
 #include "marionette/io/input_error.hpp"
 #include "support/shared_data.hpp"
 

@@ -1,6 +1,6 @@
 // The glTF files in ../shared/data/skinned/gltf: counts computed independently from their JSON and buffers
 // (a Python script reading accessors), hard-coded here.
-#include "marionette/io/gltf_reader.hpp"
+#include "marionette/gltf/gltf_reader.hpp"
 
 #include <algorithm>
 #include <cctype>

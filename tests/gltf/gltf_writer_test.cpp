@@ -1,6 +1,6 @@
 // format_glb read back by read_gltf: the same joints and rest transforms, the same clip samples and skinned
 // vertices within 1e-5, for every glTF file of the shared data, a BVH file and the built-in character.
-#include "marionette/io/gltf_writer.hpp"
+#include "marionette/gltf/gltf_writer.hpp"
 
 #include <cstdint>
 #include <cstring>
@@ -13,8 +13,8 @@
 #include <nlohmann/json.hpp>
 
 #include "marionette/character/character.hpp"
+#include "marionette/gltf/gltf_reader.hpp"
 #include "marionette/io/file.hpp"
-#include "marionette/io/gltf_reader.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
 #include "marionette/skinning/reference_skinning.hpp"
 #include "support/shared_data.hpp"

@@ -1,7 +1,7 @@
 marionette_test(ik_test SOURCES ik_solve_job_test.cpp joint_limits_test.cpp allocation_counter.cpp
                 DEPS marionette::ik marionette::character)
 find_package(nlohmann_json 3 REQUIRED)
-marionette_test(ik_cli_test SOURCES ik_cli_test.cpp DEPS marionette::io nlohmann_json::nlohmann_json)
+marionette_test(ik_cli_test SOURCES ik_cli_test.cpp DEPS marionette::bvh nlohmann_json::nlohmann_json)
 add_dependencies(ik_cli_test marionette)
 # The app's IK tool, driven without a window.
 marionette_test(ik_tool_test SOURCES ik_tool_test.cpp DEPS marionette::app)

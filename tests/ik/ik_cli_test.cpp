@@ -9,8 +9,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "marionette/bvh/bvh.hpp"
 #include "marionette/character/character.hpp"
-#include "marionette/io/bvh.hpp"
 #include "marionette/io/file.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
 #include "support/program.hpp"

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "marionette/character/builtin.hpp"
-#include "marionette/render/animated_character.hpp"
+#include "marionette/playback/animated_character.hpp"
 #include "marionette/render/renderer.hpp"
 #include "marionette/skinning/reference_skinning.hpp"
 #include "marionette/skinning/synthetic_skin.hpp"

@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "marionette/character/builtin.hpp"
-#include "marionette/render/animated_character.hpp"
+#include "marionette/playback/animated_character.hpp"
 #include "marionette/render/camera.hpp"
 #include "marionette/render/renderer.hpp"
 #include "render_test_support.hpp"

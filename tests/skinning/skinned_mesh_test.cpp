@@ -7,7 +7,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "marionette/io/input_error.hpp"
 #include "skinning_fixtures.hpp"
 
 namespace marionette {
@@ -16,6 +15,7 @@ namespace {
 using ::testing::AllOf;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
+using ::testing::Optional;
 
 // Two vertices of a triangle-less mesh bound to a 4-joint skeleton, two influences each.
 SkinnedMesh two_vertices() {
@@ -32,18 +32,13 @@ SkinnedMesh two_vertices() {
 
 std::string validation_error(SkinnedMesh mesh) {
   std::vector<std::string> warnings;
-  try {
-    validate_skinned_mesh(mesh, warnings);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
+  return validate_skinned_mesh(mesh, warnings).value_or("no error");
 }
 
 TEST(ValidateSkinnedMesh, LeavesAValidMeshAloneButSortsHeaviestFirst) {
   SkinnedMesh mesh = two_vertices();
   std::vector<std::string> warnings;
-  validate_skinned_mesh(mesh, warnings);
+  ASSERT_EQ(validate_skinned_mesh(mesh, warnings), std::nullopt);
   EXPECT_TRUE(warnings.empty());
   EXPECT_THAT(mesh.joints, ElementsAre(0, 1, 3, 2));
   EXPECT_THAT(mesh.weights, ElementsAre(0.5f, 0.5f, 0.75f, 0.25f));
@@ -53,7 +48,7 @@ TEST(ValidateSkinnedMesh, RenormalisesWeightsWithOneWarning) {
   SkinnedMesh mesh = two_vertices();
   mesh.weights = {0.2f, 0.6f, 1.0f, 1.0f};
   std::vector<std::string> warnings;
-  validate_skinned_mesh(mesh, warnings);
+  ASSERT_EQ(validate_skinned_mesh(mesh, warnings), std::nullopt);
   EXPECT_THAT(mesh.weights, ElementsAre(0.75f, 0.25f, 0.5f, 0.5f));
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_THAT(warnings[0],
@@ -65,7 +60,7 @@ TEST(ValidateSkinnedMesh, ToleratesRoundingInTheSum) {
   SkinnedMesh mesh = two_vertices();
   mesh.weights = {0.5f, 0.5001f, 0.25f, 0.75f};
   std::vector<std::string> warnings;
-  validate_skinned_mesh(mesh, warnings);
+  ASSERT_EQ(validate_skinned_mesh(mesh, warnings), std::nullopt);
   EXPECT_TRUE(warnings.empty());
   EXPECT_FLOAT_EQ(mesh.weights[0] + mesh.weights[1], 1.0f);
 }
@@ -75,7 +70,7 @@ TEST(ValidateSkinnedMesh, AnUnusedSlotMayNameAnyJoint) {
   mesh.joints[1] = 999;
   mesh.weights = {1.0f, 0.0f, 0.25f, 0.75f};
   std::vector<std::string> warnings;
-  validate_skinned_mesh(mesh, warnings);
+  ASSERT_EQ(validate_skinned_mesh(mesh, warnings), std::nullopt);
   EXPECT_THAT(mesh.joints, ElementsAre(0, 0, 3, 2));
 }
 
@@ -127,13 +122,13 @@ TEST(ValidateSkinnedMesh, ComputesMissingNormalsAndReplacesZeroOnes) {
   SkinnedMesh mesh = testing::cube(false);
   const std::vector<Eigen::Vector3f> expected = area_weighted_normals(mesh.positions, mesh.triangles);
   std::vector<std::string> warnings;
-  validate_skinned_mesh(mesh, warnings);
+  ASSERT_EQ(validate_skinned_mesh(mesh, warnings), std::nullopt);
   EXPECT_EQ(mesh.normals, expected);
   EXPECT_TRUE(warnings.empty());
 
   mesh.normals[3].setZero();
   mesh.normals[4] *= 3.0f;
-  validate_skinned_mesh(mesh, warnings);
+  ASSERT_EQ(validate_skinned_mesh(mesh, warnings), std::nullopt);
   EXPECT_EQ(mesh.normals, expected);
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_THAT(warnings[0], AllOf(HasSubstr("zero normal at 1 vertex"), HasSubstr("vertex 3: (0, 0, 0)")));
@@ -143,7 +138,7 @@ TEST(SetInfluences, PacksToTheLongestListAndDropsZeroWeights) {
   SkinnedMesh mesh = two_vertices();
   const std::vector<std::vector<Influence>> lists = {{{2, 1.0f}}, {{1, 0.0f}, {3, 0.4f}, {0, 0.6f}}};
   std::vector<std::string> warnings;
-  set_influences(mesh, lists, warnings);
+  ASSERT_EQ(set_influences(mesh, lists, warnings), std::nullopt);
   EXPECT_EQ(mesh.influences_per_vertex, 2);
   EXPECT_THAT(mesh.joints, ElementsAre(2, 0, 3, 0));
   EXPECT_THAT(mesh.weights, ElementsAre(1.0f, 0.0f, 0.4f, 0.6f));
@@ -157,12 +152,12 @@ TEST(SetInfluences, KeepsTheEightHeaviestWithAWarningAndValidationRenormalises) 
   for (int j = 0; j < 10; ++j) lists[1].push_back({j, static_cast<float>(j + 1)});
   lists[0] = {{5, 1.0f}};
   std::vector<std::string> warnings;
-  set_influences(mesh, lists, warnings);
+  ASSERT_EQ(set_influences(mesh, lists, warnings), std::nullopt);
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_THAT(warnings[0], AllOf(HasSubstr("mesh \"arm\""), HasSubstr("more than 8 influences at 1 vertex"),
                                  HasSubstr("vertex 1: 10 influences"), HasSubstr("kept the 8 heaviest")));
   EXPECT_EQ(mesh.influences_per_vertex, 8);
-  validate_skinned_mesh(mesh, warnings);
+  ASSERT_EQ(validate_skinned_mesh(mesh, warnings), std::nullopt);
   const auto joints = mesh.vertex_joints(1);
   EXPECT_THAT(std::vector<int>(joints.begin(), joints.end()), ElementsAre(9, 8, 7, 6, 5, 4, 3, 2));
   double sum = 0.0;
@@ -176,9 +171,9 @@ TEST(SetInfluences, RejectsJointIndicesThatDoNotFitSixteenBits) {
   SkinnedMesh mesh = two_vertices();
   std::vector<std::string> warnings;
   const std::vector<std::vector<Influence>> lists = {{{70000, 1.0f}}, {{0, 1.0f}}};
-  EXPECT_THROW(set_influences(mesh, lists, warnings), InputError);
-  EXPECT_THROW(set_influences(mesh, std::span(lists).first(1), warnings),
-               InputError);  // one list for 2 vertices
+  EXPECT_THAT(set_influences(mesh, lists, warnings), Optional(HasSubstr("joint index 70000 out of range")));
+  EXPECT_THAT(set_influences(mesh, std::span(lists).first(1), warnings),
+              Optional(HasSubstr("1 influence lists for 2 vertices")));
 }
 
 TEST(AreaWeightedNormals, FlatCubeHasFaceNormals) {

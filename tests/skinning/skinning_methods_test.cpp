@@ -40,7 +40,7 @@ SkinnedMesh one_vertex(const Eigen::Vector3f& position, const Eigen::Vector3f& n
   mesh.weights = {1.0f - w1, w1};
   mesh.inverse_bind.assign(2, Transform::Identity());
   std::vector<std::string> warnings;
-  validate_skinned_mesh(mesh, warnings);
+  EXPECT_EQ(validate_skinned_mesh(mesh, warnings), std::nullopt);
   return mesh;
 }
 
@@ -143,7 +143,7 @@ TEST_P(SkinningMethods, DualQuaternionsKeepTheCrossSectionOfATwistedCylinderThat
   constexpr int kRings = 21, kSegments = 32, kMiddle = 10;  // the middle ring at x = 1, weights 0.5 and 0.5
   SkinnedMesh mesh = testing::two_bone_cylinder(kRings, kSegments);
   std::vector<std::string> warnings;
-  validate_skinned_mesh(mesh, warnings);
+  ASSERT_EQ(validate_skinned_mesh(mesh, warnings), std::nullopt);
   const double rest = kSegments / 2.0 * std::sin(2 * std::numbers::pi / kSegments);
   for (double twist : {90.0, 180.0}) {
     SCOPED_TRACE(twist);

@@ -1,18 +1,16 @@
 #include "marionette/character/character.hpp"
 
-#include <algorithm>
-#include <cctype>
 #include <filesystem>
 
 #include <fmt/format.h>
 
+#include "marionette/assimp/assimp_reader.hpp"
+#include "marionette/bvh/bvh.hpp"
 #include "marionette/character/builtin.hpp"
-#include "marionette/io/assimp_reader.hpp"
-#include "marionette/io/bvh.hpp"
-#include "marionette/io/course_reader.hpp"
-#include "marionette/io/gltf_reader.hpp"
+#include "marionette/course/course_reader.hpp"
+#include "marionette/gltf/gltf_reader.hpp"
+#include "marionette/io/file.hpp"
 #include "marionette/io/input_error.hpp"
-#include "marionette/io/project.hpp"
 
 namespace marionette {
 namespace {
@@ -30,13 +28,20 @@ Character from_imported(std::string_view spec, Imported imported) {
   return c;
 }
 
+bool is_gltf_extension(std::string_view ext) { return ext == ".gltf" || ext == ".glb"; }
+
 }  // namespace
+
+bool is_character_spec(std::string_view spec) {
+  if (spec == kBuiltinSpec) return true;
+  const std::string ext = lowercase_extension(spec);
+  return ext == ".bvh" || is_gltf_extension(ext) || is_assimp_extension(ext);
+}
 
 Character load_character(std::string_view spec) {
   if (spec == kBuiltinSpec) return builtin_character();
   const std::filesystem::path path(spec);
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  const std::string ext = lowercase_extension(path);
   if (ext == ".bvh") {
     BvhFile bvh = read_bvh(path);
     Character c;
@@ -49,24 +54,10 @@ Character load_character(std::string_view spec) {
       c.meshes.push_back(read_course_mesh(c.skeleton, *course, c.warnings));
     return c;
   }
-  if (ext == ".gltf" || ext == ".glb") return from_imported(spec, read_gltf(path));
+  if (is_gltf_extension(ext)) return from_imported(spec, read_gltf(path));
   if (is_assimp_extension(ext)) return from_imported(spec, read_assimp(path));
-  if (ext == ".json") {
-    // An animation project: its character with the keys, sampled as a cubic spline, as the first clip.
-    Project project = read_project(path);
-    Character c = std::move(project.character);
-    c.source = std::string(spec);
-    // At the project's frame rate, or at most 20 000 samples (a few hundred MB for a hundred joints) where a
-    // long clip would make more.
-    const double fps = std::min(project.clip.fps, 2e4 / std::max(project.clip.duration(), 1.0));
-    c.clips.insert(c.clips.begin(),
-                   Clip{keys_to_keyframe_clip(c.skeleton, project.clip, fps, Interpolation::CubicSpline)});
-    return c;
-  }
-  throw InputError(fmt::format(
-      "{}: expected a file ending in .bvh, .gltf, .glb, .fbx, .dae or .json (an animation project), or \"builtin:\", "
-      "found \"{}\"", spec,
-      ext.empty() ? path.filename().string() : ext));
+  throw InputError(fmt::format("{}: expected a file ending in .bvh, .gltf, .glb, .fbx or .dae, or \"builtin:\", "
+                               "found \"{}\"", spec, ext.empty() ? path.filename().string() : ext));
 }
 
 }  // namespace marionette

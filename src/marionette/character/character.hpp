@@ -24,7 +24,9 @@ struct Character {
 
 // "builtin:" or a path (.bvh, .gltf, .glb, .fbx, .dae; a .bvh with NAME.bvhobj, NAME.names and NAME.weights
 // beside it is a course-format skinned character). Throws InputError for an unreadable or malformed file or an
-// unknown kind.
+// unknown kind. Animation projects, which name a character, are opened a layer above (project/document.hpp).
 Character load_character(std::string_view spec);
+// Whether load_character reads `spec` by its kind: "builtin:" or one of those extensions, in any case.
+bool is_character_spec(std::string_view spec);
 
 }  // namespace marionette

@@ -1,5 +1,7 @@
 #include "marionette/io/file.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -65,6 +67,12 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
     std::remove(temp.c_str());
     throw InputError(fmt::format("{}: cannot write: {}", path.string(), std::strerror(err)));
   }
+}
+
+std::string lowercase_extension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
 }
 
 std::filesystem::path user_config_folder() {

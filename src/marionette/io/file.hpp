@@ -13,6 +13,9 @@ std::string read_file(const std::filesystem::path& path, std::size_t max_bytes =
 // never leaves a truncated file. Throws InputError naming the path on failure.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
+// The path's extension in lower case (".fbx" for "walk.FBX"): how every reader here tells file kinds apart.
+std::string lowercase_extension(const std::filesystem::path& path);
+
 // Where Marionette keeps its settings: $XDG_CONFIG_HOME/marionette, else ~/.config/marionette; empty when
 // neither variable is set.
 std::filesystem::path user_config_folder();

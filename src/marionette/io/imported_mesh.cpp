@@ -9,12 +9,9 @@ namespace marionette {
 void finish_imported_mesh(SkinnedMesh& mesh, std::span<const std::vector<Influence>> influences,
                           std::string_view file, std::vector<std::string>& warnings) {
   std::vector<std::string> own;
-  try {
-    set_influences(mesh, influences, own);
-    validate_skinned_mesh(mesh, own);
-  } catch (const InputError& e) {
-    throw InputError(fmt::format("{}: {}", file, e.what()));
-  }
+  MeshProblem problem = set_influences(mesh, influences, own);
+  if (!problem) problem = validate_skinned_mesh(mesh, own);
+  if (problem) throw InputError(fmt::format("{}: {}", file, *problem));
   for (const std::string& w : own) warnings.push_back(fmt::format("{}: {}", file, w));
 }
 

@@ -11,7 +11,7 @@
 namespace marionette {
 
 // set_influences, then validate_skinned_mesh. Their warnings go to `warnings` as "FILE: mesh ...: warning:
-// ..."; their InputError is thrown again as "FILE: mesh ...".
+// ..."; their problem is thrown as InputError "FILE: mesh ...".
 void finish_imported_mesh(SkinnedMesh& mesh, std::span<const std::vector<Influence>> influences,
                           std::string_view file, std::vector<std::string>& warnings);
 

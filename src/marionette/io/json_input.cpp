@@ -40,7 +40,80 @@ using json = nlohmann::json;
   cursor.fail(cursor.location_at(first), "JSON", fmt::format("{} ({})", found, reason));
 }
 
+// What a UTF-8 lead byte starts: the sequence's length (0: none) and the range of its second byte; later
+// bytes are 0x80..0xBF (RFC 3629).
+struct Utf8Lead {
+  std::size_t length;
+  unsigned char low, high;
+};
+Utf8Lead utf8_lead(unsigned char b) {
+  if (b < 0x80) return {1, 0, 0};
+  if (b >= 0xC2 && b <= 0xDF) return {2, 0x80, 0xBF};
+  if (b == 0xE0) return {3, 0xA0, 0xBF};  // no overlong forms
+  if (b == 0xED) return {3, 0x80, 0x9F};  // no surrogates
+  if (b >= 0xE1 && b <= 0xEF) return {3, 0x80, 0xBF};
+  if (b == 0xF0) return {4, 0x90, 0xBF};  // no overlong forms
+  if (b >= 0xF1 && b <= 0xF3) return {4, 0x80, 0xBF};
+  if (b == 0xF4) return {4, 0x80, 0x8F};  // nothing past U+10FFFF
+  return {0, 0, 0};
+}
+
+// The length of the well-formed UTF-8 sequence that starts text[at], or 0 where none does.
+std::size_t utf8_sequence_length(std::string_view text, std::size_t at) {
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
+  const Utf8Lead lead = utf8_lead(byte(at));
+  if (lead.length <= 1) return lead.length;
+  if (at + lead.length > text.size() || byte(at + 1) < lead.low || byte(at + 1) > lead.high) return 0;
+  for (std::size_t i = at + 2; i < at + lead.length; ++i)
+    if (byte(i) < 0x80 || byte(i) > 0xBF) return 0;
+  return lead.length;
+}
+
+int hex_digit(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
 }  // namespace
+
+std::string escape_bytes(std::string_view bytes) {
+  std::string out;
+  out.reserve(bytes.size());
+  for (std::size_t i = 0; i < bytes.size();) {
+    if (bytes[i] == '\\') {
+      out += "\\\\";
+      ++i;
+    } else if (const std::size_t n = utf8_sequence_length(bytes, i); n > 0) {
+      out += bytes.substr(i, n);
+      i += n;
+    } else {
+      out += fmt::format("\\x{:02X}", static_cast<unsigned char>(bytes[i]));
+      ++i;
+    }
+  }
+  return out;
+}
+
+std::optional<std::string> unescape_bytes(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] != '\\') {
+      out += text[i];
+    } else if (i + 1 < text.size() && text[i + 1] == '\\') {
+      out += '\\';
+      ++i;
+    } else if (i + 3 < text.size() && text[i + 1] == 'x' && hex_digit(text[i + 2]) >= 0 &&
+               hex_digit(text[i + 3]) >= 0) {
+      out += static_cast<char>(hex_digit(text[i + 2]) * 16 + hex_digit(text[i + 3]));
+      i += 3;
+    } else {
+      return std::nullopt;
+    }
+  }
+  return out;
+}
 
 json parse_json_text(std::string_view text, const std::string& file) {
   try {

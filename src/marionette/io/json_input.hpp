@@ -2,6 +2,7 @@
 // JSON files (animation projects, joint limits) read with the messages every reader here gives: text that
 // does not parse is "FILE:LINE:COL: expected JSON, found X (reason)", and a field that is missing or wrong is
 // "FILE: PATH: expected X, found Y", PATH a JSON path such as keys[2].time.
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -16,6 +17,13 @@ nlohmann::json parse_json_text(std::string_view text, const std::string& file);
 
 // What a JSON value is, for "found ..." in messages ("the string \"x\"", "an array of 2", "3 (number)").
 std::string describe_json(const nlohmann::json& value);
+
+// Any bytes as UTF-8 text a JSON string can hold, losslessly: each byte that is not part of a UTF-8 sequence
+// becomes the four characters \xNN (upper-case hex) and each backslash \\; the rest stays as it is. Text that
+// is UTF-8 without a backslash (every name in practice) comes out unchanged.
+std::string escape_bytes(std::string_view bytes);
+// The bytes escape_bytes was given; nullopt for text it cannot have made (a backslash not followed by \ or xNN).
+std::optional<std::string> unescape_bytes(std::string_view text);
 
 // Reads a document's fields; every error names the file and the JSON path.
 class JsonReader {

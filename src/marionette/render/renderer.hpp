@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "marionette/render/animated_character.hpp"
+#include "marionette/playback/animated_character.hpp"
 #include "marionette/render/camera.hpp"
 #include "marionette/render/gl.hpp"
 

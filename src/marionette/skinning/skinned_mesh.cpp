@@ -8,8 +8,6 @@
 
 #include <fmt/format.h>
 
-#include "marionette/io/input_error.hpp"
-
 namespace marionette {
 namespace {
 
@@ -23,17 +21,18 @@ std::string format_vector(const Vector& v) {
 }
 
 template <class Vector>
-void require_finite(const SkinnedMesh& mesh, std::span<const Vector> values, std::string_view what) {
+MeshProblem require_finite(const SkinnedMesh& mesh, std::span<const Vector> values, std::string_view what) {
   for (std::size_t v = 0; v < values.size(); ++v)
     if (!values[v].allFinite())
-      throw InputError(fmt::format("{}: vertex {}: {} {} is not finite", mesh_label(mesh), v, what,
-                                   format_vector(values[v])));
+      return fmt::format("{}: vertex {}: {} {} is not finite", mesh_label(mesh), v, what, format_vector(values[v]));
+  return std::nullopt;
 }
 
-void require_size(const SkinnedMesh& mesh, std::size_t size, std::size_t expected, std::string_view what) {
+MeshProblem require_size(const SkinnedMesh& mesh, std::size_t size, std::size_t expected, std::string_view what) {
   if (size != expected)
-    throw InputError(fmt::format("{}: {} {} for {} vertices, expected {}", mesh_label(mesh), size, what,
-                                 mesh.vertex_count(), expected));
+    return fmt::format("{}: {} {} for {} vertices, expected {}", mesh_label(mesh), size, what, mesh.vertex_count(),
+                       expected);
+  return std::nullopt;
 }
 
 // One warning for all the vertices one repair touched, naming the first.
@@ -58,7 +57,7 @@ struct RepairCount {
   }
 };
 
-void validate_influences(SkinnedMesh& mesh, std::vector<std::string>& warnings) {
+MeshProblem validate_influences(SkinnedMesh& mesh, std::vector<std::string>& warnings) {
   const std::size_t stride = mesh.influences_per_vertex;
   RepairCount unnormalised;
   for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
@@ -66,13 +65,12 @@ void validate_influences(SkinnedMesh& mesh, std::vector<std::string>& warnings) 
     const std::span<float> weights(mesh.weights.data() + v * stride, stride);
     for (std::size_t k = 0; k < stride; ++k) {
       if (!std::isfinite(weights[k]) || weights[k] < 0.0f)
-        throw InputError(fmt::format("{}: vertex {}: weight {} is not a finite number >= 0", mesh_label(mesh),
-                                     v, weights[k]));
+        return fmt::format("{}: vertex {}: weight {} is not a finite number >= 0", mesh_label(mesh), v, weights[k]);
       if (weights[k] == 0.0f)
         joints[k] = 0;
       else if (joints[k] >= mesh.joint_count())
-        throw InputError(fmt::format("{}: vertex {}: joint {} out of range, the skeleton has {} joints",
-                                     mesh_label(mesh), v, joints[k], mesh.joint_count()));
+        return fmt::format("{}: vertex {}: joint {} out of range, the skeleton has {} joints", mesh_label(mesh), v,
+                           joints[k], mesh.joint_count());
     }
     // Heaviest first: dual quaternion skinning flips every influence into the hemisphere of the first.
     std::array<std::size_t, kMaxInfluences> order{};
@@ -87,7 +85,7 @@ void validate_influences(SkinnedMesh& mesh, std::vector<std::string>& warnings) 
       sorted_weights[k] = weights[order[k]];
       sum += sorted_weights[k];
     }
-    if (sum == 0.0) throw InputError(fmt::format("{}: vertex {}: every weight is 0", mesh_label(mesh), v));
+    if (sum == 0.0) return fmt::format("{}: vertex {}: every weight is 0", mesh_label(mesh), v);
     if (std::abs(sum - 1.0) > 1e-3) unnormalised.add(v, [&] { return fmt::format("sum {}", sum); });
     for (std::size_t k = 0; k < stride; ++k) {
       joints[k] = sorted_joints[k];
@@ -95,6 +93,7 @@ void validate_influences(SkinnedMesh& mesh, std::vector<std::string>& warnings) 
     }
   }
   unnormalised.warn(mesh, "weights do not sum to 1", "renormalised", warnings);
+  return std::nullopt;
 }
 
 void validate_normals(SkinnedMesh& mesh, std::vector<std::string>& warnings) {
@@ -119,20 +118,18 @@ void validate_normals(SkinnedMesh& mesh, std::vector<std::string>& warnings) {
 
 }  // namespace
 
-void set_influences(SkinnedMesh& mesh, std::span<const std::vector<Influence>> per_vertex,
-                    std::vector<std::string>& warnings) {
-  require_size(mesh, per_vertex.size(), mesh.vertex_count(), "influence lists");
+MeshProblem set_influences(SkinnedMesh& mesh, std::span<const std::vector<Influence>> per_vertex,
+                           std::vector<std::string>& warnings) {
+  if (MeshProblem p = require_size(mesh, per_vertex.size(), mesh.vertex_count(), "influence lists")) return p;
   std::vector<std::vector<Influence>> kept(per_vertex.size());
   std::size_t stride = 1;
   RepairCount cut;
   for (std::size_t v = 0; v < per_vertex.size(); ++v) {
     for (const Influence& i : per_vertex[v]) {
       if (i.joint < 0 || i.joint > std::numeric_limits<std::uint16_t>::max())
-        throw InputError(
-            fmt::format("{}: vertex {}: joint index {} out of range", mesh_label(mesh), v, i.joint));
+        return fmt::format("{}: vertex {}: joint index {} out of range", mesh_label(mesh), v, i.joint);
       if (!std::isfinite(i.weight))
-        throw InputError(
-            fmt::format("{}: vertex {}: weight {} is not finite", mesh_label(mesh), v, i.weight));
+        return fmt::format("{}: vertex {}: weight {} is not finite", mesh_label(mesh), v, i.weight);
       if (i.weight != 0.0f) kept[v].push_back(i);
     }
     std::vector<Influence>& list = kept[v];
@@ -154,38 +151,38 @@ void set_influences(SkinnedMesh& mesh, std::span<const std::vector<Influence>> p
       mesh.joints[v * stride + k] = static_cast<std::uint16_t>(kept[v][k].joint);
       mesh.weights[v * stride + k] = kept[v][k].weight;
     }
+  return std::nullopt;
 }
 
-void validate_skinned_mesh(SkinnedMesh& mesh, std::vector<std::string>& warnings) {
+MeshProblem validate_skinned_mesh(SkinnedMesh& mesh, std::vector<std::string>& warnings) {
   if (mesh.influences_per_vertex < 1 || mesh.influences_per_vertex > kMaxInfluences)
-    throw InputError(fmt::format("{}: {} influences per vertex, expected 1 to {}", mesh_label(mesh),
-                                 mesh.influences_per_vertex, kMaxInfluences));
+    return fmt::format("{}: {} influences per vertex, expected 1 to {}", mesh_label(mesh), mesh.influences_per_vertex,
+                       kMaxInfluences);
   if (mesh.joint_count() == 0 ||
       mesh.joint_count() > std::size_t{std::numeric_limits<std::uint16_t>::max()} + 1)
-    throw InputError(fmt::format("{}: {} inverse bind matrices, expected 1 to 65536", mesh_label(mesh),
-                                 mesh.joint_count()));
+    return fmt::format("{}: {} inverse bind matrices, expected 1 to 65536", mesh_label(mesh), mesh.joint_count());
   const std::size_t n = mesh.vertex_count();
   const std::size_t slots = n * mesh.influences_per_vertex;
-  require_size(mesh, mesh.joints.size(), slots, "joint indices");
-  require_size(mesh, mesh.weights.size(), slots, "weights");
-  if (!mesh.normals.empty()) require_size(mesh, mesh.normals.size(), n, "normals");
-  if (!mesh.uvs.empty()) require_size(mesh, mesh.uvs.size(), n, "uvs");
-
-  require_finite<Eigen::Vector3f>(mesh, mesh.positions, "position");
-  require_finite<Eigen::Vector3f>(mesh, mesh.normals, "normal");
-  require_finite<Eigen::Vector2f>(mesh, mesh.uvs, "uv");
+  // The first problem found, in the order the checks read.
+  for (MeshProblem p : {require_size(mesh, mesh.joints.size(), slots, "joint indices"),
+                        require_size(mesh, mesh.weights.size(), slots, "weights"),
+                        mesh.normals.empty() ? std::nullopt : require_size(mesh, mesh.normals.size(), n, "normals"),
+                        mesh.uvs.empty() ? std::nullopt : require_size(mesh, mesh.uvs.size(), n, "uvs"),
+                        require_finite<Eigen::Vector3f>(mesh, mesh.positions, "position"),
+                        require_finite<Eigen::Vector3f>(mesh, mesh.normals, "normal"),
+                        require_finite<Eigen::Vector2f>(mesh, mesh.uvs, "uv")})
+    if (p) return p;
   for (std::size_t j = 0; j < mesh.joint_count(); ++j)
     if (!mesh.inverse_bind[j].matrix().allFinite())
-      throw InputError(
-          fmt::format("{}: the inverse bind matrix of joint {} is not finite", mesh_label(mesh), j));
+      return fmt::format("{}: the inverse bind matrix of joint {} is not finite", mesh_label(mesh), j);
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
     for (std::uint32_t i : mesh.triangles[t])
       if (i >= n)
-        throw InputError(fmt::format("{}: triangle {}: vertex index {} past the vertex count {}",
-                                     mesh_label(mesh), t, i, n));
+        return fmt::format("{}: triangle {}: vertex index {} past the vertex count {}", mesh_label(mesh), t, i, n);
 
-  validate_influences(mesh, warnings);
+  if (MeshProblem p = validate_influences(mesh, warnings)) return p;
   validate_normals(mesh, warnings);
+  return std::nullopt;
 }
 
 std::vector<Eigen::Vector3f> area_weighted_normals(std::span<const Eigen::Vector3f> positions,

@@ -3,6 +3,7 @@
 // joint's inverse bind matrix B_i^-1 (model space to the joint's space at bind time).
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -39,6 +40,10 @@ struct SkinnedMesh {
   }
 };
 
+// What is wrong with a mesh, naming the mesh, the vertex or triangle and the value ("mesh \"NAME\": vertex 3:
+// ..."); nullopt when nothing is. The readers in io/ report it as an InputError naming their file.
+using MeshProblem = std::optional<std::string>;
+
 // One (joint, weight) pair as a file lists it, before packing.
 struct Influence {
   int joint = 0;
@@ -48,20 +53,20 @@ struct Influence {
 // Packs per-vertex influence lists of any length (as glTF JOINTS_n/WEIGHTS_n sets or FBX clusters give them)
 // into the mesh's fixed stride: influences_per_vertex becomes the longest list after dropping zero weights,
 // at most 8. A longer list keeps its 8 heaviest (one warning for the mesh); validate_skinned_mesh then
-// renormalises. Throws InputError for a joint index outside [0, 65535] or a list count that is not the
-// vertex count.
-void set_influences(SkinnedMesh& mesh, std::span<const std::vector<Influence>> per_vertex,
-                    std::vector<std::string>& warnings);
+// renormalises. The problem: a joint index outside [0, 65535], a weight that is not finite, or a list count
+// that is not the vertex count.
+[[nodiscard]] MeshProblem set_influences(SkinnedMesh& mesh, std::span<const std::vector<Influence>> per_vertex,
+                                         std::vector<std::string>& warnings);
 
 // Checks a mesh as an importer built it and normalises it in place, appending one warning per kind of repair:
 // - weights are renormalised to sum to 1 (warned when a sum is off by more than 1e-3) and sorted heaviest
 //   first; an unused slot (weight 0) gets joint 0 whatever index it had;
 // - normals are renormalised; missing normals are computed (area_weighted_normals), and so is any zero one
 //   (warned).
-// Throws InputError, naming the mesh, the vertex or triangle and the value, for: a joint index past
-// inverse_bind with non-zero weight, a negative weight or a vertex whose weights are all 0, NaN or infinite
-// data, a triangle index past the vertex count, and attribute arrays of the wrong size.
-void validate_skinned_mesh(SkinnedMesh& mesh, std::vector<std::string>& warnings);
+// The problem, for: a joint index past inverse_bind with non-zero weight, a negative weight or a vertex whose
+// weights are all 0, NaN or infinite data, a triangle index past the vertex count, and attribute arrays of the
+// wrong size.
+[[nodiscard]] MeshProblem validate_skinned_mesh(SkinnedMesh& mesh, std::vector<std::string>& warnings);
 
 // Smooth vertex normals: the sum of the normals of the triangles around each vertex weighted by their areas,
 // normalised. A vertex that no triangle of non-zero area touches gets +z.

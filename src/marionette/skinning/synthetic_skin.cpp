@@ -41,7 +41,8 @@ SkinnedMesh synthetic_skinned_mesh(std::size_t vertices, int joints, int influen
     }
   }
   std::vector<std::string> warnings;
-  validate_skinned_mesh(mesh, warnings);
+  if (const MeshProblem problem = validate_skinned_mesh(mesh, warnings))
+    throw std::logic_error("synthetic_skinned_mesh: " + *problem);
   return mesh;
 }
 

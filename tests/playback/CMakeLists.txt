@@ -1,0 +1,1 @@
+marionette_test(playback_test SOURCES animated_character_test.cpp DEPS marionette::playback)

@@ -1,0 +1,252 @@
+#include "marionette/project/project.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "marionette/bvh/bvh.hpp"
+#include "marionette/character/builtin.hpp"
+#include "marionette/io/file.hpp"
+#include "marionette/io/input_error.hpp"
+#include "marionette/project/document.hpp"
+#include "support/program.hpp"
+#include "support/shared_data.hpp"
+
+namespace marionette {
+namespace {
+
+namespace fs = std::filesystem;
+using Eigen::Quaterniond;
+using testing::TempDir;
+using Eigen::Vector3d;
+
+KeyedClip some_keys(const Skeleton& s) {
+  KeyedClip c;
+  c.name = "test \"keys\"";
+  c.length = 3.0;
+  c.fps = 24.0;
+  c.loop = true;
+  for (int k = 0; k < 4; ++k) {
+    PoseKey key;
+    key.time = 0.7 * k + 0.1;
+    key.pose = rest_pose(s);
+    for (int j = 0; j < s.joint_count(); ++j)
+      key.pose.rotations[j] = Quaterniond(Eigen::AngleAxisd(0.3 * k + 0.01 * j, Vector3d(1, k, j).normalized()));
+    key.pose.translations[0] = Vector3d(k * 1.1, 90.0 + k / 3.0, -k * 0.7);
+    key.interpolation = static_cast<KeyInterpolation>(k % 3);
+    key.ease_in = k == 1;
+    key.ease_out = k == 2;
+    c.keys.push_back(key);
+  }
+  return c;
+}
+
+std::string error_of(const std::string& text, const fs::path& path) {
+  try {
+    parse_project(text, path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(Project, SaveAndLoadGiveTheSameKeys) {
+  TempDir dir;
+  const Character c = builtin_character();
+  const KeyedClip keys = some_keys(c.skeleton);
+  write_project(dir / "p.json", "builtin:", c.skeleton, keys);
+  const Project p = read_project(dir / "p.json");
+  EXPECT_EQ(p.character_spec, "builtin:");
+  EXPECT_EQ(p.character.skeleton.joint_count(), c.skeleton.joint_count());
+  EXPECT_EQ(p.clip.name, keys.name);
+  EXPECT_EQ(p.clip.length, keys.length);
+  EXPECT_EQ(p.clip.fps, keys.fps);
+  EXPECT_EQ(p.clip.loop, keys.loop);
+  ASSERT_EQ(p.clip.keys.size(), keys.keys.size());
+  for (std::size_t k = 0; k < keys.keys.size(); ++k) {
+    const PoseKey& a = keys.keys[k];
+    const PoseKey& b = p.clip.keys[k];
+    EXPECT_EQ(a.time, b.time);
+    EXPECT_EQ(a.interpolation, b.interpolation);
+    EXPECT_EQ(a.ease_in, b.ease_in);
+    EXPECT_EQ(a.ease_out, b.ease_out);
+    for (int j = 0; j < c.skeleton.joint_count(); ++j) {
+      EXPECT_EQ(a.pose.rotations[j].coeffs(), b.pose.rotations[j].coeffs()) << k << " " << j;  // bit for bit
+      EXPECT_EQ(a.pose.translations[j], b.pose.translations[j]) << k << " " << j;
+    }
+  }
+  // Saving what was loaded writes the same file.
+  EXPECT_EQ(format_project(dir / "p.json", p.character_spec, p.character.skeleton, p.clip), read_file(dir / "p.json"));
+}
+
+TEST(Project, TheCharacterPathIsRelativeToTheProject) {
+  TempDir dir;
+  const Character c = builtin_character();
+  fs::create_directories(dir / "projects");
+  write_bvh(dir / "walker.bvh", c.skeleton, *c.clips[0].channels());
+  write_project(dir / "projects/p.json", (dir / "walker.bvh").string(), c.skeleton, some_keys(c.skeleton));
+  EXPECT_NE(read_file(dir / "projects/p.json").find("\"character\": \"../walker.bvh\""), std::string::npos);
+  const Project p = read_project(dir / "projects/p.json");
+  EXPECT_EQ(p.character_spec, "../walker.bvh");
+  EXPECT_EQ(p.character.skeleton.joint_count(), c.skeleton.joint_count());
+  // open_document opens a project as its character with the keys as the first clip, the mocap after it, and
+  // the keys with the character resolved from the working folder.
+  const Document document = open_document((dir / "projects/p.json").string());
+  const Character& with_keys = document.character;
+  ASSERT_EQ(with_keys.clips.size(), 2u);
+  ASSERT_NE(with_keys.clips[0].keyframes(), nullptr);
+  EXPECT_DOUBLE_EQ(with_keys.clips[0].duration(), 3.0);
+  EXPECT_NE(with_keys.clips[1].channels(), nullptr);
+  EXPECT_EQ(with_keys.source, (dir / "projects/p.json").string());
+  ASSERT_TRUE(document.project.has_value());
+  EXPECT_EQ(fs::path(document.project->character_spec), dir / "walker.bvh");
+  EXPECT_EQ(document.project->clip.keys.size(), p.clip.keys.size());
+}
+
+TEST(Document, CharacterFilesAreNoProjects) {
+  TempDir dir;
+  const Character c = builtin_character();
+  write_bvh(dir / "walker.BVH", c.skeleton, *c.clips[0].channels());
+  const Document document = open_document((dir / "walker.BVH").string());
+  EXPECT_FALSE(document.project.has_value());
+  EXPECT_EQ(document.character.skeleton.joint_count(), c.skeleton.joint_count());
+  EXPECT_FALSE(open_document("builtin:").project.has_value());
+}
+
+TEST(Document, UnknownKindsNameWhatIsRead) {
+  try {
+    open_document("walk.xyz");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "walk.xyz: expected a file ending in .bvh, .gltf, .glb, .fbx, .dae or .json (an "
+                                     "animation project), or \"builtin:\", found \".xyz\"");
+  }
+  // load_character reads character files only: a project is a layer above it.
+  EXPECT_THROW(load_character("p.json"), InputError);
+  EXPECT_TRUE(is_project_spec("a/P.JSON"));
+  EXPECT_FALSE(is_project_spec("a.json.bvh"));
+}
+
+// A root and a child joint named `root` and `child` (any bytes), as a one-frame BVH file.
+std::string two_joint_bvh(const std::string& root, const std::string& child) {
+  return "HIERARCHY\nROOT " + root +
+         "\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n JOINT " +
+         child +
+         "\n {\n  OFFSET 0 -10 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n  End Site\n  {\n   OFFSET 0 -10 0\n"
+         "  }\n }\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n0 0 0 0 0 0 0 0 0\n";
+}
+
+void expect_same_rotations(const KeyedClip& a, const KeyedClip& b) {
+  ASSERT_EQ(a.keys.size(), b.keys.size());
+  for (std::size_t k = 0; k < a.keys.size(); ++k)
+    for (int j = 0; j < 2; ++j)
+      EXPECT_EQ(a.keys[k].pose.rotations[j].coeffs(), b.keys[k].pose.rotations[j].coeffs()) << k << " " << j;
+}
+
+TEST(Project, JointNamesThatAreNotUtf8RoundTripExactly) {
+  TempDir dir;
+  // Latin-1 names, as some exporters write them, that differ only in their stray bytes (with U+FFFD for
+  // those, both would read "A\uFFFD").
+  write_file_atomically(dir / "latin1.bvh", two_joint_bvh("A\xFC", "A\xE9"));
+  const Character c = load_character((dir / "latin1.bvh").string());
+  ASSERT_EQ(c.skeleton.joint(1).name, "A\xE9");
+  const KeyedClip keys = some_keys(c.skeleton);
+  write_project(dir / "p.json", (dir / "latin1.bvh").string(), c.skeleton, keys);
+  const std::string text = read_file(dir / "p.json");
+  EXPECT_NE(text.find(R"("A\\xFC": {"rotation")"), std::string::npos) << text;
+  EXPECT_NE(text.find(R"("A\\xE9": {"rotation")"), std::string::npos) << text;
+  const Project p = read_project(dir / "p.json");
+  expect_same_rotations(p.clip, keys);
+  // Saving what was loaded writes the same file.
+  EXPECT_EQ(format_project(dir / "p.json", p.character_spec, p.character.skeleton, p.clip), text);
+}
+
+TEST(Project, JointNamesThatAreNotUtf8StillFindTheirJoints) {
+  TempDir dir;
+  // Files written before the escape hold U+FFFD (EF BF BD) for the stray bytes.
+  write_file_atomically(dir / "latin1.bvh", two_joint_bvh("H\xFC" "fte", "Kn\xE9" "e"));
+  const Character c = load_character((dir / "latin1.bvh").string());
+  ASSERT_EQ(c.skeleton.joint(1).name, "Kn\xE9" "e");
+  const KeyedClip keys = some_keys(c.skeleton);
+  std::string text = format_project(dir / "p.json", (dir / "latin1.bvh").string(), c.skeleton, keys);
+  for (const std::string escaped : {R"(\\xFC)", R"(\\xE9)"})
+    for (std::size_t at = text.find(escaped); at != std::string::npos; at = text.find(escaped, at))
+      text.replace(at, escaped.size(), "\xEF\xBF\xBD");
+  ASSERT_NE(text.find("\"Kn\xEF\xBF\xBD" "e\""), std::string::npos) << text;
+  write_file_atomically(dir / "p.json", text);
+  const Project p = read_project(dir / "p.json");
+  expect_same_rotations(p.clip, keys);
+}
+
+TEST(Project, HandWrittenKeysTakeEulerAnglesAndTheRestPose) {
+  const std::string text = R"({"format": "marionette-keys", "version": 1, "character": "builtin:", "length": 2,
+    "keys": [{"time": 1, "joints": {"LeftArm": {"euler": [90, 0, 0]}}},
+             {"time": 0.5, "interpolation": "linear", "ease_in": true}]})";
+  const Project p = parse_project(text, "hand.json");
+  ASSERT_EQ(p.clip.keys.size(), 2u);
+  EXPECT_EQ(p.clip.keys[0].time, 0.5);  // sorted
+  EXPECT_EQ(p.clip.keys[0].interpolation, KeyInterpolation::Linear);
+  EXPECT_TRUE(p.clip.keys[0].ease_in);
+  EXPECT_EQ(p.clip.keys[1].interpolation, KeyInterpolation::Spline);
+  EXPECT_EQ(p.clip.fps, 30.0);
+  EXPECT_FALSE(p.clip.loop);
+  const int arm = *p.character.skeleton.find("LeftArm");
+  EXPECT_TRUE(p.clip.keys[1].pose.rotations[arm].isApprox(
+      Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Vector3d::UnitZ()))));  // ZXY: the first angle is z
+  EXPECT_TRUE(p.clip.keys[1].pose.translations[0].isApprox(Vector3d(0, 95, 0)));
+}
+
+TEST(Project, BrokenFilesGiveClearErrors) {
+  const std::string head = R"({"format": "marionette-keys", "version": 1, "character": "builtin:", "length": 2, )";
+  EXPECT_EQ(error_of("{\n  \"format\": \"marionette-keys\",\n  \"version\": 1,,\n}", "a.json").rfind("a.json:3:16: expected JSON, found \",\"", 0), 0u)
+      << error_of("{\n  \"format\": \"marionette-keys\",\n  \"version\": 1,,\n}", "a.json");
+  EXPECT_EQ(error_of("{\"format\": \"marionette-keys\"", "a.json").rfind("a.json:1:29: expected JSON, found the end of the file", 0), 0u)
+      << error_of("{\"format\": \"marionette-keys\"", "a.json");
+  EXPECT_EQ(error_of(R"({"format": "marionette-keys", "version": 7, "keys": []})", "new.json"),
+            "new.json: made by a newer Marionette (version 7), this one reads version 1");
+  EXPECT_EQ(error_of(R"({"format": "gltf", "version": 1})", "a.json"),
+            "a.json: format: expected \"marionette-keys\", found the string \"gltf\"");
+  EXPECT_EQ(error_of(head + R"("keys": 3})", "a.json"), "a.json: keys: expected an array of keys, found 3 (number)");
+  EXPECT_EQ(error_of(head + R"("keys": [{"joints": {}}]})", "a.json"),
+            "a.json: keys[0]: expected a field \"time\", found none");
+  EXPECT_EQ(error_of(head + R"("keys": [{"time": 0, "joints": {"Tail": {}}}]})", "a.json"),
+            "a.json: keys[0].joints.Tail: expected a joint of builtin:, found \"Tail\"");
+  EXPECT_EQ(error_of(head + R"("keys": [{"time": 0, "joints": {"Hips": {"rotation": [0, 0, 1]}}}]})", "a.json"),
+            "a.json: keys[0].joints.Hips.rotation: expected an array of 4 numbers, found an array of 3");
+  EXPECT_EQ(error_of(head + R"("keys": [{"time": 0, "joints": {"Hips": {"translation": [0, "up", 1]}}}]})", "a.json"),
+            "a.json: keys[0].joints.Hips.translation[1]: expected a number, found the string \"up\"");
+  EXPECT_EQ(error_of(head + R"("keys": [{"time": 0, "interpolation": "bezier"}]})", "a.json"),
+            "a.json: keys[0].interpolation: expected \"step\", \"linear\" or \"spline\", found the string \"bezier\"");
+  EXPECT_EQ(error_of(head + R"("keys": [{"time": -1}]})", "a.json"),
+            "a.json: keys[0].time: expected a time in [0, 86400] seconds, found -1 (number)");
+  EXPECT_EQ(error_of(R"({"format": "marionette-keys", "version": 1, "character": "builtin:", "keys": []})", "a.json"),
+            "a.json: (top): expected a field \"length\", found none");
+  EXPECT_EQ(error_of(R"({"format": "marionette-keys", "version": 1, "character": "other.json", "length": 1, "keys": []})", "d/a.json"),
+            "d/a.json: character: expected a character file (.bvh, .gltf, .glb, .fbx, .dae) or \"builtin:\", found "
+            "\"other.json\"");
+  EXPECT_EQ(error_of("[1, 2]", "a.json"), "a.json: (top): expected a project object, found an array of 2");
+  EXPECT_NE(error_of("\xff\xfe", "a.json").find("a.json:1:1: expected JSON"), std::string::npos);
+  EXPECT_THROW(read_project("/nonexistent/p.json"), InputError);
+}
+
+TEST(Project, TheExampleTurns350DegreesTheWayItsKeysGo) {
+  const Project p = read_project(testing::test_data("../../examples/builtin_wave.json"));
+  EXPECT_GE(p.clip.keys.size(), 6u);
+  EXPECT_GE(p.clip.duration(), 5.0);
+  double previous = 0.0;
+  Pose pose(p.character.skeleton.joint_count());
+  for (double t = 0.0; t <= p.clip.duration(); t += 1.0 / 30.0) {
+    KeyedSamplingJob{&p.character.skeleton, &p.clip, t, &pose}.run();
+    const Quaterniond& q = pose.rotations[0];
+    const double yaw = unwrap_angle(2.0 * std::atan2(q.y(), q.w()) * 180.0 / std::numbers::pi, previous, 360.0);
+    EXPECT_GE(yaw, previous - 1e-9) << t;
+    previous = yaw;
+  }
+  EXPECT_NEAR(previous, 350.0, 1e-6);
+}
+
+}  // namespace
+}  // namespace marionette

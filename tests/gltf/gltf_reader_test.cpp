@@ -1,6 +1,6 @@
 // The glTF files in ../shared/data/skinned/gltf: counts computed independently from their JSON and buffers
 // (a Python script reading accessors), hard-coded here.
-#include "marionette/io/gltf_reader.hpp"
+#include "marionette/gltf/gltf_reader.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -193,7 +193,7 @@ TEST(GltfSharedData, QuadSkinKeepsAllItsInfluencesOnTheCpu) {
     eight.weights.insert(eight.weights.end(), mesh.vertex_weights(v).begin(), mesh.vertex_weights(v).begin() + 8);
   }
   std::vector<std::string> warnings;
-  validate_skinned_mesh(eight, warnings);  // renormalises
+  ASSERT_EQ(validate_skinned_mesh(eight, warnings), std::nullopt);  // renormalises
   const std::vector<Transform> pose =
       testing::moderate_pose(static_cast<int>(mesh.joint_count()), 5, std::numbers::pi / 4);
   for (SkinningMethod method : {SkinningMethod::Linear, SkinningMethod::DualQuaternion}) {

@@ -119,7 +119,7 @@ TEST_F(GltfCli, SkinKeepsTheRestPoseWithoutClips) {
   const Result r = run({"skin", quad, "--time", "0", "--out", path("quad.f32")});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(nlohmann::json::parse(r.out)["clip"].is_null());
-  EXPECT_EQ(r.err.find("influences"), std::string::npos);  // all 12 kept
+  EXPECT_EQ(r.err.find("influences"), std::string::npos);  // all 10 kept
   expect_f32_positions(read_file(path("quad.f32")),
                        expected_positions(load_character(quad), -1, 0.0, SkinningMethod::Linear), 1e-5);
 }

@@ -50,7 +50,7 @@ const std::vector<Expected>& expected_files() {
        356,
        4,
        {{"0_pose", 0.16666666666666666}, {"1_idle", 2.5}, {"2_move", 1.25}, {"3_attack", 0.8333333333333334}}},
-      {"skinned/gltf/QuadSkin/quad_skin.glb", 22, 1, 4, 2, 12, {}},
+      {"skinned/gltf/QuadSkin/quad_skin.glb", 22, 1, 4, 2, 10, {}},
       {"skinned/gltf/RiggedFigure/RiggedFigure.glb", 21, 1, 370, 256, 4, {{"animation_0", 1.25}}},
       {"skinned/gltf/RiggedSimple/rigged_simple.gltf", 4, 1, 160, 188, 2, {{"animation_0", 2.083333015441895}}},
       {"skinned/gltf/Robot/robot.glb",
@@ -175,7 +175,8 @@ TEST(GltfSharedData, QuadSkinKeepsAllItsInfluencesOnTheCpu) {
   const GltfFile f = load("skinned/gltf/QuadSkin/quad_skin.glb");
   ASSERT_EQ(f.meshes.size(), 1u);
   const SkinnedMesh& mesh = f.meshes[0];
-  EXPECT_EQ(mesh.influences_per_vertex, 12);
+  // Three JOINTS/WEIGHTS sets (12 slots), at most 10 weights of a vertex not zero: all kept.
+  EXPECT_EQ(mesh.influences_per_vertex, 10);
   EXPECT_TRUE(std::none_of(f.warnings.begin(), f.warnings.end(),
                            [](const std::string& w) { return w.find("influences") != std::string::npos; }));
   // Vertex 0 has ten non-zero weights, all kept.

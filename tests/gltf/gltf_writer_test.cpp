@@ -180,15 +180,16 @@ TEST(GltfWriter, WritesAValidGlbContainer) {
       EXPECT_TRUE(doc["accessors"][sampler["input"].get<int>()].contains("max"));
 }
 
-TEST(GltfWriter, MoreThanFourInfluencesTakeASecondSet) {
+TEST(GltfWriter, EveryFourInfluencesTakeOneMoreSet) {
   MARIONETTE_REQUIRE_SHARED_DATA();
   const Character c = load_character(testing::shared_data("skinned/gltf/QuadSkin/quad_skin.glb").string());
   const std::string glb = format_glb(c.skeleton, c.meshes, c.clips);
   const nlohmann::json doc = nlohmann::json::parse(glb.substr(20, u32_at(glb, 12)));
   const auto& attributes = doc["meshes"][0]["primitives"][0]["attributes"];
-  EXPECT_TRUE(attributes.contains("JOINTS_1"));
-  EXPECT_TRUE(attributes.contains("WEIGHTS_1"));
-  EXPECT_FALSE(attributes.contains("JOINTS_2"));
+  // QuadSkin's vertices have up to 10 influences: three sets.
+  EXPECT_TRUE(attributes.contains("JOINTS_2"));
+  EXPECT_TRUE(attributes.contains("WEIGHTS_2"));
+  EXPECT_FALSE(attributes.contains("JOINTS_3"));
 }
 
 TEST(GltfWriter, WritesAtomically) {

@@ -2,9 +2,9 @@
 
 #include <cmath>
 #include <filesystem>
-#include <numbers>
 #include <string>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "marionette/animation/pose_keys_animation.hpp"
@@ -12,6 +12,7 @@
 #include "marionette/character/builtin.hpp"
 #include "marionette/io/file.hpp"
 #include "marionette/io/input_error.hpp"
+#include "marionette/math/transform.hpp"
 #include "marionette/project/document.hpp"
 #include "support/program.hpp"
 #include "support/shared_data.hpp"
@@ -162,7 +163,9 @@ TEST(Project, JointNamesThatAreNotUtf8RoundTripExactly) {
   const Project p = read_project(dir / "p.json");
   expect_same_rotations(p.clip, keys);
   // Saving what was loaded writes the same file.
-  EXPECT_EQ(format_project(dir / "p.json", p.character_spec, p.character.skeleton, p.clip), text);
+  EXPECT_EQ(format_project(dir / "p.json", resolve_character_spec(dir / "p.json", p.character_spec),
+                           p.character.skeleton, p.clip),
+            text);
 }
 
 TEST(Project, JointNamesThatAreNotUtf8StillFindTheirJoints) {
@@ -196,7 +199,7 @@ TEST(Project, HandWrittenKeysTakeEulerAnglesAndTheRestPose) {
   EXPECT_FALSE(p.clip.loop);
   const int arm = *p.character.skeleton.find("LeftArm");
   EXPECT_TRUE(p.clip.keys[1].pose.rotations[arm].isApprox(
-      Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Vector3d::UnitZ()))));  // ZXY: the first angle is z
+      Quaterniond(Eigen::AngleAxisd(kPi / 2, Vector3d::UnitZ()))));  // ZXY: the first angle is z
   EXPECT_TRUE(p.clip.keys[1].pose.translations[0].isApprox(Vector3d(0, 95, 0)));
 }
 
@@ -233,6 +236,16 @@ TEST(Project, BrokenFilesGiveClearErrors) {
   EXPECT_THROW(read_project("/nonexistent/p.json"), InputError);
 }
 
+TEST(Project, DeeplyNestedValuesAreRefusedBeforeTheyAreParsed) {
+  // A key or the character given as 100000 nested arrays: the message's dump() would recurse that deep.
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  const std::string head = R"({"format": "marionette-keys", "version": 1, "character": "builtin:", "length": 2, )";
+  EXPECT_EQ(error_of(head + R"("keys": )" + deep + "}", "a.json"),
+            fmt::format("a.json:1:{}: expected at most 512 levels of nesting, found more", head.size() + 9 + 511));
+  EXPECT_EQ(error_of(R"({"character": )" + deep + "}", "a.json"),
+            "a.json:1:526: expected at most 512 levels of nesting, found more");
+}
+
 TEST(Project, TheExampleTurns350DegreesTheWayItsKeysGo) {
   const Project p = read_project(testing::test_data("../../examples/builtin_wave.json"));
   EXPECT_GE(p.clip.keys.size(), 6u);
@@ -243,7 +256,7 @@ TEST(Project, TheExampleTurns350DegreesTheWayItsKeysGo) {
   for (double t = 0.0; t <= p.clip.duration(); t += 1.0 / 30.0) {
     PoseKeysSamplingJob{&animation, t, &pose}.run();
     const Quaterniond& q = pose.rotations[0];
-    const double yaw = unwrap_angle(2.0 * std::atan2(q.y(), q.w()) * 180.0 / std::numbers::pi, previous, 360.0);
+    const double yaw = unwrap_angle(2.0 * std::atan2(q.y(), q.w()) / kDegreesToRadians, previous, 360.0);
     EXPECT_GE(yaw, previous - 1e-9) << t;
     previous = yaw;
   }

@@ -14,7 +14,7 @@
 
 namespace marionette {
 
-// Influences a vertex keeps on the CPU: every one the files in use have (QuadSkin has 12), packed by
+// Influences a vertex keeps on the CPU: every one the files in use have (QuadSkin: 10 of its 12 slots), packed by
 // PackedSkin and skinned by kernels specialised for each count up to this.
 constexpr int kMaxInfluences = 16;
 // Influences the GPU skin program reads: two uvec4/vec4 attribute pairs. A mesh with more is drawn on the GPU

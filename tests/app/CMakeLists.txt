@@ -7,5 +7,6 @@ find_package(nlohmann_json 3 REQUIRED)
 marionette_test(app_test OPENGL SOURCES app_test.cpp DEPS marionette_render_test_support nlohmann_json::nlohmann_json)
 target_compile_definitions(app_test PRIVATE MARIONETTE_XDND_DROP="$<TARGET_FILE:xdnd_drop>")
 add_dependencies(app_test marionette xdnd_drop)
-# The timeline, driven without a window.
+# The IK tool and the timeline, driven without a window.
+marionette_test(ik_tool_test SOURCES ik_tool_test.cpp DEPS marionette::app)
 marionette_test(timeline_test SOURCES timeline_test.cpp DEPS marionette::app)

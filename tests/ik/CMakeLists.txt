@@ -3,5 +3,3 @@ marionette_test(ik_test SOURCES ik_solve_job_test.cpp joint_limits_test.cpp allo
 find_package(nlohmann_json 3 REQUIRED)
 marionette_test(ik_cli_test SOURCES ik_cli_test.cpp DEPS marionette::bvh nlohmann_json::nlohmann_json)
 add_dependencies(ik_cli_test marionette)
-# The app's IK tool, driven without a window.
-marionette_test(ik_tool_test SOURCES ik_tool_test.cpp DEPS marionette::app)

@@ -53,7 +53,7 @@ TEST_F(Playback, TheBindPoseSkinsToTheMeshAsItIs) {
   walker.skin_on_cpu(SkinningMethod::Linear);
   const SkinnedMesh& mesh = walker.meshes()[0];
   for (std::size_t v = 0; v < mesh.vertex_count(); v += 97)
-    EXPECT_TRUE(walker.cpu_positions(0)[v].isApprox(mesh.positions[v], 1e-4f)) << v;
+    EXPECT_LT((walker.cpu_positions(0)[v] - mesh.positions[v]).norm(), 1e-3f) << v;
 }
 
 TEST_F(Playback, SkinsLikeTheSkinningJob) {

@@ -161,7 +161,9 @@ TEST(Project, JointNamesThatAreNotUtf8RoundTripExactly) {
   const Project p = read_project(dir / "p.json");
   expect_same_rotations(p.clip, keys);
   // Saving what was loaded writes the same file.
-  EXPECT_EQ(format_project(dir / "p.json", p.character_spec, p.character.skeleton, p.clip), text);
+  EXPECT_EQ(format_project(dir / "p.json", resolve_character_spec(dir / "p.json", p.character_spec),
+                           p.character.skeleton, p.clip),
+            text);
 }
 
 TEST(Project, JointNamesThatAreNotUtf8StillFindTheirJoints) {

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <string>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "marionette/character/builtin.hpp"
@@ -166,6 +167,16 @@ TEST(Project, BrokenFilesGiveClearErrors) {
   EXPECT_EQ(error_of("[1, 2]", "a.json"), "a.json: (top): expected a project object, found an array of 2");
   EXPECT_NE(error_of("\xff\xfe", "a.json").find("a.json:1:1: expected JSON"), std::string::npos);
   EXPECT_THROW(read_project("/nonexistent/p.json"), InputError);
+}
+
+TEST(Project, DeeplyNestedValuesAreRefusedBeforeTheyAreParsed) {
+  // A key or the character given as 100000 nested arrays: the message's dump() would recurse that deep.
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  const std::string head = R"({"format": "marionette-keys", "version": 1, "character": "builtin:", "length": 2, )";
+  EXPECT_EQ(error_of(head + R"("keys": )" + deep + "}", "a.json"),
+            fmt::format("a.json:1:{}: expected at most 512 levels of nesting, found more", head.size() + 9 + 511));
+  EXPECT_EQ(error_of(R"({"character": )" + deep + "}", "a.json"),
+            "a.json:1:526: expected at most 512 levels of nesting, found more");
 }
 
 TEST(Project, TheExampleTurns350DegreesTheWayItsKeysGo) {

@@ -70,6 +70,12 @@ TEST(JointLimits, MalformedFilesAreInputErrors) {
   expect_error(R"({"joints": {"LeftArm": {"axes": [{"enabled": 1}, {}, {}]}}})", "expected true or false");
 }
 
+TEST(JointLimits, DeeplyNestedFilesAreRefusedBeforeTheyAreParsed) {
+  const std::string deep = std::string(50000, '[') + std::string(50000, ']');
+  expect_error(R"({"joints": {"LeftArm": )" + deep + "}}",
+               "x.limits.json:1:534: expected at most 512 levels of nesting");
+}
+
 TEST(JointLimits, PathBesideTheCharacter) {
   EXPECT_EQ(joint_limits_path("/data/walk.bvh"), fs::path("/data/walk.bvh.limits.json"));
   EXPECT_EQ(joint_limits_path("builtin:").filename(), fs::path("builtin.limits.json"));

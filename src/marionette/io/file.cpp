@@ -1,6 +1,7 @@
 #include "marionette/io/file.hpp"
 
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -34,6 +35,30 @@ std::string read_file(const std::filesystem::path& path, std::size_t max_bytes) 
   const bool failed = std::ferror(f) != 0;
   std::fclose(f);
   if (failed) throw InputError(fmt::format("{}: cannot read", path.string()));
+  return data;
+}
+
+std::vector<unsigned char> read_regular_file(const std::filesystem::path& path, std::size_t size) {
+  // O_NONBLOCK: opening a FIFO must not wait for a writer; the descriptor is checked before it is read.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw InputError(fmt::format("{}: cannot open: {}", path.string(), std::strerror(errno)));
+  const auto fail = [&](std::string_view what) {
+    ::close(fd);
+    throw InputError(fmt::format("{}: {}", path.string(), what));
+  };
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) fail("cannot read");
+  if (!S_ISREG(st.st_mode)) fail("expected a regular file, found another kind of file");
+  if (static_cast<std::uint64_t>(st.st_size) != size)
+    fail(fmt::format("expected a file of {} bytes, found one of another size", size));
+  std::vector<unsigned char> data(size);
+  for (std::size_t done = 0; done < size;) {
+    const ssize_t n = ::read(fd, data.data() + done, size - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) fail("cannot read");
+    done += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
   return data;
 }
 

@@ -3,11 +3,17 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace marionette {
 
 // The whole file; InputError when it cannot be read or is larger than max_bytes.
 std::string read_file(const std::filesystem::path& path, std::size_t max_bytes = std::size_t{1} << 30);
+
+// The bytes of a regular file of exactly `size` bytes, for files that another file names (a glTF buffer):
+// InputError, naming only `path`, for a folder, FIFO or device (checked on the open descriptor, before any
+// read, and never blocking), or a file of another size.
+std::vector<unsigned char> read_regular_file(const std::filesystem::path& path, std::size_t size);
 
 // Writes `content` to a temporary file in the same folder, then renames it over `path`, so a failed write
 // never leaves a truncated file. Throws InputError naming the path on failure.

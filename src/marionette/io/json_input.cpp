@@ -42,7 +42,31 @@ using json = nlohmann::json;
 
 }  // namespace
 
+void check_json_nesting(std::string_view text, const std::string& file) {
+  int depth = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\')
+        ++i;  // the escaped character, a quote perhaps
+      else if (c == '"')
+        in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonNesting) {
+        const TextCursor cursor(text, file);
+        cursor.fail(cursor.location_at(i), fmt::format("at most {} levels of nesting", kMaxJsonNesting), "more");
+      }
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+}
+
 json parse_json_text(std::string_view text, const std::string& file) {
+  check_json_nesting(text, file);
   try {
     return json::parse(text.begin(), text.end());
   } catch (const json::parse_error& e) {

@@ -11,7 +11,16 @@
 
 namespace marionette {
 
-// Throws InputError with the line and column of the token where parsing stopped.
+// The deepest nesting of arrays and objects any JSON reader here accepts. nlohmann parses without recursion,
+// but dump(), copies and tinygltf's conversion of extras recurse once per level; real files nest about ten.
+inline constexpr int kMaxJsonNesting = 512;
+
+// Throws InputError "FILE:LINE:COL: expected at most 512 levels of nesting, found more" at the bracket that
+// opens level 513. One linear pass that skips strings (escapes included); whether the brackets match is the
+// parser's to say. Every JSON text is checked before it is parsed.
+void check_json_nesting(std::string_view text, const std::string& file);
+
+// Throws InputError with the line and column of the token where parsing stopped (check_json_nesting first).
 nlohmann::json parse_json_text(std::string_view text, const std::string& file);
 
 // What a JSON value is, for "found ..." in messages ("the string \"x\"", "an array of 2", "3 (number)").

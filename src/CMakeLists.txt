@@ -54,7 +54,8 @@ target_link_libraries(marionette_assimp_import PRIVATE assimp::assimp)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(draco REQUIRED)
 marionette_library(gltf SOURCES marionette/io/gltf_reader.cpp marionette/io/gltf_accessor.cpp
-                   marionette/io/gltf_draco.cpp marionette/io/gltf_tinygltf.cpp marionette/io/gltf_writer.cpp
+                   marionette/io/gltf_document.cpp marionette/io/gltf_draco.cpp marionette/io/gltf_tinygltf.cpp
+                   marionette/io/gltf_writer.cpp
                    DEPS marionette::skin_io)
 target_link_libraries(marionette_gltf PRIVATE draco::draco nlohmann_json::nlohmann_json)
 

@@ -1,6 +1,7 @@
 find_package(nlohmann_json 3 REQUIRED)
 marionette_test(gltf_test
   SOURCES gltf_reader_test.cpp gltf_features_test.cpp gltf_malformed_test.cpp gltf_writer_test.cpp gltf_cli_test.cpp
+          gltf_hostile_test.cpp
   DEPS marionette::gltf marionette::character nlohmann_json::nlohmann_json)
 add_dependencies(gltf_test marionette)
 

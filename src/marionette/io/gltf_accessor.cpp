@@ -13,10 +13,6 @@
 namespace marionette::gltf {
 namespace {
 
-// An accessor without a bufferView is all zeros (plus sparse values); its count is not backed by any bytes,
-// so it is capped to keep a hostile file from asking for terabytes.
-constexpr std::size_t kMaxViewlessElements = std::size_t{1} << 24;
-
 bool is_integer(int component_type) { return component_type != TINYGLTF_COMPONENT_TYPE_FLOAT; }
 
 std::size_t component_size(int component_type) {
@@ -78,6 +74,14 @@ void decode(const std::uint8_t* data, std::size_t count, std::size_t stride, int
 }
 
 std::string where(const std::string& path, int accessor) { return fmt::format("{} (accessors[{}])", path, accessor); }
+
+// Counts a read of `count` elements against the decoding limit.
+void count_read(const Source& source, std::size_t count, int components, const std::string& at) {
+  std::uint64_t bytes = 0;
+  if (__builtin_mul_overflow(static_cast<std::uint64_t>(count), components * sizeof(double), &bytes))
+    bytes = std::numeric_limits<std::uint64_t>::max();
+  count_decoded(source, bytes, fmt::format("{} elements", count), at);
+}
 
 // The bytes of `count` elements of `element_size` bytes, `stride` apart, from `offset` in a view; fails when
 // they run past it.
@@ -146,6 +150,17 @@ void apply_sparse(const Source& source, const tinygltf::Accessor& a, const std::
 
 void Source::fail(std::string_view path, std::string_view expected, std::string_view found) const {
   throw InputError(fmt::format("{}: {}: expected {}, found {}", file, path, expected, found));
+}
+
+void count_decoded(const Source& source, std::uint64_t bytes, std::string_view what, const std::string& path) {
+  const std::uint64_t limit = source.file_bytes * kDecodedBytesPerFileByte + kDecodedBytesAllowance;
+  if (bytes > limit - std::min(limit, source.decoded_bytes))
+    source.fail(path,
+                fmt::format("at most {} bytes of decoded data in all (the limit for {} bytes of file and buffers: {} "
+                            "per byte, plus {} MiB)",
+                            limit, source.file_bytes, kDecodedBytesPerFileByte, kDecodedBytesAllowance >> 20),
+                fmt::format("{}, {} bytes more after {}", what, bytes, source.decoded_bytes));
+  source.decoded_bytes += bytes;
 }
 
 std::string type_name(int type) {
@@ -219,10 +234,12 @@ std::span<const std::uint8_t> view_bytes(const Source& source, int index, const 
   return std::span<const std::uint8_t>(data.data() + view.byteOffset, view.byteLength);
 }
 
-Elements read_accessor(const Source& source, int index, const AccessorRule& rule, const std::string& path) {
+const Elements& read_accessor(const Source& source, int index, const AccessorRule& rule, const std::string& path) {
   const tinygltf::Accessor& a = checked_accessor(source, index, rule, path);
   const std::string at = where(path, index);
   const int components = component_count(a.type);
+  count_read(source, a.count, components, at);
+  if (const auto it = source.decoded.find(index); it != source.decoded.end()) return it->second;
   const std::size_t element_size = static_cast<std::size_t>(components) * component_size(a.componentType);
   Elements out{components, {}};
   if (a.bufferView >= 0) {
@@ -237,14 +254,11 @@ Elements read_accessor(const Source& source, int index, const AccessorRule& rule
     out.values.resize(a.count * static_cast<std::size_t>(components));
     decode(bytes.data(), a.count, stride, a.componentType, components, a.normalized, out.values.data());
   } else {
-    if (a.count > kMaxViewlessElements)
-      source.fail(at, fmt::format("at most {} elements in an accessor without a bufferView", kMaxViewlessElements),
-                  std::to_string(a.count));
     out.values.assign(a.count * static_cast<std::size_t>(components), 0.0);
   }
   if (a.sparse.isSparse) apply_sparse(source, a, at, out);
   check_finite(source, out, at);
-  return out;
+  return source.decoded.emplace(index, std::move(out)).first->second;
 }
 
 Elements read_decoded_accessor(const Source& source, int index, const AccessorRule& rule, const std::string& path,
@@ -255,6 +269,7 @@ Elements read_decoded_accessor(const Source& source, int index, const AccessorRu
   if (bytes.size() % element_size != 0 || bytes.size() / element_size != a.count)
     source.fail(where(path, index), fmt::format("{} decoded elements of {} bytes", a.count, element_size),
                 fmt::format("{} bytes", bytes.size()));
+  count_read(source, a.count, components, where(path, index));
   Elements out{components, std::vector<double>(a.count * static_cast<std::size_t>(components))};
   decode(bytes.data(), a.count, element_size, a.componentType, components, a.normalized, out.values.data());
   check_finite(source, out, where(path, index));

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <optional>
 #include <span>
@@ -15,9 +17,11 @@
 
 #include "marionette/io/file.hpp"
 #include "marionette/io/gltf_accessor.hpp"
+#include "marionette/io/gltf_document.hpp"
 #include "marionette/io/gltf_draco.hpp"
 #include "marionette/io/imported_mesh.hpp"
 #include "marionette/io/input_error.hpp"
+#include "marionette/io/json_input.hpp"
 #include "marionette/math/decompose.hpp"
 
 namespace marionette {
@@ -70,20 +74,20 @@ bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, in
 
 // Debian's tinygltf, built without draco, rejects an index accessor without a bufferView, which every
 // draco-compressed primitive has (its indices are in the draco data). It gets the JSON with those primitives'
-// "indices" removed; DracoPrimitive supplies them. Returns nullopt for text that is not JSON, which tinygltf
-// then reports.
-std::optional<std::string> without_draco_indices(std::string_view json_text) {
-  nlohmann::json doc = nlohmann::json::parse(json_text.begin(), json_text.end(), nullptr, false);
-  if (doc.is_discarded() || !doc.is_object() || !doc.contains("meshes") || !doc["meshes"].is_array())
-    return std::nullopt;
-  for (nlohmann::json& mesh : doc["meshes"]) {
-    if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
-    for (nlohmann::json& primitive : mesh["primitives"])
-      if (primitive.is_object() && primitive.contains("extensions") && primitive["extensions"].is_object() &&
-          primitive["extensions"].contains(kDraco))
-        primitive.erase("indices");
+// "indices" removed; DracoPrimitive supplies them. Returns whether there were any (`doc` passed check_document).
+bool remove_draco_indices(nlohmann::json& doc) {
+  bool removed = false;
+  const auto meshes = doc.find("meshes");
+  if (meshes == doc.end()) return false;
+  for (nlohmann::json& mesh : *meshes) {
+    const auto primitives = mesh.find("primitives");
+    if (primitives == mesh.end()) continue;
+    for (nlohmann::json& primitive : *primitives)
+      if (const auto extensions = primitive.find("extensions");
+          extensions != primitive.end() && extensions->contains(kDraco))
+        removed = primitive.erase("indices") > 0 || removed;
   }
-  return doc.dump();
+  return removed;
 }
 
 std::uint32_t u32_at(std::string_view bytes, std::size_t offset) {
@@ -135,14 +139,15 @@ std::string glb_with_json(std::string_view glb, std::string_view old_json, std::
   return out;
 }
 
-bool is_glb(std::string_view bytes) { return bytes.substr(0, 4) == "glTF"; }
-
-// The file rewritten for tinygltf when it has draco-compressed primitives, else nullopt.
-std::optional<std::string> draco_rewrite(std::string_view bytes, std::string_view json_text) {
-  if (json_text.find(kDraco) == std::string_view::npos) return std::nullopt;
-  std::optional<std::string> json = without_draco_indices(json_text);
-  if (!json || !is_glb(bytes)) return json;
-  return glb_with_json(bytes, json_text, std::move(*json));
+// GLB: what starts with its magic, and a file named .glb unless it starts as JSON text (so that one of 0 to 3
+// bytes fails on its header).
+bool is_glb(std::string_view bytes, std::string_view file) {
+  if (bytes.substr(0, 4) == "glTF") return true;
+  std::string extension = std::filesystem::path(file).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::size_t first = bytes.find_first_not_of(" \t\r\n");
+  return extension == ".glb" && (first == std::string_view::npos || bytes[first] != '{');
 }
 
 std::vector<std::string> lines(std::string_view text) {
@@ -167,27 +172,38 @@ std::string first_problem(std::string_view err) {
   return first;
 }
 
+// The model tinygltf reads from `bytes`, after the checks it lacks: the JSON's nesting and the values it would
+// drop or coerce (check_document), and the files its buffers name, which are all it may open (BufferFiles).
 tinygltf::Model load_model(std::string_view bytes, const std::string& file, const std::filesystem::path& base_dir,
                            std::vector<std::string>& warnings) {
   if (bytes.size() > std::numeric_limits<unsigned int>::max())
     throw InputError(fmt::format("{}: expected a glTF file under 4 GiB, found {} bytes", file, bytes.size()));
-  const std::optional<std::string> rewritten =
-      draco_rewrite(bytes, is_glb(bytes) ? glb_json_chunk(bytes, file) : bytes);
-  const std::string_view input = rewritten ? std::string_view(*rewritten) : bytes;
+  const bool glb = is_glb(bytes, file);
+  const std::string_view json_text = glb ? glb_json_chunk(bytes, file) : bytes;
+  check_json_nesting(json_text, file);
+  // Text that is not JSON is tinygltf's to report.
+  nlohmann::json doc = nlohmann::json::parse(json_text.begin(), json_text.end(), nullptr, false);
+  std::string rewritten;
+  if (!doc.is_discarded()) {
+    gltf::check_document(doc, file);
+    if (remove_draco_indices(doc)) rewritten = glb ? glb_with_json(bytes, json_text, doc.dump()) : doc.dump();
+  }
+  gltf::BufferFiles buffer_files(doc, base_dir, file);
+  const std::string_view input = rewritten.empty() ? bytes : std::string_view(rewritten);
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&skip_image, nullptr);
+  loader.SetFsCallbacks(buffer_files.callbacks());
   tinygltf::Model model;
   std::string err, warn;
   const auto length = static_cast<unsigned int>(input.size());
   const bool ok =
-      is_glb(input)
-          ? loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(input.data()),
-                                        length, base_dir.string())
-          : loader.LoadASCIIFromString(&model, &err, &warn, input.data(), length, base_dir.string());
+      glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(input.data()),
+                                        length, buffer_files.base())
+          : loader.LoadASCIIFromString(&model, &err, &warn, input.data(), length, buffer_files.base());
   for (const std::string& w : lines(warn)) warnings.push_back(fmt::format("{}: warning: {}", file, w));
   if (!ok)
     throw InputError(fmt::format("{}: expected a glTF 2.0 {} file, found one tinygltf rejects: {}", file,
-                                 is_glb(input) ? "GLB" : "JSON", first_problem(err)));
+                                 glb ? "GLB" : "JSON", first_problem(err)));
   return model;
 }
 
@@ -223,14 +239,15 @@ void check_references(const Source& source) {
     if (node.mesh != -1) check_index(source, node.mesh, m.meshes.size(), "mesh", fmt::format("nodes[{}].mesh", n));
     if (node.skin != -1) check_index(source, node.skin, m.skins.size(), "skin", fmt::format("nodes[{}].skin", n));
   }
+  // The last skin that listed each node: one array for all skins, as there may be thousands of each.
+  std::vector<std::size_t> listed_by(m.nodes.size(), m.skins.size());
   for (std::size_t s = 0; s < m.skins.size(); ++s) {
-    std::vector<bool> seen(m.nodes.size(), false);
     const std::vector<int>& joints = m.skins[s].joints;
     for (std::size_t k = 0; k < joints.size(); ++k) {
       const std::string path = fmt::format("skins[{}].joints[{}]", s, k);
       check_index(source, joints[k], m.nodes.size(), "node", path);
-      if (seen[joints[k]]) source.fail(path, "each joint once", fmt::format("node {} again", joints[k]));
-      seen[joints[k]] = true;
+      if (listed_by[joints[k]] == s) source.fail(path, "each joint once", fmt::format("node {} again", joints[k]));
+      listed_by[joints[k]] = s;
     }
     if (joints.empty()) source.fail(fmt::format("skins[{}].joints", s), "at least one joint", "none");
   }
@@ -290,13 +307,14 @@ std::vector<int> scene_roots(const Source& source, const std::vector<int>& paren
   const int scene = m.defaultScene >= 0 ? m.defaultScene : 0;
   check_index(source, scene, m.scenes.size(), "scene", "scene");
   roots = m.scenes[scene].nodes;
+  std::vector<bool> listed(m.nodes.size(), false);
   for (std::size_t k = 0; k < roots.size(); ++k) {
     const std::string path = fmt::format("scenes[{}].nodes[{}]", scene, k);
     check_index(source, roots[k], m.nodes.size(), "node", path);
     if (parents[roots[k]] != -1)
       source.fail(path, "a root node", fmt::format("node {}, a child of node {}", roots[k], parents[roots[k]]));
-    if (std::count(roots.begin(), roots.end(), roots[k]) > 1)
-      source.fail(path, "each root once", fmt::format("node {} again", roots[k]));
+    if (listed[roots[k]]) source.fail(path, "each root once", fmt::format("node {} again", roots[k]));
+    listed[roots[k]] = true;
   }
   return roots;
 }
@@ -429,11 +447,13 @@ SkinBinding read_skin(const Source& source, int index, const std::vector<int>& j
   const tinygltf::Skin& skin = source.model.skins[index];
   const std::string path = fmt::format("skins[{}].inverseBindMatrices", index);
   SkinBinding binding;
+  gltf::count_decoded(source, static_cast<std::uint64_t>(joint_count) * sizeof(Transform),
+                      fmt::format("{} inverse bind matrices", joint_count), fmt::format("skins[{}]", index));
   binding.inverse_bind.assign(joint_count, Transform::Identity());
   for (int node : skin.joints) binding.joints.push_back(joint_of_node[node]);
   // Without inverseBindMatrices each is the identity (glTF 2.0, 3.7.3).
   if (skin.inverseBindMatrices == -1) return binding;
-  const Elements matrices = gltf::read_accessor(source, skin.inverseBindMatrices, kInverseBinds, path);
+  const Elements& matrices = gltf::read_accessor(source, skin.inverseBindMatrices, kInverseBinds, path);
   if (matrices.count() < skin.joints.size())
     source.fail(path, fmt::format("{} matrices, one per joint", skin.joints.size()), std::to_string(matrices.count()));
   for (std::size_t k = 0; k < skin.joints.size(); ++k)
@@ -456,18 +476,18 @@ class AttributeReader {
   std::string attribute_path(const std::string& name) const { return path_ + ".attributes." + name; }
   bool has(const std::string& name) const { return primitive_.attributes.count(name) != 0; }
 
-  Elements read(const std::string& name, const AccessorRule& rule) const {
+  const Elements& read(const std::string& name, const AccessorRule& rule) const {
     const int index = primitive_.attributes.at(name);
     const std::string at = attribute_path(name);
     if (!draco_ || !draco_->compresses(name)) return gltf::read_accessor(source_, index, rule, at);
     const std::vector<std::uint8_t> bytes =
         draco_->attribute_bytes(name, gltf::checked_accessor(source_, index, rule, at));
-    return gltf::read_decoded_accessor(source_, index, rule, at, bytes);
+    return draco_values_[name] = gltf::read_decoded_accessor(source_, index, rule, at, bytes);
   }
 
   // An attribute other than POSITION, which must have POSITION's count.
-  Elements read_per_vertex(const std::string& name, const AccessorRule& rule, std::size_t vertex_count) const {
-    Elements e = read(name, rule);
+  const Elements& read_per_vertex(const std::string& name, const AccessorRule& rule, std::size_t vertex_count) const {
+    const Elements& e = read(name, rule);
     if (e.count() != vertex_count)
       source_.fail(attribute_path(name), fmt::format("{} elements, as POSITION has", vertex_count),
                    std::to_string(e.count()));
@@ -483,7 +503,7 @@ class AttributeReader {
       out.resize(vertex_count);
       std::iota(out.begin(), out.end(), 0u);
     } else {
-      const Elements e = gltf::read_accessor(source_, primitive_.indices, kIndices, path_ + ".indices");
+      const Elements& e = gltf::read_accessor(source_, primitive_.indices, kIndices, path_ + ".indices");
       out.assign(e.values.begin(), e.values.end());
     }
     for (std::size_t k = 0; k < out.size(); ++k)
@@ -501,6 +521,8 @@ class AttributeReader {
   const tinygltf::Primitive& primitive_;
   std::string path_;
   std::optional<gltf::DracoPrimitive> draco_;
+  // The attributes decoded from the draco data, kept for the references read() returns.
+  mutable std::map<std::string, Elements> draco_values_;
 };
 
 using Triangle = std::array<std::uint32_t, 3>;
@@ -538,11 +560,15 @@ std::vector<std::vector<Influence>> skin_influences(const Source& source, const 
     if (has_joints != has_weights)
       source.fail(reader.path() + ".attributes", fmt::format("{} and {} together", joints_name, weights_name),
                   fmt::format("only {}", has_joints ? joints_name : weights_name));
-    const Elements joints = reader.read_per_vertex(joints_name, kJoints, vertex_count);
-    const Elements weights = reader.read_per_vertex(weights_name, kWeights, vertex_count);
+    const Elements& joints = reader.read_per_vertex(joints_name, kJoints, vertex_count);
+    const Elements& weights = reader.read_per_vertex(weights_name, kWeights, vertex_count);
     for (std::size_t v = 0; v < vertex_count; ++v)
       for (int c = 0; c < 4; ++c) {
         const double w = weights[v][c];
+        // Float weights may be anything finite; glTF 2.0 (3.7.3.3) allows none below 0.
+        if (w < 0.0)
+          source.fail(fmt::format("{}[{}]", reader.attribute_path(weights_name), v), "weights of at least 0",
+                      fmt::format("{} for its joint {}", w, joints[v][c]));
         if (w == 0.0) continue;
         const double j = joints[v][c];
         if (j >= static_cast<double>(skin.joints.size()))
@@ -604,6 +630,9 @@ std::optional<SkinnedMesh> read_primitive(const Source& source, int node, int pr
   std::vector<std::vector<Influence>> influences =
       skin ? skin_influences(source, reader, *skin, n)
            : std::vector<std::vector<Influence>>(n, {{joint_of_node[node], 1.0f}});
+  // One matrix per skeleton joint in every mesh: thousands of meshes on thousands of joints add up.
+  gltf::count_decoded(source, static_cast<std::uint64_t>(joint_count) * sizeof(Transform),
+                      fmt::format("{} inverse bind matrices", joint_count), path);
   mesh.inverse_bind = skin ? skin->inverse_bind : std::vector<Transform>(joint_count, Transform::Identity());
   finish_imported_mesh(mesh, influences, source.file, warnings);
   return mesh;
@@ -665,9 +694,9 @@ SamplerKeys read_sampler_keys(const Source& source, const tinygltf::AnimationSam
   return keys;
 }
 
-Elements read_sampler_values(const Source& source, const tinygltf::AnimationSampler& sampler, const AccessorRule& rule,
-                             const SamplerKeys& keys, const std::string& path) {
-  Elements values = gltf::read_accessor(source, sampler.output, rule, path + ".output");
+const Elements& read_sampler_values(const Source& source, const tinygltf::AnimationSampler& sampler,
+                                    const AccessorRule& rule, const SamplerKeys& keys, const std::string& path) {
+  const Elements& values = gltf::read_accessor(source, sampler.output, rule, path + ".output");
   if (values.count() != keys.value_count)
     source.fail(path + ".output",
                 fmt::format("{} values for {} {} keys", keys.value_count, keys.times.size(),
@@ -710,6 +739,9 @@ KeyframeClip read_animation(const Source& source, int index, const std::vector<i
   const std::string path = fmt::format("animations[{}]", index);
   KeyframeClip clip;
   clip.name = animation.name.empty() ? fmt::format("animation_{}", index) : animation.name;
+  // Tracks for every joint in every animation: thousands of empty animations on thousands of joints add up.
+  gltf::count_decoded(source, static_cast<std::uint64_t>(joint_count) * sizeof(JointTracks),
+                      fmt::format("tracks for {} joints", joint_count), path);
   clip.joints.resize(joint_count);
   int morph_channels = 0, unplaced_channels = 0;
   for (std::size_t c = 0; c < animation.channels.size(); ++c) {
@@ -767,7 +799,9 @@ KeyframeClip read_animation(const Source& source, int index, const std::vector<i
 GltfFile parse_gltf(std::string_view bytes, std::string_view file, const std::filesystem::path& base_dir) {
   GltfFile out;
   const tinygltf::Model model = load_model(bytes, std::string(file), base_dir, out.warnings);
-  const Source source{model, std::string(file)};
+  std::uint64_t file_bytes = bytes.size();
+  for (const tinygltf::Buffer& buffer : model.buffers) file_bytes += buffer.data.size();
+  const Source source{.model = model, .file = std::string(file), .file_bytes = file_bytes};
   check_required_extensions(source);
   check_references(source);
   const std::vector<int> parents = node_parents(source);

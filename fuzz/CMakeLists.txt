@@ -11,3 +11,5 @@ endfunction()
 marionette_fuzzer(bvh marionette::io)
 marionette_fuzzer(gltf marionette::gltf)          # .gltf and .glb
 marionette_fuzzer(course marionette::skin_io)     # .bvhobj, .names, .weights
+marionette_fuzzer(project marionette::character)  # animation projects (keys on a character)
+marionette_fuzzer(limits marionette::ik marionette::character)  # joint limits (FILE.limits.json)

@@ -8,7 +8,7 @@
 #include <string_view>
 
 #include "marionette/character/builtin.hpp"
-#include "marionette/ik/joint_limits.hpp"
+#include "marionette/io/joint_limits_file.hpp"
 #include "marionette/io/input_error.hpp"
 
 namespace {

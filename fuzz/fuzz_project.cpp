@@ -9,7 +9,7 @@
 #include <string_view>
 
 #include "marionette/io/input_error.hpp"
-#include "marionette/io/project.hpp"
+#include "marionette/project/project.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace marionette;

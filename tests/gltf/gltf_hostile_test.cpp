@@ -14,7 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "marionette/io/file.hpp"
-#include "marionette/io/gltf_reader.hpp"
+#include "marionette/gltf/gltf_reader.hpp"
 #include "marionette/io/input_error.hpp"
 #include "support/program.hpp"
 

@@ -7,6 +7,9 @@ function(marionette_library name)
   target_link_libraries(marionette_${name} PUBLIC ${ARG_DEPS} PRIVATE marionette_warnings)
 endfunction()
 
+# Which SIMD target the kernels may use (the CPU's best, MARIONETTE_SIMD, or what a test forces).
+find_package(hwy REQUIRED)
+marionette_library(platform SOURCES marionette/platform/simd_target.cpp DEPS hwy::hwy)
 marionette_library(math SOURCES marionette/math/euler.cpp marionette/math/slerp.cpp marionette/math/decompose.cpp
                    DEPS Eigen3::Eigen)
 marionette_library(skeleton SOURCES marionette/skeleton/skeleton.cpp marionette/skeleton/pose.cpp
@@ -21,7 +24,8 @@ find_package(nlohmann_json 3 REQUIRED)
 marionette_library(io SOURCES marionette/io/text_cursor.cpp marionette/io/file.cpp marionette/io/json_input.cpp
                    marionette/io/bvh_motion.cpp marionette/io/bvh_motion_sse41.cpp marionette/io/bvh_motion_avx512.cpp
                    marionette/io/bvh_reader.cpp marionette/io/bvh_writer.cpp
-                   DEPS marionette::animation fmt::fmt nlohmann_json::nlohmann_json)
+                   marionette/io/bvh_motion_avx2.cpp
+                   DEPS marionette::animation marionette::platform fmt::fmt nlohmann_json::nlohmann_json)
 # Inverse kinematics: damped least squares over the chains' Euler angles, and joint limits stored as JSON.
 marionette_library(ik SOURCES marionette/ik/ik_solve_job.cpp marionette/ik/joint_limits.cpp marionette/ik/ik_problems.cpp
                    DEPS marionette::skeleton marionette::io)
@@ -34,12 +38,11 @@ target_sources(marionette_character PRIVATE marionette/io/project.cpp)
 target_link_libraries(marionette_character PRIVATE nlohmann_json::nlohmann_json)
 
 find_package(TBB REQUIRED)
-find_package(hwy REQUIRED)
 marionette_library(skinning SOURCES marionette/skinning/skinned_mesh.cpp marionette/skinning/dual_quaternion.cpp
                    marionette/skinning/reference_skinning.cpp marionette/skinning/packed_skin.cpp
                    marionette/skinning/skinning_job.cpp marionette/skinning/skinning_kernels.cpp
                    marionette/skinning/synthetic_skin.cpp
-                   DEPS marionette::math fmt::fmt TBB::tbb hwy::hwy)
+                   DEPS marionette::math marionette::platform fmt::fmt TBB::tbb hwy::hwy)
 
 # Skinned meshes from files: what every mesh importer ends with, and the course format (BVH + OBJ + weights
 # + names).
@@ -58,8 +61,9 @@ marionette_library(gltf SOURCES marionette/io/gltf_reader.cpp marionette/io/gltf
                    DEPS marionette::skin_io)
 target_link_libraries(marionette_gltf PRIVATE draco::draco nlohmann_json::nlohmann_json)
 
-# The SSE4.1 and AVX-512 row parsers; bvh_motion.cpp calls each only where the CPU has its instructions.
+# The SSE4.1, AVX2 and AVX-512 row parsers; bvh_motion.cpp calls each only where the CPU has its instructions.
 set_source_files_properties(marionette/io/bvh_motion_sse41.cpp PROPERTIES COMPILE_OPTIONS "-msse4.1;-mpopcnt")
+set_source_files_properties(marionette/io/bvh_motion_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mbmi;-mpopcnt")
 set_source_files_properties(marionette/io/bvh_motion_avx512.cpp PROPERTIES COMPILE_OPTIONS
                             "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-mavx512cd;-mavx512vbmi;-mavx512vbmi2;-mpopcnt")
 

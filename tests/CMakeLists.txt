@@ -24,6 +24,7 @@ function(marionette_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()
 
+add_subdirectory(platform)
 add_subdirectory(math)
 add_subdirectory(skeleton)
 add_subdirectory(animation)

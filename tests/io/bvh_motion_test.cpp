@@ -1,5 +1,5 @@
 // bvh_motion, the fast path for motion rows: find_rows against a plain scan, parse_rows (each row parser this
-// CPU runs: portable, SSE4.1, AVX-512) against std::from_chars, bit for bit, on exact-size buffers so
+// CPU runs: portable, SSE4.1, AVX2, AVX-512) against std::from_chars, bit for bit, on exact-size buffers so
 // AddressSanitizer sees any overread.
 #include "marionette/io/bvh_motion.hpp"
 
@@ -14,12 +14,15 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "marionette/platform/simd_target.hpp"
+
 namespace marionette {
 namespace {
 
 std::vector<bvh_motion::RowParser> row_parsers() {
   std::vector<bvh_motion::RowParser> parsers;
-  for (const auto p : {bvh_motion::RowParser::Portable, bvh_motion::RowParser::Sse41, bvh_motion::RowParser::Avx512})
+  for (const auto p : {bvh_motion::RowParser::Portable, bvh_motion::RowParser::Sse41, bvh_motion::RowParser::Avx2,
+                       bvh_motion::RowParser::Avx512})
     if (bvh_motion::supported(p)) parsers.push_back(p);
   return parsers;
 }
@@ -117,6 +120,26 @@ std::string random_number(std::mt19937_64& rng) {
 std::string random_bad_token(std::mt19937_64& rng) {
   const char* bad[] = {"+1", "x", "nan", "-inf", "1.2.3", "--1", "1e", "1e400", "0x1", "1,5", ".", "-", "1e+", "5\x01"};
   return bad[rng() % (sizeof bad / sizeof bad[0])];
+}
+
+// The row parser follows the SIMD target in force: each target's own where the CPU has it.
+TEST(BvhMotion, TheBestRowParserIsTheTargets) {
+  using bvh_motion::RowParser;
+  const auto expected = [](SimdTarget target) {
+    switch (target) {
+      case SimdTarget::Scalar: return RowParser::Portable;
+      case SimdTarget::Sse4: return RowParser::Sse41;
+      case SimdTarget::Avx2: return RowParser::Avx2;
+      case SimdTarget::Avx512: return bvh_motion::supported(RowParser::Avx512) ? RowParser::Avx512 : RowParser::Avx2;
+    }
+    return RowParser::Portable;
+  };
+  for (const SimdTarget target : supported_simd_targets()) {
+    set_simd_target(target);
+    EXPECT_EQ(bvh_motion::best_row_parser(), expected(target)) << simd_target_name(target);
+    EXPECT_TRUE(bvh_motion::supported(bvh_motion::best_row_parser()));
+  }
+  set_simd_target(SimdTarget::Avx512);
 }
 
 TEST(BvhMotion, FindRowsMatchesAPlainScan) {

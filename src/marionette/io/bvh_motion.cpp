@@ -10,12 +10,17 @@
 
 #include "marionette/io/bvh_motion_loop.hpp"
 #include "marionette/io/number.hpp"
+#include "marionette/platform/simd_target.hpp"
 
 namespace marionette::bvh_motion {
 
-// In bvh_motion_sse41.cpp and bvh_motion_avx512.cpp, each compiled for its instruction set.
+// In bvh_motion_sse41.cpp, bvh_motion_avx2.cpp and bvh_motion_avx512.cpp, each compiled for its instruction
+// set.
 bool parse_rows_sse41(const char* text, std::size_t size, const std::uint32_t* begin, const std::uint32_t* end,
                       std::size_t rows, std::size_t width, double* values, std::uint64_t* starts);
+bool parse_rows_avx2(const char* text, std::size_t size, const std::uint32_t* begin, const std::uint32_t* end,
+                     std::size_t rows, std::size_t width, double* values, std::uint16_t* starts,
+                     std::uint16_t* ends);
 bool parse_rows_avx512(const char* text, std::size_t size, const std::uint32_t* begin, const std::uint32_t* end,
                        std::size_t rows, std::size_t width, double* values, std::uint16_t* starts,
                        std::uint16_t* ends);
@@ -52,15 +57,12 @@ std::size_t find_line_break(const char* text, std::size_t from, std::size_t size
 
 bool supported(RowParser parser) {
 #if defined(__x86_64__) || defined(__i386__)
-  static const bool sse41 = __builtin_cpu_supports("sse4.1") && __builtin_cpu_supports("popcnt");
-  static const bool avx512 = sse41 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
-                             __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq") &&
-                             __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512vbmi") &&
-                             __builtin_cpu_supports("avx512vbmi2");
+  static const bool vbmi = __builtin_cpu_supports("avx512vbmi") && __builtin_cpu_supports("avx512vbmi2");
   switch (parser) {
     case RowParser::Portable: return true;
-    case RowParser::Sse41: return sse41;
-    case RowParser::Avx512: return avx512;
+    case RowParser::Sse41: return cpu_supports(SimdTarget::Sse4);
+    case RowParser::Avx2: return cpu_supports(SimdTarget::Avx2);
+    case RowParser::Avx512: return cpu_supports(SimdTarget::Avx512) && vbmi;
   }
   return false;
 #else
@@ -69,10 +71,15 @@ bool supported(RowParser parser) {
 }
 
 RowParser best_row_parser() {
-  static const RowParser best = supported(RowParser::Avx512)  ? RowParser::Avx512
-                                : supported(RowParser::Sse41) ? RowParser::Sse41
-                                                              : RowParser::Portable;
-  return best;
+  switch (simd_target()) {
+    case SimdTarget::Avx512:
+      if (supported(RowParser::Avx512)) return RowParser::Avx512;
+      [[fallthrough]];
+    case SimdTarget::Avx2: return RowParser::Avx2;
+    case SimdTarget::Sse4: return RowParser::Sse41;
+    case SimdTarget::Scalar: break;
+  }
+  return RowParser::Portable;
 }
 
 std::size_t find_rows(std::string_view block, std::size_t max_rows, Rows& out, RowParser parser) {
@@ -99,11 +106,12 @@ bool parse_rows(std::string_view block, const Rows& rows, std::size_t width, dou
   if (parser != RowParser::Portable)
     for (std::size_t r = 0; r < rows.begin.size(); ++r)
       longest = std::max<std::size_t>(longest, rows.end[r] - rows.begin[r]);
-  // The AVX-512 path keeps 16-bit offsets into a row.
-  if (parser == RowParser::Avx512 && longest < 65472) {
+  // The AVX-512 and AVX2 paths keep 16-bit offsets into a row.
+  if ((parser == RowParser::Avx512 || parser == RowParser::Avx2) && longest < 65472) {
     std::vector<std::uint16_t> starts(width + 64), ends(width + 64);
-    return parse_rows_avx512(block.data(), block.size(), rows.begin.data(), rows.end.data(), rows.begin.size(),
-                             width, values, starts.data(), ends.data());
+    return (parser == RowParser::Avx512 ? parse_rows_avx512 : parse_rows_avx2)(
+        block.data(), block.size(), rows.begin.data(), rows.end.data(), rows.begin.size(), width, values,
+        starts.data(), ends.data());
   }
   if (parser != RowParser::Portable) {
     std::vector<std::uint64_t> starts(longest / 64 + 1);  // a bit per byte of a row

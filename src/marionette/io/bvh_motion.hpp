@@ -1,8 +1,9 @@
 #pragma once
 // The fast path for BVH motion rows. Rows are the non-blank lines; each holds `width` numbers. A blank mask
 // marks where every number of a row starts, so the numbers parse independently of each other: with AVX-512,
-// eight numbers to a vector; with SSE4.1, one to a vector, overlapped by the CPU. Without either, four rows
-// are parsed interleaved with the portable parser of number.hpp. The CPU's best is chosen at run time.
+// eight numbers to a vector; with AVX2, four; with SSE4.1, one to a vector, overlapped by the CPU. Without
+// any, four rows are parsed interleaved with the portable parser of number.hpp. The best the SIMD target in
+// force allows (marionette/platform/simd_target.hpp) is chosen at run time.
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
@@ -16,9 +17,9 @@ struct Rows {
 };
 
 // The instruction sets the row loops are written for; tests run each one this CPU supports.
-enum class RowParser { Portable, Sse41, Avx512 };
+enum class RowParser { Portable, Sse41, Avx2, Avx512 };
 bool supported(RowParser parser);
-RowParser best_row_parser();  // the fastest this CPU runs
+RowParser best_row_parser();  // the fastest the SIMD target in force allows
 
 // The first `max_rows` non-blank lines of `block` (shorter than 4 GiB). Returns the offset just after the
 // last one found. (AVX-512 looks for line breaks 64 bytes at a time, the others 16.)

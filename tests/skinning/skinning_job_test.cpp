@@ -6,8 +6,8 @@
 #include <vector>
 
 #include <gtest/gtest.h>
-#include <hwy/targets.h>
 
+#include "marionette/platform/simd_target.hpp"
 #include "marionette/skinning/synthetic_skin.hpp"
 #include "skinning_fixtures.hpp"
 
@@ -62,7 +62,7 @@ struct Case {
   bool stretched;  // scale and shear in the joints (the two-phase dual quaternion path)
 };
 
-// Every SIMD target this CPU runs (AVX-512, AVX2, SSE4, SSSE3 and the scalar baseline on a recent x86), every
+// Every SIMD target this CPU runs (the scalar baseline, SSE4, AVX2, AVX-512 on a recent x86), every
 // influence count, vertex counts that leave partial SIMD groups and blocks, one thread and two (20011
 // vertices is enough for the job to split the work).
 TEST(SkinningJob, MatchesTheReferenceOnEveryTargetInfluenceCountAndThreadCount) {
@@ -72,8 +72,6 @@ TEST(SkinningJob, MatchesTheReferenceOnEveryTargetInfluenceCountAndThreadCount) 
       {"dual quaternion", SkinningMethod::DualQuaternion, false},
       {"dual quaternion with scale and shear", SkinningMethod::DualQuaternion, true}};
   constexpr int kJoints = 24;
-  const std::vector<std::int64_t> targets = hwy::SupportedAndGeneratedTargets();
-  ASSERT_FALSE(targets.empty());
   for (const Case& c : cases)
     for (int influences = 1; influences <= kMaxInfluences; ++influences)
       for (std::size_t vertices : {1, 13, 37, 597, 20011}) {
@@ -85,11 +83,11 @@ TEST(SkinningJob, MatchesTheReferenceOnEveryTargetInfluenceCountAndThreadCount) 
                                                         : testing::moderate_pose(kJoints, seed, angle);
         const testing::Skinned expected =
             testing::skin(testing::Implementation::Reference, c.method, mesh, pose);
-        for (std::int64_t target : targets) {
-          hwy::SetSupportedTargetsForTest(target);
+        for (const SimdTarget target : supported_simd_targets()) {
+          ASSERT_EQ(set_simd_target(target), target);
           for (int threads : {1, 2}) {
             SCOPED_TRACE(::testing::Message()
-                         << c.name << ", " << hwy::TargetName(target) << ", " << influences << " influences, "
+                         << c.name << ", " << simd_target_name(target) << ", " << influences << " influences, "
                          << vertices << " vertices, " << threads << " threads");
             const testing::Skinned out =
                 testing::skin(testing::Implementation::Fast, c.method, mesh, pose, threads);
@@ -97,7 +95,7 @@ TEST(SkinningJob, MatchesTheReferenceOnEveryTargetInfluenceCountAndThreadCount) 
             EXPECT_LT(testing::relative_error(out.normals, expected.normals), 1e-5);
           }
         }
-        hwy::SetSupportedTargetsForTest(0);
+        set_simd_target(SimdTarget::Avx512);
       }
 }
 

@@ -8,6 +8,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "marionette/platform/simd_target.hpp"
 #include "marionette/skinning/dual_quaternion.hpp"
 #include "marionette/skinning/skinning_kernels.hpp"
 
@@ -17,10 +18,10 @@ namespace {
 // At least 8192 vertices (about 25 us) per thread: less is not worth waking one for.
 constexpr std::size_t kMinBlocksPerThread = 512;
 
-// Columns padded to 4 floats: the transpose in the kernel then never computes the padding.
+// Row by row, 12 floats: SSE4 blends three vectors per joint, AVX2 one and a half.
 FloatLanes pack(const Eigen::Matrix<double, 3, 4>& m) {
   FloatLanes out;
-  Eigen::Map<Eigen::Matrix<float, 3, 4>, 0, Eigen::OuterStride<4>>(out.lanes.data()) = m.cast<float>();
+  Eigen::Map<Eigen::Matrix<float, 3, 4, Eigen::RowMajor>>(out.lanes.data()) = m.cast<float>();
   return out;
 }
 
@@ -66,6 +67,7 @@ bool SkinningJob::validate() const {
 bool SkinningJob::run() const {
   if (!validate()) return false;
   if (skin->vertex_count() == 0) return true;
+  simd_target();  // MARIONETTE_SIMD takes effect before the first dispatch, on this thread
   detail::SkinningKernel kernel;
   kernel.skin = skin;
   kernel.positions = positions.data()->data();

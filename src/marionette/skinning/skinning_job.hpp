@@ -30,8 +30,8 @@ enum class SkinningMethod : std::uint8_t {
   DualQuaternion,
 };
 
-// Single precision, SIMD (the best of SSSE3, SSE4, AVX2 or AVX-512 this CPU has, chosen at run time; portable
-// code on any other) and, for large meshes, several threads (oneTBB). Agrees with reference_skinning to a few
+// Single precision, SIMD (the best of SSE4, AVX2 or AVX-512 that the SIMD target in force allows, chosen at
+// run time: see marionette/platform/simd_target.hpp; portable code on any other) and, for large meshes, several threads (oneTBB). Agrees with reference_skinning to a few
 // 1e-7 (positions relative to the mesh's size); a normal whose blend nearly collapses (opposed rotations)
 // keeps fewer digits.
 struct SkinningJob {

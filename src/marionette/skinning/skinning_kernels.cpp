@@ -1,4 +1,6 @@
-// Highway compiles this file once per SIMD target: foreach_target.h includes it again for each.
+// Highway compiles this file once per SIMD target: foreach_target.h includes it again for each. SSSE3 is left
+// out: SimdTarget has no such level (a CPU without SSE4 runs the portable baseline).
+#define HWY_DISABLED_TARGETS HWY_SSSE3
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "marionette/skinning/skinning_kernels.cpp"
 #include <hwy/foreach_target.h>  // before highway.h
@@ -100,32 +102,80 @@ HWY_INLINE void Deinterleave(Vector (&v)[R]) {
   }
 }
 
+// Four 4-vectors, one per row, in each 128-bit block of `rows`; afterwards out[c] holds component c of the
+// four, block by block (kComponents of them: 3 leaves out the padding). 7 or 8 in-block shuffles: on SSE4 and
+// AVX2 cheaper than Deinterleave's rounds, whose AVX2 ConcatEven/ConcatOdd cross blocks.
+template <std::size_t kComponents, class Vector>
+HWY_INLINE void Transpose4(const Vector (&rows)[4], Vector* out) {
+  const hn::DFromV<Vector> d;
+  const hn::Repartition<double, decltype(d)> dd;
+  const auto pairs = [&](Vector a, Vector b, bool upper) {  // a0 b0 c0 d0 from a0 b0 a1 b1 and c0 d0 c1 d1
+    return BitCast(d, upper ? InterleaveUpper(dd, BitCast(dd, a), BitCast(dd, b))
+                            : InterleaveLower(dd, BitCast(dd, a), BitCast(dd, b)));
+  };
+  const Vector low01 = InterleaveLower(d, rows[0], rows[1]), low23 = InterleaveLower(d, rows[2], rows[3]);
+  const Vector high01 = InterleaveUpper(d, rows[0], rows[1]), high23 = InterleaveUpper(d, rows[2], rows[3]);
+  out[0] = pairs(low01, low23, false);
+  out[1] = pairs(low01, low23, true);
+  out[2] = pairs(high01, high23, false);
+  if constexpr (kComponents == 4) out[3] = pairs(high01, high23, true);
+}
+
 // [A | t] per vertex of the group, in column order.
 struct Matrix34 {
   Vec3 c0, c1, c2, t;
 };
 
-// sum_k w_k M_jk for each vertex of the group: the blend is one vector operation per influence on a joint's
-// whole matrix, and the transpose after it puts each entry in a vector of its own.
+// m: the group's matrices, vertex after vertex, kMatrixParts vectors each (the floats of a matrix row by row,
+// as SkinningJob packs them); returns them entry by entry.
+constexpr std::size_t kMatrixParts = (12 + N - 1) / N;
+template <class Vector>
+HWY_INLINE Matrix34 TransposeMatrices(Vector (&m)[16]) {
+  Vector entry[3][4];  // entry[r][c] = A(r, c), column 3 the translation
+  if constexpr (N == 4 || N == 8) {
+    // Four rows r, one per block: SSE4 holds vertex v's row r; AVX2 vertex v's in its low block and vertex
+    // v + 4's in its high one ([r0 | r1] and [r2 | padding] per vertex before).
+    for (std::size_t r = 0; r < 3; ++r) {
+      Vector rows[4];
+      for (std::size_t v = 0; v < 4; ++v) {
+        if constexpr (N == 4) {
+          rows[v] = m[3 * v + r];
+        } else {
+          const hn::DFromV<Vector> d;
+          const Vector low = m[2 * v + r / 2], high = m[2 * (v + 4) + r / 2];
+          rows[v] = r == 1 ? ConcatUpperUpper(d, high, low) : ConcatLowerLower(d, high, low);
+        }
+      }
+      Transpose4<4>(rows, entry[r]);
+    }
+  } else {
+    Deinterleave(m);  // m[e]: float e of every matrix
+    for (std::size_t r = 0; r < 3; ++r)
+      for (std::size_t c = 0; c < 4; ++c) entry[r][c] = m[4 * r + c];
+  }
+  const auto column = [&](std::size_t c) { return Vec3{entry[0][c], entry[1][c], entry[2][c]}; };
+  return {column(0), column(1), column(2), column(3)};
+}
+
+// sum_k w_k M_jk for each vertex of the group: the blend is a vector operation per influence on each part of
+// a joint's matrix, and the transpose after it puts each entry in a vector of its own.
 template <int K>
 HWY_INLINE Matrix34 BlendMatrices(const FloatLanes* palette, const FloatLanes* weights,
                                   const BlockJoints* joints, std::size_t lane) {
   const D d;
-  constexpr std::size_t kParts = 16 / N;  // vectors per matrix
   V m[16];
   HWY_UNROLL(16)
   for (std::size_t v = 0; v < N; ++v) {
-    for (std::size_t part = 0; part < kParts; ++part) {
+    for (std::size_t part = 0; part < kMatrixParts; ++part) {
       V sum = hn::Mul(hn::Set(d, weights[0].lanes[lane + v]),
                       hn::Load(d, palette[joints[0][lane + v]].lanes.data() + part * N));
       for (int k = 1; k < K; ++k)
         sum = hn::MulAdd(hn::Set(d, weights[k].lanes[lane + v]),
                          hn::Load(d, palette[joints[k][lane + v]].lanes.data() + part * N), sum);
-      m[v * kParts + part] = sum;
+      m[v * kMatrixParts + part] = sum;
     }
   }
-  Deinterleave(m);  // the padding (floats 3, 7, 11, 15) drops out after the second round
-  return {{m[0], m[1], m[2]}, {m[4], m[5], m[6]}, {m[8], m[9], m[10]}, {m[12], m[13], m[14]}};
+  return TransposeMatrices(m);
 }
 
 HWY_INLINE Vec3 Linear(const Matrix34& m, const Vec3& p) {
@@ -153,14 +203,30 @@ HWY_INLINE void GatherDualQuaternions(const FloatLanes* table, const BlockJoints
                                       Vector (&q)[8]) {
   const hn::DFromV<Vector> d;
   const auto record = [&](std::size_t vertex) { return table[joints[lane + vertex]].lanes.data(); };
-  if constexpr (N == 16) {  // two records per vector
-    const hn::Half<decltype(d)> dh;
-    for (std::size_t i = 0; i < 8; ++i)
-      q[i] = Combine(d, hn::Load(dh, record(2 * i + 1)), hn::Load(dh, record(2 * i)));
+  if constexpr (N == 4 || N == 8) {  // real and dual parts by Transpose4, the AVX2 rows loaded two blocks apiece
+    Vector real[4], dual[4];
+    for (std::size_t v = 0; v < 4; ++v) {
+      if constexpr (N == 4) {
+        real[v] = hn::Load(d, record(v));
+        dual[v] = hn::Load(d, record(v) + 4);
+      } else {
+        const hn::Half<decltype(d)> dh;
+        real[v] = Combine(d, hn::Load(dh, record(v + 4)), hn::Load(dh, record(v)));
+        dual[v] = Combine(d, hn::Load(dh, record(v + 4) + 4), hn::Load(dh, record(v) + 4));
+      }
+    }
+    Transpose4<4>(real, q);
+    Transpose4<4>(dual, q + 4);
   } else {
-    for (std::size_t i = 0; i < 8; ++i) q[i] = hn::Load(d, record(i * N / 8) + i * N % 8);
+    if constexpr (N == 16) {  // two records per vector
+      const hn::Half<decltype(d)> dh;
+      for (std::size_t i = 0; i < 8; ++i)
+        q[i] = Combine(d, hn::Load(dh, record(2 * i + 1)), hn::Load(dh, record(2 * i)));
+    } else {
+      for (std::size_t i = 0; i < 8; ++i) q[i] = hn::Load(d, record(i * N / 8) + i * N % 8);
+    }
+    Deinterleave(q);
   }
-  Deinterleave(q);
 }
 
 // sum_k (+-w_k) q_jk, each influence on the side of the first's real part. The dot products that choose the

@@ -1,6 +1,6 @@
 #pragma once
-// The SIMD loops behind SkinningJob (internal): one source compiled by Highway for SSSE3, SSE4, AVX2 and
-// AVX-512 (and a portable scalar baseline), the best one this CPU runs picked at run time.
+// The SIMD loops behind SkinningJob (internal): one source compiled by Highway for SSE4, AVX2 and AVX-512
+// (and a portable baseline), the best one that the SIMD target in force allows picked at run time.
 #include <cstddef>
 
 #include "marionette/skinning/packed_skin.hpp"
@@ -12,8 +12,7 @@ enum class KernelMode { Linear, DualQuaternion, DualQuaternionWithStretch };
 struct SkinningKernel {
   KernelMode mode = KernelMode::Linear;
   const PackedSkin* skin = nullptr;
-  // Per joint: the 3x4 matrix [A | t] column by column, each column padded to 4 floats (Linear: M_i; with
-  // stretch: [S_i | 0]).
+  // Per joint: the 3x4 matrix [A | t] row by row, 12 floats (Linear: M_i; with stretch: [S_i | 0]).
   const FloatLanes* matrices = nullptr;
   // Per joint: the dual quaternion's real x y z w, then dual x y z w, in lanes 0 to 7.
   const FloatLanes* dual_quaternions = nullptr;

@@ -18,6 +18,7 @@
 #include "marionette/ik/ik_solve_job.hpp"
 #include "marionette/io/bvh.hpp"
 #include "marionette/io/file.hpp"
+#include "marionette/platform/simd_target.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
 #include "marionette/skeleton/normalization.hpp"
 #include "marionette/skinning/packed_skin.hpp"
@@ -47,7 +48,15 @@ double median_seconds(Run&& run, double min_seconds) {
   return samples[samples.size() / 2];
 }
 
+// What a figure was measured on, for every bench's JSON: the CPU, the SIMD target in force (MARIONETTE_SIMD,
+// checked before any measuring), the threads used.
+nlohmann::ordered_json measured_on(int threads) {
+  if (const std::optional<std::string> error = simd_environment_error()) throw UsageError(*error);
+  return {{"cpu", cpu_model()}, {"simd_target", simd_target_name(simd_target())}, {"threads", threads}};
+}
+
 void bench_parse(const std::string& file, double seconds) {
+  const nlohmann::ordered_json machine = measured_on(1);
   const std::string text = read_file(file);
   std::size_t joints = 0;
   const double s = median_seconds([&] { joints += parse_bvh(text, file).skeleton.joint_count(); }, seconds);
@@ -55,10 +64,12 @@ void bench_parse(const std::string& file, double seconds) {
                                 {"bytes", text.size()},
                                 {"median_ms", s * 1e3},
                                 {"mb_per_s", static_cast<double>(text.size()) / 1e6 / s}};
+  out.update(machine);
   print_json(out);
 }
 
 void bench_fk(const std::string& spec, double seconds) {
+  const nlohmann::ordered_json machine = measured_on(1);
   const Character c = load_for_command(spec);
   const ChannelClip* clip = c.clips.empty() ? nullptr : c.clips[0].channels();
   if (clip == nullptr || clip->frame_count < 2)
@@ -96,6 +107,7 @@ void bench_fk(const std::string& spec, double seconds) {
                                 {"sampling_ns_per_joint", sampling},
                                 {"fk_ns_per_joint", total - sampling},
                                 {"checksum", checksum != checksum ? 0.0 : 1.0}};
+  out.update(machine);
   print_json(out);
 }
 
@@ -145,6 +157,7 @@ void posed_meshes(const std::string& spec, std::vector<SkinnedMesh>& meshes,
 }
 
 void bench_skin(const SkinBenchOptions& o) {
+  const nlohmann::ordered_json machine = measured_on(o.threads);
   std::vector<SkinnedMesh> meshes;
   std::vector<std::vector<Transform>> matrices;
   int joints = o.joints, influences = o.influences;
@@ -170,6 +183,7 @@ void bench_skin(const SkinBenchOptions& o) {
                                 {"method", o.method},
                                 {"influences", influences},
                                 {"joints", joints}};
+  out.update(machine);
   print_json(out);
 }
 
@@ -191,6 +205,7 @@ IkTiming time_ik(const Skeleton& s, const IkProblem& problem, double tolerance, 
 }
 
 void bench_ik(const std::string& spec, double seconds) {
+  const nlohmann::ordered_json machine = measured_on(1);
   const Character c = load_for_command(spec);
   const Skeleton& s = c.skeleton;
   Pose start = rest_pose(s);
@@ -222,6 +237,7 @@ void bench_ik(const std::string& spec, double seconds) {
       {"full_body_iterations", body_time.result.iterations},
       {"full_body_converged", body_time.result.converged},
       {"full_body_ms", body_time.seconds * 1e3}};
+  out.update(machine);
   print_json(out);
 }
 

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <map>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <fmt/format.h>
@@ -9,6 +10,7 @@
 
 #include "commands.hpp"
 #include "marionette/animation/clip.hpp"
+#include "marionette/platform/simd_target.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
 #include "marionette/skeleton/normalization.hpp"
 
@@ -179,6 +181,17 @@ void run_info(const std::string& spec, const std::string& clip_file, bool json) 
                m.triangles.size(), m.influences_per_vertex, m.influences_per_vertex == 1 ? "" : "s");
 }
 
+// The machine the SIMD code runs on: the CPU, the target in force (MARIONETTE_SIMD), the hardware threads.
+void run_system_info(bool json) {
+  if (const std::optional<std::string> error = simd_environment_error()) throw UsageError(*error);
+  const nlohmann::ordered_json out = {{"cpu", cpu_model()},
+                                      {"simd_target", simd_target_name(simd_target())},
+                                      {"threads", std::thread::hardware_concurrency()}};
+  if (json) return print_json(out, 2);
+  fmt::print("cpu:         {}\nsimd target: {}\nthreads:     {}\n", out["cpu"].get<std::string>(),
+             out["simd_target"].get<std::string>(), out["threads"].get<unsigned>());
+}
+
 }  // namespace
 
 void add_info_command(CLI::App& app) {
@@ -186,10 +199,17 @@ void add_info_command(CLI::App& app) {
   auto spec = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
   auto clip_file = std::make_shared<std::string>();
-  cmd->add_option("FILE", *spec, "a character file (.bvh, .gltf, .glb, ...) or builtin:")->required();
+  auto system = std::make_shared<bool>(false);
+  auto* file = cmd->add_option("FILE", *spec, "a character file (.bvh, .gltf, .glb, ...) or builtin:");
   add_clip_file_option(*cmd, *clip_file);
   cmd->add_flag("--json", *json, "print JSON");
-  cmd->callback([spec, clip_file, json] { run_info(*spec, *clip_file, *json); });
+  cmd->add_flag("--system", *system, "describe this machine instead: CPU, SIMD target in force, threads")
+      ->excludes(file);
+  cmd->callback([spec, clip_file, json, system] {
+    if (*system) return run_system_info(*json);
+    if (spec->empty()) throw UsageError("info: FILE is required (or --system)");
+    run_info(*spec, *clip_file, *json);
+  });
 }
 
 }  // namespace marionette::cli

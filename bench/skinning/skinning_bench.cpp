@@ -45,10 +45,16 @@ const Scene& scene(std::size_t vertices, int influences) {
   return *s;
 }
 
-// Printed as time_per_vertex=1.23ns.
-void report(benchmark::State& state, std::size_t vertices) {
+// Runs `skin` (which writes `positions`) for every iteration, printed as time_per_vertex=1.23ns.
+template <class Skin, class Point>
+void time_per_vertex(benchmark::State& state, std::vector<Point>& positions, Skin&& skin) {
+  for (auto _ : state) {
+    skin();
+    benchmark::DoNotOptimize(positions.data());
+    benchmark::ClobberMemory();
+  }
   state.counters["time_per_vertex"] =
-      benchmark::Counter(static_cast<double>(vertices),
+      benchmark::Counter(static_cast<double>(positions.size()),
                          benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
@@ -66,12 +72,7 @@ void BM_Skin(benchmark::State& state, SimdTarget target, SkinningMethod method) 
   const Scene& s = scene(vertices, static_cast<int>(state.range(1)));
   std::vector<Eigen::Vector3f> positions(vertices), normals(vertices);
   const SkinningJob job{method, s.matrices, &s.packed, positions, normals, static_cast<int>(state.range(2))};
-  for (auto _ : state) {
-    job.run();
-    benchmark::DoNotOptimize(positions.data());
-    benchmark::ClobberMemory();
-  }
-  report(state, vertices);
+  time_per_vertex(state, positions, [&] { job.run(); });
 }
 
 // Args: vertices, influences, threads (1).
@@ -89,12 +90,7 @@ void BM_Plain(benchmark::State& state, SimdTarget target, void (*plain)(const be
                               s.float_matrices.data(),
                               positions.data()->data(),
                               normals.data()->data()};
-  for (auto _ : state) {
-    plain(skin);
-    benchmark::DoNotOptimize(positions.data());
-    benchmark::ClobberMemory();
-  }
-  report(state, vertices);
+  time_per_vertex(state, positions, [&] { plain(skin); });
 }
 
 // Args: vertices, influences.
@@ -103,12 +99,7 @@ void BM_Reference(benchmark::State& state) {
   const auto vertices = static_cast<std::size_t>(state.range(0));
   const Scene& s = scene(vertices, static_cast<int>(state.range(1)));
   std::vector<Eigen::Vector3d> positions(vertices), normals(vertices);
-  for (auto _ : state) {
-    reference_skinning(kMethod, s.mesh, s.matrices, positions, normals);
-    benchmark::DoNotOptimize(positions.data());
-    benchmark::ClobberMemory();
-  }
-  report(state, vertices);
+  time_per_vertex(state, positions, [&] { reference_skinning(kMethod, s.mesh, s.matrices, positions, normals); });
 }
 
 // 100 000 vertices stream from memory (48 bytes in, 24 out each); 10 000 stay in the core's cache.

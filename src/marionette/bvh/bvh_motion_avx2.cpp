@@ -9,6 +9,8 @@
 
 #include <immintrin.h>
 
+#include "marionette/bvh/bvh_motion_loop.hpp"
+
 namespace marionette::bvh_motion {
 
 const char* parse_number_portable(const char* p, const char* end, double& out);
@@ -142,30 +144,16 @@ inline bool parse_group(const char* row, const char* text_end, const std::uint16
       return true;
     }
   }
-  for (unsigned j = 0; j < n; ++j) {
-    const char* const p = row + starts[j];
-    if (*p == '+' || parse_number_portable(p, text_end, out[j]) != row + ends[j]) return false;
-  }
-  return true;
+  return parse_each(row, text_end, starts, ends, n, out, parse_number_portable);
 }
 
 }  // namespace
 
-// `starts` and `ends` hold `width` + 64 offsets each; every row is shorter than 65 472 bytes.
 bool parse_rows_avx2(const char* text, std::size_t size, const std::uint32_t* begin, const std::uint32_t* end,
                      std::size_t rows, std::size_t width, double* values, std::uint16_t* starts,
                      std::uint16_t* ends) {
-  const char* const text_end = text + size;
-  for (std::size_t r = 0; r < rows; ++r) {
-    const char* const row = text + begin[r];
-    if (mark_numbers(row, end[r] - begin[r], size - begin[r], width, starts, ends) != width) return false;
-    double* const v = values + r * width;
-    for (std::size_t g = 0; g < width; g += 4) {
-      const auto n = static_cast<unsigned>(width - g < 4 ? width - g : 4);
-      if (!parse_group(row, text_end, starts + g, ends + g, n, v + g)) return false;
-    }
-  }
-  return true;
+  return parse_rows_in_groups<4>(text, size, begin, end, rows, width, values, starts, ends, mark_numbers,
+                                 parse_group);
 }
 
 }  // namespace marionette::bvh_motion

@@ -11,6 +11,8 @@
 #endif
 #include <immintrin.h>
 
+#include "marionette/bvh/bvh_motion_loop.hpp"
+
 namespace marionette::bvh_motion {
 
 const char* parse_number_portable(const char* p, const char* end, double& out);
@@ -138,11 +140,7 @@ inline bool parse_group(const char* row, const char* text_end, const std::uint16
       }
     }
   }
-  for (unsigned j = 0; j < n; ++j) {
-    const char* const p = row + starts[j];
-    if (*p == '+' || parse_number_portable(p, text_end, out[j]) != row + ends[j]) return false;
-  }
-  return true;
+  return parse_each(row, text_end, starts, ends, n, out, parse_number_portable);
 }
 
 }  // namespace
@@ -160,21 +158,11 @@ std::size_t find_line_break_avx512(const char* text, std::size_t from, std::size
   return i;
 }
 
-// `starts` and `ends` hold `width` + 64 offsets each; every row is shorter than 65 472 bytes.
 bool parse_rows_avx512(const char* text, std::size_t size, const std::uint32_t* begin, const std::uint32_t* end,
                        std::size_t rows, std::size_t width, double* values, std::uint16_t* starts,
                        std::uint16_t* ends) {
-  const char* const text_end = text + size;
-  for (std::size_t r = 0; r < rows; ++r) {
-    const char* const row = text + begin[r];
-    if (mark_numbers(row, end[r] - begin[r], size - begin[r], width, starts, ends) != width) return false;
-    double* const v = values + r * width;
-    for (std::size_t g = 0; g < width; g += 8) {
-      const auto n = static_cast<unsigned>(width - g < 8 ? width - g : 8);
-      if (!parse_group(row, text_end, starts + g, ends + g, n, v + g)) return false;
-    }
-  }
-  return true;
+  return parse_rows_in_groups<8>(text, size, begin, end, rows, width, values, starts, ends, mark_numbers,
+                                 parse_group);
 }
 
 }  // namespace marionette::bvh_motion

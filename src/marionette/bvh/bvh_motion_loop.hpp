@@ -1,7 +1,7 @@
 #pragma once
-// The row loop of bvh_motion, included by two translation units compiled for different instruction sets.
-// Everything here has internal linkage (an unnamed namespace), so the linker never merges the SSE4.1 copy
-// with the portable one.
+// The row loops of bvh_motion, included by translation units compiled for different instruction sets.
+// Everything here has internal linkage (an unnamed namespace), so the linker never merges the copy built for
+// one set with another's.
 #include <cstddef>
 #include <cstdint>
 
@@ -57,6 +57,37 @@ bool parse_rows_with(const char* text, std::size_t size, const std::uint32_t* be
     for (std::size_t c = 0; c < width; ++c)
       if ((a = next_value(a, a_end, text_end, values[r * width + c], parse)) == nullptr) return false;
     if (!row_done(a, a_end)) return false;
+  }
+  return true;
+}
+
+// The AVX2 and AVX-512 loop: each row's numbers marked (16-bit offsets into the row of where each starts and
+// ends: `starts` and `ends` hold `width` + 64 each), then parsed kGroup at a time. Rows are shorter than
+// 65 472 bytes.
+template <unsigned kGroup, class MarkNumbers, class ParseGroup>
+bool parse_rows_in_groups(const char* text, std::size_t size, const std::uint32_t* begin, const std::uint32_t* end,
+                          std::size_t rows, std::size_t width, double* values, std::uint16_t* starts,
+                          std::uint16_t* ends, MarkNumbers mark_numbers, ParseGroup parse_group) {
+  const char* const text_end = text + size;
+  for (std::size_t r = 0; r < rows; ++r) {
+    const char* const row = text + begin[r];
+    if (mark_numbers(row, end[r] - begin[r], size - begin[r], width, starts, ends) != width) return false;
+    double* const v = values + r * width;
+    for (std::size_t g = 0; g < width; g += kGroup) {
+      const auto n = static_cast<unsigned>(width - g < kGroup ? width - g : kGroup);
+      if (!parse_group(row, text_end, starts + g, ends + g, n, v + g)) return false;
+    }
+  }
+  return true;
+}
+
+// The `n` numbers of a group that its vector path leaves to `parse` (the portable parser), one by one.
+template <class ParseNumber>
+bool parse_each(const char* row, const char* text_end, const std::uint16_t* starts, const std::uint16_t* ends,
+                unsigned n, double* out, ParseNumber parse) {
+  for (unsigned j = 0; j < n; ++j) {
+    const char* const p = row + starts[j];
+    if (*p == '+' || parse(p, text_end, out[j]) != row + ends[j]) return false;
   }
   return true;
 }

@@ -102,26 +102,15 @@ void BM_Reference(benchmark::State& state) {
   time_per_vertex(state, positions, [&] { reference_skinning(kMethod, s.mesh, s.matrices, positions, normals); });
 }
 
-// 100 000 vertices stream from memory (48 bytes in, 24 out each); 10 000 stay in the core's cache.
-void SkinCases(benchmark::internal::Benchmark* b) {
-  b->ArgNames({"vertices", "influences", "threads"})
-      ->Args({100000, 4, 1})
-      ->Args({100000, 4, 2})
-      ->Args({10000, 4, 1})
-      ->Args({100000, 1, 1})
-      ->Args({100000, 8, 1})
-      ->UseRealTime()
-      ->Unit(benchmark::kMicrosecond);
+// 100 000 vertices stream from memory (48 bytes in, 24 out each); 10 000 stay in the core's cache. The plain
+// loop has no threads.
+void Cases(benchmark::internal::Benchmark* b, bool threaded) {
+  b->ArgNames({"vertices", "influences", "threads"})->Args({100000, 4, 1});
+  if (threaded) b->Args({100000, 4, 2});
+  b->Args({10000, 4, 1})->Args({100000, 1, 1})->Args({100000, 8, 1})->UseRealTime()->Unit(benchmark::kMicrosecond);
 }
-void PlainCases(benchmark::internal::Benchmark* b) {
-  b->ArgNames({"vertices", "influences", "threads"})
-      ->Args({100000, 4, 1})
-      ->Args({10000, 4, 1})
-      ->Args({100000, 1, 1})
-      ->Args({100000, 8, 1})
-      ->UseRealTime()
-      ->Unit(benchmark::kMicrosecond);
-}
+void SkinCases(benchmark::internal::Benchmark* b) { Cases(b, true); }
+void PlainCases(benchmark::internal::Benchmark* b) { Cases(b, false); }
 
 // lbs/avx2/..., plain/avx2/...: each target beside the plain loop built for its instruction set.
 const bool kRegistered = [] {

@@ -11,3 +11,5 @@ endfunction()
 marionette_fuzzer(bvh marionette::bvh)
 marionette_fuzzer(gltf marionette::gltf)          # .gltf and .glb
 marionette_fuzzer(course marionette::course)     # .bvhobj, .names, .weights
+marionette_fuzzer(project marionette::project)   # animation projects (keys on a character)
+marionette_fuzzer(limits marionette::io marionette::character)  # joint limits (FILE.limits.json)

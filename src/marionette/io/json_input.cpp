@@ -77,6 +77,29 @@ int hex_digit(char c) {
 
 }  // namespace
 
+void check_json_nesting(std::string_view text, const std::string& file) {
+  int depth = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\')
+        ++i;  // the escaped character, a quote perhaps
+      else if (c == '"')
+        in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonNesting) {
+        const TextCursor cursor(text, file);
+        cursor.fail(cursor.location_at(i), fmt::format("at most {} levels of nesting", kMaxJsonNesting), "more");
+      }
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+}
+
 std::string escape_bytes(std::string_view bytes) {
   std::string out;
   out.reserve(bytes.size());
@@ -116,6 +139,7 @@ std::optional<std::string> unescape_bytes(std::string_view text) {
 }
 
 json parse_json_text(std::string_view text, const std::string& file) {
+  check_json_nesting(text, file);
   try {
     return json::parse(text.begin(), text.end());
   } catch (const json::parse_error& e) {

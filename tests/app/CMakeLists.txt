@@ -4,7 +4,7 @@ add_executable(xdnd_drop xdnd_drop.cpp)
 target_link_libraries(xdnd_drop PRIVATE X11::X11 marionette_warnings)
 
 find_package(nlohmann_json 3 REQUIRED)
-marionette_test(app_test OPENGL SOURCES app_test.cpp DEPS marionette_render_test_support nlohmann_json::nlohmann_json)
+marionette_test(app_test OPENGL SOURCES app_test.cpp DEPS marionette_render_test_support marionette::project nlohmann_json::nlohmann_json)
 target_compile_definitions(app_test PRIVATE MARIONETTE_XDND_DROP="$<TARGET_FILE:xdnd_drop>")
 add_dependencies(app_test marionette xdnd_drop)
 # The IK tool and the timeline, driven without a window.

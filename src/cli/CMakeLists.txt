@@ -1,5 +1,5 @@
 find_package(nlohmann_json 3 REQUIRED)
-add_executable(marionette main.cpp info.cpp pose.cpp convert.cpp bench.cpp skin.cpp
+add_executable(marionette main.cpp common.cpp info.cpp pose.cpp convert.cpp bench.cpp skin.cpp
                view.cpp render.cpp ik.cpp bake.cpp)
 target_link_libraries(marionette PRIVATE marionette::character marionette::skinning marionette::ik marionette::app CLI11::CLI11 nlohmann_json::nlohmann_json
                       marionette_warnings)

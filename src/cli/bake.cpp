@@ -25,8 +25,7 @@ struct BakeOptions {
 
 void run_bake(const BakeOptions& o) {
   const std::filesystem::path out(o.out);
-  if (out.extension() != ".bvh" && out.extension() != ".glb")
-    throw UsageError(fmt::format("bake: expected --out ending in .bvh or .glb, found \"{}\"", o.out));
+  require_extension("--out", o.out, {".bvh", ".glb"});
   if (o.fps && !(std::isfinite(*o.fps) && *o.fps > 0.0 && *o.fps <= 10000.0))
     throw UsageError(fmt::format("bake: expected --fps in (0, 10000], found {}", *o.fps));
   const Project project = read_project(o.project);

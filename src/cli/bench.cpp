@@ -43,8 +43,7 @@ double median_seconds(Run&& run, double min_seconds) {
     run();
     samples.push_back(elapsed(t));
   }
-  std::nth_element(samples.begin(), samples.begin() + samples.size() / 2, samples.end());
-  return samples[samples.size() / 2];
+  return median(std::move(samples));
 }
 
 void bench_parse(const std::string& file, double seconds) {

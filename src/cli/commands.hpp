@@ -1,10 +1,13 @@
 #pragma once
-// The subcommands of `marionette`. Each registers itself on the app; main maps errors to exit codes:
-// 0 done, 1 bad input (InputError), 2 bad usage (UsageError or a command-line error).
+// The subcommands of `marionette`. Each registers itself on the app; main maps errors to the exit codes of
+// marionette/io/errors.hpp.
+#include <initializer_list>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json_fwd.hpp>
@@ -13,6 +16,7 @@
 
 namespace marionette::cli {
 
+// Bad usage: options or values that do not make a command (exit code 2).
 class UsageError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -39,6 +43,23 @@ std::pair<int, int> parse_size(const std::string& text);
 Character load_for_command(std::string_view spec, const std::string& clip_file = {});
 // The --clip-file option of the commands that play clips.
 void add_clip_file_option(CLI::App& command, std::string& clip_file);
+// The --clip option: a clip index or name, for select_clip.
+void add_clip_option(CLI::App& command, std::string& clip);
+// The index of the clip --clip names, an index from 0 or a clip name; clip 0 when `choice` is empty, none
+// when the character has no clips. UsageError otherwise:
+// --clip: expected a clip index 0..N-1 or a clip name ("walk", "run"), found "x".
+std::optional<int> select_clip(const Character& c, const std::string& choice);
+
+// Keyframed clips (glTF, FBX) have no frames of their own; --frame reads them at this rate.
+inline constexpr double kKeyframedClipFps = 30.0;
+
+// UsageError unless `path` ends in one of `extensions` (".bvh", ".glb"), naming the option as `what`:
+// --out: expected a file ending in .bvh or .glb, found "x.txt".
+void require_extension(std::string_view what, const std::string& path,
+                       std::initializer_list<std::string_view> extensions);
+
+// The median of timing samples (the upper one of an even count; 0 for none).
+double median(std::vector<double> samples);
 
 // A command's result on stdout, as JSON on one line (indent < 0) or indented. Bytes that are not UTF-8 (file
 // and joint names may hold any) become U+FFFD rather than an exception.

@@ -13,23 +13,22 @@ namespace {
 struct ConvertOptions {
   std::string in;
   std::string out;
-  int clip = 0;
+  std::string clip;
   std::string clip_file;
 };
 
 void run_convert(const ConvertOptions& o) {
+  require_extension("OUT", o.out, {".bvh", ".glb"});
   const std::filesystem::path out(o.out);
-  if (out.extension() != ".bvh" && out.extension() != ".glb")
-    throw UsageError(fmt::format("convert: expected OUT ending in .bvh or .glb, found \"{}\"", o.out));
   const Character c = load_for_command(o.in, o.clip_file);
   if (out.extension() == ".glb") return write_glb(out, c.skeleton, c.meshes, c.clips);
   ChannelClip empty;
   empty.channel_count = c.skeleton.channel_count();
-  if (!c.clips.empty() && (o.clip < 0 || o.clip >= static_cast<int>(c.clips.size())))
-    throw UsageError(fmt::format("convert: {} has {} clips, no clip {}", o.in, c.clips.size(), o.clip));
-  const ChannelClip* motion = c.clips.empty() ? &empty : c.clips[o.clip].channels();
+  const std::optional<int> clip = select_clip(c, o.clip);
+  const ChannelClip* motion = clip ? c.clips[static_cast<std::size_t>(*clip)].channels() : &empty;
   if (motion == nullptr)
-    throw UsageError(fmt::format("convert: clip {} of {} is keyframed; BVH output takes channel motion", o.clip, o.in));
+    throw UsageError(fmt::format("convert: clip \"{}\" of {} is keyframed; BVH output takes channel motion",
+                                 c.clips[static_cast<std::size_t>(*clip)].name(), o.in));
   write_bvh(out, c.skeleton, *motion);
 }
 
@@ -44,7 +43,7 @@ void add_convert_command(CLI::App& app) {
                   "output file, written atomically: .bvh (skeleton and one channel clip) or .glb (skeleton, "
                   "skinned meshes and every clip)")
       ->required();
-  cmd->add_option("--clip", o->clip, "clip index for .bvh output (default 0)");
+  add_clip_option(*cmd, o->clip);  // for .bvh output
   add_clip_file_option(*cmd, o->clip_file);
   cmd->callback([o] { run_convert(*o); });
 }

@@ -97,6 +97,7 @@ bool has_all_position_channels(const Joint& joint) {
 nlohmann::ordered_json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 void run_ik(const IkCommandOptions& o) {
+  require_extension("--out", o.out, {".bvh"});
   const Character c = load_for_command(o.spec);
   const Skeleton& s = c.skeleton;
   if (s.channel_count() == 0)
@@ -217,8 +218,8 @@ void add_ik_command(CLI::App& app) {
   cmd->add_option("--tolerance", o->tolerance, "stop within this distance, file units (default 1e-5 of the height)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--root-translation", o->root_translation, "let the root move as well as turn");
-  cmd->add_option("--limits", o->limits, "joint limits JSON (default FILE.limits.json where it exists)");
-  cmd->add_flag("--no-limits", o->no_limits, "ignore joint limits");
+  auto* limits = cmd->add_option("--limits", o->limits, "joint limits JSON (default FILE.limits.json where it exists)");
+  cmd->add_flag("--no-limits", o->no_limits, "ignore joint limits")->excludes(limits);
   cmd->add_option("--out", o->out, "the pose as a one-frame BVH, written atomically")->required();
   cmd->callback([o] { run_ik(*o); });
 }

@@ -1,39 +1,21 @@
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "marionette/character/clip_file.hpp"
-#include "marionette/io/input_error.hpp"
-
-namespace marionette::cli {
-
-Character load_for_command(std::string_view spec, const std::string& clip_file) {
-  Character c = load_character(spec);
-  if (!clip_file.empty()) {
-    c.clips.clear();
-    load_clip_onto(c, clip_file);
-  }
-  for (const std::string& w : c.warnings) fmt::print(stderr, "{}\n", w);
-  return c;
-}
-
-void add_clip_file_option(CLI::App& command, std::string& clip_file) {
-  command.add_option("--clip-file", clip_file,
-                     "play the clips of this file instead, matched to FILE's joints by name (walk.fbx on arnaud.fbx)");
-}
-
-void print_json(const nlohmann::ordered_json& result, int indent) {
-  fmt::print("{}\n", result.dump(indent, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
-}
-
-}  // namespace marionette::cli
+#include "marionette/io/errors.hpp"
 
 int main(int argc, char** argv) {
   using namespace marionette;
-  CLI::App app{"Marionette: skeletal character animation. FILE is a .bvh, .gltf or .glb file or \"builtin:\"."};
+  CLI::App app{
+      "Marionette: skeletal character animation. FILE is a .bvh file (with NAME.bvhobj, NAME.weights and "
+      "NAME.names beside it, its skinned mesh), a .gltf or .glb file, an .fbx or .dae file, an animation project "
+      "(.json) or \"builtin:\", the built-in character.\n"
+      "Exit codes: 0 done, 1 bad input, 2 bad usage, 3 internal error (out of memory, or a bug: please report "
+      "it), 4 a failed write."};
   app.require_subcommand(0, 1);
   cli::add_info_command(app);
   cli::add_pose_command(app);
@@ -48,18 +30,23 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) cli::run_default_view();
+    // Results are buffered: a stdout that cannot take them (a full disk) fails here, not silently at exit.
+    if (std::fflush(stdout) != 0) throw OutputError(fmt::format("stdout: cannot write: {}", std::strerror(errno)));
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    // --help and --version are ParseErrors that exit 0.
+    return app.exit(e) == 0 ? exit_code::kDone : exit_code::kBadUsage;
   } catch (const InputError& e) {
     fmt::print(stderr, "{}\n", e.what());
-    return 1;
+    return exit_code::kBadInput;
   } catch (const cli::UsageError& e) {
     fmt::print(stderr, "marionette: {}\n", e.what());
-    return 2;
+    return exit_code::kBadUsage;
+  } catch (const OutputError& e) {
+    fmt::print(stderr, "{}\n", e.what());
+    return exit_code::kOutputFailed;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "marionette: internal error: {}\n", e.what());
-    return 3;
+    fmt::print(stderr, "marionette: internal error (out of memory, or a bug: please report it): {}\n", e.what());
+    return exit_code::kInternalError;
   }
-  return 0;
+  return exit_code::kDone;
 }

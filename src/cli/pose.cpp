@@ -18,8 +18,8 @@ struct PoseOptions {
   std::string spec;
   std::string clip_file;
   std::string frames;
-  int clip = 0;
-  double fps = 30.0;
+  std::string clip;
+  double fps = kKeyframedClipFps;
   bool end_sites = false;
   bool normalized = false;
 };
@@ -45,15 +45,15 @@ std::vector<std::pair<std::string, double>> parse_frames(const std::string& list
 void run_pose(const PoseOptions& o) {
   const Character c = load_for_command(o.spec, o.clip_file);
   const Skeleton& s = c.skeleton;
-  if (o.clip < 0 || o.clip >= static_cast<int>(c.clips.size()))
-    throw UsageError(fmt::format("{} has {} clips, no clip {}", o.spec, c.clips.size(), o.clip));
-  const Clip& clip = c.clips[o.clip];
+  const std::optional<int> clip_index = select_clip(c, o.clip);
+  if (!clip_index) throw UsageError(fmt::format("pose: {} has no clips", o.spec));
+  const Clip& clip = c.clips[static_cast<std::size_t>(*clip_index)];
   // Channel clips have frames; keyframe clips are read as frames at --fps.
   const ChannelClip* channels = clip.channels();
   const double frame_time = channels ? channels->frame_time : 1.0 / o.fps;
   const int frame_count =
       channels ? channels->frame_count : static_cast<int>(std::floor(clip.duration() / frame_time + 1e-9)) + 1;
-  if (frame_count == 0) throw UsageError(fmt::format("{}: clip {} has no frames", o.spec, o.clip));
+  if (frame_count == 0) throw UsageError(fmt::format("{}: clip \"{}\" has no frames", o.spec, clip.name()));
   const auto frames = parse_frames(o.frames, frame_count);
   const ClipPlayer player(s, clip);
   const std::vector<HierarchyItem> order = file_order(s);
@@ -102,10 +102,10 @@ void run_pose(const PoseOptions& o) {
 void add_pose_command(CLI::App& app) {
   auto o = std::make_shared<PoseOptions>();
   auto* cmd = app.add_subcommand("pose", "Print world positions of every joint at some frames, as JSON");
-  cmd->add_option("FILE", o->spec, "a .bvh file or builtin:")->required();
+  cmd->add_option("FILE", o->spec, "a character (see FILE above)")->required();
   cmd->add_option("--frames", o->frames, "comma-separated frame numbers; fractions interpolate (0,10,100.5)")
       ->required();
-  cmd->add_option("--clip", o->clip, "clip index (default 0)");
+  add_clip_option(*cmd, o->clip);
   add_clip_file_option(*cmd, o->clip_file);
   cmd->add_option("--fps", o->fps, "frame rate at which keyframed clips (glTF, FBX) are read (default 30)")
       ->check(CLI::PositiveNumber);

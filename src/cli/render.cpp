@@ -23,8 +23,6 @@
 namespace marionette::cli {
 namespace {
 
-// Keyframe clips have no frames of their own; --frame reads them at this rate (as `marionette skin` does).
-constexpr double kKeyframeFps = 30.0;
 constexpr double kPi = 3.14159265358979323846;
 const std::vector<std::string> kContextNames = {"auto", "egl-device", "egl-surfaceless", "glfw"};
 
@@ -37,7 +35,7 @@ std::optional<int> parse_int(std::string_view text) {
 
 struct RenderOptions {
   std::string file;
-  int clip = 0;
+  std::string clip;
   std::string clip_file;
   std::optional<double> time;
   std::optional<double> frame;
@@ -81,18 +79,18 @@ std::string sequence_path(const std::string& pattern, int index) {
   return pattern.substr(0, f.begin) + fmt::format("{:0{}}", index, f.width) + pattern.substr(f.end);
 }
 
-double frame_time(const Character& c, int clip) {
-  const ChannelClip* channels = c.clips.empty() ? nullptr : c.clips[clip].channels();
-  return channels ? channels->frame_time : 1.0 / kKeyframeFps;
+double frame_time(const Character& c, std::optional<int> clip) {
+  const ChannelClip* channels = clip ? c.clips[static_cast<std::size_t>(*clip)].channels() : nullptr;
+  return channels ? channels->frame_time : 1.0 / kKeyframedClipFps;
 }
 
-std::vector<Shot> plan_shots(const RenderOptions& o, const Character& c) {
+std::vector<Shot> plan_shots(const RenderOptions& o, const Character& c, std::optional<int> clip) {
   const bool sequence = !o.frames.empty() || o.turntable > 0;
   const bool numbered = number_field(o.out).begin != std::string::npos;
   if (sequence && !numbered)
     throw UsageError(fmt::format("render: a sequence needs a %04d in --out for the number, found \"{}\"", o.out));
   if (!sequence && numbered) throw UsageError("render: a %d in --out needs --frames or --turntable");
-  const double dt = frame_time(c, o.clip);
+  const double dt = frame_time(c, clip);
   const double time = o.time ? *o.time : o.frame ? *o.frame * dt : 0.0;
   std::vector<Shot> shots;
   if (o.turntable > 0) {
@@ -134,13 +132,13 @@ std::optional<ContextKind> context_kind(const std::string& name) {
 }
 
 void run_render(const RenderOptions& o) {
+  require_extension("--out", o.out, {".png"});
   const auto [width, height] = parse_size(o.size);
   AnimatedCharacter character(load_for_command(o.file, o.clip_file));
   const Character& c = character.character();
-  if (!c.clips.empty() && (o.clip < 0 || o.clip >= static_cast<int>(c.clips.size())))
-    throw UsageError(fmt::format("render: {} has {} clips, no clip {}", o.file, c.clips.size(), o.clip));
+  const std::optional<int> clip = select_clip(c, o.clip);
   const DrawSettings settings = draw_settings(o, !c.meshes.empty());
-  const std::vector<Shot> shots = plan_shots(o, c);
+  const std::vector<Shot> shots = plan_shots(o, c, clip);
 
   std::optional<HeadlessContext> context;
   try {
@@ -155,7 +153,7 @@ void run_render(const RenderOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   nlohmann::ordered_json files = nlohmann::ordered_json::array();
   for (const Shot& shot : shots) {
-    character.update({o.clip, shot.time, WrapMode::Clamp, o.bind_pose, nullptr});
+    character.update({clip.value_or(0), shot.time, WrapMode::Clamp, o.bind_pose, nullptr});
     if (is_skin_view(settings.view) && !is_gpu_view(settings.view)) character.skin_on_cpu(view_method(settings.view));
     // Framed on each shot, so that a walk stays in view; turned for a turntable.
     camera.frame(character.framing_bounds().cast<float>(), static_cast<float>(width) / static_cast<float>(height));
@@ -183,11 +181,6 @@ Character benchmark_character(std::size_t vertices) {
   c.meshes = {build_skin(c.skeleton, flesh, kTrialCell * std::sqrt(trial / static_cast<double>(vertices)))};
   c.source = fmt::format("builtin: with a {}-vertex skin", c.meshes[0].vertex_count());
   return c;
-}
-
-double median(std::vector<double> samples) {
-  std::nth_element(samples.begin(), samples.begin() + samples.size() / 2, samples.end());
-  return samples[samples.size() / 2];
 }
 
 // Frames of one view, each to the end of the GPU's work (glFinish), over `seconds` after a warm-up: the
@@ -284,7 +277,7 @@ void add_render_command(CLI::App& app) {
   auto o = std::make_shared<RenderOptions>();
   auto* cmd = app.add_subcommand("render", "Render FILE to PNG without a window (EGL, or a hidden GLFW window)");
   cmd->add_option("FILE", o->file, "any supported file, or builtin:")->required();
-  cmd->add_option("--clip", o->clip, "clip index (default 0)");
+  add_clip_option(*cmd, o->clip);
   add_clip_file_option(*cmd, o->clip_file);
   auto time_value = std::make_shared<double>(0.0), frame_value = std::make_shared<double>(0.0);
   auto* time = cmd->add_option("--time", *time_value, "seconds into the clip (default 0; clamped to its duration)");

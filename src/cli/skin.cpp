@@ -1,5 +1,4 @@
 // `marionette skin`: every skinned mesh of a character posed at one time, written as OBJ, PLY or raw float32.
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -10,7 +9,6 @@
 #include <vector>
 
 #include <fmt/format.h>
-#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
@@ -22,9 +20,6 @@
 
 namespace marionette::cli {
 namespace {
-
-// Keyframe clips have no frames of their own; --frame reads them at this rate.
-constexpr double kKeyframeFps = 30.0;
 
 struct SkinOptions {
   std::string spec;
@@ -41,28 +36,10 @@ struct SkinnedVertices {
   std::vector<Eigen::Vector3f> normals;
 };
 
-// The clip --clip names: an index, or a name.
-const Clip& chosen_clip(const Character& c, const std::string& clip) {
-  if (clip.empty()) return c.clips.front();
-  std::size_t index = 0;
-  const auto [end, ec] = std::from_chars(clip.data(), clip.data() + clip.size(), index);
-  if (ec == std::errc() && end == clip.data() + clip.size()) {
-    if (index >= c.clips.size())
-      throw UsageError(fmt::format("skin: {} has {} clips, no clip {}", c.source, c.clips.size(), index));
-    return c.clips[index];
-  }
-  std::vector<std::string> names;
-  for (const Clip& candidate : c.clips) {
-    if (candidate.name() == clip) return candidate;
-    names.push_back(fmt::format("\"{}\"", candidate.name()));
-  }
-  throw UsageError(fmt::format("skin: {} has no clip \"{}\" (its clips: {})", c.source, clip, fmt::join(names, ", ")));
-}
-
 double clip_time(const Clip& clip, const SkinOptions& o) {
   if (o.time) return *o.time;
   const ChannelClip* channels = clip.channels();
-  return *o.frame * (channels ? channels->frame_time : 1.0 / kKeyframeFps);
+  return *o.frame * (channels ? channels->frame_time : 1.0 / kKeyframedClipFps);
 }
 
 std::vector<SkinnedVertices> skin_meshes(const Character& c, const Pose& pose, SkinningMethod method) {
@@ -141,9 +118,8 @@ std::string ply_bytes(const Character& c, const std::vector<SkinnedVertices>& sk
 
 void run_skin(const SkinOptions& o) {
   const std::filesystem::path out(o.out);
+  require_extension("--out", o.out, {".obj", ".ply", ".f32"});
   const std::string ext = out.extension().string();
-  if (ext != ".obj" && ext != ".ply" && ext != ".f32")
-    throw UsageError(fmt::format("skin: expected --out ending in .obj, .ply or .f32, found \"{}\"", o.out));
   if (o.time.has_value() == o.frame.has_value()) throw UsageError("skin: give either --time or --frame");
   const double when = o.time ? *o.time : *o.frame;
   if (!std::isfinite(when) || when < 0.0)
@@ -152,9 +128,8 @@ void run_skin(const SkinOptions& o) {
   const Character c = load_for_command(o.spec, o.clip_file);
   if (c.meshes.empty()) throw UsageError(fmt::format("skin: {} has no skinned meshes", o.spec));
   // A character without clips keeps its rest pose.
-  if (c.clips.empty() && !o.clip.empty())
-    throw UsageError(fmt::format("skin: {} has no clips, no clip {}", o.spec, o.clip));
-  const Clip* clip = c.clips.empty() ? nullptr : &chosen_clip(c, o.clip);
+  const std::optional<int> clip_index = select_clip(c, o.clip);
+  const Clip* clip = clip_index ? &c.clips[static_cast<std::size_t>(*clip_index)] : nullptr;
   const double time = clip ? clip_time(*clip, o) : 0.0;
   Pose pose = rest_pose(c.skeleton);
   if (clip) ClipPlayer(c.skeleton, *clip).sample(time, WrapMode::Clamp, pose);
@@ -190,7 +165,7 @@ void add_skin_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "skin", "Pose every skinned mesh at one time and write the world-space vertices (OBJ, PLY or float32)");
   cmd->add_option("FILE", o->spec, "a character with skinned meshes (.gltf, .glb, ...)")->required();
-  cmd->add_option("--clip", o->clip, "clip index or name (default 0); a character without clips keeps its rest pose");
+  add_clip_option(*cmd, o->clip);  // a character without clips keeps its rest pose
   add_clip_file_option(*cmd, o->clip_file);
   auto time = std::make_shared<double>(0.0), frame = std::make_shared<double>(0.0);
   auto* time_option = cmd->add_option("--time", *time, "seconds into the clip (clamped to its duration)");

@@ -16,6 +16,7 @@
 
 #include "io/bvh_test_support.hpp"
 #include "marionette/io/bvh.hpp"
+#include "marionette/io/errors.hpp"
 #include "marionette/io/file.hpp"
 #include "support/program.hpp"
 #include "support/shared_data.hpp"
@@ -79,6 +80,40 @@ TEST(Cli, UsageErrorsExitTwo) {
   }
 }
 
+// Every command that plays a clip takes --clip as an index or a name, with one message for neither.
+TEST(Cli, ClipByIndexOrNameWithOneMessage) {
+  const Result by_index = run({"pose", kSmall, "--frames", "1", "--clip", "0"});
+  ASSERT_EQ(by_index.code, 0) << by_index.err;
+  const Result by_name = run({"pose", kSmall, "--frames", "1", "--clip", "multi_root"});  // a BVH clip: its stem
+  ASSERT_EQ(by_name.code, 0) << by_name.err;
+  EXPECT_EQ(by_name.out, by_index.out);
+  const TempDir dir;
+  const std::string bvh_message =
+      "marionette: --clip: expected a clip index 0..0 or a clip name (\"multi_root\"), found \"1\"\n";
+  EXPECT_EQ(run({"pose", kSmall, "--frames", "0", "--clip", "1"}).err, bvh_message);
+  EXPECT_EQ(run({"convert", kSmall, (dir / "o.bvh").string(), "--clip", "1"}).err, bvh_message);
+  const std::string builtin_message =
+      "marionette: --clip: expected a clip index 0..0 or a clip name (\"walk\"), found \"run\"\n";
+  EXPECT_EQ(run({"skin", "builtin:", "--clip", "run", "--time", "0", "--out", (dir / "o.obj").string()}).err,
+            builtin_message);
+  EXPECT_EQ(run({"render", "builtin:", "--clip", "run", "--out", (dir / "o.png").string()}).err, builtin_message);
+  EXPECT_TRUE(fs::is_empty(dir.path()));
+}
+
+// Each command that writes a file names the endings it takes, in one form.
+TEST(Cli, OutputEndingsWithOneMessage) {
+  const TempDir dir;
+  const std::string out = (dir / "o.txt").string();
+  const auto message = [&](const std::string& option, const std::string& endings) {
+    return fmt::format("marionette: {}: expected a file ending in {}, found \"{}\"\n", option, endings, out);
+  };
+  EXPECT_EQ(run({"convert", kSmall, out}).err, message("OUT", ".bvh or .glb"));
+  EXPECT_EQ(run({"skin", "builtin:", "--time", "0", "--out", out}).err, message("--out", ".obj, .ply or .f32"));
+  EXPECT_EQ(run({"render", "builtin:", "--out", out}).err, message("--out", ".png"));
+  EXPECT_EQ(run({"ik", kSmall, "--target", "Hips=0,0,0", "--out", out}).err, message("--out", ".bvh"));
+  EXPECT_TRUE(fs::is_empty(dir.path()));
+}
+
 TEST(Cli, BadFramesValuesExitTwo) {
   // A small file (3 frames) keeps this quick: the frames are checked after loading.
   const std::string small = kSmall;
@@ -116,9 +151,34 @@ TEST(Cli, UnreadableInputsExitOne) {
   r = run({"info", (dir / "notes.txt").string()});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("expected a file ending in .bvh"), std::string::npos) << r.err;
-  r = run({"convert", kSmall, (dir / "no" / "such" / "dir.bvh").string()});
-  EXPECT_EQ(r.code, 1);
-  EXPECT_EQ(r.err, (dir / "no" / "such" / "dir.bvh").string() + ": cannot write: No such file or directory\n");
+}
+
+TEST(Cli, FailedWritesExitFour) {
+  const TempDir dir;
+  const fs::path missing = dir / "no" / "such" / "dir.bvh";
+  Result r = run({"convert", kSmall, missing.string()});
+  EXPECT_EQ(r.code, exit_code::kOutputFailed);
+  EXPECT_EQ(r.err, missing.string() + ": cannot write: No such file or directory\n");
+  // A result that stdout cannot take (a full disk) is a failed write too, not a silent success.
+  const pid_t pid = testing::spawn(testing::marionette_command({"info", kSmall, "--json"}), {}, "/dev/full",
+                                   dir / "err", {.timeout_s = 60});
+  ASSERT_GT(pid, 0);
+  EXPECT_EQ(testing::wait_for(pid), exit_code::kOutputFailed);
+  EXPECT_EQ(read_file(dir / "err"), "stdout: cannot write: No space left on device\n");
+}
+
+// Running out of memory is no fault of the input or the options: an internal error, exit 3, with a message.
+TEST(Cli, OutOfMemoryIsAnInternalError) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit allows";
+#else
+  // Twenty million vertices, gigabytes of them, in half a gigabyte of address space.
+  const Result r = testing::run_marionette({"bench", "skin", "--synthetic", "20000000", "--seconds", "0"},
+                                           {.timeout_s = 60, .max_address_space = rlim_t{1} << 29});
+  EXPECT_EQ(r.code, exit_code::kInternalError) << r.err;
+  EXPECT_EQ(r.err.rfind("marionette: internal error (out of memory, or a bug: please report it): ", 0), 0u) << r.err;
+  EXPECT_TRUE(r.out.empty());
+#endif
 }
 
 // builtin: is loaded twice only (it takes seconds in a Debug build): a pose, and a conversion whose output the

@@ -137,6 +137,11 @@ TEST(IkCli, BadInputExitCodes) {
   const std::string limits = (dir / "bad.limits.json").string();
   write_file_atomically(limits, R"({"joints": {"LeftArm": {"axes": [1, 2]}}})");
   expect({"ik", "builtin:", "--target", "LeftHand=1,2,3", "--limits", limits, "--out", out}, 1, "bad.limits.json");
+  // Both ways of choosing limits at once is a usage error, not a silent choice of one.
+  expect({"ik", "builtin:", "--target", "LeftHand=1,2,3", "--limits", limits, "--no-limits", "--out", out}, 2,
+         "--no-limits excludes --limits");
+  expect({"ik", "builtin:", "--target", "LeftHand=1,2,3", "--out", (dir / "pose.txt").string()}, 2,
+         "--out: expected a file ending in .bvh, found");
 }
 
 }  // namespace

@@ -216,7 +216,7 @@ TEST_F(BvhWriteFile, MissingFolderThrowsAndLeavesNothing) {
   try {
     write_bvh(path, f.skeleton, f.motion);
     FAIL() << "no error";
-  } catch (const InputError& e) {
+  } catch (const OutputError& e) {
     EXPECT_EQ(std::string(e.what()), path.string() + ": cannot write: No such file or directory");
   }
   EXPECT_FALSE(fs::exists(path));
@@ -229,7 +229,7 @@ TEST_F(BvhWriteFile, FolderInTheWayThrowsAndLeavesNoTemporary) {
   fs::create_directory(path);
   write_file_atomically(path / "keep", "k");
   const BvhFile f = sample();
-  EXPECT_THROW(write_bvh(path, f.skeleton, f.motion), InputError);
+  EXPECT_THROW(write_bvh(path, f.skeleton, f.motion), OutputError);
   EXPECT_EQ(listing(), std::vector<std::string>{"out.bvh"});
   EXPECT_TRUE(fs::is_directory(path));
   EXPECT_EQ(read_file(path / "keep"), "k");

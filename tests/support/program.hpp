@@ -2,6 +2,7 @@
 // Tests that run programs: the `marionette` program (MARIONETTE_BIN, which CTest sets) or any other, as a
 // child process with stdout and stderr captured through files, and fresh temporary folders.
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -43,10 +44,17 @@ inline std::string marionette_bin() {
   return bin != nullptr ? bin : "";
 }
 
-// Starts `args` with `env` added to the environment, stdout and stderr into the given files. Returns the pid.
-// An alarm, kept across exec, ends a child that hangs.
+// How a child runs: within `timeout_s` (an alarm, kept across exec, ends one that hangs) and, where
+// `max_address_space` is not 0, with at most that many bytes of address space (allocations past it fail).
+struct Limits {
+  unsigned timeout_s = 300;
+  rlim_t max_address_space = 0;
+};
+
+// Starts `args` with `env` added to the environment, stdout and stderr into the given files (stdout may be a
+// device, such as /dev/full). Returns the pid.
 inline pid_t spawn(const std::vector<std::string>& args, const std::vector<std::string>& env,
-                   const std::filesystem::path& out, const std::filesystem::path& err, unsigned timeout_s = 300) {
+                   const std::filesystem::path& out, const std::filesystem::path& err, Limits limits = {}) {
   std::vector<std::string> environment = env;
   for (char** e = environ; *e != nullptr; ++e) environment.emplace_back(*e);
   const pid_t pid = ::fork();
@@ -59,7 +67,11 @@ inline pid_t spawn(const std::vector<std::string>& args, const std::vector<std::
     for (const std::string& v : environment) envp.push_back(const_cast<char*>(v.c_str()));
     argv.push_back(nullptr);
     envp.push_back(nullptr);
-    ::alarm(timeout_s);
+    if (limits.max_address_space != 0) {
+      const rlimit address_space{limits.max_address_space, limits.max_address_space};
+      if (::setrlimit(RLIMIT_AS, &address_space) != 0) ::_exit(126);
+    }
+    ::alarm(limits.timeout_s);
     ::execvpe(argv[0], argv.data(), envp.data());
     ::_exit(127);
   }
@@ -71,19 +83,24 @@ struct Result {
   std::string out, err;
 };
 
+// The exit status of child `pid`, once it ends, or 128 + the signal that ended it.
+inline int wait_for(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
 // Runs `args` (the program first) to its end.
 inline Result run(const std::vector<std::string>& args, const std::vector<std::string>& env = {},
-                  unsigned timeout_s = 300) {
+                  Limits limits = {}) {
   const TempDir dir;
-  const pid_t pid = spawn(args, env, dir / "out", dir / "err", timeout_s);
+  const pid_t pid = spawn(args, env, dir / "out", dir / "err", limits);
   Result r;
   if (pid < 0) {
     ADD_FAILURE() << "fork failed";
     return r;
   }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.code = wait_for(pid);
   EXPECT_NE(r.code, 127) << "cannot run " << args.front();
   EXPECT_NE(r.code, 128 + SIGALRM) << "timed out: " << args.front();
   r.out = read_file(dir / "out");
@@ -91,8 +108,8 @@ inline Result run(const std::vector<std::string>& args, const std::vector<std::s
   return r;
 }
 
-// Runs `marionette ARGS...` (within a minute).
-inline Result run_marionette(const std::vector<std::string>& args) {
+// The command line of `marionette ARGS...`; empty (and a failure) where MARIONETTE_BIN is not set.
+inline std::vector<std::string> marionette_command(const std::vector<std::string>& args) {
   const std::string bin = marionette_bin();
   if (bin.empty()) {
     ADD_FAILURE() << "MARIONETTE_BIN is not set (ctest sets it to the marionette program)";
@@ -100,7 +117,14 @@ inline Result run_marionette(const std::vector<std::string>& args) {
   }
   std::vector<std::string> argv = {bin};
   argv.insert(argv.end(), args.begin(), args.end());
-  return run(argv, {}, 60);
+  return argv;
+}
+
+// Runs `marionette ARGS...` (within a minute unless told otherwise).
+inline Result run_marionette(const std::vector<std::string>& args, Limits limits = {.timeout_s = 60}) {
+  const std::vector<std::string> argv = marionette_command(args);
+  if (argv.empty()) return {};
+  return run(argv, {}, limits);
 }
 
 }  // namespace marionette::testing

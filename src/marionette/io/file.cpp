@@ -41,7 +41,7 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   std::string temp = fmt::format("{}/.{}.XXXXXX", dir.string(), path.filename().string());
   const int fd = ::mkstemp(temp.data());
-  if (fd < 0) throw InputError(fmt::format("{}: cannot write: {}", path.string(), std::strerror(errno)));
+  if (fd < 0) throw OutputError(fmt::format("{}: cannot write: {}", path.string(), std::strerror(errno)));
   const char* p = content.data();
   std::size_t left = content.size();
   bool ok = true;
@@ -63,7 +63,7 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   if (!ok || std::rename(temp.c_str(), path.c_str()) != 0) {
     const int err = ok ? errno : saved;
     std::remove(temp.c_str());
-    throw InputError(fmt::format("{}: cannot write: {}", path.string(), std::strerror(err)));
+    throw OutputError(fmt::format("{}: cannot write: {}", path.string(), std::strerror(err)));
   }
 }
 

@@ -10,7 +10,7 @@ namespace marionette {
 std::string read_file(const std::filesystem::path& path, std::size_t max_bytes = std::size_t{1} << 30);
 
 // Writes `content` to a temporary file in the same folder, then renames it over `path`, so a failed write
-// never leaves a truncated file. Throws InputError naming the path on failure.
+// never leaves a truncated file. Throws OutputError naming the path on failure.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
 // Where Marionette keeps its settings: $XDG_CONFIG_HOME/marionette, else ~/.config/marionette; empty when

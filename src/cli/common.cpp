@@ -1,0 +1,75 @@
+// What the subcommands share: loading, the --clip and --clip-file options, output names, medians, JSON.
+#include <algorithm>
+#include <charconv>
+#include <cstdio>
+#include <filesystem>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "marionette/character/clip_file.hpp"
+
+namespace marionette::cli {
+
+Character load_for_command(std::string_view spec, const std::string& clip_file) {
+  Character c = load_character(spec);
+  if (!clip_file.empty()) {
+    c.clips.clear();
+    load_clip_onto(c, clip_file);
+  }
+  for (const std::string& w : c.warnings) fmt::print(stderr, "{}\n", w);
+  return c;
+}
+
+void add_clip_file_option(CLI::App& command, std::string& clip_file) {
+  command.add_option("--clip-file", clip_file,
+                     "play the clips of this file instead, matched to FILE's joints by name (walk.fbx on arnaud.fbx)");
+}
+
+void add_clip_option(CLI::App& command, std::string& clip) {
+  command.add_option("--clip", clip, "clip index from 0, or clip name (default 0)");
+}
+
+std::optional<int> select_clip(const Character& c, const std::string& choice) {
+  if (c.clips.empty()) {
+    if (choice.empty()) return std::nullopt;
+    throw UsageError(fmt::format("--clip: {} has no clips, found \"{}\"", c.source, choice));
+  }
+  if (choice.empty()) return 0;
+  std::size_t index = 0;
+  const auto [end, ec] = std::from_chars(choice.data(), choice.data() + choice.size(), index);
+  if (ec == std::errc() && end == choice.data() + choice.size() && index < c.clips.size())
+    return static_cast<int>(index);
+  const auto named = std::ranges::find(c.clips, choice, &Clip::name);
+  if (named != c.clips.end()) return static_cast<int>(named - c.clips.begin());
+  std::vector<std::string> names;
+  for (const Clip& clip : c.clips) names.push_back(fmt::format("\"{}\"", clip.name()));
+  throw UsageError(fmt::format("--clip: expected a clip index 0..{} or a clip name ({}), found \"{}\"",
+                               c.clips.size() - 1, fmt::join(names, ", "), choice));
+}
+
+void require_extension(std::string_view what, const std::string& path,
+                       std::initializer_list<std::string_view> extensions) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (std::ranges::find(extensions, ext) != extensions.end()) return;
+  std::vector<std::string_view> listed(extensions);
+  const std::string last(listed.back());
+  listed.pop_back();
+  const std::string choices = listed.empty() ? last : fmt::format("{} or {}", fmt::join(listed, ", "), last);
+  throw UsageError(fmt::format("{}: expected a file ending in {}, found \"{}\"", what, choices, path));
+}
+
+double median(std::vector<double> samples) {
+  if (samples.empty()) return 0.0;
+  const auto middle = samples.begin() + static_cast<std::ptrdiff_t>(samples.size() / 2);
+  std::nth_element(samples.begin(), middle, samples.end());
+  return *middle;
+}
+
+void print_json(const nlohmann::ordered_json& result, int indent) {
+  fmt::print("{}\n", result.dump(indent, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
+}
+
+}  // namespace marionette::cli

@@ -7,10 +7,11 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include "marionette/math/transform.hpp"
+
 namespace marionette::app {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 const auto kControlList = std::to_array<Control>({
     {"1 2 3 4 5", "views: skeleton, CPU LBS, GPU LBS, CPU DQS, GPU DQS"},
@@ -83,7 +84,7 @@ void toggle_playback(AppState& state) {
 }
 
 void turn_camera(AppState& state, double degrees) {
-  state.camera.orbit(static_cast<float>(degrees * kPi / 180.0), 0.0f);
+  state.camera.orbit(static_cast<float>(degrees * kDegreesToRadians), 0.0f);
 }
 
 void cycle_shading(AppState& state) {

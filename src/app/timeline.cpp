@@ -15,6 +15,7 @@
 
 #include "app/controls.hpp"
 #include "app/state.hpp"
+#include "marionette/animation/limits.hpp"
 #include "marionette/character/builtin.hpp"
 #include "marionette/io/project.hpp"
 
@@ -142,11 +143,11 @@ void clip_controls(AppState& state) {
   ImGui::SetNextItemWidth(80.0f);
   if (ImGui::InputDouble("Length", &length, 0.0, 0.0, "%.2f s", ImGuiInputTextFlags_EnterReturnsTrue) &&
       std::isfinite(length))
-    t.clip.length = std::clamp(length, 0.0, 36000.0);
+    t.clip.length = std::clamp(length, 0.0, kMaxKeyTime);
   ImGui::SameLine();
   ImGui::SetNextItemWidth(60.0f);
   if (ImGui::InputDouble("fps", &fps, 0.0, 0.0, "%.4g", ImGuiInputTextFlags_EnterReturnsTrue) && std::isfinite(fps))
-    t.clip.fps = std::clamp(fps, 1.0, 1000.0);
+    t.clip.fps = std::clamp(fps, 1.0, kMaxFps);
   ImGui::SameLine();
   if (bool loop = t.clip.loop; ImGui::Checkbox("Loop##keys", &loop)) set_loop(state, loop);
   ImGui::SameLine();
@@ -288,7 +289,7 @@ void timeline_on_character_changed(AppState& state, const std::string& spec) {
   t.clip.length = c.clips.empty() || c.clips[0].duration() <= 0.0 ? kDefaultLength : c.clips[0].duration();
   if (!c.clips.empty())
     if (const ChannelClip* channels = c.clips[0].channels(); channels != nullptr && channels->frame_time > 0.0)
-      t.clip.fps = 1.0 / channels->frame_time;
+      t.clip.fps = std::min(1.0 / channels->frame_time, kMaxFps);
   const std::filesystem::path path(spec);
   if (spec != kBuiltinSpec && path.extension() == ".json") {
     try {

@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "marionette/animation/keys.hpp"
+#include "marionette/animation/limits.hpp"
 #include "marionette/io/bvh.hpp"
 #include "marionette/io/gltf_writer.hpp"
 #include "marionette/io/project.hpp"
@@ -26,8 +27,8 @@ struct BakeOptions {
 void run_bake(const BakeOptions& o) {
   const std::filesystem::path out(o.out);
   require_extension("--out", o.out, {".bvh", ".glb"});
-  if (o.fps && !(std::isfinite(*o.fps) && *o.fps > 0.0 && *o.fps <= 10000.0))
-    throw UsageError(fmt::format("bake: expected --fps in (0, 10000], found {}", *o.fps));
+  if (o.fps && !(std::isfinite(*o.fps) && *o.fps > 0.0 && *o.fps <= kMaxFps))
+    throw UsageError(fmt::format("bake: expected --fps in (0, {}], found {}", kMaxFps, *o.fps));
   const Project project = read_project(o.project);
   for (const std::string& w : project.character.warnings) fmt::print(stderr, "{}\n", w);
   const Character& character = project.character;

@@ -15,6 +15,7 @@
 #include "commands.hpp"
 #include "marionette/character/builtin.hpp"
 #include "marionette/character/builtin_skin.hpp"
+#include "marionette/math/transform.hpp"
 #include "marionette/render/context.hpp"
 #include "marionette/render/timers.hpp"
 #include "marionette/render/offscreen.hpp"
@@ -23,7 +24,6 @@
 namespace marionette::cli {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 const std::vector<std::string> kContextNames = {"auto", "egl-device", "egl-surfaceless", "glfw"};
 
 std::optional<int> parse_int(std::string_view text) {

@@ -1,11 +1,11 @@
 #include "marionette/animation/keys.hpp"
 
 #include <cmath>
-#include <numbers>
 
 #include <gtest/gtest.h>
 
 #include "marionette/animation/keyframe_sampling.hpp"
+#include "marionette/math/transform.hpp"
 
 namespace marionette {
 namespace {
@@ -14,7 +14,6 @@ using Eigen::Quaterniond;
 using Eigen::Vector3d;
 using C = Channel;
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // A root with six channels (ZXY rotations), a child in YXZ order and a grandchild without channels (as a glTF
 // node would be).
@@ -28,7 +27,7 @@ Skeleton three_joints() {
 }
 
 Quaterniond turn(double degrees, const Vector3d& axis) {
-  return Quaterniond(Eigen::AngleAxisd(degrees * kDeg, axis.normalized()));
+  return Quaterniond(Eigen::AngleAxisd(degrees * kDegreesToRadians, axis.normalized()));
 }
 
 PoseKey key_at(const Skeleton& s, double time, const Quaterniond& root, const Vector3d& root_position,
@@ -70,7 +69,7 @@ Vector3d angular_velocity(const Quaterniond& at_t, const Quaterniond& at_t_plus_
   const Eigen::AngleAxisd aa(at_t.conjugate() * at_t_plus_dt);
   double angle = aa.angle();
   Vector3d axis = aa.axis();
-  if (angle > std::numbers::pi) angle -= 2 * std::numbers::pi;
+  if (angle > kPi) angle -= 2 * kPi;
   return axis * angle / dt;
 }
 
@@ -141,7 +140,7 @@ TEST(Keys, A350DegreeTurnGoesTheWayTheKeysSay) {
     for (double t = 0.0; t <= 5.0 + 1e-9; t += 0.01) {
       const Quaterniond q = sample(s, c, t).rotations[0];
       // Yaw about +y, unwrapped to stay continuous.
-      const double raw = 2.0 * std::atan2(q.y(), q.w()) / kDeg;
+      const double raw = 2.0 * std::atan2(q.y(), q.w()) / kDegreesToRadians;
       yaw = unwrap_angle(raw, previous, 360.0);
       EXPECT_GE(yaw, previous - 1e-9) << t;
       previous = yaw;

@@ -1,7 +1,7 @@
 #include "marionette/animation/sampling.hpp"
+#include "marionette/math/transform.hpp"
 
 #include <cmath>
-#include <numbers>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -10,7 +10,6 @@ namespace marionette {
 namespace {
 
 using C = Channel;
-constexpr double kDeg = std::numbers::pi / 180;
 
 // One root with position and ZYX rotation channels; the motion is given row by row.
 struct Fixture {
@@ -37,7 +36,7 @@ struct Fixture {
   }
 };
 
-Eigen::Quaterniond about_z(double degrees) { return Eigen::Quaterniond(Eigen::AngleAxisd(degrees * kDeg, Eigen::Vector3d::UnitZ())); }
+Eigen::Quaterniond about_z(double degrees) { return Eigen::Quaterniond(Eigen::AngleAxisd(degrees * kDegreesToRadians, Eigen::Vector3d::UnitZ())); }
 
 double angle_between(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) { return a.angularDistance(b); }
 
@@ -62,9 +61,9 @@ TEST(Sampling, FramesAreHitExactly) {
   const Fixture f({{1, 2, 3, 10, 20, 30}, {4, 5, 6, 40, 50, 60}});
   const Pose p = f.sample(0.1);
   EXPECT_TRUE(p.translations[0].isApprox(Eigen::Vector3d(4, 5, 6)));
-  const Eigen::Quaterniond expected = Eigen::AngleAxisd(40 * kDeg, Eigen::Vector3d::UnitZ()) *
-                                      Eigen::AngleAxisd(50 * kDeg, Eigen::Vector3d::UnitY()) *
-                                      Eigen::AngleAxisd(60 * kDeg, Eigen::Vector3d::UnitX());
+  const Eigen::Quaterniond expected = Eigen::AngleAxisd(40 * kDegreesToRadians, Eigen::Vector3d::UnitZ()) *
+                                      Eigen::AngleAxisd(50 * kDegreesToRadians, Eigen::Vector3d::UnitY()) *
+                                      Eigen::AngleAxisd(60 * kDegreesToRadians, Eigen::Vector3d::UnitX());
   EXPECT_NEAR(angle_between(p.rotations[0], expected), 0.0, 1e-12);
 }
 

@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "marionette/io/project.hpp"
+#include "marionette/math/transform.hpp"
 #include "render_test_support.hpp"
 
 namespace marionette {
@@ -327,7 +328,7 @@ TEST_F(App, KeyedPosesSaveAsAProjectThatBakes) {
   const PoseKey& second = keyed.clip.keys[1];
   EXPECT_GT(second.time, first.time);
   // The walk turns the hips a few degrees in that time; the keyed edit adds 20.
-  EXPECT_GT(first.pose.rotations[0].angularDistance(second.pose.rotations[0]), 12.0 * M_PI / 180.0);
+  EXPECT_GT(first.pose.rotations[0].angularDistance(second.pose.rotations[0]), 12.0 * kDegreesToRadians);
   EXPECT_EQ(testing::run_marionette({"bake", project.string(), "--out", (dir_ / "baked.bvh").string()}).code, 0);
   EXPECT_TRUE(app_running());
 }

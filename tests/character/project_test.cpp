@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <numbers>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -11,6 +10,7 @@
 #include "marionette/io/bvh.hpp"
 #include "marionette/io/file.hpp"
 #include "marionette/io/input_error.hpp"
+#include "marionette/math/transform.hpp"
 #include "support/program.hpp"
 #include "support/shared_data.hpp"
 
@@ -132,7 +132,7 @@ TEST(Project, HandWrittenKeysTakeEulerAnglesAndTheRestPose) {
   EXPECT_FALSE(p.clip.loop);
   const int arm = *p.character.skeleton.find("LeftArm");
   EXPECT_TRUE(p.clip.keys[1].pose.rotations[arm].isApprox(
-      Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Vector3d::UnitZ()))));  // ZXY: the first angle is z
+      Quaterniond(Eigen::AngleAxisd(kPi / 2, Vector3d::UnitZ()))));  // ZXY: the first angle is z
   EXPECT_TRUE(p.clip.keys[1].pose.translations[0].isApprox(Vector3d(0, 95, 0)));
 }
 
@@ -177,7 +177,7 @@ TEST(Project, TheExampleTurns350DegreesTheWayItsKeysGo) {
   for (double t = 0.0; t <= p.clip.duration(); t += 1.0 / 30.0) {
     KeyedSamplingJob{&p.character.skeleton, &p.clip, t, &pose}.run();
     const Quaterniond& q = pose.rotations[0];
-    const double yaw = unwrap_angle(2.0 * std::atan2(q.y(), q.w()) * 180.0 / std::numbers::pi, previous, 360.0);
+    const double yaw = unwrap_angle(2.0 * std::atan2(q.y(), q.w()) / kDegreesToRadians, previous, 360.0);
     EXPECT_GE(yaw, previous - 1e-9) << t;
     previous = yaw;
   }

@@ -13,6 +13,7 @@
 #include "marionette/animation/clip.hpp"
 #include "marionette/io/file.hpp"
 #include "marionette/io/gltf_reader.hpp"
+#include "marionette/math/transform.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
 
 namespace marionette {
@@ -178,7 +179,7 @@ TEST(GltfFeatures, StepAndCubicSplineTracks) {
   ClipPlayer(f.skeleton, clip).sample(0.5, WrapMode::Clamp, pose);
   EXPECT_EQ(pose.translations[1], Eigen::Vector3d(0, 1, 0));
   // Zero tangents at u = 1/2: the normalised mean of the two keys, 45 degrees.
-  const Eigen::Quaterniond expected(Eigen::AngleAxisd(3.14159265358979323846 / 4, Eigen::Vector3d::UnitZ()));
+  const Eigen::Quaterniond expected(Eigen::AngleAxisd(kPi / 4, Eigen::Vector3d::UnitZ()));
   EXPECT_GT(std::abs(pose.rotations[1].dot(expected)), 1.0 - 1e-7);
 }
 

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "marionette/animation/clip.hpp"
+#include "marionette/math/transform.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
 #include "marionette/skinning/reference_skinning.hpp"
 #include "support/shared_data.hpp"
@@ -18,7 +19,6 @@
 namespace marionette {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 struct Expected {
   const char* path;

@@ -1,7 +1,7 @@
 #include "marionette/math/euler.hpp"
+#include "marionette/math/transform.hpp"
 
 #include <cmath>
-#include <numbers>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -33,7 +33,7 @@ TEST(EulerOrder, ParsesAndNamesAllTwelve) {
 
 TEST(Euler, ToMatrixIsTheProductOfAxisRotationsInOrder) {
   std::mt19937 rng(1);
-  std::uniform_real_distribution<double> angle(-std::numbers::pi, std::numbers::pi);
+  std::uniform_real_distribution<double> angle(-kPi, kPi);
   for (const EulerOrder& o : kAllEulerOrders) {
     for (int i = 0; i < 200; ++i) {
       const Eigen::Vector3d a(angle(rng), angle(rng), angle(rng));
@@ -47,7 +47,7 @@ TEST(Euler, ToMatrixIsTheProductOfAxisRotationsInOrder) {
 
 TEST(Euler, MatrixToEulerRoundTripsInEveryOrder) {
   std::mt19937 rng(2);
-  std::uniform_real_distribution<double> angle(-std::numbers::pi, std::numbers::pi);
+  std::uniform_real_distribution<double> angle(-kPi, kPi);
   for (const EulerOrder& o : kAllEulerOrders) {
     for (int i = 0; i < 500; ++i) {
       const Eigen::Vector3d a(angle(rng), angle(rng), angle(rng));
@@ -57,9 +57,9 @@ TEST(Euler, MatrixToEulerRoundTripsInEveryOrder) {
       // The canonical ranges.
       if (o.is_proper()) {
         EXPECT_GE(back[1], 0.0);
-        EXPECT_LE(back[1], std::numbers::pi);
+        EXPECT_LE(back[1], kPi);
       } else {
-        EXPECT_LE(std::abs(back[1]), std::numbers::pi / 2 + 1e-12);
+        EXPECT_LE(std::abs(back[1]), kPi / 2 + 1e-12);
       }
       EXPECT_TRUE(product_of_axes(quaternion_to_euler(Eigen::Quaterniond(m), o), o).isApprox(m, 1e-9));
     }
@@ -76,7 +76,7 @@ TEST(Euler, AnglesInsideTheCanonicalRangeComeBackExactly) {
 
 TEST(Euler, GimbalLockStillReproducesTheRotation) {
   for (const EulerOrder& o : kAllEulerOrders) {
-    for (double middle : {std::numbers::pi / 2, -std::numbers::pi / 2, 0.0, std::numbers::pi}) {
+    for (double middle : {kPi / 2, -kPi / 2, 0.0, kPi}) {
       const Eigen::Vector3d a(0.4, middle, -0.9);
       const Eigen::Matrix3d m = product_of_axes(a, o);
       const Eigen::Vector3d back = matrix_to_euler(m, o);
@@ -87,9 +87,9 @@ TEST(Euler, GimbalLockStillReproducesTheRotation) {
 
 TEST(Euler, KnownSingleAxisRotations) {
   const EulerOrder zyx = *EulerOrder::parse("ZYX");
-  const Eigen::Matrix3d rz = euler_to_matrix({std::numbers::pi / 2, 0, 0}, zyx);
+  const Eigen::Matrix3d rz = euler_to_matrix({kPi / 2, 0, 0}, zyx);
   EXPECT_TRUE((rz * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d::UnitY(), 1e-12));
-  const Eigen::Matrix3d rx = euler_to_matrix({0, 0, std::numbers::pi / 2}, zyx);
+  const Eigen::Matrix3d rx = euler_to_matrix({0, 0, kPi / 2}, zyx);
   EXPECT_TRUE((rx * Eigen::Vector3d::UnitY()).isApprox(Eigen::Vector3d::UnitZ(), 1e-12));
 }
 

@@ -1,7 +1,7 @@
 #include "marionette/math/slerp.hpp"
+#include "marionette/math/transform.hpp"
 
 #include <cmath>
-#include <numbers>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -16,7 +16,7 @@ Eigen::Quaterniond random_rotation(std::mt19937& rng) {
 
 TEST(Slerp, PolynomialSineMatchesTheLibraryOnAQuarterTurn) {
   for (int i = 0; i <= 1000; ++i) {
-    const double x = std::numbers::pi / 2 * i / 1000.0;
+    const double x = kPi / 2 * i / 1000.0;
     EXPECT_NEAR(sin_quarter_turn(Eigen::Array2d(x, x))[0], std::sin(x), 1e-13);
   }
 }

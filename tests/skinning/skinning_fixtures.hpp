@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
-#include <numbers>
 #include <random>
 #include <span>
 #include <stdexcept>
@@ -14,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "marionette/math/transform.hpp"
 #include "marionette/skinning/packed_skin.hpp"
 #include "marionette/skinning/reference_skinning.hpp"
 #include "marionette/skinning/skinned_mesh.hpp"
@@ -126,7 +126,7 @@ inline SkinnedMesh two_bone_cylinder(int rings, int segments) {
     const double t = std::clamp(x - 0.5, 0.0, 1.0);
     const float w1 = static_cast<float>(t * t * (3.0 - 2.0 * t));
     for (int s = 0; s < segments; ++s) {
-      const double phi = 2.0 * std::numbers::pi * s / segments;
+      const double phi = 2.0 * kPi * s / segments;
       mesh.positions.push_back(Eigen::Vector3d(x, std::cos(phi), std::sin(phi)).cast<float>());
       mesh.normals.push_back(Eigen::Vector3d(0.0, std::cos(phi), std::sin(phi)).cast<float>());
       mesh.joints.insert(mesh.joints.end(), {0, 1});
@@ -155,7 +155,7 @@ inline Eigen::Vector3d random_vector(std::mt19937& rng) {
 // close stay well conditioned, so that single-precision normals keep their digits (blending opposite
 // rotations collapses the cofactor, and the direction of a tiny normal is noise).
 inline std::vector<Transform> moderate_pose(int joints, std::uint32_t seed,
-                                            double max_angle = std::numbers::pi / 2) {
+                                            double max_angle = kPi / 2) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> angle(-max_angle, max_angle);
   std::vector<Transform> pose;
@@ -169,7 +169,7 @@ inline std::vector<Transform> moderate_pose(int joints, std::uint32_t seed,
 
 // moderate_pose with each matrix scaling its axes by 0.5 to 2 and shearing by up to 0.3 first.
 inline std::vector<Transform> stretched_pose(int joints, std::uint32_t seed,
-                                             double max_angle = std::numbers::pi / 2) {
+                                             double max_angle = kPi / 2) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> scale(0.5, 2.0), shear(-0.3, 0.3);
   std::vector<Transform> pose = moderate_pose(joints, seed + 1, max_angle);

@@ -1,6 +1,6 @@
+#include "marionette/math/transform.hpp"
 #include "marionette/skinning/skinning_job.hpp"
 
-#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -80,7 +80,7 @@ TEST(SkinningJob, MatchesTheReferenceOnEveryTargetInfluenceCountAndThreadCount) 
         const auto seed = static_cast<std::uint32_t>(vertices * 10 + influences);
         const SkinnedMesh mesh = synthetic_skinned_mesh(vertices, kJoints, influences, seed);
         // Rotations within 45 degrees of each other blend into well-conditioned matrices (see moderate_pose).
-        const double angle = std::numbers::pi / 4;
+        const double angle = kPi / 4;
         const std::vector<Transform> pose = c.stretched ? testing::stretched_pose(kJoints, seed, angle)
                                                         : testing::moderate_pose(kJoints, seed, angle);
         const testing::Skinned expected =

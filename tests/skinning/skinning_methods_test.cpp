@@ -1,11 +1,11 @@
 // Known answers and properties of linear blend and dual quaternion skinning, each checked on the double
 // precision reference and on the fast single-precision SkinningJob.
 #include <cmath>
-#include <numbers>
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include "marionette/math/transform.hpp"
 #include "marionette/skinning/synthetic_skin.hpp"
 #include "skinning_fixtures.hpp"
 
@@ -15,11 +15,10 @@ namespace {
 using testing::Implementation;
 using testing::Skinned;
 
-constexpr double kDegree = std::numbers::pi / 180.0;
 
 Transform rotation(double degrees, const Eigen::Vector3d& axis,
                    const Eigen::Vector3d& pivot = Eigen::Vector3d::Zero()) {
-  return Eigen::Translation3d(pivot) * Eigen::AngleAxisd(degrees * kDegree, axis.normalized()) *
+  return Eigen::Translation3d(pivot) * Eigen::AngleAxisd(degrees * kDegreesToRadians, axis.normalized()) *
          Eigen::Translation3d(-pivot);
 }
 Transform translation(double x, double y, double z) { return Transform(Eigen::Translation3d(x, y, z)); }
@@ -144,7 +143,7 @@ TEST_P(SkinningMethods, DualQuaternionsKeepTheCrossSectionOfATwistedCylinderThat
   SkinnedMesh mesh = testing::two_bone_cylinder(kRings, kSegments);
   std::vector<std::string> warnings;
   validate_skinned_mesh(mesh, warnings);
-  const double rest = kSegments / 2.0 * std::sin(2 * std::numbers::pi / kSegments);
+  const double rest = kSegments / 2.0 * std::sin(2 * kPi / kSegments);
   for (double twist : {90.0, 180.0}) {
     SCOPED_TRACE(twist);
     // Joint 1 turned about the bone axis (x) at its own origin, x = 1.
@@ -155,7 +154,7 @@ TEST_P(SkinningMethods, DualQuaternionsKeepTheCrossSectionOfATwistedCylinderThat
     const double linear = ring_area(skin(SkinningMethod::Linear, mesh, matrices), kMiddle, kSegments);
     const double dual = ring_area(skin(SkinningMethod::DualQuaternion, mesh, matrices), kMiddle, kSegments);
     // Linear: the middle ring is 0.5 (p + R p): scaled by cos(twist / 2) in the cross-section.
-    EXPECT_NEAR(linear / rest, std::pow(std::cos(twist / 2 * kDegree), 2), 1e-5);
+    EXPECT_NEAR(linear / rest, std::pow(std::cos(twist / 2 * kDegreesToRadians), 2), 1e-5);
     EXPECT_NEAR(dual / rest, 1.0, 1e-5);
     EXPECT_GT(dual, 0.95 * rest);
     if (twist == 180.0) {

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -186,8 +185,6 @@ void set_rest_scales(const Skeleton& skeleton, Pose& out) {
     for (const Joint& joint : skeleton.joints()) out.scales.push_back(joint.rest_scale);
 }
 
-constexpr double kPi = std::numbers::pi;
-
 // Samples at 0, 1/fps, ... up to the last whole frame at or before `duration`.
 int whole_frames(double duration, double fps) {
   const double frames = std::floor(duration * fps + 1e-6) + 1.0;
@@ -205,7 +202,7 @@ Vector3d unwrap_degrees(Vector3d angles, const Vector3d& reference) {
 
 // The Euler angles (degrees) of q in `order`, of the two solutions the one nearest `reference` when given.
 Vector3d euler_degrees_near(const Quaterniond& q, EulerOrder order, const std::optional<Vector3d>& reference) {
-  const Vector3d first = quaternion_to_euler(q, order) * (180.0 / kPi);
+  const Vector3d first = quaternion_to_euler(q, order) / kDegreesToRadians;
   if (!reference) return first;
   // The other solution of the same rotation: (a + 180, 180 - b, c + 180), or (a + 180, -b, c + 180) for
   // proper Euler orders.
@@ -236,8 +233,8 @@ double KeyedClip::duration() const { return keys.empty() ? length : std::max(len
 std::string validate_keyed_clip(const KeyedClip& clip, int joint_count) {
   if (!(clip.length >= 0.0 && clip.length <= kMaxKeyTime))
     return fmt::format("length {} is not a number of seconds in [0, {}]", clip.length, kMaxKeyTime);
-  if (!std::isfinite(clip.fps) || clip.fps <= 0.0 || clip.fps > 10000.0)
-    return fmt::format("fps {} is not a finite rate in (0, 10000]", clip.fps);
+  if (!std::isfinite(clip.fps) || clip.fps <= 0.0 || clip.fps > kMaxFps)
+    return fmt::format("fps {} is not a finite rate in (0, {}]", clip.fps, kMaxFps);
   for (std::size_t k = 0; k < clip.keys.size(); ++k) {
     const PoseKey& key = clip.keys[k];
     if (!(key.time >= 0.0 && key.time <= kMaxKeyTime))

@@ -14,6 +14,7 @@
 #include <optional>
 #include <vector>
 
+#include "marionette/animation/limits.hpp"
 #include "marionette/animation/channel_clip.hpp"
 #include "marionette/animation/clip.hpp"
 #include "marionette/animation/keyframe_clip.hpp"
@@ -23,12 +24,6 @@
 namespace marionette {
 
 enum class KeyInterpolation { Step, Linear, Spline };
-
-// The latest time a key or a clip's length may have, in seconds (a day): it bounds what sampling makes.
-inline constexpr double kMaxKeyTime = 86400.0;
-// The most samples a clip is baked to (keys_to_channel_clip, keys_to_keyframe_clip), so that a long clip at
-// a high rate fails plainly rather than filling memory.
-inline constexpr double kMaxBakedSamples = 2e5;  // half an hour at 100 fps
 
 std::string_view key_interpolation_name(KeyInterpolation interpolation);  // "step", "linear", "spline"
 std::optional<KeyInterpolation> parse_key_interpolation(std::string_view name);

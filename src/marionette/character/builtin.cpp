@@ -1,9 +1,9 @@
 #include "marionette/character/builtin.hpp"
 
 #include "marionette/character/builtin_skin.hpp"
+#include "marionette/math/transform.hpp"
 
 #include <cmath>
-#include <numbers>
 
 namespace marionette {
 namespace {
@@ -98,7 +98,7 @@ Character builtin_character() {
   walk.frame_count = static_cast<int>(std::lround(kCycles * kStride * kFps)) + 1;  // last frame = first
   walk.values.assign(static_cast<std::size_t>(walk.frame_count) * walk.channel_count, 0.0);
   for (int f = 0; f < walk.frame_count; ++f) {
-    const double p = 2.0 * std::numbers::pi * kCycles * f / (walk.frame_count - 1);
+    const double p = 2.0 * kPi * kCycles * f / (walk.frame_count - 1);
     const auto row = walk.frame(f);
     row[0] = 1.5 * std::sin(p);             // sway over the stance foot
     row[1] = 95.0 + 1.8 * std::cos(2 * p);  // bob: highest at mid-stance
@@ -123,7 +123,7 @@ Character builtin_character() {
     set_rotation(s, row, "RightHand", 5.0, 0, 0);
     // Negative x rotation swings a leg forward.
     const Leg left = leg_at(p);
-    const Leg right = leg_at(p + std::numbers::pi);
+    const Leg right = leg_at(p + kPi);
     set_rotation(s, row, "LeftUpLeg", 0, -left.hip, 0);
     set_rotation(s, row, "LeftLeg", 0, left.knee, 0);
     set_rotation(s, row, "LeftFoot", 0, -left.ankle, 0);

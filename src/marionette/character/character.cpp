@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "marionette/animation/limits.hpp"
 #include "marionette/character/builtin.hpp"
 #include "marionette/io/assimp_reader.hpp"
 #include "marionette/io/bvh.hpp"
@@ -56,9 +57,8 @@ Character load_character(std::string_view spec) {
     Project project = read_project(path);
     Character c = std::move(project.character);
     c.source = std::string(spec);
-    // At the project's frame rate, or at most 20 000 samples (a few hundred MB for a hundred joints) where a
-    // long clip would make more.
-    const double fps = std::min(project.clip.fps, 2e4 / std::max(project.clip.duration(), 1.0));
+    // At the project's frame rate, or coarser where a long clip would make more than the limit.
+    const double fps = std::min(project.clip.fps, kMaxLoadedProjectSamples / std::max(project.clip.duration(), 1.0));
     c.clips.insert(c.clips.begin(),
                    Clip{keys_to_keyframe_clip(c.skeleton, project.clip, fps, Interpolation::CubicSpline)});
     return c;

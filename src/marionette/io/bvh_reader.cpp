@@ -1,10 +1,10 @@
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <vector>
 
 #include <fmt/format.h>
 
+#include "marionette/animation/limits.hpp"
 #include "marionette/io/bvh.hpp"
 #include "marionette/io/file.hpp"
 #include "marionette/io/number.hpp"
@@ -173,12 +173,12 @@ class BvhParser {
   }
 
   void parse_motion() {
-    constexpr std::string_view kFrameCount = "a frame count (a whole number from 0 to 2147483647)";
+    const std::string expected_frames = fmt::format("a frame count (a whole number from 0 to {})", kMaxFrames);
     expect_word("Frames:");
-    expect_value_on_this_line(kFrameCount);
+    expect_value_on_this_line(expected_frames);
     const TextLocation frames_at = in_.location();
     const std::string_view frames_token = in_.peek_word();
-    const long long frames = in_.integer(kFrameCount, 0, std::numeric_limits<int>::max());
+    const long long frames = in_.integer(expected_frames, 0, kMaxFrames);
     expect_word("Frame");
     expect_word("Time:");
     expect_value_on_this_line("a frame time in seconds");

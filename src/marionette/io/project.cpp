@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "marionette/animation/limits.hpp"
 #include "marionette/character/builtin.hpp"
 #include "marionette/io/file.hpp"
 #include "marionette/io/input_error.hpp"
@@ -122,7 +123,8 @@ Project parse_project(std::string_view text, const fs::path& path) {
     r.fail("length", fmt::format("a length in [0, {}] seconds", kMaxKeyTime), describe_json(doc["length"]));
   if (const auto it = doc.find("fps"); it != doc.end()) {
     clip.fps = r.number(*it, "fps");
-    if (clip.fps <= 0.0 || clip.fps > 10000.0) r.fail("fps", "a frame rate in (0, 10000]", describe_json(*it));
+    if (clip.fps <= 0.0 || clip.fps > kMaxFps)
+      r.fail("fps", fmt::format("a frame rate in (0, {}]", kMaxFps), describe_json(*it));
   }
   clip.loop = r.boolean(doc, "(top)", "loop", false);
   const json& keys = r.field(doc, "(top)", "keys");

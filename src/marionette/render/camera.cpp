@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "marionette/math/transform.hpp"
+
 namespace marionette {
 
 Eigen::Vector3f OrbitCamera::eye() const {
@@ -39,7 +41,7 @@ Eigen::Matrix4f OrbitCamera::projection(float aspect) const {
 
 void OrbitCamera::orbit(float yaw_delta, float pitch_delta) {
   constexpr float kLimit = 1.55f;  // short of straight up or down, where the view's up vector degenerates
-  yaw = std::remainder(yaw + yaw_delta, 2 * 3.14159265f);
+  yaw = std::remainder(yaw + yaw_delta, static_cast<float>(2 * kPi));
   pitch = std::clamp(pitch + pitch_delta, -kLimit, kLimit);
 }
 

@@ -2,10 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <numeric>
 #include <random>
 #include <stdexcept>
+
+#include "marionette/math/transform.hpp"
 
 namespace marionette {
 namespace {
@@ -51,7 +52,7 @@ std::vector<Transform> random_rigid_transforms(int count, std::uint32_t seed) {
   std::vector<Transform> out;
   for (int i = 0; i < count; ++i) {
     // Shoemake's uniform rotation from three uniform numbers.
-    const double u1 = u(rng), a = 2 * std::numbers::pi * u(rng), b = 2 * std::numbers::pi * u(rng);
+    const double u1 = u(rng), a = 2 * kPi * u(rng), b = 2 * kPi * u(rng);
     const Eigen::Quaterniond q(std::sqrt(u1) * std::cos(b), std::sqrt(1 - u1) * std::sin(a),
                                std::sqrt(1 - u1) * std::cos(a), std::sqrt(u1) * std::sin(b));
     Transform t = Transform::Identity();

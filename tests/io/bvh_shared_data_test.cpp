@@ -1,6 +1,8 @@
 // Facts about the real-world BVH files in ../shared/data/bvh, each checked against the file's text (see
 // shared/data/SOURCES.md). Skipped without the data, failed without it when CI=true.
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -17,6 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::shared_data;
+using testing::shared_data_dir;
 using C = Channel;
 
 const std::vector<Channel> kPositions = {C::Xposition, C::Yposition, C::Zposition};
@@ -50,21 +53,37 @@ std::vector<std::string> channel_orders_in_text(const std::string& text) {
   return orders;
 }
 
+// The count after "Frames:", read with a plain scan of the text (independent of the reader); -1 without one.
+long long declared_frames(const std::string& text) {
+  const std::size_t at = text.find("Frames:");
+  return at == std::string::npos ? -1 : std::atoll(text.c_str() + at + 7);
+}
+
+// Every .bvh file under shared/data/bvh, whatever folders it gains: the log lists each file read, and a file
+// that does not load fails by its name.
 TEST(BvhSharedData, EveryFileLoads) {
   MARIONETTE_REQUIRE_SHARED_DATA();
-  int count = 0;
-  for (const auto& entry : fs::recursive_directory_iterator(shared_data("bvh"))) {
-    if (entry.path().extension() != ".bvh") continue;
-    SCOPED_TRACE(entry.path().string());
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::recursive_directory_iterator(shared_data("bvh")))
+    if (entry.path().extension() == ".bvh") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  ASSERT_FALSE(files.empty()) << "no .bvh file under " << shared_data("bvh");
+  for (const fs::path& path : files) {
+    std::printf("reading %s\n", fs::relative(path, shared_data_dir()).c_str());
     BvhFile f;
-    ASSERT_NO_THROW(f = read_bvh(entry.path()));
-    EXPECT_GT(f.skeleton.joint_count(), 0);
-    EXPECT_GT(f.motion.frame_count, 0);
+    try {
+      f = read_bvh(path);
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << path.string() << " does not load: " << e.what();
+      continue;
+    }
+    EXPECT_GT(f.skeleton.joint_count(), 0) << path;
+    EXPECT_EQ(f.motion.frame_count, declared_frames(read_file(path))) << path;
     EXPECT_EQ(f.motion.values.size(),
-              static_cast<std::size_t>(f.motion.frame_count) * static_cast<std::size_t>(f.skeleton.channel_count()));
-    ++count;
+              static_cast<std::size_t>(f.motion.frame_count) * static_cast<std::size_t>(f.skeleton.channel_count()))
+        << path;
   }
-  EXPECT_EQ(count, 158);  // 13 in cmu, lafan1 and misc, 145 in bandai-locomotion
+  std::printf("read %zu files\n", files.size());
 }
 
 TEST(BvhSharedData, Cmu0101) {

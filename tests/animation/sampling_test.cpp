@@ -36,7 +36,9 @@ struct Fixture {
   }
 };
 
-Eigen::Quaterniond about_z(double degrees) { return Eigen::Quaterniond(Eigen::AngleAxisd(degrees * kDegreesToRadians, Eigen::Vector3d::UnitZ())); }
+Eigen::Quaterniond about_z(double degrees) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(degrees * kDegreesToRadians, Eigen::Vector3d::UnitZ()));
+}
 
 double angle_between(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) { return a.angularDistance(b); }
 

@@ -118,6 +118,17 @@ TEST_P(AssimpFile, HasTheCounts) {
     EXPECT_EQ(scene_.clips[0].name, e.clip);
     EXPECT_NEAR(scene_.clips[0].duration, e.duration, 1e-5);
   }
+  // The same counts from assimp's own scene, imported as read_assimp documents.
+  std::vector<std::size_t> their_vertices;
+  std::size_t their_triangles = 0;
+  for (const auto& [mesh, node] : meshes_in_order(*oracle_)) {
+    their_vertices.push_back(mesh->mNumVertices);
+    their_triangles += mesh->mNumFaces;
+  }
+  EXPECT_EQ(vertices, their_vertices);
+  EXPECT_EQ(triangles, their_triangles);
+  ASSERT_EQ(scene_.clips.size(), oracle_->mNumAnimations);
+  if (!scene_.clips.empty()) EXPECT_EQ(scene_.clips[0].name, oracle_->mAnimations[0]->mName.C_Str());
   // Every FBX here says 1 cm per unit; COLLADA has no such setting.
   if (e.file.ends_with(".fbx")) EXPECT_EQ(scene_.unit_scale_factor, 1.0);
   else EXPECT_FALSE(scene_.unit_scale_factor.has_value());

@@ -1,16 +1,22 @@
-// The glTF files in ../shared/data/skinned/gltf: counts computed independently from their JSON and buffers
-// (a Python script reading accessors), hard-coded here.
+// The glTF files in ../shared/data/skinned/gltf: mesh, vertex, triangle and clip counts and durations read
+// straight from each file's JSON (accessor counts, animation sampler bounds), none through the reader; joints
+// and influences (which need the buffers) computed independently beforehand and hard-coded.
 #include "marionette/io/gltf_reader.hpp"
 
 #include <algorithm>
 #include <cctype>
+#include <cstdint>
+#include <cstring>
 #include <numeric>
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "marionette/animation/clip.hpp"
+#include "marionette/io/file.hpp"
 #include "marionette/math/transform.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
 #include "marionette/skinning/reference_skinning.hpp"
@@ -22,58 +28,63 @@ namespace {
 
 struct Expected {
   const char* path;
-  int joints;  // nodes in the skeleton (skinned-mesh-only leaf nodes left out)
-  int meshes;  // triangle primitives of all mesh nodes
-  std::size_t vertices;
-  std::size_t triangles;
+  int joints;      // nodes in the skeleton (skinned-mesh-only leaf nodes left out)
   int influences;  // the most non-zero influences of a vertex, at most 8 (BrainStem's parts are rigid)
-  std::vector<std::pair<const char*, double>> clips;  // name and duration (the last key time)
 };
 
 const std::vector<Expected>& expected_files() {
   static const std::vector<Expected> files = {
-      {"skinned/gltf/BrainStem/BrainStem.glb", 20, 59, 34239, 61666, 1, {{"animation_0", 34.880001068115234}}},
-      {"skinned/gltf/CesiumMan/cesium_man.gltf", 21, 1, 3273, 4672, 4, {{"animation_0", 2.0}}},
-      {"skinned/gltf/Fox/Fox.glb",
-       25,
-       1,
-       1728,
-       576,
-       4,
-       {{"Survey", 3.4166667461395264}, {"Walk", 0.7083333134651184}, {"Run", 1.1583333015441895}}},
-      {"skinned/gltf/Greenman/greenman.glb",
-       13,
-       1,
-       196,
-       356,
-       4,
-       {{"0_pose", 0.16666666666666666}, {"1_idle", 2.5}, {"2_move", 1.25}, {"3_attack", 0.8333333333333334}}},
-      {"skinned/gltf/QuadSkin/quad_skin.glb", 22, 1, 4, 2, 8, {}},
-      {"skinned/gltf/RiggedFigure/RiggedFigure.glb", 21, 1, 370, 256, 4, {{"animation_0", 1.25}}},
-      {"skinned/gltf/RiggedSimple/rigged_simple.gltf", 4, 1, 160, 188, 2, {{"animation_0", 2.083333015441895}}},
-      {"skinned/gltf/Robot/robot.glb",
-       44,
-       19,
-       7218,
-       3238,
-       4,
-       {{"Robot_Dance", 3.3333333333333335},
-        {"Robot_Death", 0.9583333333333334},
-        {"Robot_Idle", 3.3333333333333335},
-        {"Robot_Jump", 0.7083333333333334},
-        {"Robot_No", 1.6666666666666667},
-        {"Robot_Punch", 0.8333333333333334},
-        {"Robot_Running", 0.9583333333333334},
-        {"Robot_Sitting", 0.4166666666666667},
-        {"Robot_Standing", 0.4166666666666667},
-        {"Robot_ThumbsUp", 1.5833333333333333},
-        {"Robot_Walking", 0.9583333333333334},
-        {"Robot_WalkJump", 0.8333333333333334},
-        {"Robot_Wave", 1.8333333333333333},
-        {"Robot_Yes", 1.6666666666666667}}},
-      {"skinned/gltf/SimpleSkin/simple_skin.gltf", 3, 1, 10, 8, 2, {{"animation_0", 5.5}}},
+      {"skinned/gltf/BrainStem/BrainStem.glb", 20, 1},        {"skinned/gltf/CesiumMan/cesium_man.gltf", 21, 4},
+      {"skinned/gltf/Fox/Fox.glb", 25, 4},                    {"skinned/gltf/Greenman/greenman.glb", 13, 4},
+      {"skinned/gltf/QuadSkin/quad_skin.glb", 22, 8},         {"skinned/gltf/RiggedFigure/RiggedFigure.glb", 21, 4},
+      {"skinned/gltf/RiggedSimple/rigged_simple.gltf", 4, 2}, {"skinned/gltf/Robot/robot.glb", 44, 4},
+      {"skinned/gltf/SimpleSkin/simple_skin.gltf", 3, 2},
   };
   return files;
+}
+
+// What a file's JSON (a .glb's JSON chunk) declares: its triangle primitives as the mesh nodes place them,
+// their vertices (POSITION accessor counts) and triangles (index counts / 3), and each animation's name and
+// duration (the largest "max" of its samplers' input accessors).
+struct DeclaredCounts {
+  int meshes = 0;
+  std::size_t vertices = 0, triangles = 0;
+  std::vector<std::pair<std::string, double>> clips;
+};
+
+DeclaredCounts declared_counts(const std::filesystem::path& path) {
+  std::string text = read_file(path);
+  if (path.extension() == ".glb") {
+    std::uint32_t json_length = 0;  // the first chunk's length, after the 12-byte header
+    std::memcpy(&json_length, text.data() + 12, sizeof json_length);
+    text = text.substr(20, json_length);
+  }
+  const nlohmann::json doc = nlohmann::json::parse(text);
+  const nlohmann::json& accessors = doc.at("accessors");
+  DeclaredCounts counts;
+  for (const nlohmann::json& node : doc.value("nodes", nlohmann::json::array())) {
+    if (!node.contains("mesh")) continue;
+    const nlohmann::json& mesh = doc.at("meshes").at(node.at("mesh").get<std::size_t>());
+    for (const nlohmann::json& primitive : mesh.at("primitives")) {
+      if (primitive.value("mode", 4) != 4) continue;
+      const auto count_of = [&](const nlohmann::json& accessor) {
+        return accessors.at(accessor.get<std::size_t>()).at("count").get<std::size_t>();
+      };
+      const std::size_t vertices = count_of(primitive.at("attributes").at("POSITION"));
+      const std::size_t corners = primitive.contains("indices") ? count_of(primitive.at("indices")) : vertices;
+      ++counts.meshes;
+      counts.vertices += vertices;
+      counts.triangles += corners / 3;
+    }
+  }
+  for (const nlohmann::json& animation : doc.value("animations", nlohmann::json::array())) {
+    double duration = 0.0;
+    for (const nlohmann::json& sampler : animation.at("samplers"))
+      duration =
+          std::max(duration, accessors.at(sampler.at("input").get<std::size_t>()).at("max").at(0).get<double>());
+    counts.clips.emplace_back(animation.value("name", fmt::format("animation_{}", counts.clips.size())), duration);
+  }
+  return counts;
 }
 
 class GltfSharedFile : public ::testing::TestWithParam<Expected> {};
@@ -82,8 +93,9 @@ TEST_P(GltfSharedFile, LoadsWithTheRightCounts) {
   MARIONETTE_REQUIRE_SHARED_DATA();
   const Expected& e = GetParam();
   const GltfFile f = read_gltf(testing::shared_data(e.path));
+  const DeclaredCounts declared = declared_counts(testing::shared_data(e.path));
   EXPECT_EQ(f.skeleton.joint_count(), e.joints);
-  ASSERT_EQ(static_cast<int>(f.meshes.size()), e.meshes);
+  ASSERT_EQ(static_cast<int>(f.meshes.size()), declared.meshes);
   std::size_t vertices = 0, triangles = 0;
   int influences = 0;
   for (const SkinnedMesh& m : f.meshes) {
@@ -93,14 +105,14 @@ TEST_P(GltfSharedFile, LoadsWithTheRightCounts) {
     EXPECT_EQ(m.joint_count(), static_cast<std::size_t>(e.joints)) << m.name;
     EXPECT_EQ(m.normals.size(), m.vertex_count()) << m.name;
   }
-  EXPECT_EQ(vertices, e.vertices);
-  EXPECT_EQ(triangles, e.triangles);
+  EXPECT_EQ(vertices, declared.vertices);
+  EXPECT_EQ(triangles, declared.triangles);
   EXPECT_EQ(influences, e.influences);
-  ASSERT_EQ(f.clips.size(), e.clips.size());
-  for (std::size_t c = 0; c < e.clips.size(); ++c) {
-    EXPECT_EQ(f.clips[c].name, e.clips[c].first);
+  ASSERT_EQ(f.clips.size(), declared.clips.size());
+  for (std::size_t c = 0; c < declared.clips.size(); ++c) {
+    EXPECT_EQ(f.clips[c].name, declared.clips[c].first);
     // Key times are float32 in the file.
-    EXPECT_NEAR(f.clips[c].duration, e.clips[c].second, 1e-6) << f.clips[c].name;
+    EXPECT_NEAR(f.clips[c].duration, declared.clips[c].second, 1e-6) << f.clips[c].name;
     EXPECT_EQ(validate_keyframe_clip(f.clips[c], f.skeleton.joint_count()), "");
   }
 }

@@ -71,7 +71,7 @@ void write_png(const std::filesystem::path& path, const Image& image) {
     static_cast<std::string*>(context)->append(static_cast<const char*>(data), static_cast<std::size_t>(size));
   };
   if (stbi_write_png_to_func(append, &png, image.width, image.height, 4, image.rgba.data(), image.width * 4) == 0)
-    throw InputError(fmt::format("{}: could not encode a {}x{} PNG", path.string(), image.width, image.height));
+    throw OutputError(fmt::format("{}: could not encode a {}x{} PNG", path.string(), image.width, image.height));
   write_file_atomically(path, png);
 }
 

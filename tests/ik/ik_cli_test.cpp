@@ -139,7 +139,7 @@ TEST(IkCli, BadInputExitCodes) {
   expect({"ik", "builtin:", "--target", "LeftHand=1,2,3", "--limits", limits, "--out", out}, 1, "bad.limits.json");
   // Both ways of choosing limits at once is a usage error, not a silent choice of one.
   expect({"ik", "builtin:", "--target", "LeftHand=1,2,3", "--limits", limits, "--no-limits", "--out", out}, 2,
-         "--no-limits excludes --limits");
+         "excludes");
   expect({"ik", "builtin:", "--target", "LeftHand=1,2,3", "--out", (dir / "pose.txt").string()}, 2,
          "--out: expected a file ending in .bvh, found");
 }

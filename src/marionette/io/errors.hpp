@@ -8,6 +8,9 @@
 // - A failed write or other output throws OutputError ("FILE: cannot write: REASON"); writes are atomic
 //   (write_file_atomically), so a failure leaves the old file or none.
 // - Bad command-line usage throws cli::UsageError (src/cli/commands.hpp), or CLI11's own errors.
+// - Validators of a whole structure (validate_keyed_clip, validate_keyframe_clip) return the first problem
+//   as text, "" when there is none, so that each caller words the failure: readers throw it as InputError
+//   with the file's name, writers (format_project) as the internal error below.
 // - Jobs (LocalToModelJob, SkinningJob, IkSolveJob, ...) take caller-owned buffers and return bool from
 //   validate() and run(), the ozz-animation shape: they run per frame, where the caller checked its inputs
 //   once and an exception would only cost. IK results carry `valid` for the same reason.

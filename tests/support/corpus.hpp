@@ -45,10 +45,11 @@ struct Corpus {
     }
     std::sort(expected.begin(), expected.end());
     if (!std::filesystem::is_directory(dir)) return;
-    for (const auto& entry : std::filesystem::directory_iterator(dir))
-      if (entry.path().extension() == ".expected")
-        EXPECT_TRUE(std::binary_search(expected.begin(), expected.end(), entry.path()))
-            << entry.path() << " has no case";
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+      if (entry.path().extension() != ".expected") continue;
+      EXPECT_TRUE(std::binary_search(expected.begin(), expected.end(), entry.path()))
+          << entry.path() << " has no case";
+    }
   }
 };
 

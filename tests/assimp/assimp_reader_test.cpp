@@ -128,7 +128,9 @@ TEST_P(AssimpFile, HasTheCounts) {
   EXPECT_EQ(vertices, their_vertices);
   EXPECT_EQ(triangles, their_triangles);
   ASSERT_EQ(scene_.clips.size(), oracle_->mNumAnimations);
-  if (!scene_.clips.empty()) EXPECT_EQ(scene_.clips[0].name, oracle_->mAnimations[0]->mName.C_Str());
+  if (!scene_.clips.empty()) {
+    EXPECT_EQ(scene_.clips[0].name, oracle_->mAnimations[0]->mName.C_Str());
+  }
   // Every FBX here says 1 cm per unit; COLLADA has no such setting.
   if (e.file.ends_with(".fbx")) EXPECT_EQ(scene_.unit_scale_factor, 1.0);
   else EXPECT_FALSE(scene_.unit_scale_factor.has_value());

@@ -1,6 +1,5 @@
 // Drawing into a framebuffer without a window: what each view puts on screen, and the camera's framing.
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 
@@ -134,47 +133,47 @@ TEST_F(Offscreen, WeightsViewShowsEachVertexItsJointsColour) {
   EXPECT_GE(checked, 20) << "too few vertices to check";
 }
 
-// Playback moves each foot on screen by as much as its joint moves, projected through the same camera: the
+// Playback moves the foot on screen by as much as its joints move, projected through the same camera: the
 // picture of the foot at the first time is found again, in the second picture, where the projection says.
-TEST_F(Offscreen, PlaybackMovesTheFeetByTheirProjectedDistance) {
+TEST_F(Offscreen, PlaybackMovesTheFootByItsProjectedDistance) {
   constexpr double kFirst = 0.3, kSecond = 0.5;
-  constexpr int kPatch = 10, kSearch = 40;  // half sizes, in pixels
+  constexpr int kPatch = 6, kSearch = 25;  // half sizes, in pixels
   const Image first = draw(View::GpuLinear, Shading::Lit, kFirst, false);
   const Skeleton& s = character_->skeleton();
+  // The middle of the foot, between the ankle and the ball, which move as one.
   const auto foot_on_screen = [&](int side) {
-    return on_screen(character_->model()[*s.find(side == 0 ? "LeftFoot" : "RightFoot")].translation());
+    const Eigen::Vector3d ankle = character_->model()[*s.find(side == 0 ? "LeftFoot" : "RightFoot")].translation();
+    const Eigen::Vector3d ball = character_->model()[*s.find(side == 0 ? "LeftToeBase" : "RightToeBase")].translation();
+    return on_screen((ankle + ball) / 2);
   };
-  const std::array<Eigen::Vector3d, 2> from = {foot_on_screen(0), foot_on_screen(1)};
+  // The foot nearer the eye, which the other leg does not hide.
+  const int side = foot_on_screen(0).z() < foot_on_screen(1).z() ? 0 : 1;
+  const Eigen::Vector3d from = foot_on_screen(side);
   const Image second = draw(View::GpuLinear, Shading::Lit, kSecond, false);
-  double largest = 0.0;
-  for (int side = 0; side < 2; ++side) {
-    const Eigen::Vector2d to = foot_on_screen(side).head<2>();
-    const Eigen::Vector2d expected = to - from[side].head<2>();
-    largest = std::max(largest, expected.norm());
-    // The offset at which the second picture best matches the patch around the foot in the first.
-    const int x0 = static_cast<int>(from[side].x()), y0 = static_cast<int>(from[side].y());
-    double best = std::numeric_limits<double>::infinity();
-    Eigen::Vector2d found(0, 0);
-    for (int dy = -kSearch; dy <= kSearch; ++dy)
-      for (int dx = -kSearch; dx <= kSearch; ++dx) {
-        double difference = 0.0;
-        for (int y = y0 - kPatch; y <= y0 + kPatch; ++y)
-          for (int x = x0 - kPatch; x <= x0 + kPatch; ++x) {
-            const int xs = std::clamp(x + dx, 0, kWidth - 1), ys = std::clamp(y + dy, 0, kHeight - 1);
-            difference += (pixel(first, std::clamp(x, 0, kWidth - 1), std::clamp(y, 0, kHeight - 1)) -
-                           pixel(second, xs, ys))
-                              .squaredNorm();
-          }
-        if (difference < best) {
-          best = difference;
-          found = {dx, dy};
+  const Eigen::Vector2d expected = (foot_on_screen(side) - from).head<2>();
+  ASSERT_GT(expected.norm(), 8.0) << "the foot barely moves between the two times; pick others";
+  // The offset at which the second picture best matches the patch around the foot in the first.
+  const int x0 = static_cast<int>(from.x()), y0 = static_cast<int>(from.y());
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::Vector2d found(0, 0);
+  for (int dy = -kSearch; dy <= kSearch; ++dy)
+    for (int dx = -kSearch; dx <= kSearch; ++dx) {
+      double difference = 0.0;
+      for (int y = y0 - kPatch; y <= y0 + kPatch; ++y)
+        for (int x = x0 - kPatch; x <= x0 + kPatch; ++x) {
+          const int xs = std::clamp(x + dx, 0, kWidth - 1), ys = std::clamp(y + dy, 0, kHeight - 1);
+          difference +=
+              (pixel(first, std::clamp(x, 0, kWidth - 1), std::clamp(y, 0, kHeight - 1)) - pixel(second, xs, ys))
+                  .squaredNorm();
         }
+      if (difference < best) {
+        best = difference;
+        found = {dx, dy};
       }
-    EXPECT_LT((found - expected).norm(), std::max(2.5, 0.2 * expected.norm()))
-        << (side == 0 ? "left" : "right") << " foot: moved " << found.transpose() << " px, its joint "
-        << expected.transpose();
-  }
-  EXPECT_GT(largest, 8.0) << "the feet barely move between the two times; pick others";
+    }
+  EXPECT_LT((found - expected).norm(), std::max(2.5, 0.2 * expected.norm()))
+      << (side == 0 ? "left" : "right") << " foot: moved " << found.transpose() << " px, its joint "
+      << expected.transpose();
 }
 
 TEST(OrbitCamera, FramingShowsTheWholeBox) {

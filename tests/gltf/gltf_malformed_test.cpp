@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "marionette/io/gltf_reader.hpp"
+#include "marionette/gltf/gltf_reader.hpp"
 #include "support/corpus.hpp"
 #include "support/shared_data.hpp"
 

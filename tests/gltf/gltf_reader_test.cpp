@@ -1,7 +1,7 @@
 // The glTF files in ../shared/data/skinned/gltf: mesh, vertex, triangle and clip counts and durations read
 // straight from each file's JSON (accessor counts, animation sampler bounds), none through the reader; joints
 // and influences (which need the buffers) computed independently beforehand and hard-coded.
-#include "marionette/io/gltf_reader.hpp"
+#include "marionette/gltf/gltf_reader.hpp"
 
 #include <algorithm>
 #include <cctype>

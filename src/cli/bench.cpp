@@ -45,8 +45,7 @@ double median_seconds(Run&& run, double min_seconds) {
     run();
     samples.push_back(elapsed(t));
   }
-  std::nth_element(samples.begin(), samples.begin() + samples.size() / 2, samples.end());
-  return samples[samples.size() / 2];
+  return median(std::move(samples));
 }
 
 // What a figure was measured on, for every bench's JSON: the CPU, the SIMD target in force (MARIONETTE_SIMD,

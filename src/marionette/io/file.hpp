@@ -16,7 +16,7 @@ std::string read_file(const std::filesystem::path& path, std::size_t max_bytes =
 std::vector<unsigned char> read_regular_file(const std::filesystem::path& path, std::size_t size);
 
 // Writes `content` to a temporary file in the same folder, then renames it over `path`, so a failed write
-// never leaves a truncated file. Throws InputError naming the path on failure.
+// never leaves a truncated file. Throws OutputError naming the path on failure.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
 // The path's extension in lower case (".fbx" for "walk.FBX"): how every reader here tells file kinds apart.

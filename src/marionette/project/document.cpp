@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "marionette/animation/limits.hpp"
 #include "marionette/io/file.hpp"
 #include "marionette/io/input_error.hpp"
 #include "marionette/project/project.hpp"
@@ -28,10 +29,9 @@ Document open_document(std::string_view spec) {
                     ProjectKeys{resolve_character_spec(path, project.character_spec), std::move(project.clip)}};
   Character& c = document.character;
   c.source = std::string(spec);
-  // At the project's frame rate, or at most 20 000 samples (a few hundred MB for a hundred joints) where a long
-  // clip would make more.
+  // At the project's frame rate, or coarser where a long clip would make more samples than the limit.
   const KeyedClip& keys = document.project->clip;
-  const double fps = std::min(keys.fps, 2e4 / std::max(keys.duration(), 1.0));
+  const double fps = std::min(keys.fps, kMaxLoadedProjectSamples / std::max(keys.duration(), 1.0));
   c.clips.insert(c.clips.begin(), Clip{keys_to_keyframe_clip(c.skeleton, keys, fps, Interpolation::CubicSpline)});
   return document;
 }

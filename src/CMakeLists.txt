@@ -8,6 +8,7 @@ function(marionette_library name)
 endfunction()
 
 # The layers, bottom up; nothing below knows what is above it:
+#   platform                                                the SIMD target in force (CPU, MARIONETTE_SIMD)
 #   math -> skeleton -> animation -> skinning, ik           the core: no files, no JSON, no InputError
 #   -> io                                                   format-independent reading and writing: files,
 #                                                           text and JSON cursors, InputError, the mesh every
@@ -20,6 +21,8 @@ endfunction()
 #   -> render -> app, cli
 # One folder per format rather than one io target, so that assimp (FBX, COLLADA), tinygltf and draco (glTF) are
 # linked only by what reads those files: a BVH tool or the BVH fuzzer stands on io and bvh alone.
+find_package(hwy REQUIRED)
+marionette_library(platform SOURCES marionette/platform/simd_target.cpp DEPS hwy::hwy)
 marionette_library(math SOURCES marionette/math/euler.cpp marionette/math/slerp.cpp marionette/math/decompose.cpp
                    DEPS Eigen3::Eigen)
 marionette_library(skeleton SOURCES marionette/skeleton/skeleton.cpp marionette/skeleton/pose.cpp
@@ -32,12 +35,11 @@ marionette_library(animation SOURCES marionette/animation/animation.cpp marionet
                    marionette/animation/pose_keys_animation.cpp marionette/animation/bake.cpp
                    DEPS marionette::skeleton)
 find_package(TBB REQUIRED)
-find_package(hwy REQUIRED)
 marionette_library(skinning SOURCES marionette/skinning/skinned_mesh.cpp marionette/skinning/dual_quaternion.cpp
                    marionette/skinning/reference_skinning.cpp marionette/skinning/packed_skin.cpp
                    marionette/skinning/skinning_job.cpp marionette/skinning/skinning_kernels.cpp
                    marionette/skinning/synthetic_skin.cpp
-                   DEPS marionette::math fmt::fmt TBB::tbb hwy::hwy)
+                   DEPS marionette::math marionette::platform fmt::fmt TBB::tbb hwy::hwy)
 # Inverse kinematics: damped least squares over the chains' Euler angles, within per-joint limits.
 marionette_library(ik SOURCES marionette/ik/ik_solve_job.cpp marionette/ik/joint_limits.cpp
                    marionette/ik/ik_problems.cpp
@@ -48,11 +50,12 @@ marionette_library(io SOURCES marionette/io/text_cursor.cpp marionette/io/file.c
                    marionette/io/imported_mesh.cpp marionette/io/joint_limits_file.cpp
                    DEPS marionette::skinning marionette::ik fmt::fmt nlohmann_json::nlohmann_json)
 marionette_library(bvh SOURCES marionette/bvh/bvh_motion.cpp marionette/bvh/bvh_motion_sse41.cpp
-                   marionette/bvh/bvh_motion_avx512.cpp marionette/bvh/bvh_reader.cpp marionette/bvh/bvh_writer.cpp
-                   marionette/bvh/bvh_export.cpp
-                   DEPS marionette::io marionette::animation)
-# The SSE4.1 and AVX-512 row parsers; bvh_motion.cpp calls each only where the CPU has its instructions.
+                   marionette/bvh/bvh_motion_avx2.cpp marionette/bvh/bvh_motion_avx512.cpp
+                   marionette/bvh/bvh_reader.cpp marionette/bvh/bvh_writer.cpp marionette/bvh/bvh_export.cpp
+                   DEPS marionette::io marionette::animation marionette::platform)
+# The SSE4.1, AVX2 and AVX-512 row parsers; bvh_motion.cpp calls each only where the CPU has its instructions.
 set_source_files_properties(marionette/bvh/bvh_motion_sse41.cpp PROPERTIES COMPILE_OPTIONS "-msse4.1;-mpopcnt")
+set_source_files_properties(marionette/bvh/bvh_motion_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mbmi;-mpopcnt")
 set_source_files_properties(marionette/bvh/bvh_motion_avx512.cpp PROPERTIES COMPILE_OPTIONS
                             "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-mavx512cd;-mavx512vbmi;-mavx512vbmi2;-mpopcnt")
 # The course format's skin: OBJ + weights + names beside a BVH skeleton.
@@ -61,7 +64,8 @@ marionette_library(course SOURCES marionette/course/course_reader.cpp DEPS mario
 # KHR_draco_mesh_compression: the only library that links them.
 find_package(draco REQUIRED)
 marionette_library(gltf SOURCES marionette/gltf/gltf_reader.cpp marionette/gltf/gltf_accessor.cpp
-                   marionette/gltf/gltf_draco.cpp marionette/gltf/gltf_tinygltf.cpp marionette/gltf/gltf_writer.cpp
+                   marionette/gltf/gltf_document.cpp marionette/gltf/gltf_draco.cpp marionette/gltf/gltf_tinygltf.cpp
+                   marionette/gltf/gltf_writer.cpp
                    DEPS marionette::io marionette::animation)
 target_link_libraries(marionette_gltf PRIVATE draco::draco nlohmann_json::nlohmann_json)
 # FBX and COLLADA through assimp: the only library that links it.

@@ -91,7 +91,7 @@ TEST(Keys, A350DegreeTurnGoesTheWayTheKeysSay) {
     for (double t = 0.0; t <= 5.0 + 1e-9; t += 0.01) {
       const Quaterniond q = sample(s, c, t).rotations[0];
       // Yaw about +y, unwrapped to stay continuous.
-      const double raw = 2.0 * std::atan2(q.y(), q.w()) / kDeg;
+      const double raw = 2.0 * std::atan2(q.y(), q.w()) / kDegreesToRadians;
       yaw = unwrap_angle(raw, previous, 360.0);
       EXPECT_GE(yaw, previous - 1e-9) << t;
       previous = yaw;

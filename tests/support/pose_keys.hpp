@@ -1,16 +1,13 @@
 #pragma once
 // Pose keys on a small skeleton, for the tests of keys, their sampling and their export.
-#include <numbers>
-
 #include <gtest/gtest.h>
 
 #include "marionette/animation/keys.hpp"
 #include "marionette/animation/pose_keys_animation.hpp"
+#include "marionette/math/transform.hpp"
 #include "marionette/skeleton/skeleton.hpp"
 
 namespace marionette::testing {
-
-inline constexpr double kDeg = std::numbers::pi / 180.0;
 
 // A root with six channels (ZXY rotations), a child in YXZ order and a grandchild without channels (as a glTF
 // node would be).
@@ -25,7 +22,7 @@ inline Skeleton three_joints() {
 }
 
 inline Eigen::Quaterniond turn(double degrees, const Eigen::Vector3d& axis) {
-  return Eigen::Quaterniond(Eigen::AngleAxisd(degrees * kDeg, axis.normalized()));
+  return Eigen::Quaterniond(Eigen::AngleAxisd(degrees * kDegreesToRadians, axis.normalized()));
 }
 
 inline PoseKey key_at(const Skeleton& s, double time, const Eigen::Quaterniond& root,

@@ -4,13 +4,10 @@
 #include "marionette/animation/clip.hpp"
 #include "marionette/animation/keyframe_clip.hpp"
 #include "marionette/animation/keys.hpp"
+#include "marionette/animation/limits.hpp"
 #include "marionette/skeleton/skeleton.hpp"
 
 namespace marionette {
-
-// The most samples a clip is baked to, so that a long clip at a high rate fails plainly rather than filling
-// memory.
-inline constexpr double kMaxBakedSamples = 2e5;  // half an hour at 100 fps
 
 // Samples at 0, 1/fps, ... up to the last whole frame at or before `duration`. Throws std::invalid_argument
 // for more than kMaxBakedSamples frames or an fps that is not positive.

@@ -27,8 +27,8 @@ double RawPoseKeys::duration() const { return keys.empty() ? length : std::max(l
 std::string validate_pose_keys(const RawPoseKeys& clip, int joint_count) {
   if (!(clip.length >= 0.0 && clip.length <= kMaxKeyTime))
     return fmt::format("length {} is not a number of seconds in [0, {}]", clip.length, kMaxKeyTime);
-  if (!std::isfinite(clip.fps) || clip.fps <= 0.0 || clip.fps > 10000.0)
-    return fmt::format("fps {} is not a finite rate in (0, 10000]", clip.fps);
+  if (!std::isfinite(clip.fps) || clip.fps <= 0.0 || clip.fps > kMaxFps)
+    return fmt::format("fps {} is not a finite rate in (0, {}]", clip.fps, kMaxFps);
   for (std::size_t k = 0; k < clip.keys.size(); ++k) {
     const PoseKey& key = clip.keys[k];
     if (!(key.time >= 0.0 && key.time <= kMaxKeyTime))

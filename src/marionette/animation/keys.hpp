@@ -15,14 +15,13 @@
 #include <string_view>
 #include <vector>
 
+#include "marionette/animation/limits.hpp"
 #include "marionette/skeleton/pose.hpp"
 
 namespace marionette {
 
 enum class KeyInterpolation { Step, Linear, Spline };
 
-// The latest time a key or a clip's length may have, in seconds (a day): it bounds what sampling makes.
-inline constexpr double kMaxKeyTime = 86400.0;
 // Keys closer than this (seconds) are at one time.
 inline constexpr double kSameKeyTime = 1e-6;
 
@@ -58,7 +57,7 @@ struct RawPoseKeys {
 };
 
 // What is wrong (empty when valid): keys must have one rotation and translation per joint, finite values,
-// times in [0, kMaxKeyTime] that are increasing, a length in [0, kMaxKeyTime] and fps in (0, 10000].
+// times in [0, kMaxKeyTime] that are increasing, a length in [0, kMaxKeyTime] and fps in (0, kMaxFps].
 std::string validate_pose_keys(const RawPoseKeys& clip, int joint_count);
 
 // Whether two sets of keys play the same motion (same times, poses, interpolations, eases, length and

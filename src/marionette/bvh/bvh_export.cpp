@@ -1,6 +1,5 @@
 // Pose keys written as BVH: the channels a pose takes, the skeleton they are written on, the baked motion.
 #include <cmath>
-#include <numbers>
 #include <optional>
 
 #include "marionette/animation/bake.hpp"
@@ -14,8 +13,6 @@ namespace {
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
 
-constexpr double kPi = std::numbers::pi;
-
 // Degrees in (-180, 180] etc. nearest `reference`, one angle at a time: a whole turn about any one axis of an
 // Euler triple leaves the rotation as it is.
 Vector3d unwrap_degrees(Vector3d angles, const Vector3d& reference) {
@@ -25,7 +22,7 @@ Vector3d unwrap_degrees(Vector3d angles, const Vector3d& reference) {
 
 // The Euler angles (degrees) of q in `order`, of the two solutions the one nearest `reference` when given.
 Vector3d euler_degrees_near(const Quaterniond& q, EulerOrder order, const std::optional<Vector3d>& reference) {
-  const Vector3d first = quaternion_to_euler(q, order) * (180.0 / kPi);
+  const Vector3d first = quaternion_to_euler(q, order) / kDegreesToRadians;
   if (!reference) return first;
   // The other solution of the same rotation: (a + 180, 180 - b, c + 180), or (a + 180, -b, c + 180) for
   // proper Euler orders.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -39,11 +40,35 @@ std::string read_file(const std::filesystem::path& path, std::size_t max_bytes) 
   return data;
 }
 
+std::vector<unsigned char> read_regular_file(const std::filesystem::path& path, std::size_t size) {
+  // O_NONBLOCK: opening a FIFO must not wait for a writer; the descriptor is checked before it is read.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw InputError(fmt::format("{}: cannot open: {}", path.string(), std::strerror(errno)));
+  const auto fail = [&](std::string_view what) {
+    ::close(fd);
+    throw InputError(fmt::format("{}: {}", path.string(), what));
+  };
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) fail("cannot read");
+  if (!S_ISREG(st.st_mode)) fail("expected a regular file, found another kind of file");
+  if (static_cast<std::uint64_t>(st.st_size) != size)
+    fail(fmt::format("expected a file of {} bytes, found one of another size", size));
+  std::vector<unsigned char> data(size);
+  for (std::size_t done = 0; done < size;) {
+    const ssize_t n = ::read(fd, data.data() + done, size - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) fail("cannot read");
+    done += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  return data;
+}
+
 void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   std::string temp = fmt::format("{}/.{}.XXXXXX", dir.string(), path.filename().string());
   const int fd = ::mkstemp(temp.data());
-  if (fd < 0) throw InputError(fmt::format("{}: cannot write: {}", path.string(), std::strerror(errno)));
+  if (fd < 0) throw OutputError(fmt::format("{}: cannot write: {}", path.string(), std::strerror(errno)));
   const char* p = content.data();
   std::size_t left = content.size();
   bool ok = true;
@@ -65,7 +90,7 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   if (!ok || std::rename(temp.c_str(), path.c_str()) != 0) {
     const int err = ok ? errno : saved;
     std::remove(temp.c_str());
-    throw InputError(fmt::format("{}: cannot write: {}", path.string(), std::strerror(err)));
+    throw OutputError(fmt::format("{}: cannot write: {}", path.string(), std::strerror(err)));
   }
 }
 

@@ -20,7 +20,8 @@ marionette_library(animation SOURCES marionette/animation/animation.cpp marionet
 find_package(nlohmann_json 3 REQUIRED)
 marionette_library(io SOURCES marionette/io/text_cursor.cpp marionette/io/file.cpp marionette/io/json_input.cpp
                    marionette/io/bvh_motion.cpp marionette/io/bvh_motion_sse41.cpp marionette/io/bvh_motion_avx512.cpp
-                   marionette/io/bvh_reader.cpp marionette/io/bvh_writer.cpp
+                   marionette/io/bvh_reader.cpp marionette/io/bvh_writer.cpp marionette/io/unique_names.cpp
+                   marionette/io/child_process.cpp
                    DEPS marionette::animation fmt::fmt nlohmann_json::nlohmann_json)
 # Inverse kinematics: damped least squares over the chains' Euler angles, and joint limits stored as JSON.
 marionette_library(ik SOURCES marionette/ik/ik_solve_job.cpp marionette/ik/joint_limits.cpp marionette/ik/ik_problems.cpp
@@ -47,7 +48,7 @@ marionette_library(skin_io SOURCES marionette/io/imported_mesh.cpp marionette/io
                    DEPS marionette::io marionette::skinning)
 # FBX and COLLADA through assimp: the only library that links it.
 find_package(assimp REQUIRED)
-marionette_library(assimp_import SOURCES marionette/io/assimp_reader.cpp DEPS marionette::skin_io)
+marionette_library(assimp_import SOURCES marionette/io/assimp_reader.cpp marionette/io/assimp_scene_wire.cpp DEPS marionette::skin_io)
 target_link_libraries(marionette_assimp_import PRIVATE assimp::assimp)
 # glTF 2.0 through tinygltf (its implementation compiled once, in gltf_tinygltf.cpp) and draco, for
 # KHR_draco_mesh_compression: the only library that links them.

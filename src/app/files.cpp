@@ -5,6 +5,7 @@
 
 #include "marionette/io/file.hpp"
 #include "marionette/io/input_error.hpp"
+#include "marionette/io/output_error.hpp"
 
 namespace marionette::app {
 namespace {
@@ -43,7 +44,7 @@ void remember_file(std::vector<std::string>& recent, const std::string& file) {
   std::filesystem::create_directories(path.parent_path(), error);
   try {
     write_file_atomically(path, text);
-  } catch (const InputError&) {
+  } catch (const OutputError&) {
     // A read-only home keeps the list for this session only.
   }
 }

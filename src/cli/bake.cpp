@@ -36,6 +36,10 @@ void run_bake(const BakeOptions& o) {
   if (project.clip.duration() * fps >= kMaxBakedSamples)
     throw UsageError(fmt::format("bake: {} s at {} fps is more than {} samples; give a lower --fps",
                                  project.clip.duration(), fps, kMaxBakedSamples));
+  const int joints = std::max(character.skeleton.joint_count(), 1);
+  if ((project.clip.duration() * fps + 2.0) * joints > kMaxBakedJointSamples)
+    throw UsageError(fmt::format("bake: {} s at {} fps of {} joints is more than {} joint samples; give a lower --fps",
+                                 project.clip.duration(), fps, joints, kMaxBakedJointSamples));
   nlohmann::ordered_json summary;
   summary["out"] = o.out;
   summary["keys"] = project.clip.keys.size();
@@ -44,7 +48,9 @@ void run_bake(const BakeOptions& o) {
   if (out.extension() == ".bvh") {
     const Skeleton skeleton = bvh_export_skeleton(character.skeleton, project.clip);
     const ChannelClip motion = keys_to_channel_clip(character.skeleton, project.clip, skeleton, fps);
-    write_bvh(out, skeleton, motion);
+    std::vector<std::string> warnings;
+    write_bvh(out, skeleton, motion, &warnings);
+    for (const std::string& w : warnings) fmt::print(stderr, "{}: {}\n", o.out, w);
     summary["frames"] = motion.frame_count;
   } else {
     const Interpolation interpolation =

@@ -30,7 +30,9 @@ void run_convert(const ConvertOptions& o) {
   const ChannelClip* motion = c.clips.empty() ? &empty : c.clips[o.clip].channels();
   if (motion == nullptr)
     throw UsageError(fmt::format("convert: clip {} of {} is keyframed; BVH output takes channel motion", o.clip, o.in));
-  write_bvh(out, c.skeleton, *motion);
+  std::vector<std::string> warnings;
+  write_bvh(out, c.skeleton, *motion, &warnings);
+  for (const std::string& w : warnings) fmt::print(stderr, "{}: {}\n", o.out, w);
 }
 
 }  // namespace

@@ -165,7 +165,9 @@ void run_ik(const IkCommandOptions& o) {
   pose_clip.frame_count = 1;
   pose_clip.channel_count = s.channel_count();
   pose_clip.values = row;
-  write_bvh(o.out, s, pose_clip);
+  std::vector<std::string> warnings;
+  write_bvh(o.out, s, pose_clip, &warnings);
+  for (const std::string& w : warnings) fmt::print(stderr, "{}: {}\n", o.out, w);
 
   // Residuals of the pose as written (the channels read back), not of the solver's own numbers.
   Pose written = rest_pose(s);

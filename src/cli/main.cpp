@@ -1,5 +1,7 @@
+#include <csignal>
 #include <cstdio>
 #include <exception>
+#include <new>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -7,6 +9,7 @@
 #include "commands.hpp"
 #include "marionette/character/clip_file.hpp"
 #include "marionette/io/input_error.hpp"
+#include "marionette/io/output_error.hpp"
 
 namespace marionette::cli {
 
@@ -33,6 +36,9 @@ void print_json(const nlohmann::ordered_json& result, int indent) {
 
 int main(int argc, char** argv) {
   using namespace marionette;
+  // A write past RLIMIT_FSIZE then fails with EFBIG, which write_file_atomically reports (removing its
+  // temporary file), instead of the signal killing the program mid-write.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"Marionette: skeletal character animation. FILE is a .bvh, .gltf or .glb file or \"builtin:\"."};
   app.require_subcommand(0, 1);
   cli::add_info_command(app);
@@ -53,6 +59,14 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   } catch (const InputError& e) {
     fmt::print(stderr, "{}\n", e.what());
+    return 1;
+  } catch (const OutputError& e) {
+    fmt::print(stderr, "{}\n", e.what());
+    return 4;
+  } catch (const std::bad_alloc&) {
+    // Readers bound what they allocate by what a file holds or by documented limits; this is the last line
+    // behind them, and still the input's doing.
+    fmt::print(stderr, "marionette: out of memory: the input needs more memory than this process may use\n");
     return 1;
   } catch (const cli::UsageError& e) {
     fmt::print(stderr, "marionette: {}\n", e.what());

@@ -204,6 +204,10 @@ TEST(Keys, ValidateAndEditing) {
   bad.keys[3].pose = Pose(1);
   Pose out(s.joint_count());
   EXPECT_FALSE((KeyedSamplingJob{&s, &bad, 1.0, &out}.run()));
+  // Only the keys a sample reads are checked (a check of all of them made sampling quadratic in the keys):
+  // the segment from 0 to 0.4 reads keys 0 to 2.
+  EXPECT_TRUE((KeyedSamplingJob{&s, &bad, 0.2, &out}.run()));
+  EXPECT_TRUE((KeyedSamplingJob{&s, &bad, 0.0, &out}.validate()));
 
   const std::size_t count = c.keys.size();
   EXPECT_EQ(set_key(c, key_at(s, 1.5, turn(1, {0, 1, 0}), {0, 0, 0}, turn(0, {1, 0, 0}))), 2);

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <string>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "marionette/character/builtin.hpp"
@@ -182,6 +183,112 @@ TEST(Project, TheExampleTurns350DegreesTheWayItsKeysGo) {
     previous = yaw;
   }
   EXPECT_NEAR(previous, 350.0, 1e-6);
+}
+
+}  // namespace
+}  // namespace marionette
+
+namespace marionette {
+namespace {
+
+constexpr std::string_view kHead = R"({"format": "marionette-keys", "version": 1, "character": "builtin:", "length": 2, )";
+
+// `count` keys as JSON, key k at time(k), no joints: each takes the rest pose.
+std::string keys_json(std::size_t count, double (*time)(std::size_t)) {
+  std::string out = "\"keys\": [";
+  for (std::size_t k = 0; k < count; ++k) out += fmt::format("{}{{\"time\": {}}}", k == 0 ? "" : ",", time(k));
+  return out + "]}";
+}
+
+TEST(ProjectHostile, ACharacterThatIsAProjectIsRefusedInAnySpelling) {
+  const TempDir dir;
+  for (const std::string name : {"self.json", "self.JSON", "SELF.Json"}) {
+    const fs::path path = dir / name;
+    write_file_atomically(path, fmt::format(R"({{"format": "marionette-keys", "version": 1, "character": "{}", )"
+                                            R"("length": 1, "keys": []}})",
+                                            name));
+    try {
+      read_project(path);
+      FAIL() << name;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()),
+                fmt::format("{}: character: expected a character file (.bvh, .gltf, .glb, .fbx, .dae) or "
+                            "\"builtin:\", found the project itself, \"{}\"",
+                            path.string(), name));
+    }
+  }
+  // Another project, in capitals: no chain of projects either.
+  EXPECT_EQ(error_of(R"({"format": "marionette-keys", "version": 1, "character": "other.JSON", "length": 1, "keys": []})",
+                     "a.json"),
+            "a.json: character: expected a character file (.bvh, .gltf, .glb, .fbx, .dae) or \"builtin:\", found the "
+            "project \"other.JSON\"");
+}
+
+TEST(ProjectHostile, AnEmptyCharacterOrOneWithANulNamesTheField) {
+  EXPECT_EQ(error_of(R"({"format": "marionette-keys", "version": 1, "character": "", "length": 1, "keys": []})",
+                     "d/a.json"),
+            "d/a.json: character: expected a character file (.bvh, .gltf, .glb, .fbx, .dae) or \"builtin:\", found "
+            "the string \"\"");
+  const std::string message =
+      error_of(R"({"format": "marionette-keys", "version": 1, "character": "a\u0000b.bvh", "length": 1, "keys": []})",
+               "a.json");
+  EXPECT_EQ(message, "a.json: character: expected a character file (.bvh, .gltf, .glb, .fbx, .dae) or \"builtin:\", "
+                     "found the string \"a\\u0000b.bvh\"");
+}
+
+TEST(ProjectHostile, NumbersPastADoubleGiveTheirLineAndColumn) {
+  EXPECT_EQ(error_of("{\"format\": \"marionette-keys\", \"version\": 1,\n \"length\": 1e999}", "a.json"),
+            "a.json:2:12: expected a number in the range of a double, found \"1e999\"");
+  // The same digits inside a string earlier on are not the number.
+  EXPECT_EQ(error_of("{\"name\": \"1e999\",\n \"length\": 1e999}", "a.json"),
+            "a.json:2:12: expected a number in the range of a double, found \"1e999\"");
+  const std::string digits(400, '7');
+  EXPECT_EQ(error_of("{\"length\": " + digits + "}", "a.json"),
+            "a.json:1:12: expected a number in the range of a double, found \"777777777777777777777...\"");
+}
+
+TEST(ProjectHostile, TranslationsAndRotationsThatWouldOverflowAreRefusedWhereWritten) {
+  const std::string head(kHead);
+  EXPECT_EQ(error_of(head + R"("keys": [{"time": 0, "joints": {"Hips": {"translation": [0, 1e308, 0]}}}]})", "a.json"),
+            "a.json: keys[0].joints.Hips.translation: expected a translation within 1e+09 units, found an array of 3");
+  // Named by the key's index as written (keys are sorted afterwards) and the joint's name.
+  EXPECT_EQ(error_of(head + R"("keys": [{"time": 1}, {"time": 0, "joints": {"Spine": {"rotation": [1e308, 1e308, 0, 0]}}}]})",
+                     "a.json"),
+            "a.json: keys[1].joints.Spine.rotation: expected a unit quaternion x y z w, found an array of 4");
+  // Large but finite components still normalise.
+  const Project p =
+      parse_project(head + R"("keys": [{"time": 0, "joints": {"Hips": {"rotation": [0, 0, 1e300, 1e300]}}}]})", "a.json");
+  EXPECT_NEAR(p.clip.keys[0].pose.rotations[0].z(), std::sqrt(0.5), 1e-12);
+}
+
+TEST(ProjectHostile, KeyCountsAreBoundedBeforeAnyPoseIsMade) {
+  const std::string head(kHead);
+  const std::string too_many = error_of(head + keys_json(kMaxProjectKeys + 1, [](std::size_t) { return 0.0; }), "a.json");
+  EXPECT_EQ(too_many, fmt::format("a.json: keys: expected at most {} keys, found an array of {}", kMaxProjectKeys,
+                                  kMaxProjectKeys + 1));
+  // keys times joints: a large skeleton takes fewer keys.
+  const TempDir dir;
+  std::string bvh = "HIERARCHY\nROOT j\n{\nOFFSET 0 0 0\nCHANNELS 0\n";
+  constexpr int kJoints = 5001;
+  for (int j = 1; j < kJoints; ++j) bvh += "JOINT j\n{\nOFFSET 0 1 0\nCHANNELS 0\n";
+  for (int j = 0; j < kJoints; ++j) bvh += "}\n";
+  write_file_atomically(dir / "tall.bvh", bvh + "MOTION\nFrames: 0\nFrame Time: 0.1\n");
+  const std::string project = R"({"format": "marionette-keys", "version": 1, "character": "tall.bvh", "length": 2, )" +
+                              keys_json(20000, [](std::size_t) { return 0.0; });
+  EXPECT_EQ(error_of(project, dir / "p.json"),
+            fmt::format("{}: keys: expected at most 5000000 joint poses (keys times joints; 999 keys for 5001 joints), "
+                        "found an array of 20000",
+                        (dir / "p.json").string()));
+}
+
+TEST(ProjectHostile, ManyKeysLoadAndSampleInTimeLinearInTheirCount) {
+  // 200 000 keys 1 ms apart: sampling them used to check every key at every sample (20 000 samples).
+  const std::string text = std::string(kHead).replace(std::string(kHead).find("2,"), 2, "200,") +
+                           keys_json(kMaxProjectKeys, [](std::size_t k) { return static_cast<double>(k) * 1e-3; });
+  const TempDir dir;
+  write_file_atomically(dir / "many.json", text);
+  const Character c = load_character((dir / "many.json").string());
+  EXPECT_EQ(c.clips.size(), builtin_character().clips.size() + 1);
 }
 
 }  // namespace

@@ -116,8 +116,9 @@ TEST(Cli, UnreadableInputsExitOne) {
   r = run({"info", (dir / "notes.txt").string()});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("expected a file ending in .bvh"), std::string::npos) << r.err;
+  // A failed write is no bad input: exit code 4.
   r = run({"convert", kSmall, (dir / "no" / "such" / "dir.bvh").string()});
-  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.code, 4);
   EXPECT_EQ(r.err, (dir / "no" / "such" / "dir.bvh").string() + ": cannot write: No such file or directory\n");
 }
 

@@ -382,6 +382,32 @@ TEST(BvhReader, RepeatedNamesAreRenamedWithAWarning) {
                         }));
 }
 
+TEST(BvhReader, TwentyThousandJointsOfOneNameAreRenamedInOnePass) {
+  // A chain of 20 000 joints all called "j": renaming used to look up j_2, j_3, ... afresh for each joint.
+  constexpr int kJoints = 20000;
+  std::string text = "HIERARCHY\nROOT j\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n";
+  for (int j = 1; j < kJoints; ++j) text += "JOINT j\n{\nOFFSET 0 1 0\nCHANNELS 0\n";
+  for (int j = 0; j < kJoints; ++j) text += "}\n";
+  text += "MOTION\nFrames: 1\nFrame Time: 0.1\n0\n";
+  const BvhFile f = parse_bvh(text, "chain.bvh");
+  ASSERT_EQ(f.skeleton.joint_count(), kJoints);
+  for (int j = 0; j < kJoints; ++j) ASSERT_EQ(f.skeleton.joint(j).name, j == 0 ? "j" : fmt::format("j_{}", j + 1));
+  EXPECT_EQ(f.warnings.size(), static_cast<std::size_t>(kJoints - 1));
+  EXPECT_EQ(f.warnings.back(), fmt::format("chain.bvh:{}:7: warning: joint name \"j\" repeats; renamed \"j_{}\"",
+                                           2 + 4 * (kJoints - 1), kJoints));
+}
+
+TEST(BvhReader, AJointNamedSiteThatBecomesAnEndSiteGivesItsNameBack) {
+  const BvhFile f = parse_bvh("HIERARCHY\nROOT a\n{\nOFFSET 0 0 0\nCHANNELS 0\nJOINT Site\n{\nOFFSET 0 1 0\n}\n"
+                              "JOINT Site\n{\nOFFSET 0 1 0\nCHANNELS 0\nJOINT b\n{\nOFFSET 0 1 0\nCHANNELS 0\n}\n}\n}\n"
+                              "MOTION\nFrames: 0\nFrame Time: 0.1\n",
+                              "site.bvh");
+  ASSERT_EQ(f.skeleton.joint_count(), 3);
+  EXPECT_EQ(f.skeleton.joint(1).name, "Site");
+  EXPECT_EQ(f.skeleton.end_sites().size(), 1u);
+  EXPECT_TRUE(f.warnings.empty());
+}
+
 TEST(BvhReader, MoreRowsThanDeclaredReadsTheDeclaredCountWithAWarning) {
   const BvhFile f = parse_bvh(one_root("OFFSET 0 0 0\nCHANNELS 2 Xrotation Yrotation",
                                        "MOTION\nFrames: 2\nFrame Time: 1\n1 2\n3 4\n\n5 6\n  7 8\n"),

@@ -16,6 +16,7 @@
 #include "marionette/io/bvh.hpp"
 #include "marionette/io/file.hpp"
 #include "marionette/io/input_error.hpp"
+#include "marionette/io/output_error.hpp"
 #include "support/joints.hpp"
 #include "support/shared_data.hpp"
 
@@ -139,6 +140,30 @@ TEST(BvhWriter, NamesEndingInABraceRoundTrip) {
   EXPECT_TRUE(same_bvh(back, f));
 }
 
+TEST(BvhWriter, NamesTheReaderCannotReadBackAreWrittenWithUnderscores) {
+  // glTF and FBX names may hold line breaks and other control characters, or blanks at their ends.
+  Skeleton s;
+  s.add_joint(joint("a\nb", -1, {0, 0, 0}, {C::Xrotation}));
+  s.add_joint(joint("a_b", 0, {0, 1, 0}, {}));  // what the first would become: it stays, the first moves on
+  s.add_joint(joint(" tab\t", 1, {0, 1, 0}, {}));
+  s.add_joint(joint("", 2, {0, 1, 0}, {}));
+  s.add_joint(joint("x\r\x7f", 3, {0, 1, 0}, {}));
+  s.add_joint(joint("Left Arm", 4, {0, 1, 0}, {}));  // inner blanks read back as they are
+  ChannelClip m;
+  m.frame_count = 1;
+  m.channel_count = 1;
+  m.values = {5};
+  std::vector<std::string> warnings;
+  const BvhFile back = parse_bvh(format_bvh(s, m, &warnings), "names.bvh");
+  std::vector<std::string> names;
+  for (const Joint& j : back.skeleton.joints()) names.push_back(j.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"a_b_2", "a_b", "_tab_", "_", "x__", "Left Arm"}));
+  EXPECT_TRUE(back.warnings.empty());
+  ASSERT_EQ(warnings.size(), 4u);
+  EXPECT_EQ(warnings[0], "warning: joint name \"a\\nb\" cannot be written to BVH as it is; written as \"a_b_2\"");
+  EXPECT_EQ(back.motion.values, m.values);
+}
+
 TEST(BvhWriter, RoundTripOfTheValidSamples) {
   int count = 0;
   for (const auto& entry : fs::directory_iterator(testing::test_data("bvh_valid"))) {
@@ -216,7 +241,7 @@ TEST_F(BvhWriteFile, MissingFolderThrowsAndLeavesNothing) {
   try {
     write_bvh(path, f.skeleton, f.motion);
     FAIL() << "no error";
-  } catch (const InputError& e) {
+  } catch (const OutputError& e) {
     EXPECT_EQ(std::string(e.what()), path.string() + ": cannot write: No such file or directory");
   }
   EXPECT_FALSE(fs::exists(path));
@@ -229,7 +254,7 @@ TEST_F(BvhWriteFile, FolderInTheWayThrowsAndLeavesNoTemporary) {
   fs::create_directory(path);
   write_file_atomically(path / "keep", "k");
   const BvhFile f = sample();
-  EXPECT_THROW(write_bvh(path, f.skeleton, f.motion), InputError);
+  EXPECT_THROW(write_bvh(path, f.skeleton, f.motion), OutputError);
   EXPECT_EQ(listing(), std::vector<std::string>{"out.bvh"});
   EXPECT_TRUE(fs::is_directory(path));
   EXPECT_EQ(read_file(path / "keep"), "k");

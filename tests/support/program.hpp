@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "marionette/io/file.hpp"
+#include "support/sanitizer.hpp"
 
 extern char** environ;
 
@@ -99,6 +100,17 @@ inline Result run_marionette(const std::vector<std::string>& args) {
     return {};
   }
   std::vector<std::string> argv = {bin};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return run(argv, {}, 60);
+}
+
+// Runs `marionette ARGS...` as the hostile-input sweep of issue 16 did: under `timeout 20` and, except under
+// AddressSanitizer (whose shadow memory needs terabytes of address space), `prlimit --as=1000000000`. A hang
+// exits 124, a signal 128 + its number.
+inline Result run_marionette_bounded(const std::vector<std::string>& args) {
+  std::vector<std::string> argv = {"timeout", "20"};
+  if (!kAddressSanitizer) argv.insert(argv.end(), {"prlimit", "--as=1000000000"});
+  argv.push_back(marionette_bin());
   argv.insert(argv.end(), args.begin(), args.end());
   return run(argv, {}, 60);
 }

@@ -188,11 +188,14 @@ void set_rest_scales(const Skeleton& skeleton, Pose& out) {
 
 constexpr double kPi = std::numbers::pi;
 
-// Samples at 0, 1/fps, ... up to the last whole frame at or before `duration`.
-int whole_frames(double duration, double fps) {
+// Samples at 0, 1/fps, ... up to the last whole frame at or before `duration`, of a pose of `joints` joints.
+int whole_frames(double duration, double fps, int joints) {
   const double frames = std::floor(duration * fps + 1e-6) + 1.0;
   if (!(fps > 0.0) || !(frames <= kMaxBakedSamples))
     throw std::invalid_argument(fmt::format("{} s at {} fps is more than {} samples", duration, fps, kMaxBakedSamples));
+  if (frames * std::max(joints, 1) > kMaxBakedJointSamples)
+    throw std::invalid_argument(fmt::format("{} s at {} fps of {} joints is more than {} joint samples", duration,
+                                            fps, joints, kMaxBakedJointSamples));
   return static_cast<int>(frames);
 }
 
@@ -291,13 +294,7 @@ int move_key(KeyedClip& clip, int index, double time) {
 bool KeyedSamplingJob::validate() const {
   if (skeleton == nullptr || clip == nullptr || output == nullptr) return false;
   const int n = skeleton->joint_count();
-  if (output->joint_count() != n || static_cast<int>(output->translations.size()) != n) return false;
-  for (std::size_t k = 0; k < clip->keys.size(); ++k) {
-    const Pose& p = clip->keys[k].pose;
-    if (p.joint_count() != n || static_cast<int>(p.translations.size()) != n) return false;
-    if (k > 0 && !(clip->keys[k].time >= clip->keys[k - 1].time)) return false;
-  }
-  return true;
+  return output->joint_count() == n && static_cast<int>(output->translations.size()) == n;
 }
 
 bool KeyedSamplingJob::run() const {
@@ -308,9 +305,16 @@ bool KeyedSamplingJob::run() const {
     out = rest_pose(*skeleton);
     return true;
   }
-  set_rest_scales(*skeleton, out);
   const KeySequence sequence(*clip);
   const auto [index, t] = sequence.segment(time);
+  // Only the keys a sample reads (its segment's and their neighbours, for the velocities) are checked: a
+  // check of every key would make sampling a clip quadratic in its keys.
+  const int n = skeleton->joint_count();
+  for (int i = index - 1; i <= index + 2; ++i)
+    if (const std::optional<KeyAt> k = sequence.at(i);
+        k && (k->key->pose.joint_count() != n || static_cast<int>(k->key->pose.translations.size()) != n))
+      return false;
+  set_rest_scales(*skeleton, out);
   const std::optional<KeyAt> a = sequence.at(index), b = sequence.at(index + 1);
   if (!a || !b || !(b->time - a->time > 0.0)) {  // before the first key or from the last key on: hold
     copy_key_pose(*skeleton, a ? *a->key : keys.front(), out);
@@ -413,7 +417,7 @@ ChannelClip keys_to_channel_clip(const Skeleton& skeleton, const KeyedClip& clip
   out.name = clip.name;
   out.frame_time = 1.0 / fps;
   out.channel_count = export_skeleton.channel_count();
-  out.frame_count = whole_frames(clip.duration(), fps);
+  out.frame_count = whole_frames(clip.duration(), fps, skeleton.joint_count());
   out.values.reserve(static_cast<std::size_t>(out.frame_count) * static_cast<std::size_t>(out.channel_count));
   Pose pose(skeleton.joint_count());
   std::vector<double> previous;
@@ -433,7 +437,7 @@ KeyframeClip keys_to_keyframe_clip(const Skeleton& skeleton, const KeyedClip& cl
   out.name = clip.name;
   out.duration = clip.duration();
   std::vector<double> times;
-  const int frames = whole_frames(out.duration, fps);
+  const int frames = whole_frames(out.duration, fps, n);
   for (int f = 0; f < frames; ++f) times.push_back(f / fps);
   if (out.duration - times.back() > kSameTime) times.push_back(out.duration);
   out.joints.resize(static_cast<std::size_t>(n));
@@ -488,7 +492,7 @@ KeyedClip keys_from_clip(const Skeleton& skeleton, const Clip& clip, double fps,
   out.loop = loop;
   out.length = clip.duration();
   const ClipPlayer player(skeleton, clip);
-  const int frames = whole_frames(out.length, fps);
+  const int frames = whole_frames(out.length, fps, skeleton.joint_count());
   std::vector<double> times;
   for (int f = 0; f < frames; ++f) times.push_back(f / fps);
   if (out.length - times.back() > kSameTime) times.push_back(out.length);

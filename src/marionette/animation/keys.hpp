@@ -29,6 +29,9 @@ inline constexpr double kMaxKeyTime = 86400.0;
 // The most samples a clip is baked to (keys_to_channel_clip, keys_to_keyframe_clip), so that a long clip at
 // a high rate fails plainly rather than filling memory.
 inline constexpr double kMaxBakedSamples = 2e5;  // half an hour at 100 fps
+// And the most samples times joints, since each joint sample takes memory (up to about 200 bytes as cubic
+// glTF tracks): 30 000 samples of 100 joints, 1 000 of 3 000.
+inline constexpr double kMaxBakedJointSamples = 3e6;
 
 std::string_view key_interpolation_name(KeyInterpolation interpolation);  // "step", "linear", "spline"
 std::optional<KeyInterpolation> parse_key_interpolation(std::string_view name);
@@ -73,15 +76,17 @@ int set_key(KeyedClip& clip, PoseKey key);
 // (-1 for no key).
 int move_key(KeyedClip& clip, int index, double time);
 
-// Samples the keys into a caller-owned pose; without keys, the rest pose.
+// Samples the keys into a caller-owned pose; without keys, the rest pose. The keys must be in time order
+// (validate_keyed_clip checks that once; keys out of order give a wrong pose, never a read out of bounds).
 struct KeyedSamplingJob {
   const Skeleton* skeleton = nullptr;
   const KeyedClip* clip = nullptr;
   double time = 0.0;  // wraps when clip->loop, else clamps to the first and last key
   Pose* output = nullptr;
 
+  // The pointers and the output's size: constant time in the keys.
   bool validate() const;
-  // Returns false, writing nothing, when validate() fails.
+  // Returns false, writing nothing, when validate() fails or a key it reads has a pose of the wrong size.
   bool run() const;
 };
 
@@ -101,7 +106,8 @@ Skeleton bvh_export_skeleton(const Skeleton& skeleton, const KeyedClip& clip);
 // Sampled every 1/fps seconds from 0 to the last whole frame at or before duration() (BVH frames are evenly
 // spaced), on
 // `export_skeleton`'s channels (see bvh_export_skeleton), angles continuous from frame to frame. Throws
-// std::invalid_argument for more than kMaxBakedSamples frames or an fps that is not positive.
+// std::invalid_argument for more than kMaxBakedSamples frames or kMaxBakedJointSamples frames times joints, or an
+// fps that is not positive.
 ChannelClip keys_to_channel_clip(const Skeleton& skeleton, const KeyedClip& clip, const Skeleton& export_skeleton,
                                  double fps);
 

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -10,6 +12,7 @@
 #include "marionette/io/assimp_reader.hpp"
 #include "marionette/io/bvh.hpp"
 #include "marionette/io/course_reader.hpp"
+#include "marionette/io/file.hpp"
 #include "marionette/io/gltf_reader.hpp"
 #include "marionette/io/input_error.hpp"
 #include "marionette/io/project.hpp"
@@ -35,6 +38,9 @@ Character from_imported(std::string_view spec, Imported imported) {
 Character load_character(std::string_view spec) {
   if (spec == kBuiltinSpec) return builtin_character();
   const std::filesystem::path path(spec);
+  // A folder, a FIFO or a device is told as such, whatever its name ends in.
+  if (const std::string type = describe_non_regular_file(path); !type.empty())
+    throw InputError(fmt::format("{}: expected a file, found {}", spec, type));
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   if (ext == ".bvh") {
@@ -56,11 +62,17 @@ Character load_character(std::string_view spec) {
     Project project = read_project(path);
     Character c = std::move(project.character);
     c.source = std::string(spec);
-    // At the project's frame rate, or at most 20 000 samples (a few hundred MB for a hundred joints) where a
-    // long clip would make more.
-    const double fps = std::min(project.clip.fps, 2e4 / std::max(project.clip.duration(), 1.0));
-    c.clips.insert(c.clips.begin(),
-                   Clip{keys_to_keyframe_clip(c.skeleton, project.clip, fps, Interpolation::CubicSpline)});
+    // At the project's frame rate, or at most 20 000 samples (and kMaxBakedJointSamples in all: a few hundred
+    // MB) where a long clip or a large skeleton would make more.
+    const double samples =
+        std::max(1.0, std::min(2e4, std::floor(kMaxBakedJointSamples / std::max(c.skeleton.joint_count(), 1)) - 1));
+    const double fps = std::min(project.clip.fps, samples / std::max(project.clip.duration(), 1.0));
+    try {
+      c.clips.insert(c.clips.begin(),
+                     Clip{keys_to_keyframe_clip(c.skeleton, project.clip, fps, Interpolation::CubicSpline)});
+    } catch (const std::invalid_argument& e) {  // a skeleton of millions of joints
+      throw InputError(fmt::format("{}: expected keys that can be sampled, found {}", spec, e.what()));
+    }
     return c;
   }
   throw InputError(fmt::format(

@@ -14,9 +14,12 @@
 
 #include <fmt/format.h>
 
+#include "marionette/io/assimp_scene_wire.hpp"
+#include "marionette/io/child_process.hpp"
 #include "marionette/io/file.hpp"
 #include "marionette/io/imported_mesh.hpp"
 #include "marionette/io/input_error.hpp"
+#include "marionette/io/unique_names.hpp"
 #include "marionette/math/decompose.hpp"
 #include "marionette/skeleton/bind_pose.hpp"
 
@@ -164,8 +167,7 @@ class SceneReader {
   }
 
   std::string unique_name(const std::string& name) {
-    std::string unique = name;
-    for (int n = 2; out_.skeleton.find(unique); ++n) unique = fmt::format("{}_{}", name, n);
+    std::string unique = names_.take(name);
     if (unique != name) warn(fmt::format("node name \"{}\" repeats; renamed \"{}\"", name, unique));
     return unique;
   }
@@ -286,6 +288,7 @@ class SceneReader {
   std::vector<OrderedNode> nodes_;                           // joint j is nodes_[j]
   std::unordered_map<std::string, int> first_joint_named_;  // by assimp's name, before renaming
   std::vector<Transform> inverse_rest_;                      // per joint, from the rest pose
+  UniqueNames names_;                                        // the joints'
 };
 
 }  // namespace
@@ -294,21 +297,43 @@ bool is_assimp_extension(std::string_view extension) {
   return std::any_of(kFormats.begin(), kFormats.end(), [&](const Format& f) { return f.extension == extension; });
 }
 
-AssimpScene read_assimp(const std::filesystem::path& path) {
+AssimpScene import_assimp_in_process(const std::filesystem::path& path) {
   const std::string file = path.string();
   Assimp::Importer importer;
   // Pivots, offsets and pre/post-rotations evaluated into one node per FBX model (see the header).
   importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
   const aiScene* scene = importer.ReadFile(file, kPostProcess);
   if (scene == nullptr || scene->mRootNode == nullptr) {
-    // A missing or unreadable file fails here with the usual message, before assimp's.
-    read_file(path);
     std::string message = importer.GetErrorString();
     while (!message.empty() && (message.back() == '\n' || message.back() == ' ')) message.pop_back();
     throw InputError(fmt::format("{}: expected {} file that assimp can import, found the error \"{}\"", file,
                                  describe_format(path), message));
   }
   return SceneReader(*scene, file).read();
+}
+
+AssimpScene read_assimp(const std::filesystem::path& path, const ChildLimits& limits) {
+  const std::string file = path.string();
+  // A missing, unreadable or non-regular file (a FIFO would block assimp's open) fails here with the usual
+  // message.
+  require_readable_file(path);
+  // The child's reply: a tag, then the scene or the message of the InputError it threw.
+  constexpr char kScene = 'S', kError = 'E';
+  const ChildOutcome outcome = run_in_child(
+      [&](std::string& reply) {
+        try {
+          reply = kScene + encode_assimp_scene(import_assimp_in_process(path));
+        } catch (const InputError& e) {
+          reply = kError + std::string(e.what());
+        }
+      },
+      limits);
+  if (outcome.end != ChildOutcome::End::Replied || outcome.reply.empty())
+    throw InputError(fmt::format("{}: expected {} file that assimp can import, found {}", file, describe_format(path),
+                                 outcome.describe(limits)));
+  const std::string_view body = std::string_view(outcome.reply).substr(1);
+  if (outcome.reply.front() == kError) throw InputError(std::string(body));
+  return decode_assimp_scene(body, file);
 }
 
 }  // namespace marionette

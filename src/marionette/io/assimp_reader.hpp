@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "marionette/animation/keyframe_clip.hpp"
+#include "marionette/io/child_process.hpp"
 #include "marionette/skeleton/skeleton.hpp"
 #include "marionette/skinning/skinned_mesh.hpp"
 
@@ -49,8 +50,14 @@ struct AssimpScene {
 // ".dae", the formats tested on real files. read_assimp itself takes anything assimp imports.
 bool is_assimp_extension(std::string_view extension);
 
-// Throws InputError "FILE: expected ..., found ..." for an unreadable file, assimp's import errors (with
-// its message) and data that does not fit together (a bone naming no node, keys out of order).
-AssimpScene read_assimp(const std::filesystem::path& path);
+// Imports in a child process (child_process.hpp) under `limits`, since assimp is not hardened: a file that
+// crashes it (assertions, segfaults), makes it run past the time limit or exhaust its memory ends the child,
+// not the caller. Throws InputError "FILE: expected ..., found ..." for an unreadable file, assimp's import
+// errors (with its message), data that does not fit together (a bone naming no node, keys out of order) and
+// a child that did not come back ("expected an FBX file that assimp can import, found one that crashed it
+// (signal 11, SIGSEGV)").
+AssimpScene read_assimp(const std::filesystem::path& path, const ChildLimits& limits = {});
+// The import itself, in this process: what the child runs.
+AssimpScene import_assimp_in_process(const std::filesystem::path& path);
 
 }  // namespace marionette

@@ -24,9 +24,13 @@ BvhFile parse_bvh(std::string_view text, std::string_view file);
 BvhFile read_bvh(const std::filesystem::path& path);
 
 // BVH text that parse_bvh reads back to the same hierarchy, channel orders and motion (values written in
-// shortest round-trip form).
-std::string format_bvh(const Skeleton& skeleton, const ChannelClip& motion);
+// shortest round-trip form). A joint name that the reader would not read back (a line break or another
+// control character in it, blanks at its ends, none at all: glTF and FBX names may be anything) is written
+// with '_' for those characters, kept unique, with a warning in `warnings` where given.
+std::string format_bvh(const Skeleton& skeleton, const ChannelClip& motion,
+                       std::vector<std::string>* warnings = nullptr);
 // Writes atomically: a temporary file beside `path`, then a rename.
-void write_bvh(const std::filesystem::path& path, const Skeleton& skeleton, const ChannelClip& motion);
+void write_bvh(const std::filesystem::path& path, const Skeleton& skeleton, const ChannelClip& motion,
+               std::vector<std::string>* warnings = nullptr);
 
 }  // namespace marionette

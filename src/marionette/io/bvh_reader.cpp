@@ -10,6 +10,7 @@
 #include "marionette/io/number.hpp"
 #include "marionette/io/text_cursor.hpp"
 #include "marionette/io/bvh_motion.hpp"
+#include "marionette/io/unique_names.hpp"
 
 namespace marionette {
 namespace {
@@ -54,8 +55,7 @@ class BvhParser {
     }
     if (name.empty())
       in_.fail(at, "a joint name", brace_on_same_line ? "\"{\"" : in_.at_end() ? "end of file" : "end of line");
-    std::string unique(name);
-    for (int n = 2; out_.skeleton.find(unique); ++n) unique = fmt::format("{}_{}", name, n);
+    std::string unique = names_.take(name);
     if (unique != name)
       out_.warnings.push_back(
           in_.warning(at, fmt::format("joint name \"{}\" repeats; renamed \"{}\"", name, unique)));
@@ -120,6 +120,7 @@ class BvhParser {
     if (joint.name == "Site" && joint.parent >= 0 && joint.channels.empty() && done.children == 0 &&
         done.end_sites == 0) {
       const EndSite site{joint.parent, joint.offset};
+      names_.release(joint.name);
       out_.skeleton.pop_joint();
       out_.skeleton.add_end_site(site);
       if (!stack_.empty()) {
@@ -295,6 +296,7 @@ class BvhParser {
 
   TextCursor in_;
   BvhFile out_;
+  UniqueNames names_;
   std::vector<OpenJoint> stack_;
 };
 

@@ -4,9 +4,11 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "marionette/io/bvh.hpp"
 #include "marionette/io/file.hpp"
+#include "marionette/io/unique_names.hpp"
 
 namespace marionette {
 namespace {
@@ -19,9 +21,46 @@ void append_offset(std::string& out, int depth, const Eigen::Vector3d& v) {
   fmt::format_to(std::back_inserter(out), "{:\t>{}}OFFSET {} {} {}\n", "", tabs(depth), v.x(), v.y(), v.z());
 }
 
+// Whether the reader reads `name` back as it is: it takes a joint name as the rest of its line, blanks
+// around it left out, so a line break or another control character would end or change it.
+bool writable_name(std::string_view name) {
+  if (name.empty() || name.front() == ' ' || name.front() == '\t' || name.back() == ' ' || name.back() == '\t')
+    return false;
+  return std::none_of(name.begin(), name.end(), [](char c) {
+    return static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) == 0x7f;
+  });
+}
+
+// Each joint's name as written: writable names as they are, others with '_' for each control character and
+// each blank at either end, made unique against all the others.
+std::vector<std::string> written_names(const Skeleton& skeleton, std::vector<std::string>* warnings) {
+  UniqueNames taken;
+  for (const Joint& joint : skeleton.joints())
+    if (writable_name(joint.name)) taken.take(joint.name);
+  std::vector<std::string> names;
+  for (const Joint& joint : skeleton.joints()) {
+    if (writable_name(joint.name)) {
+      names.push_back(joint.name);
+      continue;
+    }
+    std::string replaced = joint.name.empty() ? "_" : joint.name;
+    for (char& c : replaced)
+      if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) == 0x7f) c = '_';
+    for (std::size_t i = 0; i < replaced.size() && (replaced[i] == ' ' || replaced[i] == '\t'); ++i) replaced[i] = '_';
+    for (std::size_t i = replaced.size(); i-- > 0 && (replaced[i] == ' ' || replaced[i] == '\t');) replaced[i] = '_';
+    names.push_back(taken.take(replaced));
+    if (warnings != nullptr)
+      warnings->push_back(fmt::format("warning: joint name {} cannot be written to BVH as it is; written as \"{}\"",
+                                      nlohmann::json(joint.name).dump(-1, ' ', true,
+                                                                      nlohmann::json::error_handler_t::replace),
+                                      names.back()));
+  }
+  return names;
+}
+
 }  // namespace
 
-std::string format_bvh(const Skeleton& skeleton, const ChannelClip& motion) {
+std::string format_bvh(const Skeleton& skeleton, const ChannelClip& motion, std::vector<std::string>* warnings) {
   if (motion.channel_count != skeleton.channel_count() ||
       motion.values.size() != static_cast<std::size_t>(motion.frame_count) * motion.channel_count)
     throw std::invalid_argument("format_bvh: the motion does not match the skeleton's channels");
@@ -30,6 +69,7 @@ std::string format_bvh(const Skeleton& skeleton, const ChannelClip& motion) {
   for (int s = 0; s < static_cast<int>(skeleton.end_sites().size()); ++s)
     sites_of[skeleton.end_sites()[s].parent].push_back(s);
 
+  const std::vector<std::string> names = written_names(skeleton, warnings);
   std::string out = "HIERARCHY\n";
   // Joints are stored in depth-first order, so a joint's body closes when the next joint is not its
   // descendant: close up to the next joint's parent.
@@ -53,10 +93,11 @@ std::string format_bvh(const Skeleton& skeleton, const ChannelClip& motion) {
     const int depth = static_cast<int>(open.size());
     // The reader takes a name's trailing "{" for the brace, so such a name gets its brace on the same line.
     const std::string_view keyword = joint.parent < 0 ? "ROOT" : "JOINT";
-    if (!joint.name.empty() && joint.name.back() == '{')
-      fmt::format_to(std::back_inserter(out), "{:\t>{}}{} {} {{\n", "", tabs(depth), keyword, joint.name);
+    const std::string& name = names[static_cast<std::size_t>(j)];
+    if (name.back() == '{')
+      fmt::format_to(std::back_inserter(out), "{:\t>{}}{} {} {{\n", "", tabs(depth), keyword, name);
     else
-      fmt::format_to(std::back_inserter(out), "{:\t>{}}{} {}\n{:\t>{}}{{\n", "", tabs(depth), keyword, joint.name, "",
+      fmt::format_to(std::back_inserter(out), "{:\t>{}}{} {}\n{:\t>{}}{{\n", "", tabs(depth), keyword, name, "",
                      tabs(depth));
     append_offset(out, depth + 1, joint.offset);
     fmt::format_to(std::back_inserter(out), "{:\t>{}}CHANNELS {}", "", tabs(depth + 1), joint.channels.size());
@@ -79,8 +120,9 @@ std::string format_bvh(const Skeleton& skeleton, const ChannelClip& motion) {
   return out;
 }
 
-void write_bvh(const std::filesystem::path& path, const Skeleton& skeleton, const ChannelClip& motion) {
-  write_file_atomically(path, format_bvh(skeleton, motion));
+void write_bvh(const std::filesystem::path& path, const Skeleton& skeleton, const ChannelClip& motion,
+               std::vector<std::string>* warnings) {
+  write_file_atomically(path, format_bvh(skeleton, motion, warnings));
 }
 
 }  // namespace marionette

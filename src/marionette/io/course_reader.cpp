@@ -1,6 +1,7 @@
 #include "marionette/io/course_reader.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -98,6 +99,16 @@ std::vector<Influence> read_vertex_weights(TextCursor& in, std::span<const int> 
   return list;
 }
 
+// The statements of the OBJ format (Wavefront's specification), which a mesh file may hold and this reader
+// passes over: anything else means the file is no OBJ at all.
+bool is_obj_keyword(std::string_view word) {
+  static constexpr std::array<std::string_view, 38> kKeywords = {
+      "vt", "vn", "vp", "l", "p", "g", "o", "s", "mg", "usemtl", "mtllib", "usemap", "maplib", "cstype", "deg", "bmat",
+      "step", "curv", "curv2", "surf", "parm", "trim", "hole", "scrv", "sp", "end", "con", "lod", "shadow_obj",
+      "trace_obj", "ctech", "stech", "bevel", "c_interp", "d_interp", "call", "csh", "res"};
+  return word.starts_with('#') || std::find(kKeywords.begin(), kKeywords.end(), word) != kKeywords.end();
+}
+
 }  // namespace
 
 CourseObj parse_course_obj(std::string_view text, std::string_view file) {
@@ -106,6 +117,7 @@ CourseObj parse_course_obj(std::string_view text, std::string_view file) {
   for (;;) {
     in.skip_whitespace();
     if (in.at_end()) return obj;
+    const TextLocation at = in.location();
     const std::string_view keyword = in.word();
     if (keyword == "v") {
       Eigen::Vector3f p;
@@ -115,8 +127,10 @@ CourseObj parse_course_obj(std::string_view text, std::string_view file) {
       obj.positions.push_back(p);
     } else if (keyword == "f") {
       read_face(in, obj);
+    } else if (!is_obj_keyword(keyword)) {
+      in.fail(at, "an OBJ statement (\"v\", \"f\", \"vn\", \"g\", \"#\", ...)", TextCursor::quote(keyword));
     }
-    in.rest_of_line();  // the optional w of "v", and every statement not read
+    in.rest_of_line();  // the optional w of "v", and every other statement
   }
 }
 

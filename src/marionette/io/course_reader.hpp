@@ -2,7 +2,8 @@
 // The course format: NAME.bvh (skeleton and motion) and three files beside it that skin a mesh to it.
 // - NAME.bvhobj, OBJ text: "v x y z" vertices, "f" faces of vertex indices counted from 1 in any of OBJ's
 //   forms ("a", "a/b", "a//c", "a/b/c"; a negative index counts back from the last vertex so far, as in OBJ),
-//   n-gons fan-triangulated; every other statement (vn, vt, g, o, s, usemtl, mtllib, #...) is ignored.
+//   n-gons fan-triangulated; every other statement of OBJ (vn, vt, g, o, s, usemtl, mtllib, #...) is ignored,
+//   and a line that starts with no OBJ keyword is an error (a file that is no OBJ is blamed on itself).
 // - NAME.names: one joint name of NAME.bvh per line.
 // - NAME.weights: one line per vertex of NAME.bvhobj, in order: a count n, then n pairs "<k>.<digits> w",
 //   where the integer part k of the first number selects a line of NAME.names counted from the end (k = 0 is

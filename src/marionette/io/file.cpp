@@ -1,10 +1,12 @@
 #include "marionette/io/file.hpp"
 
 #include <cerrno>
+#include <climits>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <utility>
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -13,57 +15,140 @@
 #include <fmt/format.h>
 
 #include "marionette/io/input_error.hpp"
+#include "marionette/io/output_error.hpp"
 
 namespace marionette {
+namespace {
+
+std::string describe_file_type(mode_t mode) {
+  if (S_ISREG(mode)) return "";
+  if (S_ISDIR(mode)) return "a folder";
+  if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "something that is no file";
+}
+
+// Closes a descriptor on every path out of a scope.
+class FileDescriptor {
+ public:
+  explicit FileDescriptor(int fd) : fd_(fd) {}
+  ~FileDescriptor() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  FileDescriptor(FileDescriptor&& other) noexcept : fd_(std::exchange(other.fd_, -1)) {}
+  FileDescriptor(const FileDescriptor&) = delete;
+  FileDescriptor& operator=(const FileDescriptor&) = delete;
+  int get() const { return fd_; }
+  // Closes now, reporting the error close gives (a delayed write error on some file systems).
+  bool close() {
+    const int fd = fd_;
+    fd_ = -1;
+    return ::close(fd) == 0;
+  }
+
+ private:
+  int fd_;
+};
+
+// ".NAME.XXXXXX" in `folder`, NAME cut so that the whole stays within NAME_MAX bytes.
+std::string temporary_pattern(const std::filesystem::path& folder, const std::string& name) {
+  constexpr std::size_t kAdded = 8;  // "." before NAME, ".XXXXXX" after
+  const std::string stem = name.substr(0, std::min<std::size_t>(name.size(), NAME_MAX - kAdded));
+  return fmt::format("{}/.{}.XXXXXX", folder.string(), stem);
+}
+
+}  // namespace
+
+std::string describe_non_regular_file(const std::filesystem::path& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return "";
+  return describe_file_type(st.st_mode);
+}
+
+namespace {
+
+// A regular file opened for reading, or InputError. Its type is checked before opening, since opening a
+// FIFO blocks until a writer comes (and a device may stream without end), and again on the open descriptor
+// (the path may have changed in between); O_NONBLOCK keeps that second open from blocking.
+FileDescriptor open_regular_file(const std::filesystem::path& path, struct stat& st) {
+  const auto refuse_type = [&](mode_t mode) {
+    if (const std::string type = describe_file_type(mode); !type.empty())
+      throw InputError(fmt::format("{}: expected a file, found {}", path.string(), type));
+  };
+  if (::stat(path.c_str(), &st) == 0) refuse_type(st.st_mode);
+  FileDescriptor fd(::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC));
+  if (fd.get() < 0) throw InputError(fmt::format("{}: cannot open: {}", path.string(), std::strerror(errno)));
+  if (::fstat(fd.get(), &st) != 0)
+    throw InputError(fmt::format("{}: cannot read: {}", path.string(), std::strerror(errno)));
+  refuse_type(st.st_mode);
+  return fd;
+}
+
+}  // namespace
+
+void require_readable_file(const std::filesystem::path& path) {
+  struct stat st {};
+  open_regular_file(path, st);
+}
 
 std::string read_file(const std::filesystem::path& path, std::size_t max_bytes) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) throw InputError(fmt::format("{}: cannot open: {}", path.string(), std::strerror(errno)));
-  std::string data;
-  char buffer[1 << 16];
+  const std::string file = path.string();
+  struct stat st {};
+  const FileDescriptor fd = open_regular_file(path, st);
+  const auto too_large = [&] {
+    return InputError(fmt::format("{}: expected a file of at most {} bytes, found a larger one", file, max_bytes));
+  };
+  const auto size = static_cast<std::size_t>(st.st_size);
+  if (size > max_bytes) throw too_large();
+  // One byte more than the size, to notice a file that grew since fstat.
+  std::string data(size + 1, '\0');
+  std::size_t filled = 0;
   for (;;) {
-    const std::size_t n = std::fread(buffer, 1, sizeof buffer, f);
-    if (n == 0) break;
-    if (data.size() + n > max_bytes) {
-      std::fclose(f);
-      throw InputError(fmt::format("{}: expected a file of at most {} bytes, found a larger one", path.string(),
-                                   max_bytes));
+    if (filled == data.size()) {
+      if (data.size() > max_bytes) throw too_large();
+      data.resize(std::min(max_bytes + 1, data.size() * 2));
     }
-    data.append(buffer, n);
+    const ssize_t n = ::read(fd.get(), data.data() + filled, data.size() - filled);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw InputError(fmt::format("{}: cannot read: {}", file, std::strerror(errno)));
+    if (n == 0) break;
+    filled += static_cast<std::size_t>(n);
   }
-  const bool failed = std::ferror(f) != 0;
-  std::fclose(f);
-  if (failed) throw InputError(fmt::format("{}: cannot read", path.string()));
+  if (filled > max_bytes) throw too_large();
+  data.resize(filled);
   return data;
 }
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
+  const std::string file = path.string();
+  const auto fail = [&](int error) {
+    return OutputError(fmt::format("{}: cannot write: {}", file, std::strerror(error)));
+  };
+  // rename() would put a regular file in the place of a device or a FIFO; a folder fails there with a less
+  // telling message.
+  if (const std::string type = describe_non_regular_file(path); !type.empty())
+    throw OutputError(fmt::format("{}: cannot write: expected a regular file to replace, found {}", file, type));
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  std::string temp = fmt::format("{}/.{}.XXXXXX", dir.string(), path.filename().string());
-  const int fd = ::mkstemp(temp.data());
-  if (fd < 0) throw InputError(fmt::format("{}: cannot write: {}", path.string(), std::strerror(errno)));
-  const char* p = content.data();
-  std::size_t left = content.size();
-  bool ok = true;
-  while (left > 0) {
-    const ssize_t n = ::write(fd, p, left);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      ok = false;
-      break;
-    }
-    p += n;
-    left -= static_cast<std::size_t>(n);
+  std::string temp = temporary_pattern(dir, path.filename().string());
+  FileDescriptor fd(::mkstemp(temp.data()));
+  if (fd.get() < 0) throw fail(errno);
+  int error = 0;
+  for (const char* p = content.data(); error == 0 && p != content.data() + content.size();) {
+    const ssize_t n = ::write(fd.get(), p, static_cast<std::size_t>(content.data() + content.size() - p));
+    if (n > 0) p += n;
+    else if (n < 0 && errno != EINTR) error = errno;
+    else if (n == 0) error = EIO;
   }
-  const int saved = errno;
-  ok = ok && ::fsync(fd) == 0;
-  ok = (::close(fd) == 0) && ok;
+  if (error == 0 && ::fsync(fd.get()) != 0) error = errno;
+  if (!fd.close() && error == 0) error = errno;
   // mkstemp creates 0600; give the file the usual permissions for a document.
-  ok = ok && ::chmod(temp.c_str(), 0644) == 0;
-  if (!ok || std::rename(temp.c_str(), path.c_str()) != 0) {
-    const int err = ok ? errno : saved;
-    std::remove(temp.c_str());
-    throw InputError(fmt::format("{}: cannot write: {}", path.string(), std::strerror(err)));
+  if (error == 0 && ::chmod(temp.c_str(), 0644) != 0) error = errno;
+  if (error == 0 && std::rename(temp.c_str(), path.c_str()) != 0) error = errno;
+  if (error != 0) {
+    ::unlink(temp.c_str());
+    throw fail(error);
   }
 }
 

@@ -6,11 +6,23 @@
 
 namespace marionette {
 
-// The whole file; InputError when it cannot be read or is larger than max_bytes.
+// The whole file; InputError when it cannot be read, is no regular file ("FILE: expected a file, found a
+// FIFO"; checked before it is opened, so a FIFO without a writer or a device never blocks or streams) or is
+// larger than max_bytes (checked from its size before reading).
 std::string read_file(const std::filesystem::path& path, std::size_t max_bytes = std::size_t{1} << 30);
 
+// The checks of read_file short of reading: InputError unless `path` is a regular file this process may open.
+void require_readable_file(const std::filesystem::path& path);
+
+// What is at `path` when it is no regular file ("a folder", "a FIFO (named pipe)", "a character device",
+// ...); empty for a regular file or nothing at all.
+std::string describe_non_regular_file(const std::filesystem::path& path);
+
 // Writes `content` to a temporary file in the same folder, then renames it over `path`, so a failed write
-// never leaves a truncated file. Throws InputError naming the path on failure.
+// never leaves a truncated file, and never leaves the temporary file. Throws OutputError naming the path on
+// failure, and for a `path` that exists but is no regular file (a device is not replaced by a file). The
+// temporary name ".NAME.XXXXXX" is shortened to fit NAME_MAX where NAME is long. A write past RLIMIT_FSIZE
+// fails with EFBIG where the program ignores SIGXFSZ (main does).
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
 // Where Marionette keeps its settings: $XDG_CONFIG_HOME/marionette, else ~/.config/marionette; empty when

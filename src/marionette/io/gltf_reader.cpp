@@ -18,6 +18,7 @@
 #include "marionette/io/gltf_draco.hpp"
 #include "marionette/io/imported_mesh.hpp"
 #include "marionette/io/input_error.hpp"
+#include "marionette/io/unique_names.hpp"
 #include "marionette/math/decompose.hpp"
 
 namespace marionette {
@@ -167,6 +168,19 @@ std::string first_problem(std::string_view err) {
   return first;
 }
 
+// tinygltf's reader of buffers beside the model, through read_file: a FIFO or a device there is refused
+// rather than blocking or streaming (tinygltf's own opens whatever the URI names).
+bool read_buffer_file(std::vector<unsigned char>* out, std::string* err, const std::string& path, void*) {
+  try {
+    const std::string bytes = read_file(path);
+    out->assign(bytes.begin(), bytes.end());
+    return true;
+  } catch (const InputError& e) {
+    *err += e.what();
+    return false;
+  }
+}
+
 tinygltf::Model load_model(std::string_view bytes, const std::string& file, const std::filesystem::path& base_dir,
                            std::vector<std::string>& warnings) {
   if (bytes.size() > std::numeric_limits<unsigned int>::max())
@@ -176,6 +190,8 @@ tinygltf::Model load_model(std::string_view bytes, const std::string& file, cons
   const std::string_view input = rewritten ? std::string_view(*rewritten) : bytes;
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&skip_image, nullptr);
+  loader.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath, &read_buffer_file, &tinygltf::WriteWholeFile,
+                         nullptr});
   tinygltf::Model model;
   std::string err, warn;
   const auto length = static_cast<unsigned int>(input.size());
@@ -373,12 +389,6 @@ bool is_skinned_mesh_leaf(const tinygltf::Model& m, int n, const std::vector<boo
   return node.mesh != -1 && node.skin != -1 && node.children.empty() && !is_skin_joint[n];
 }
 
-std::string unique_name(const Skeleton& skeleton, const std::string& wanted) {
-  if (!skeleton.find(wanted)) return wanted;
-  for (int k = 2;; ++k)
-    if (std::string name = fmt::format("{}_{}", wanted, k); !skeleton.find(name)) return name;
-}
-
 // Builds the skeleton from `order`; returns each node's joint, or -1 for nodes that are none.
 std::vector<int> build_skeleton(const Source& source, const std::vector<int>& order, const std::vector<int>& parents,
                                 Skeleton& skeleton, std::vector<std::string>& warnings) {
@@ -387,12 +397,13 @@ std::vector<int> build_skeleton(const Source& source, const std::vector<int>& or
   for (const tinygltf::Skin& skin : m.skins)
     for (int j : skin.joints) is_skin_joint[j] = true;
   std::vector<int> joint_of_node(m.nodes.size(), -1);
+  UniqueNames names;
   for (int n : order) {
     if (is_skinned_mesh_leaf(m, n, is_skin_joint)) continue;
     const std::string& given = m.nodes[n].name;
     Joint joint;
     // An unnamed node is called by its JSON path, as assimp calls it.
-    joint.name = unique_name(skeleton, given.empty() ? fmt::format("nodes[{}]", n) : given);
+    joint.name = names.take(given.empty() ? fmt::format("nodes[{}]", n) : given);
     if (!given.empty() && joint.name != given)
       warnings.push_back(warning(source, fmt::format("nodes[{}].name", n),
                                  fmt::format("\"{}\" is used twice; this joint is \"{}\"", given, joint.name)));

@@ -40,6 +40,41 @@ using json = nlohmann::json;
   cursor.fail(cursor.location_at(first), "JSON", fmt::format("{} ({})", found, reason));
 }
 
+// The offset of the first number literal outside strings that reads `token`: nlohmann names the number that
+// overflows a double, not where it is, and parsing stopped at the first such one.
+std::size_t find_number_literal(std::string_view text, std::string_view token) {
+  const auto in_number = [](char c) {
+    return std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+' || c == 'e' || c == 'E';
+  };
+  for (std::size_t i = 0; i < text.size();) {
+    if (text[i] == '"') {  // past the string, its escapes included
+      for (++i; i < text.size() && text[i] != '"'; ++i)
+        if (text[i] == '\\') ++i;
+      ++i;
+    } else if (in_number(text[i])) {
+      std::size_t end = i;
+      while (end < text.size() && in_number(text[end])) ++end;
+      if (text.substr(i, end - i) == token) return i;
+      i = end;
+    } else {
+      ++i;
+    }
+  }
+  return text.size();
+}
+
+// 1e999 or a 400-digit integer: JSON has no bound on numbers, a double does.
+[[noreturn]] void fail_out_of_range(std::string_view text, const std::string& file, const json::out_of_range& e) {
+  const std::string message = e.what();
+  const std::size_t open = message.find('\'');
+  const std::size_t close = message.rfind('\'');
+  const std::string token = open < close ? message.substr(open + 1, close - open - 1) : std::string();
+  const TextCursor cursor(text, file);
+  const std::string shown = token.size() > 24 ? token.substr(0, 21) + "..." : token;
+  cursor.fail(cursor.location_at(find_number_literal(text, token)), "a number in the range of a double",
+              fmt::format("\"{}\"", shown));
+}
+
 }  // namespace
 
 json parse_json_text(std::string_view text, const std::string& file) {
@@ -47,6 +82,8 @@ json parse_json_text(std::string_view text, const std::string& file) {
     return json::parse(text.begin(), text.end());
   } catch (const json::parse_error& e) {
     fail_syntax(text, file, e);
+  } catch (const json::out_of_range& e) {  // "number overflow parsing '1e999'"
+    fail_out_of_range(text, file, e);
   }
 }
 

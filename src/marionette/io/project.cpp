@@ -70,16 +70,25 @@ PoseKey read_key(const JsonReader& r, const json& value, const std::string& path
       r.fail(joint_path, "\"rotation\" or \"euler\", not both", "both");
     if (rotation != joint_value.end()) {
       const Eigen::Vector4d xyzw = r.numbers<4>(*rotation, joint_path + ".rotation");
-      if (xyzw.norm() < 1e-6) r.fail(joint_path + ".rotation", "a unit quaternion x y z w", describe_json(*rotation));
+      // stableNorm: components near 1e308 would overflow norm() and give NaN.
+      const double norm = xyzw.stableNorm();
+      if (!(norm >= 1e-6 && std::isfinite(norm)))
+        r.fail(joint_path + ".rotation", "a unit quaternion x y z w", describe_json(*rotation));
       // Eigen's coefficients are x y z w too. A unit quaternion is kept bit for bit, so that saving and loading
       // gives the same keys.
-      key.pose.rotations[*j] = Eigen::Quaterniond(std::abs(xyzw.norm() - 1.0) < 1e-12 ? xyzw : xyzw.normalized());
+      key.pose.rotations[*j] = Eigen::Quaterniond(std::abs(norm - 1.0) < 1e-12 ? xyzw : Eigen::Vector4d(xyzw / norm));
     } else if (euler != joint_value.end()) {
       const Eigen::Vector3d degrees = r.numbers<3>(*euler, joint_path + ".euler");
       key.pose.rotations[*j] = euler_to_quaternion(degrees * kDegreesToRadians, editing_order(skeleton, *j));
     }
-    if (const auto t = joint_value.find("translation"); t != joint_value.end())
-      key.pose.translations[*j] = r.numbers<3>(*t, joint_path + ".translation");
+    if (const auto t = joint_value.find("translation"); t != joint_value.end()) {
+      const Eigen::Vector3d translation = r.numbers<3>(*t, joint_path + ".translation");
+      // Posing adds translations along chains and squares them for lengths: 1e308 would end in inf and NaN.
+      if (translation.cwiseAbs().maxCoeff() > kMaxProjectTranslation)
+        r.fail(joint_path + ".translation", fmt::format("a translation within {:g} units", kMaxProjectTranslation),
+               describe_json(*t));
+      key.pose.translations[*j] = translation;
+    }
   }
   return key;
 }
@@ -108,11 +117,23 @@ Project parse_project(std::string_view text, const fs::path& path) {
     throw InputError(fmt::format("{}: made by a newer Marionette (version {}), this one reads version {}", file,
                                  version.get<long long>(), kProjectVersion));
   Project project;
-  project.character_spec = r.string(r.field(doc, "(top)", "character"), "character");
+  const json& character = r.field(doc, "(top)", "character");
+  project.character_spec = r.string(character, "character");
+  constexpr std::string_view kCharacter = "a character file (.bvh, .gltf, .glb, .fbx, .dae) or \"builtin:\"";
+  // An empty path would name the project's folder, and a NUL would cut the path short.
+  if (project.character_spec.empty() || project.character_spec.find('\0') != std::string::npos)
+    r.fail("character", kCharacter, describe_json(character));
   const std::string spec = resolve_character_spec(path, project.character_spec);
-  if (spec != kBuiltinSpec && fs::path(spec).extension() == ".json")
-    r.fail("character", "a character file (.bvh, .gltf, .glb, .fbx, .dae) or \"builtin:\"",
-           fmt::format("the project \"{}\"", project.character_spec));
+  // A project is no character: one that names a project (itself, in any spelling of its name, or another
+  // one) would load projects without end.
+  std::string extension = fs::path(spec).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  std::error_code error;
+  if (spec != kBuiltinSpec && fs::equivalent(spec, path, error))
+    r.fail("character", kCharacter, fmt::format("the project itself, \"{}\"", project.character_spec));
+  if (spec != kBuiltinSpec && extension == ".json")
+    r.fail("character", kCharacter, fmt::format("the project \"{}\"", project.character_spec));
   project.character = load_character(spec);
   KeyedClip& clip = project.clip;
   clip.name = path.stem().string();
@@ -127,6 +148,16 @@ Project parse_project(std::string_view text, const fs::path& path) {
   clip.loop = r.boolean(doc, "(top)", "loop", false);
   const json& keys = r.field(doc, "(top)", "keys");
   if (!keys.is_array()) r.fail("keys", "an array of keys", describe_json(keys));
+  // Every key holds a whole pose: the limits bound what they take before any is made.
+  if (keys.size() > kMaxProjectKeys)
+    r.fail("keys", fmt::format("at most {} keys", kMaxProjectKeys), describe_json(keys));
+  const auto joint_count = static_cast<std::size_t>(project.character.skeleton.joint_count());
+  if (keys.size() * joint_count > kMaxProjectJointPoses)
+    r.fail("keys",
+           fmt::format("at most {} joint poses (keys times joints; {} keys for {} joints)", kMaxProjectJointPoses,
+                       kMaxProjectJointPoses / std::max<std::size_t>(joint_count, 1), joint_count),
+           describe_json(keys));
+  clip.keys.reserve(keys.size());
   for (std::size_t k = 0; k < keys.size(); ++k)
     clip.keys.push_back(read_key(r, keys[k], fmt::format("keys[{}]", k), project.character, project.character_spec));
   sort_keys(clip);

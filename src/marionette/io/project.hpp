@@ -12,6 +12,7 @@
 // rest pose), leave out "translation" (the rest translation) and give "euler" instead of "rotation": degrees
 // in the joint's editing_order (its own channel order for BVH, else X Y Z). "name", "fps" (30), "loop" (false), "interpolation"
 // ("spline") and the eases (false) are optional; keys are sorted by time when read.
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -23,6 +24,12 @@ namespace marionette {
 
 inline constexpr int kProjectVersion = 1;
 inline constexpr std::string_view kProjectFormat = "marionette-keys";
+// What a project may hold, so that a small file cannot ask for gigabytes: keys, and keys times the
+// character's joints (each key holds a pose of every joint, 56 bytes each: 280 MB at the limit).
+inline constexpr std::size_t kMaxProjectKeys = 200'000;
+inline constexpr std::size_t kMaxProjectJointPoses = 5'000'000;
+// The largest translation component a key may give, in the file's units.
+inline constexpr double kMaxProjectTranslation = 1e9;
 
 struct Project {
   std::string character_spec;  // as the file gives it: "builtin:" or relative to the project's folder
@@ -30,9 +37,11 @@ struct Project {
   KeyedClip clip;
 };
 
-// Reads a project and its character. Throws InputError: "FILE:LINE:COL: expected X, found Y" for broken JSON,
-// "FILE: JSON.PATH: expected X, found Y" for a missing or mistyped field or an unknown joint, and "FILE: made by
-// a newer Marionette (version N), this one reads version 1".
+// Reads a project and its character. Throws InputError: "FILE:LINE:COL: expected X, found Y" for broken JSON
+// (and numbers past the range of a double), "FILE: JSON.PATH: expected X, found Y" for a missing or mistyped
+// field, an unknown joint, a character that is a project (this one by any name, or another), a translation
+// past kMaxProjectTranslation and more keys than the limits above, and "FILE: made by a newer Marionette
+// (version N), this one reads version 1".
 Project read_project(const std::filesystem::path& path);
 // The same from text; `path` names it in messages and anchors a relative character path.
 Project parse_project(std::string_view text, const std::filesystem::path& path);

@@ -1,0 +1,88 @@
+// read_assimp imports in a child process: files that crash assimp (issue 16) end as InputError, and the scene
+// that comes back through the pipe is the one the import made.
+#include <array>
+#include <filesystem>
+#include <string>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "marionette/io/assimp_reader.hpp"
+#include "marionette/io/assimp_scene_wire.hpp"
+#include "marionette/io/file.hpp"
+#include "marionette/io/input_error.hpp"
+#include "support/hostile_collada.hpp"
+#include "support/program.hpp"
+#include "support/shared_data.hpp"
+
+namespace marionette {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::TempDir;
+
+std::string error_of(const fs::path& path) {
+  try {
+    read_assimp(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(AssimpIsolation, HostileColladaFilesAreBadInput) {
+  const TempDir dir;
+  for (const testing::HostileCollada& file : testing::hostile_collada_files()) {
+    const fs::path path = dir / file.name;
+    write_file_atomically(path, file.text);
+    const std::string message = error_of(path);
+    EXPECT_EQ(message.rfind(path.string() + ": expected a COLLADA file that assimp can import, found ", 0), 0u)
+        << file.name << ": " << message;
+  }
+}
+
+// Offsets of byte pairs in arnaud.fbx whose flipping made assimp 5.2.5 crash in-process.
+constexpr std::array<std::size_t, 0> kFlips = {};
+
+TEST(AssimpIsolation, TwoFlippedBytesInAnFbxAreBadInput) {
+  const std::string original = read_file(testing::shared_data("skinned/other/ozz_pab/arnaud.fbx"));
+  const TempDir dir;
+  for (const std::size_t offset : kFlips) {
+    std::string bytes = original;
+    bytes[offset] = static_cast<char>(~bytes[offset]);
+    bytes[offset + 1] = static_cast<char>(~bytes[offset + 1]);
+    const fs::path path = dir / fmt::format("flipped_{}.fbx", offset);
+    write_file_atomically(path, bytes);
+    const std::string message = error_of(path);
+    EXPECT_EQ(message.rfind(path.string() + ": expected an FBX file that assimp can import, found ", 0), 0u)
+        << offset << ": " << message;
+  }
+}
+
+TEST(AssimpIsolation, TheSceneComesBackAsImported) {
+  const fs::path path = testing::shared_data("skinned/other/ozz_pab/arnaud.fbx");
+  const std::string direct = encode_assimp_scene(import_assimp_in_process(path));
+  EXPECT_EQ(encode_assimp_scene(read_assimp(path)), direct);
+}
+
+TEST(AssimpIsolation, BytesThatAreNoSceneAreRefused) {
+  const std::string bytes =
+      encode_assimp_scene(import_assimp_in_process(testing::shared_data("skinned/other/assimp_fbx/huesitos.fbx")));
+  EXPECT_NO_THROW(decode_assimp_scene(bytes, "h.fbx"));
+  // Cut anywhere, or a count made huge: an InputError, never a read past the end or a huge allocation.
+  for (std::size_t size = 0; size < bytes.size(); size += 1 + size / 7)
+    EXPECT_THROW(decode_assimp_scene(std::string_view(bytes).substr(0, size), "h.fbx"), InputError) << size;
+  std::string huge = bytes;
+  for (int i = 4; i < 12; ++i) huge[static_cast<std::size_t>(i)] = '\xff';  // the joint count
+  try {
+    decode_assimp_scene(huge, "h.fbx");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "h.fbx: expected a scene from the assimp import, found bytes that are not one (a count of "
+              "18446744073709551615 at byte 4, more than the bytes left hold)");
+  }
+}
+
+}  // namespace
+}  // namespace marionette

@@ -7,8 +7,8 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include "marionette/io/assimp_reader.hpp"
-#include "marionette/io/assimp_scene_wire.hpp"
+#include "marionette/assimp/assimp_reader.hpp"
+#include "marionette/assimp/assimp_scene_wire.hpp"
 #include "marionette/io/file.hpp"
 #include "marionette/io/input_error.hpp"
 #include "support/hostile_collada.hpp"
@@ -21,9 +21,9 @@ namespace {
 namespace fs = std::filesystem;
 using testing::TempDir;
 
-std::string error_of(const fs::path& path) {
+std::string error_of(const fs::path& path, const ChildLimits& limits = {}) {
   try {
-    read_assimp(path);
+    read_assimp(path, limits);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -32,6 +32,11 @@ std::string error_of(const fs::path& path) {
 
 TEST(AssimpIsolation, HostileColladaFilesAreBadInput) {
   const TempDir dir;
+  // The file each variant changes imports: a variant fails for its one change.
+  write_file_atomically(dir / "base.dae", testing::collada({}));
+  const AssimpScene base = read_assimp(dir / "base.dae");
+  EXPECT_EQ(base.meshes.size(), 1u);
+  // Each of these crashes assimp 5.2.5 in-process (SIGSEGV).
   for (const testing::HostileCollada& file : testing::hostile_collada_files()) {
     const fs::path path = dir / file.name;
     write_file_atomically(path, file.text);
@@ -41,8 +46,9 @@ TEST(AssimpIsolation, HostileColladaFilesAreBadInput) {
   }
 }
 
-// Offsets of byte pairs in arnaud.fbx whose flipping made assimp 5.2.5 crash in-process.
-constexpr std::array<std::size_t, 0> kFlips = {};
+// Offsets of byte pairs in arnaud.fbx whose flipping makes assimp 5.2.5 run for ever in-process (31829: the
+// high bytes of the "Vertices" array's length).
+constexpr std::array<std::size_t, 1> kFlips = {31829};
 
 TEST(AssimpIsolation, TwoFlippedBytesInAnFbxAreBadInput) {
   const std::string original = read_file(testing::shared_data("skinned/other/ozz_pab/arnaud.fbx"));
@@ -53,7 +59,9 @@ TEST(AssimpIsolation, TwoFlippedBytesInAnFbxAreBadInput) {
     bytes[offset + 1] = static_cast<char>(~bytes[offset + 1]);
     const fs::path path = dir / fmt::format("flipped_{}.fbx", offset);
     write_file_atomically(path, bytes);
-    const std::string message = error_of(path);
+    ChildLimits limits;
+    limits.seconds = 3.0;  // a hang is what it is: no need to wait the default 10 s
+    const std::string message = error_of(path, limits);
     EXPECT_EQ(message.rfind(path.string() + ": expected an FBX file that assimp can import, found ", 0), 0u)
         << offset << ": " << message;
   }

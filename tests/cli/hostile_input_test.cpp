@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "marionette/io/file.hpp"
+#include "support/hostile_collada.hpp"
 #include "support/program.hpp"
 
 namespace marionette {
@@ -51,6 +52,15 @@ TEST(HostileInput, FifosFoldersAndDevicesAreRefusedWithoutBlocking) {
   EXPECT_BAD_INPUT(run({"info", "/dev/zero"}), "/dev/zero: expected a file, found a character device");
 }
 
+TEST(HostileInput, FilesThatCrashAssimpEndTheImportNotTheProgram) {
+  const TempDir dir;
+  for (const testing::HostileCollada& file : testing::hostile_collada_files()) {
+    write_file_atomically(dir / file.name, file.text);
+    EXPECT_BAD_INPUT(run({"info", (dir / file.name).string()}),
+                     (dir / file.name).string() + ": expected a COLLADA file that assimp can import, found one that ");
+  }
+}
+
 TEST(HostileInput, AProjectThatIsItsOwnCharacter) {
   const TempDir dir;
   write_file_atomically(dir / "self.JSON", project("self.JSON", ""));
@@ -63,7 +73,7 @@ TEST(HostileInput, NumbersOutOfRangeAreBadInput) {
   const TempDir dir;
   write_file_atomically(dir / "huge.json", project("builtin:", "", "1e999"));
   EXPECT_BAD_INPUT(run({"info", (dir / "huge.json").string()}),
-                   (dir / "huge.json").string() + ":1:84: expected a number in the range of a double, found \"1e999\"");
+                   (dir / "huge.json").string() + ":1:80: expected a number in the range of a double, found \"1e999\"");
   write_file_atomically(dir / "digits.json", project("builtin:", "", std::string(400, '9')));
   EXPECT_BAD_INPUT(run({"info", (dir / "digits.json").string()}), "expected a number in the range of a double");
   write_file_atomically(dir / "far.json",

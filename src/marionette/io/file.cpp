@@ -1,5 +1,7 @@
 #include "marionette/io/file.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <climits>
 #include <cstdio>
@@ -93,6 +95,11 @@ void require_readable_file(const std::filesystem::path& path) {
   open_regular_file(path, st);
 }
 
+void refuse_non_regular_file(const std::filesystem::path& path) {
+  if (const std::string type = describe_non_regular_file(path); !type.empty())
+    throw InputError(fmt::format("{}: expected a file, found {}", path.string(), type));
+}
+
 std::string read_file(const std::filesystem::path& path, std::size_t max_bytes) {
   const std::string file = path.string();
   struct stat st {};
@@ -150,6 +157,12 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
     ::unlink(temp.c_str());
     throw fail(error);
   }
+}
+
+std::string lowercase_extension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
 }
 
 std::filesystem::path user_config_folder() {

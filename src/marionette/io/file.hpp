@@ -14,6 +14,10 @@ std::string read_file(const std::filesystem::path& path, std::size_t max_bytes =
 // The checks of read_file short of reading: InputError unless `path` is a regular file this process may open.
 void require_readable_file(const std::filesystem::path& path);
 
+// InputError "FILE: expected a file, found a folder" (a FIFO, a device...) where `path` exists and is no
+// regular file; nothing where it is one or is missing (its reader then says so).
+void refuse_non_regular_file(const std::filesystem::path& path);
+
 // What is at `path` when it is no regular file ("a folder", "a FIFO (named pipe)", "a character device",
 // ...); empty for a regular file or nothing at all.
 std::string describe_non_regular_file(const std::filesystem::path& path);
@@ -24,6 +28,9 @@ std::string describe_non_regular_file(const std::filesystem::path& path);
 // temporary name ".NAME.XXXXXX" is shortened to fit NAME_MAX where NAME is long. A write past RLIMIT_FSIZE
 // fails with EFBIG where the program ignores SIGXFSZ (main does).
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
+
+// The path's extension in lower case (".fbx" for "walk.FBX"): how every reader here tells file kinds apart.
+std::string lowercase_extension(const std::filesystem::path& path);
 
 // Where Marionette keeps its settings: $XDG_CONFIG_HOME/marionette, else ~/.config/marionette; empty when
 // neither variable is set.

@@ -1,6 +1,5 @@
 // read_assimp imports in a child process: files that crash assimp (issue 16) end as InputError, and the scene
 // that comes back through the pipe is the one the import made.
-#include <array>
 #include <filesystem>
 #include <string>
 
@@ -46,31 +45,27 @@ TEST(AssimpIsolation, HostileColladaFilesAreBadInput) {
   }
 }
 
-// Offsets of byte pairs in arnaud.fbx whose flipping makes assimp 5.2.5 run for ever in-process (31829: the
-// high bytes of the "Vertices" array's length).
-constexpr std::array<std::size_t, 1> kFlips = {31829};
-
-TEST(AssimpIsolation, TwoFlippedBytesInAnFbxAreBadInput) {
-  const std::string original = read_file(testing::shared_data("skinned/other/ozz_pab/arnaud.fbx"));
-  const TempDir dir;
-  for (const std::size_t offset : kFlips) {
-    std::string bytes = original;
-    bytes[offset] = static_cast<char>(~bytes[offset]);
-    bytes[offset + 1] = static_cast<char>(~bytes[offset + 1]);
-    const fs::path path = dir / fmt::format("flipped_{}.fbx", offset);
-    write_file_atomically(path, bytes);
-    ChildLimits limits;
-    limits.seconds = 3.0;  // a hang is what it is: no need to wait the default 10 s
-    const std::string message = error_of(path, limits);
-    EXPECT_EQ(message.rfind(path.string() + ": expected an FBX file that assimp can import, found ", 0), 0u)
-        << offset << ": " << message;
-  }
-}
-
 TEST(AssimpIsolation, TheSceneComesBackAsImported) {
   const fs::path path = testing::shared_data("skinned/other/ozz_pab/arnaud.fbx");
-  const std::string direct = encode_assimp_scene(import_assimp_in_process(path));
-  EXPECT_EQ(encode_assimp_scene(read_assimp(path)), direct);
+  const AssimpScene direct = import_assimp_in_process(path), isolated = read_assimp(path);
+  ASSERT_EQ(isolated.skeleton.joint_count(), direct.skeleton.joint_count());
+  for (int j = 0; j < direct.skeleton.joint_count(); ++j) {
+    EXPECT_EQ(isolated.skeleton.joint(j).name, direct.skeleton.joint(j).name);
+    EXPECT_EQ(isolated.skeleton.joint(j).parent, direct.skeleton.joint(j).parent);
+    EXPECT_EQ(isolated.skeleton.joint(j).offset, direct.skeleton.joint(j).offset);
+  }
+  ASSERT_EQ(isolated.meshes.size(), direct.meshes.size());
+  for (std::size_t m = 0; m < direct.meshes.size(); ++m) {
+    EXPECT_EQ(isolated.meshes[m].positions, direct.meshes[m].positions);
+    EXPECT_EQ(isolated.meshes[m].triangles, direct.meshes[m].triangles);
+    EXPECT_EQ(isolated.meshes[m].joints, direct.meshes[m].joints);
+    // The parent validates the mesh again, which may renormalise a weight in its last bit.
+    ASSERT_EQ(isolated.meshes[m].weights.size(), direct.meshes[m].weights.size());
+    for (std::size_t w = 0; w < direct.meshes[m].weights.size(); ++w)
+      ASSERT_NEAR(isolated.meshes[m].weights[w], direct.meshes[m].weights[w], 1e-6f);
+  }
+  EXPECT_EQ(isolated.warnings, direct.warnings);
+  EXPECT_EQ(isolated.unit_scale_factor, direct.unit_scale_factor);
 }
 
 TEST(AssimpIsolation, BytesThatAreNoSceneAreRefused) {

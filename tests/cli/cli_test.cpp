@@ -14,7 +14,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "io/bvh_test_support.hpp"
+#include "bvh/bvh_test_support.hpp"
 #include "marionette/bvh/bvh.hpp"
 #include "marionette/io/file.hpp"
 #include "support/program.hpp"

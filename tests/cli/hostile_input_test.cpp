@@ -78,7 +78,7 @@ TEST(HostileInput, NumbersOutOfRangeAreBadInput) {
   EXPECT_BAD_INPUT(run({"info", (dir / "digits.json").string()}), "expected a number in the range of a double");
   write_file_atomically(dir / "far.json",
                         project("builtin:", R"({"time": 0, "joints": {"Hips": {"translation": [1e308, 0, 0]}}})"));
-  EXPECT_BAD_INPUT(run({"pose", (dir / "far.json").string()}), "keys[0].joints.Hips.translation: expected a translation");
+  EXPECT_BAD_INPUT(run({"info", (dir / "far.json").string()}), "keys[0].joints.Hips.translation: expected a translation");
   write_file_atomically(dir / "limits.json", std::string("{\"joints\": ") + std::string(400, '1') + "}");
   EXPECT_BAD_INPUT(run({"ik", "builtin:", "--limits", (dir / "limits.json").string(), "--target", "Hips=0,0,0",
                         "--out", (dir / "o.bvh").string()}),

@@ -316,13 +316,14 @@ TEST(ProjectHostile, TranslationsAndRotationsThatWouldOverflowAreRefusedWhereWri
   EXPECT_EQ(error_of(head + R"("keys": [{"time": 0, "joints": {"Hips": {"translation": [0, 1e308, 0]}}}]})", "a.json"),
             "a.json: keys[0].joints.Hips.translation: expected a translation within 1e+09 units, found an array of 3");
   // Named by the key's index as written (keys are sorted afterwards) and the joint's name.
-  EXPECT_EQ(error_of(head + R"("keys": [{"time": 1}, {"time": 0, "joints": {"Spine": {"rotation": [1e308, 1e308, 0, 0]}}}]})",
+  EXPECT_EQ(error_of(head + R"("keys": [{"time": 1}, {"time": 0, "joints": {"Spine": {"rotation": [0, 0, 0, 0]}}}]})",
                      "a.json"),
             "a.json: keys[1].joints.Spine.rotation: expected a unit quaternion x y z w, found an array of 4");
-  // Large but finite components still normalise.
+  // Components near the largest double normalise without overflowing to NaN.
   const Project p =
-      parse_project(head + R"("keys": [{"time": 0, "joints": {"Hips": {"rotation": [0, 0, 1e300, 1e300]}}}]})", "a.json");
+      parse_project(head + R"("keys": [{"time": 0, "joints": {"Hips": {"rotation": [0, 0, 1e308, 1e308]}}}]})", "a.json");
   EXPECT_NEAR(p.clip.keys[0].pose.rotations[0].z(), std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(p.clip.keys[0].pose.rotations[0].w(), std::sqrt(0.5), 1e-12);
 }
 
 TEST(ProjectHostile, KeyCountsAreBoundedBeforeAnyPoseIsMade) {

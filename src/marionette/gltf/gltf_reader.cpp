@@ -181,6 +181,13 @@ bool read_buffer_file(std::vector<unsigned char>* out, std::string* err, const s
   }
 }
 
+// And whether such a file is there, by its directory entry: tinygltf's own check opens it, which blocks on a
+// FIFO.
+bool buffer_file_exists(const std::string& path, void*) {
+  std::error_code error;
+  return std::filesystem::exists(path, error);
+}
+
 tinygltf::Model load_model(std::string_view bytes, const std::string& file, const std::filesystem::path& base_dir,
                            std::vector<std::string>& warnings) {
   if (bytes.size() > std::numeric_limits<unsigned int>::max())
@@ -190,7 +197,7 @@ tinygltf::Model load_model(std::string_view bytes, const std::string& file, cons
   const std::string_view input = rewritten ? std::string_view(*rewritten) : bytes;
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&skip_image, nullptr);
-  loader.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath, &read_buffer_file, &tinygltf::WriteWholeFile,
+  loader.SetFsCallbacks({&buffer_file_exists, &tinygltf::ExpandFilePath, &read_buffer_file, &tinygltf::WriteWholeFile,
                          nullptr});
   tinygltf::Model model;
   std::string err, warn;

@@ -5,7 +5,6 @@
 
 #include "marionette/io/file.hpp"
 #include "marionette/io/input_error.hpp"
-#include "marionette/io/output_error.hpp"
 
 namespace marionette::app {
 namespace {

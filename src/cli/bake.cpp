@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "marionette/animation/keys.hpp"
+#include "marionette/animation/limits.hpp"
 #include "marionette/bvh/bvh.hpp"
 #include "marionette/gltf/gltf_writer.hpp"
 #include "marionette/project/project.hpp"
@@ -25,10 +26,9 @@ struct BakeOptions {
 
 void run_bake(const BakeOptions& o) {
   const std::filesystem::path out(o.out);
-  if (out.extension() != ".bvh" && out.extension() != ".glb")
-    throw UsageError(fmt::format("bake: expected --out ending in .bvh or .glb, found \"{}\"", o.out));
-  if (o.fps && !(std::isfinite(*o.fps) && *o.fps > 0.0 && *o.fps <= 10000.0))
-    throw UsageError(fmt::format("bake: expected --fps in (0, 10000], found {}", *o.fps));
+  require_extension("--out", o.out, {".bvh", ".glb"});
+  if (o.fps && !(std::isfinite(*o.fps) && *o.fps > 0.0 && *o.fps <= kMaxFps))
+    throw UsageError(fmt::format("bake: expected --fps in (0, {}], found {}", kMaxFps, *o.fps));
   const Project project = read_project(o.project);
   for (const std::string& w : project.character.warnings) fmt::print(stderr, "{}\n", w);
   const Character& character = project.character;

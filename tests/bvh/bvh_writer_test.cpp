@@ -16,7 +16,6 @@
 #include "marionette/bvh/bvh.hpp"
 #include "marionette/io/file.hpp"
 #include "marionette/io/input_error.hpp"
-#include "marionette/io/output_error.hpp"
 #include "support/joints.hpp"
 #include "support/shared_data.hpp"
 

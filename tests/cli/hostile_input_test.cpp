@@ -45,7 +45,7 @@ TEST(HostileInput, FifosFoldersAndDevicesAreRefusedWithoutBlocking) {
   EXPECT_BAD_INPUT(run({"info", (dir / "p.json").string()}), "expected a file, found a FIFO (named pipe)");
   // A glTF buffer beside the model.
   write_file_atomically(dir / "m.gltf", R"({"asset": {"version": "2.0"}, "buffers": [{"uri": "pipe.bvh", "byteLength": 4}]})");
-  EXPECT_BAD_INPUT(run({"info", (dir / "m.gltf").string()}), "expected a file, found a FIFO (named pipe)");
+  EXPECT_BAD_INPUT(run({"info", (dir / "m.gltf").string()}), "buffers[0].uri: expected a regular file");
   EXPECT_BAD_INPUT(run({"info", dir.path().string()}), dir.path().string() + ": expected a file, found a folder");
   fs::create_directory(dir / "folder.bvh");
   EXPECT_BAD_INPUT(run({"info", (dir / "folder.bvh").string()}), "expected a file, found a folder");

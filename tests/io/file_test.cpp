@@ -11,7 +11,6 @@
 #include <gtest/gtest.h>
 
 #include "marionette/io/input_error.hpp"
-#include "marionette/io/output_error.hpp"
 #include "support/program.hpp"
 
 namespace marionette {
@@ -106,6 +105,32 @@ TEST(WriteFile, AWritePastTheFileSizeLimitFailsAndLeavesNothing) {
   std::signal(SIGXFSZ, previous);
   EXPECT_EQ(message, (dir / "big.bvh").string() + ": cannot write: File too large");
   EXPECT_TRUE(listing(dir.path()).empty());  // no .big.bvh.XXXXXX left behind
+}
+
+std::string regular_file_error(const fs::path& path, std::size_t size) {
+  try {
+    read_regular_file(path, size);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ReadRegularFile, ReadsAFileOfTheGivenSize) {
+  const TempDir dir;
+  write_file_atomically(dir / "f.bin", std::string("\0\1\2", 3));
+  EXPECT_EQ(read_regular_file(dir / "f.bin", 3), (std::vector<unsigned char>{0, 1, 2}));
+  EXPECT_EQ(regular_file_error(dir / "f.bin", 4),
+            (dir / "f.bin").string() + ": expected a file of 4 bytes, found one of another size");
+}
+
+TEST(ReadRegularFile, RefusesFifosFoldersAndDevicesWithoutBlocking) {
+  const TempDir dir;
+  ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0600), 0);
+  EXPECT_EQ(regular_file_error(dir / "fifo", 1), (dir / "fifo").string() + ": expected a file, found a FIFO (named pipe)");
+  EXPECT_NE(regular_file_error(dir.path(), 1), "");
+  EXPECT_EQ(regular_file_error("/dev/zero", 1), "/dev/zero: expected a file, found a character device");
+  EXPECT_NE(regular_file_error(dir / "missing", 1).find("cannot open"), std::string::npos);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cerrno>
 #include <climits>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -17,7 +18,6 @@
 #include <fmt/format.h>
 
 #include "marionette/io/input_error.hpp"
-#include "marionette/io/output_error.hpp"
 
 namespace marionette {
 namespace {
@@ -125,6 +125,21 @@ std::string read_file(const std::filesystem::path& path, std::size_t max_bytes) 
   }
   if (filled > max_bytes) throw too_large();
   data.resize(filled);
+  return data;
+}
+
+std::vector<unsigned char> read_regular_file(const std::filesystem::path& path, std::size_t size) {
+  struct stat st {};
+  const FileDescriptor fd = open_regular_file(path, st);
+  if (static_cast<std::uint64_t>(st.st_size) != size)
+    throw InputError(fmt::format("{}: expected a file of {} bytes, found one of another size", path.string(), size));
+  std::vector<unsigned char> data(size);
+  for (std::size_t done = 0; done < size;) {
+    const ssize_t n = ::read(fd.get(), data.data() + done, size - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw InputError(fmt::format("{}: cannot read", path.string()));
+    done += static_cast<std::size_t>(n);
+  }
   return data;
 }
 

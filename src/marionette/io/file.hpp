@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace marionette {
 
@@ -10,6 +11,11 @@ namespace marionette {
 // FIFO"; checked before it is opened, so a FIFO without a writer or a device never blocks or streams) or is
 // larger than max_bytes (checked from its size before reading).
 std::string read_file(const std::filesystem::path& path, std::size_t max_bytes = std::size_t{1} << 30);
+
+// The bytes of a regular file of exactly `size` bytes, for files that another file names (a glTF buffer):
+// InputError, naming only `path`, for a folder, FIFO or device (checked on the open descriptor, before any
+// read, and never blocking), or a file of another size.
+std::vector<unsigned char> read_regular_file(const std::filesystem::path& path, std::size_t size);
 
 // The checks of read_file short of reading: InputError unless `path` is a regular file this process may open.
 void require_readable_file(const std::filesystem::path& path);

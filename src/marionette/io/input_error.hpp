@@ -1,4 +1,5 @@
 #pragma once
+// The exceptions of bad input and failed output; src/marionette/io/errors.hpp says which style is used where.
 #include <stdexcept>
 #include <string>
 
@@ -19,6 +20,13 @@ class InputError : public std::runtime_error {
     for (char c : message) c == '\0' ? out += "\\0" : out += c;
     return out;
   }
+};
+
+// A failed write or other output: a missing folder, a full disk, no permission. The message is complete,
+// e.g. "out/walk.bvh: cannot write: No such file or directory". The command line exits with code 4 on it.
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 }  // namespace marionette

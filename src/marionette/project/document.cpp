@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "marionette/animation/limits.hpp"
 #include "marionette/io/file.hpp"
 #include "marionette/io/input_error.hpp"
 #include "marionette/project/project.hpp"
@@ -32,11 +33,11 @@ Document open_document(std::string_view spec) {
                     ProjectKeys{resolve_character_spec(path, project.character_spec), std::move(project.clip)}};
   Character& c = document.character;
   c.source = std::string(spec);
-  // At the project's frame rate, or at most 20 000 samples (and kMaxBakedJointSamples in all: a few hundred MB)
-  // where a long clip or a large skeleton would make more.
+  // At the project's frame rate, or coarser where a long clip or a large skeleton would make more samples
+  // than the limits (kMaxLoadedProjectSamples, and kMaxBakedJointSamples in all).
   const KeyedClip& keys = document.project->clip;
-  const double samples =
-      std::max(1.0, std::min(2e4, std::floor(kMaxBakedJointSamples / std::max(c.skeleton.joint_count(), 1)) - 1));
+  const double samples = std::max(
+      1.0, std::min(kMaxLoadedProjectSamples, std::floor(kMaxBakedJointSamples / std::max(c.skeleton.joint_count(), 1)) - 1));
   const double fps = std::min(keys.fps, samples / std::max(keys.duration(), 1.0));
   try {
     c.clips.insert(c.clips.begin(), Clip{keys_to_keyframe_clip(c.skeleton, keys, fps, Interpolation::CubicSpline)});

@@ -48,6 +48,7 @@ marionette_library(ik SOURCES marionette/ik/ik_solve_job.cpp marionette/ik/joint
 find_package(nlohmann_json 3 REQUIRED)
 marionette_library(io SOURCES marionette/io/text_cursor.cpp marionette/io/file.cpp marionette/io/json_input.cpp
                    marionette/io/imported_mesh.cpp marionette/io/joint_limits_file.cpp
+                   marionette/io/unique_names.cpp marionette/io/child_process.cpp
                    DEPS marionette::skinning marionette::ik fmt::fmt nlohmann_json::nlohmann_json)
 marionette_library(bvh SOURCES marionette/bvh/bvh_motion.cpp marionette/bvh/bvh_motion_sse41.cpp
                    marionette/bvh/bvh_motion_avx2.cpp marionette/bvh/bvh_motion_avx512.cpp
@@ -70,7 +71,7 @@ marionette_library(gltf SOURCES marionette/gltf/gltf_reader.cpp marionette/gltf/
 target_link_libraries(marionette_gltf PRIVATE draco::draco nlohmann_json::nlohmann_json)
 # FBX and COLLADA through assimp: the only library that links it.
 find_package(assimp REQUIRED)
-marionette_library(assimp SOURCES marionette/assimp/assimp_reader.cpp DEPS marionette::io marionette::animation)
+marionette_library(assimp SOURCES marionette/assimp/assimp_reader.cpp marionette/assimp/assimp_scene_wire.cpp DEPS marionette::io marionette::animation)
 target_link_libraries(marionette_assimp PRIVATE assimp::assimp)
 
 marionette_library(character SOURCES marionette/character/character.cpp marionette/character/builtin.cpp

@@ -29,7 +29,9 @@ void run_convert(const ConvertOptions& o) {
   if (motion == nullptr)
     throw UsageError(fmt::format("convert: clip \"{}\" of {} is keyframed; BVH output takes channel motion",
                                  c.clips[static_cast<std::size_t>(*clip)].name(), o.in));
-  write_bvh(out, c.skeleton, *motion);
+  std::vector<std::string> warnings;
+  write_bvh(out, c.skeleton, *motion, &warnings);
+  for (const std::string& w : warnings) fmt::print(stderr, "{}: {}\n", o.out, w);
 }
 
 }  // namespace

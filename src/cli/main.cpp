@@ -1,4 +1,5 @@
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -10,6 +11,9 @@
 
 int main(int argc, char** argv) {
   using namespace marionette;
+  // A write past RLIMIT_FSIZE then fails with EFBIG, which write_file_atomically reports (removing its
+  // temporary file) as an OutputError, instead of the signal killing the program mid-write.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{
       "Marionette: skeletal character animation. FILE is a .bvh file (with NAME.bvhobj, NAME.weights and "
       "NAME.names beside it, its skinned mesh), a .gltf or .glb file, an .fbx or .dae file, an animation project "

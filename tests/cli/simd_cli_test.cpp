@@ -17,7 +17,7 @@ using json = nlohmann::ordered_json;
 testing::Result run_with_simd(const std::vector<std::string>& args, const std::string& simd) {
   std::vector<std::string> argv = {testing::marionette_bin()};
   argv.insert(argv.end(), args.begin(), args.end());
-  return testing::run(argv, {"MARIONETTE_SIMD=" + simd}, 60);
+  return testing::run(argv, {"MARIONETTE_SIMD=" + simd}, {.timeout_s = 60});
 }
 
 TEST(SimdCli, InfoSystemNamesTheCpuTheTargetAndTheThreads) {

@@ -339,7 +339,7 @@ TEST(GltfHostileCli, HostileFilesExitWith1InBoundedMemory) {
     // ASan reserves terabytes of address space: the memory limit applies to plain builds only.
     std::vector<std::string> args = {testing::marionette_bin(), "info", (dir / name).string()};
     if (!sanitized()) args.insert(args.begin(), {"prlimit", "--as=1000000000"});
-    const testing::Result r = testing::run(args, {}, 60);
+    const testing::Result r = testing::run(args, {}, {.timeout_s = 60});
     EXPECT_EQ(r.code, 1) << name << ": " << r.err;
     EXPECT_NE(r.err.find((dir / name).string() + ":"), std::string::npos) << r.err;
     EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;

@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include "marionette/io/file.hpp"
+#include "support/sanitizer.hpp"
 
 extern char** environ;
 
@@ -125,6 +126,18 @@ inline Result run_marionette(const std::vector<std::string>& args, Limits limits
   const std::vector<std::string> argv = marionette_command(args);
   if (argv.empty()) return {};
   return run(argv, {}, limits);
+}
+
+// Runs `marionette ARGS...` as the hostile-input sweep of issue 16 did: under `timeout 20` and, except under
+// AddressSanitizer (whose shadow memory needs terabytes of address space), `prlimit --as=1000000000`. A hang
+// exits 124, a signal 128 + its number.
+inline Result run_marionette_bounded(const std::vector<std::string>& args) {
+  std::vector<std::string> argv = {"timeout", "20"};
+  if (!kAddressSanitizer) argv.insert(argv.end(), {"prlimit", "--as=1000000000"});
+  const std::vector<std::string> command = marionette_command(args);
+  if (command.empty()) return {};
+  argv.insert(argv.end(), command.begin(), command.end());
+  return run(argv, {}, {.timeout_s = 60});
 }
 
 }  // namespace marionette::testing

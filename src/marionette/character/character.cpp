@@ -41,6 +41,8 @@ bool is_character_spec(std::string_view spec) {
 Character load_character(std::string_view spec) {
   if (spec == kBuiltinSpec) return builtin_character();
   const std::filesystem::path path(spec);
+  // A folder, a FIFO or a device is told as such, whatever its name ends in.
+  refuse_non_regular_file(path);
   const std::string ext = lowercase_extension(path);
   if (ext == ".bvh") {
     BvhFile bvh = read_bvh(path);

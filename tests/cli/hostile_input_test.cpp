@@ -87,11 +87,16 @@ TEST(HostileInput, NumbersOutOfRangeAreBadInput) {
 
 TEST(HostileInput, ManyKeysAreFastOrRefused) {
   const TempDir dir;
+  // 90 000 keys 1 ms apart on the 22-joint built-in character load (the most it may have); 200 000 are refused.
   std::string keys;
-  for (int k = 0; k < 200000; ++k) keys += fmt::format("{}{{\"time\": {}}}", k == 0 ? "" : ",", k * 1e-3);
+  for (int k = 0; k < 90000; ++k) keys += fmt::format("{}{{\"time\": {}}}", k == 0 ? "" : ",", k * 1e-3);
   write_file_atomically(dir / "spaced.json", project("builtin:", keys, "200"));
   const Result spaced = run({"info", (dir / "spaced.json").string()});
   EXPECT_EQ(spaced.code, 0) << spaced.err;
+  for (int k = 90000; k < 200000; ++k) keys += fmt::format(",{{\"time\": {}}}", k * 1e-3);
+  write_file_atomically(dir / "spaced.json", project("builtin:", keys, "200"));
+  EXPECT_BAD_INPUT(run({"info", (dir / "spaced.json").string()}),
+                   "keys: expected at most 2000000 joint poses (keys times joints; 90909 keys for 22 joints)");
   keys.clear();
   for (int k = 0; k < 1000000; ++k) keys += k == 0 ? "{\"time\": 0}" : ",{\"time\": 0}";
   write_file_atomically(dir / "stacked.json", project("builtin:", keys));
@@ -107,7 +112,7 @@ TEST(HostileInput, AProjectOnALargeSkeletonIsBoundedByItsJointPoses) {
   std::string keys;
   for (int k = 0; k < 20000; ++k) keys += fmt::format("{}{{\"time\": {}}}", k == 0 ? "" : ",", k * 0.01);
   write_file_atomically(dir / "tall.json", project("tall.bvh", keys, "200"));
-  EXPECT_BAD_INPUT(run({"info", (dir / "tall.json").string()}), "keys: expected at most 5000000 joint poses");
+  EXPECT_BAD_INPUT(run({"info", (dir / "tall.json").string()}), "keys: expected at most 2000000 joint poses");
   // Renaming 5 000 repeats of one name is no longer quadratic either: the BVH on its own loads.
   const Result r = run({"info", (dir / "tall.bvh").string()});
   EXPECT_EQ(r.code, 0) << r.err.substr(0, 300);

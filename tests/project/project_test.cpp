@@ -355,20 +355,22 @@ TEST(ProjectHostile, KeyCountsAreBoundedBeforeAnyPoseIsMade) {
   const std::string project = R"({"format": "marionette-keys", "version": 1, "character": "tall.bvh", "length": 2, )" +
                               keys_json(20000, [](std::size_t) { return 0.0; });
   EXPECT_EQ(error_of(project, dir / "p.json"),
-            fmt::format("{}: keys: expected at most 5000000 joint poses (keys times joints; 999 keys for 5001 joints), "
+            fmt::format("{}: keys: expected at most 2000000 joint poses (keys times joints; 399 keys for 5001 joints), "
                         "found an array of 20000",
                         (dir / "p.json").string()));
 }
 
 TEST(ProjectHostile, ManyKeysLoadAndSampleInTimeLinearInTheirCount) {
-  // 200 000 keys 1 ms apart: sampling them used to check every key at every sample (20 000 samples).
+  // As many keys 1 ms apart as the built-in character may have: sampling them used to check every key at
+  // every sample (20 000 samples).
+  const std::size_t count = kMaxProjectJointPoses / builtin_character().skeleton.joint_count();
   const std::string text = std::string(kHead).replace(std::string(kHead).find("2,"), 2, "200,") +
-                           keys_json(kMaxProjectKeys, [](std::size_t k) { return static_cast<double>(k) * 1e-3; });
+                           keys_json(count, [](std::size_t k) { return static_cast<double>(k) * 1e-3; });
   const TempDir dir;
   write_file_atomically(dir / "many.json", text);
   const Document document = open_document((dir / "many.json").string());
   EXPECT_EQ(document.character.clips.size(), builtin_character().clips.size() + 1);
-  EXPECT_EQ(document.project->clip.keys.size(), kMaxProjectKeys);
+  EXPECT_EQ(document.project->clip.keys.size(), count);
 }
 
 }  // namespace

@@ -30,9 +30,11 @@ namespace marionette {
 inline constexpr int kProjectVersion = 1;
 inline constexpr std::string_view kProjectFormat = "marionette-keys";
 // What a project may hold, so that a small file cannot ask for gigabytes: keys, and keys times the
-// character's joints (each key holds a pose of every joint, 56 bytes each: 280 MB at the limit).
+// character's joints. Each key holds a pose of every joint, and each joint pose takes about 330 bytes once
+// read and built for playing (56 as a key, 272 as its curve to the next key): some 660 MB at the limit,
+// which is 90 000 keys of a 22-joint character.
 inline constexpr std::size_t kMaxProjectKeys = 200'000;
-inline constexpr std::size_t kMaxProjectJointPoses = 5'000'000;
+inline constexpr std::size_t kMaxProjectJointPoses = 2'000'000;
 // The largest translation component a key may give, in the file's units.
 inline constexpr double kMaxProjectTranslation = 1e9;
 

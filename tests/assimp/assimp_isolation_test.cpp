@@ -13,6 +13,7 @@
 #include "support/hostile_collada.hpp"
 #include "support/program.hpp"
 #include "support/shared_data.hpp"
+#include "support/input_error.hpp"
 
 namespace marionette {
 namespace {
@@ -21,12 +22,7 @@ namespace fs = std::filesystem;
 using testing::TempDir;
 
 std::string error_of(const fs::path& path, const ChildLimits& limits = {}) {
-  try {
-    read_assimp(path, limits);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return testing::input_error_of([&] { read_assimp(path, limits); });
 }
 
 TEST(AssimpIsolation, HostileColladaFilesAreBadInput) {
@@ -77,14 +73,9 @@ TEST(AssimpIsolation, BytesThatAreNoSceneAreRefused) {
     EXPECT_THROW(decode_assimp_scene(std::string_view(bytes).substr(0, size), "h.fbx"), InputError) << size;
   std::string huge = bytes;
   for (int i = 4; i < 12; ++i) huge[static_cast<std::size_t>(i)] = '\xff';  // the joint count
-  try {
-    decode_assimp_scene(huge, "h.fbx");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "h.fbx: expected a scene from the assimp import, found bytes that are not one (a count of "
-              "18446744073709551615 at byte 4, more than the bytes left hold)");
-  }
+  EXPECT_EQ(testing::input_error_of([&] { decode_assimp_scene(huge, "h.fbx"); }),
+            "h.fbx: expected a scene from the assimp import, found bytes that are not one (a count of "
+            "18446744073709551615 at byte 4, more than the bytes left hold)");
 }
 
 }  // namespace

@@ -20,6 +20,7 @@
 #include "marionette/skeleton/local_to_model.hpp"
 #include "support/posed_skin.hpp"
 #include "support/shared_data.hpp"
+#include "support/input_error.hpp"
 
 namespace marionette {
 namespace {
@@ -252,25 +253,16 @@ TEST(AssimpReader, ExtensionsItReads) {
 
 TEST(AssimpReader, AMissingFileIsAnInputError) {
   const std::filesystem::path missing = std::filesystem::path(::testing::TempDir()) / "no_such_file.fbx";
-  try {
-    read_assimp(missing);
-    FAIL() << "read a missing file";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), missing.string() + ": cannot open: No such file or directory");
-  }
+  EXPECT_EQ(testing::input_error_of([&] { read_assimp(missing); }),
+            missing.string() + ": cannot open: No such file or directory");
 }
 
 TEST(AssimpReader, AssimpsErrorsAreInputErrors) {
   const std::filesystem::path junk = std::filesystem::path(::testing::TempDir()) / "junk.fbx";
   std::ofstream(junk) << "Kaydara FBX Binary  \0 this is not really FBX";
-  try {
-    read_assimp(junk);
-    FAIL() << "read junk";
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(what.rfind(junk.string() + ": expected an FBX file that assimp can import, found the error \"", 0), 0u)
-        << what;
-  }
+  const std::string what = testing::input_error_of([&] { read_assimp(junk); });
+  EXPECT_EQ(what.rfind(junk.string() + ": expected an FBX file that assimp can import, found the error \"", 0), 0u)
+      << what;
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "marionette/io/file.hpp"
 #include "support/corpus.hpp"
 #include "support/shared_data.hpp"
+#include "support/input_error.hpp"
 
 namespace marionette {
 namespace {
@@ -29,9 +30,9 @@ TEST_P(BvhMalformed, FailsWithTheExpectedMessage) {
   const std::string expected = testing::expected_message(kCorpus.expected_of(path));
   // Every message has the one form the command line and editors rely on.
   EXPECT_TRUE(testing::has_location_form(expected)) << expected;
-  EXPECT_EQ(testing::input_error_message([&] { read_bvh(path); }, path.string()), path.string() + ":" + expected);
+  EXPECT_EQ(testing::input_error_of([&] { read_bvh(path); }), path.string() + ":" + expected);
   // parse_bvh names the file as told.
-  EXPECT_EQ(testing::input_error_message([&] { parse_bvh(read_file(path), "x"); }, "parse_bvh"), "x:" + expected);
+  EXPECT_EQ(testing::input_error_of([&] { parse_bvh(read_file(path), "x"); }), "x:" + expected);
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, BvhMalformed, ::testing::ValuesIn(kCorpus.cases()),

@@ -13,6 +13,7 @@
 #include "marionette/bvh/bvh.hpp"
 #include "marionette/io/input_error.hpp"
 #include "support/shared_data.hpp"
+#include "support/input_error.hpp"
 
 namespace marionette {
 namespace {
@@ -562,21 +563,13 @@ TEST(BvhReader, MotionErrorsFarIntoTheFileNameTheirLine) {
 }
 
 TEST(BvhReader, FileNameIsTheMessagePrefix) {
-  try {
-    parse_bvh("HIERARCHY\nROOT\n", "some/dir/walk.bvh");
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "some/dir/walk.bvh:2:5: expected a joint name, found end of line");
-  }
+  EXPECT_EQ(testing::input_error_of([] { parse_bvh("HIERARCHY\nROOT\n", "some/dir/walk.bvh"); }),
+            "some/dir/walk.bvh:2:5: expected a joint name, found end of line");
 }
 
 TEST(BvhReader, ReadBvhReportsAMissingFile) {
-  try {
-    read_bvh("/nonexistent/dir/x.bvh");
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "/nonexistent/dir/x.bvh: cannot open: No such file or directory");
-  }
+  EXPECT_EQ(testing::input_error_of([] { read_bvh("/nonexistent/dir/x.bvh"); }),
+            "/nonexistent/dir/x.bvh: cannot open: No such file or directory");
 }
 
 }  // namespace

@@ -11,19 +11,16 @@
 
 #include "marionette/bvh/bvh.hpp"
 #include "marionette/io/input_error.hpp"
+#include "support/input_error.hpp"
 
 namespace marionette::testing {
 
 // The message parse_bvh throws for `text`, with the "FILE:" prefix removed; "" when it parses.
 inline std::string parse_error(std::string_view text, std::string_view file = "t.bvh") {
-  try {
-    parse_bvh(text, file);
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    const std::string prefix = std::string(file) + ":";
-    return what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : "(no file prefix) " + what;
-  }
-  return "";
+  const std::string what = testing::input_error_of([&] { parse_bvh(text, file); });
+  if (what == testing::kNoError) return "";
+  const std::string prefix = std::string(file) + ":";
+  return what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : "(no file prefix) " + what;
 }
 
 inline std::vector<Channel> channel_list(std::initializer_list<Channel> c) { return c; }

@@ -17,6 +17,7 @@
 #include "marionette/gltf/gltf_reader.hpp"
 #include "marionette/io/input_error.hpp"
 #include "support/program.hpp"
+#include "support/input_error.hpp"
 
 namespace marionette {
 namespace {
@@ -29,23 +30,11 @@ constexpr int kUnsignedByte = 5121, kFloat = 5126;
 
 // What parse_gltf says about `text`, or "" (a test failure) where it reads it.
 std::string error_of(std::string_view text, const std::string& name = "h.gltf", const fs::path& folder = "/nowhere") {
-  try {
-    parse_gltf(text, name, folder);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << name << " was read";
-  return "";
+  return testing::input_error_of([&] { parse_gltf(text, name, folder); });
 }
 
 std::string read_error(const fs::path& path) {
-  try {
-    read_gltf(path);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << path << " was read";
-  return "";
+  return testing::input_error_of([&] { read_gltf(path); });
 }
 
 json asset() { return {{"asset", {{"version", "2.0"}}}}; }

@@ -8,6 +8,7 @@
 #include "marionette/gltf/gltf_reader.hpp"
 #include "support/corpus.hpp"
 #include "support/shared_data.hpp"
+#include "support/input_error.hpp"
 
 namespace marionette {
 namespace {
@@ -28,7 +29,7 @@ TEST_P(GltfMalformed, FailsWithTheExpectedMessage) {
   const std::string expected = testing::expected_message(kCorpus.expected_of(path));
   EXPECT_NE(expected.find("expected "), std::string::npos) << expected;
   EXPECT_NE(expected.find(", found "), std::string::npos) << expected;
-  EXPECT_EQ(testing::input_error_message([&] { read_gltf(path); }, path.string()), path.string() + ": " + expected);
+  EXPECT_EQ(testing::input_error_of([&] { read_gltf(path); }), path.string() + ": " + expected);
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, GltfMalformed, ::testing::ValuesIn(kCorpus.cases()),

@@ -12,6 +12,7 @@
 
 #include "marionette/io/input_error.hpp"
 #include "support/program.hpp"
+#include "support/input_error.hpp"
 
 namespace marionette {
 namespace {
@@ -108,12 +109,7 @@ TEST(WriteFile, AWritePastTheFileSizeLimitFailsAndLeavesNothing) {
 }
 
 std::string regular_file_error(const fs::path& path, std::size_t size) {
-  try {
-    read_regular_file(path, size);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return testing::input_error_of([&] { read_regular_file(path, size); });
 }
 
 TEST(ReadRegularFile, ReadsAFileOfTheGivenSize) {
@@ -128,7 +124,7 @@ TEST(ReadRegularFile, RefusesFifosFoldersAndDevicesWithoutBlocking) {
   const TempDir dir;
   ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0600), 0);
   EXPECT_EQ(regular_file_error(dir / "fifo", 1), (dir / "fifo").string() + ": expected a file, found a FIFO (named pipe)");
-  EXPECT_NE(regular_file_error(dir.path(), 1), "");
+  EXPECT_NE(regular_file_error(dir.path(), 1), testing::kNoError);
   EXPECT_EQ(regular_file_error("/dev/zero", 1), "/dev/zero: expected a file, found a character device");
   EXPECT_NE(regular_file_error(dir / "missing", 1).find("cannot open"), std::string::npos);
 }

@@ -9,6 +9,7 @@
 #include "marionette/character/character.hpp"
 #include "marionette/io/input_error.hpp"
 #include "marionette/io/joint_limits_file.hpp"
+#include "support/input_error.hpp"
 
 namespace marionette {
 namespace {
@@ -44,12 +45,8 @@ TEST(JointLimitsFile, RoundTripThroughAFile) {
 
 void expect_error(const std::string& text, const std::string& part) {
   const Character c = load_character("builtin:");
-  try {
-    parse_joint_limits(c.skeleton, text, "x.limits.json");
-    ADD_FAILURE() << "no error for " << text;
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-  }
+  const std::string message = testing::input_error_of([&] { parse_joint_limits(c.skeleton, text, "x.limits.json"); });
+  EXPECT_NE(message.find(part), std::string::npos) << message;
 }
 
 TEST(JointLimitsFile, MalformedFilesAreInputErrors) {

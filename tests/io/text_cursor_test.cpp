@@ -8,18 +8,10 @@
 #include <gtest/gtest.h>
 
 #include "marionette/io/input_error.hpp"
+#include "support/input_error.hpp"
 
 namespace marionette {
 namespace {
-
-std::string message_of(const auto& action) {
-  try {
-    action();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 TEST(TextCursor, LocationsOverLfCrlfAndCr) {
   TextCursor in("a\nbb\r\nccc\rd \r\r\n\ne", "f");
@@ -94,7 +86,7 @@ TEST(TextCursor, Numbers) {
 
 TEST(TextCursor, NumberErrors) {
   const auto fails = [](std::string_view text) {
-    return message_of([&] {
+    return testing::input_error_of([&] {
       TextCursor in(text, "n.txt");
       in.number("a coordinate");
     });
@@ -116,7 +108,7 @@ TEST(TextCursor, Integers) {
   EXPECT_EQ(in.integer("n", 0, 6), 0);
   EXPECT_EQ(in.integer("n", 0, 6), 6);
   EXPECT_EQ(in.integer("n", 0, 6), 3);
-  EXPECT_EQ(message_of([&] { in.integer("a count", 0, 6); }), "i:1:8: expected a count, found \"-1\"");
+  EXPECT_EQ(testing::input_error_of([&] { in.integer("a count", 0, 6); }), "i:1:8: expected a count, found \"-1\"");
 }
 
 TEST(TextCursor, QuoteEscapesAndShortens) {
@@ -135,7 +127,7 @@ TEST(TextCursor, DescribeNext) {
   EXPECT_EQ(in.describe_next(), "\"c\"");
   in.word();
   EXPECT_EQ(in.describe_next(), "end of file");
-  EXPECT_EQ(message_of([&] { in.fail_expected("\"}\""); }), "f:2:4: expected \"}\", found end of file");
+  EXPECT_EQ(testing::input_error_of([&] { in.fail_expected("\"}\""); }), "f:2:4: expected \"}\", found end of file");
 }
 
 TEST(TextCursor, Warning) {

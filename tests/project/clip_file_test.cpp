@@ -14,6 +14,7 @@
 #include "marionette/skeleton/local_to_model.hpp"
 #include "support/posed_skin.hpp"
 #include "support/shared_data.hpp"
+#include "support/input_error.hpp"
 
 namespace marionette {
 namespace {
@@ -129,20 +130,11 @@ TEST(ClipFile, GenoBindMotionPutsTheMeshInItsBindPose) {
 TEST(ClipFile, NeedsClipsAndCommonNames) {
   MARIONETTE_REQUIRE_SHARED_DATA();
   Character geno = load_character(shared("skinned/other/Geno/Geno.fbx"));
-  try {
-    load_clip_onto(geno, shared("skinned/other/ozz_pab/arnaud.fbx"));
-    FAIL() << "arnaud.fbx has no clips";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              shared("skinned/other/ozz_pab/arnaud.fbx") + ": expected a file with clips, found none");
-  }
-  try {
-    load_clip_onto(geno, shared("skinned/other/collada/seymour.dae"));
-    FAIL() << "seymour.dae shares no joint name with Geno";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), shared("skinned/other/collada/seymour.dae") + ": expected joints named as in " +
-                                         shared("skinned/other/Geno/Geno.fbx") + ", found no name in common");
-  }
+  EXPECT_EQ(testing::input_error_of([&] { load_clip_onto(geno, shared("skinned/other/ozz_pab/arnaud.fbx")); }),
+            shared("skinned/other/ozz_pab/arnaud.fbx") + ": expected a file with clips, found none");
+  EXPECT_EQ(testing::input_error_of([&] { load_clip_onto(geno, shared("skinned/other/collada/seymour.dae")); }),
+            shared("skinned/other/collada/seymour.dae") + ": expected joints named as in " +
+                shared("skinned/other/Geno/Geno.fbx") + ", found no name in common");
   EXPECT_TRUE(geno.clips.empty());
 }
 

@@ -16,6 +16,7 @@
 #include "marionette/project/document.hpp"
 #include "support/program.hpp"
 #include "support/shared_data.hpp"
+#include "support/input_error.hpp"
 
 namespace marionette {
 namespace {
@@ -47,12 +48,7 @@ RawPoseKeys some_keys(const Skeleton& s) {
 }
 
 std::string error_of(const std::string& text, const fs::path& path) {
-  try {
-    parse_project(text, path);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return testing::input_error_of([&] { parse_project(text, path); });
 }
 
 TEST(Project, SaveAndLoadGiveTheSameKeys) {
@@ -119,13 +115,9 @@ TEST(Document, CharacterFilesAreNoProjects) {
 }
 
 TEST(Document, UnknownKindsNameWhatIsRead) {
-  try {
-    open_document("walk.xyz");
-    ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "walk.xyz: expected a file ending in .bvh, .gltf, .glb, .fbx, .dae or .json (an "
-                                     "animation project), or \"builtin:\", found \".xyz\"");
-  }
+  EXPECT_EQ(testing::input_error_of([] { open_document("walk.xyz"); }),
+            "walk.xyz: expected a file ending in .bvh, .gltf, .glb, .fbx, .dae or .json (an animation project), or "
+            "\"builtin:\", found \".xyz\"");
   // load_character reads character files only: a project is a layer above it.
   EXPECT_THROW(load_character("p.json"), InputError);
   EXPECT_TRUE(is_project_spec("a/P.JSON"));
@@ -285,15 +277,10 @@ TEST(ProjectHostile, ACharacterThatIsAProjectIsRefusedInAnySpelling) {
     write_file_atomically(path, fmt::format(R"({{"format": "marionette-keys", "version": 1, "character": "{}", )"
                                             R"("length": 1, "keys": []}})",
                                             name));
-    try {
-      read_project(path);
-      FAIL() << name;
-    } catch (const InputError& e) {
-      EXPECT_EQ(std::string(e.what()),
-                fmt::format("{}: character: expected a character file (.bvh, .gltf, .glb, .fbx, .dae) or "
-                            "\"builtin:\", found the project itself, \"{}\"",
-                            path.string(), name));
-    }
+    EXPECT_EQ(testing::input_error_of([&] { read_project(path); }),
+              fmt::format("{}: character: expected a character file (.bvh, .gltf, .glb, .fbx, .dae) or "
+                          "\"builtin:\", found the project itself, \"{}\"",
+                          path.string(), name));
   }
   // Another project, in capitals: no chain of projects either.
   EXPECT_EQ(error_of(R"({"format": "marionette-keys", "version": 1, "character": "other.JSON", "length": 1, "keys": []})",

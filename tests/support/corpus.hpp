@@ -12,7 +12,6 @@
 #include <gtest/gtest.h>
 
 #include "marionette/io/file.hpp"
-#include "marionette/io/input_error.hpp"
 
 namespace marionette::testing {
 
@@ -58,18 +57,6 @@ inline std::string expected_message(const std::filesystem::path& file) {
   std::string s = read_file(file);
   while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
   return s;
-}
-
-// The message of the InputError that `load` throws; a failure naming `what` when it throws none.
-template <class Load>
-std::string input_error_message(Load&& load, const std::string& what) {
-  try {
-    load();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << what << " loaded without an error";
-  return {};
 }
 
 // "LINE:COL: expected X, found Y", the located form of the text readers' messages after "FILE:" (no

@@ -20,56 +20,32 @@ namespace {
 alignas(32) constexpr double kPowersOfTenLow[4] = {1e0, 1e1, 1e2, 1e3};
 alignas(32) constexpr double kPowersOfTenHigh[4] = {1e4, 1e5, 1e6, 1e7};
 
-// Blank bytes (space, tab, vertical tab, form feed: a row holds no line breaks), one bit each.
-inline std::uint32_t blank_bits(__m256i bytes) {
-  const __m256i space = _mm256_cmpeq_epi8(bytes, _mm256_set1_epi8(' '));
-  const __m256i from_tab = _mm256_sub_epi8(bytes, _mm256_set1_epi8('\t'));  // '\t' 9 to '\f' 12
-  const __m256i control = _mm256_cmpeq_epi8(_mm256_min_epu8(from_tab, _mm256_set1_epi8(3)), from_tab);
-  return static_cast<std::uint32_t>(_mm256_movemask_epi8(_mm256_or_si256(space, control)));
-}
-
-// Writes base + the position of each set bit of `mask` to out (room for 32), returns how many. The first
-// eight unconditionally, so that the usual chunk (four or five numbers) takes no unpredictable branch.
-inline std::size_t append_offsets(std::uint32_t mask, std::size_t base, std::uint16_t* out) {
-  const auto count = static_cast<std::size_t>(_mm_popcnt_u32(mask));
-  for (std::size_t k = 0; k < 8; ++k) {
-    out[k] = static_cast<std::uint16_t>(base + _tzcnt_u32(mask));
-    mask = _blsr_u32(mask);
+// A row's bytes 32 at a time (mark_numbers in bvh_motion_loop.hpp).
+struct Chunk {
+  using Mask = std::uint32_t;
+  // Blank bytes (space, tab, vertical tab, form feed: a row holds no line breaks), one bit each.
+  static Mask blank_bits(const char* at) {
+    const __m256i bytes = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(at));
+    const __m256i space = _mm256_cmpeq_epi8(bytes, _mm256_set1_epi8(' '));
+    const __m256i from_tab = _mm256_sub_epi8(bytes, _mm256_set1_epi8('\t'));  // '\t' 9 to '\f' 12
+    const __m256i control = _mm256_cmpeq_epi8(_mm256_min_epu8(from_tab, _mm256_set1_epi8(3)), from_tab);
+    return static_cast<Mask>(_mm256_movemask_epi8(_mm256_or_si256(space, control)));
   }
-  for (std::size_t k = 8; k < count; ++k) {
-    out[k] = static_cast<std::uint16_t>(base + _tzcnt_u32(mask));
-    mask = _blsr_u32(mask);
-  }
-  return count;
-}
-
-// The row-relative offsets where the numbers of a row (runs of non-blank bytes) start and end (the blank
-// after, or the row's end). Returns how many there are, or stops once there are more than `limit`. Each
-// array holds `limit` + 64 offsets; `readable` bytes from `row` may be read.
-std::size_t mark_numbers(const char* row, std::size_t length, std::size_t readable, std::size_t limit,
-                         std::uint16_t* starts, std::uint16_t* ends) {
-  std::size_t count = 0, ended = 0;  // a number may end in the chunk after the one it starts in
-  std::uint32_t carry = 0;           // the byte before the chunk is part of a number
-  // `<=`: where a row fills its last chunk, the end of its last number lies in the next.
-  for (std::size_t i = 0; i <= length; i += 32) {
-    __m256i bytes;
-    if (i + 32 <= readable) {
-      bytes = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + i));
-    } else {  // the end of the text: a copy, so that nothing past it is read
-      alignas(32) char tail[32] = {};
-      for (std::size_t k = 0; i + k < readable && k < 32; ++k) tail[k] = row[i + k];
-      bytes = _mm256_load_si256(reinterpret_cast<const __m256i*>(tail));
+  // The first eight unconditionally, so that the usual chunk (four or five numbers) takes no unpredictable
+  // branch.
+  static std::size_t append_offsets(Mask mask, std::size_t base, std::uint16_t* out) {
+    const auto count = static_cast<std::size_t>(_mm_popcnt_u32(mask));
+    for (std::size_t k = 0; k < 8; ++k) {
+      out[k] = static_cast<std::uint16_t>(base + _tzcnt_u32(mask));
+      mask = _blsr_u32(mask);
     }
-    std::uint32_t blank = blank_bits(bytes);
-    if (length - i < 32) blank |= ~0u << (length - i);  // past the row: blank
-    const std::uint32_t shifted = ~blank << 1 | carry;  // the byte before each is part of a number
-    carry = ~blank >> 31;
-    count += append_offsets(~blank & ~shifted, i, starts + count);
-    ended += append_offsets(blank & shifted, i, ends + ended);
-    if (count > limit) break;
+    for (std::size_t k = 8; k < count; ++k) {
+      out[k] = static_cast<std::uint16_t>(base + _tzcnt_u32(mask));
+      mask = _blsr_u32(mask);
+    }
+    return count;
   }
-  return count;
-}
+};
 
 // The `n` (1 to 4) numbers that start at row + starts[j] and end at row + ends[j], into out[0, n). A number
 // is read by the vector path when it is a plain decimal of at most 8 characters after its sign: m / 10^k, one
@@ -152,7 +128,7 @@ inline bool parse_group(const char* row, const char* text_end, const std::uint16
 bool parse_rows_avx2(const char* text, std::size_t size, const std::uint32_t* begin, const std::uint32_t* end,
                      std::size_t rows, std::size_t width, double* values, std::uint16_t* starts,
                      std::uint16_t* ends) {
-  return parse_rows_in_groups<4>(text, size, begin, end, rows, width, values, starts, ends, mark_numbers,
+  return parse_rows_in_groups<4>(text, size, begin, end, rows, width, values, starts, ends, mark_numbers<Chunk>,
                                  parse_group);
 }
 

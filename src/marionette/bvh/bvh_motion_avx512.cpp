@@ -36,51 +36,26 @@ constexpr Tables kTables;
 
 inline __m512i load(const std::uint8_t* table) { return _mm512_load_si512(table); }
 
-// Blank bytes (space, tab, vertical tab, form feed: a row holds no line breaks), one bit each.
-inline std::uint64_t blank_bits(__m512i bytes) {
-  const __mmask64 space = _mm512_cmpeq_epi8_mask(bytes, _mm512_set1_epi8(' '));
-  const __mmask64 control =
-      _mm512_cmple_epu8_mask(_mm512_sub_epi8(bytes, _mm512_set1_epi8('\t')), _mm512_set1_epi8(3));  // 9 to 12
-  return static_cast<std::uint64_t>(space | control);
-}
-
-// The row-relative offsets where the numbers of a row (runs of non-blank bytes) start and end (the blank
-// after, or the row's end). Returns how many there are, or stops once there are more than `limit`. Each
-// array holds `limit` + 64 offsets; `readable` bytes from `row` may be read.
-std::size_t mark_numbers(const char* row, std::size_t length, std::size_t readable, std::size_t limit,
-                         std::uint16_t* starts, std::uint16_t* ends) {
-  std::size_t count = 0, ended = 0;  // a number may end in the chunk after the one it starts in
-  std::uint64_t carry = 0;  // the byte before the chunk is part of a number
-  // `<=`: where a row fills its last chunk, the end of its last number lies in the next.
-  for (std::size_t i = 0; i <= length; i += 64) {
-    __m512i bytes;
-    if (i + 64 <= readable) {
-      bytes = _mm512_loadu_si512(row + i);
-    } else {  // the end of the text: a copy, so that nothing past it is read
-      alignas(64) char tail[64] = {};
-      for (std::size_t k = 0; i + k < readable && k < 64; ++k) tail[k] = row[i + k];
-      bytes = _mm512_load_si512(tail);
-    }
-    std::uint64_t blank = blank_bits(bytes);
-    if (length - i < 64) blank |= ~0ull << (length - i);  // past the row: blank
-    const std::uint64_t shifted = ~blank << 1 | carry;    // the byte before each is part of a number
-    const std::uint64_t first = ~blank & ~shifted;
-    const std::uint64_t after = blank & shifted;
-    carry = ~blank >> 63;
-    // At most 32 numbers start (or end) in 64 bytes: the low half of the compressed bytes holds them all.
-    const __m512i offset = _mm512_set1_epi16(static_cast<short>(i));
-    const __m512i first_at = _mm512_maskz_compress_epi8(first, load(kTables.iota));
-    const __m512i after_at = _mm512_maskz_compress_epi8(after, load(kTables.iota));
-    _mm512_storeu_si512(starts + count,
-                        _mm512_add_epi16(_mm512_cvtepu8_epi16(_mm512_castsi512_si256(first_at)), offset));
-    _mm512_storeu_si512(ends + ended,
-                        _mm512_add_epi16(_mm512_cvtepu8_epi16(_mm512_castsi512_si256(after_at)), offset));
-    count += static_cast<std::size_t>(__builtin_popcountll(first));
-    ended += static_cast<std::size_t>(__builtin_popcountll(after));
-    if (count > limit) break;
+// A row's bytes 64 at a time (mark_numbers in bvh_motion_loop.hpp).
+struct Chunk {
+  using Mask = std::uint64_t;
+  // Blank bytes (space, tab, vertical tab, form feed: a row holds no line breaks), one bit each.
+  static Mask blank_bits(const char* at) {
+    const __m512i bytes = _mm512_loadu_si512(at);
+    const __mmask64 space = _mm512_cmpeq_epi8_mask(bytes, _mm512_set1_epi8(' '));
+    const __mmask64 control =
+        _mm512_cmple_epu8_mask(_mm512_sub_epi8(bytes, _mm512_set1_epi8('\t')), _mm512_set1_epi8(3));  // 9 to 12
+    return static_cast<Mask>(space | control);
   }
-  return count;
-}
+  // By compression: at most 32 bits of a chunk are set (numbers start or end at most every other byte), so
+  // the low half of the compressed bytes holds them all; 32 offsets are stored whatever the count.
+  static std::size_t append_offsets(Mask mask, std::size_t base, std::uint16_t* out) {
+    const __m512i at = _mm512_maskz_compress_epi8(mask, load(kTables.iota));
+    _mm512_storeu_si512(out, _mm512_add_epi16(_mm512_cvtepu8_epi16(_mm512_castsi512_si256(at)),
+                                              _mm512_set1_epi16(static_cast<short>(base))));
+    return static_cast<std::size_t>(__builtin_popcountll(mask));
+  }
+};
 
 // The `n` (1 to 8) numbers that start at row + starts[j] and end at row + ends[j], into out[0, n). A number
 // is read by the vector path when it is a plain decimal of at most 8 characters after its sign: the digits,
@@ -161,7 +136,7 @@ std::size_t find_line_break_avx512(const char* text, std::size_t from, std::size
 bool parse_rows_avx512(const char* text, std::size_t size, const std::uint32_t* begin, const std::uint32_t* end,
                        std::size_t rows, std::size_t width, double* values, std::uint16_t* starts,
                        std::uint16_t* ends) {
-  return parse_rows_in_groups<8>(text, size, begin, end, rows, width, values, starts, ends, mark_numbers,
+  return parse_rows_in_groups<8>(text, size, begin, end, rows, width, values, starts, ends, mark_numbers<Chunk>,
                                  parse_group);
 }
 

@@ -61,6 +61,39 @@ bool parse_rows_with(const char* text, std::size_t size, const std::uint32_t* be
   return true;
 }
 
+// The row-relative offsets where the numbers of a row (runs of non-blank bytes) start and end (the blank
+// after, or the row's end), a chunk of vector bytes at a time. Returns how many there are, or stops once
+// there are more than `limit`. Each array holds `limit` + 64 offsets; `readable` bytes from `row` may be read.
+// `Chunk` is the instruction set's part: Mask (one bit per byte of a chunk), blank_bits(bytes) (the blank
+// bytes of the chunk at `bytes`, loaded unaligned) and append_offsets(mask, base, out) (writes base + the
+// position of each set bit, returns how many).
+template <class Chunk>
+std::size_t mark_numbers(const char* row, std::size_t length, std::size_t readable, std::size_t limit,
+                         std::uint16_t* starts, std::uint16_t* ends) {
+  using Mask = typename Chunk::Mask;
+  constexpr std::size_t kWidth = sizeof(Mask) * 8;
+  std::size_t count = 0, ended = 0;  // a number may end in the chunk after the one it starts in
+  Mask carry = 0;                    // the byte before the chunk is part of a number
+  // `<=`: where a row fills its last chunk, the end of its last number lies in the next.
+  for (std::size_t i = 0; i <= length; i += kWidth) {
+    Mask blank;
+    if (i + kWidth <= readable) {
+      blank = Chunk::blank_bits(row + i);
+    } else {  // the end of the text: a copy, so that nothing past it is read
+      alignas(64) char tail[kWidth] = {};
+      for (std::size_t k = 0; i + k < readable && k < kWidth; ++k) tail[k] = row[i + k];
+      blank = Chunk::blank_bits(tail);
+    }
+    if (length - i < kWidth) blank |= static_cast<Mask>(~Mask{0} << (length - i));  // past the row: blank
+    const Mask shifted = static_cast<Mask>(static_cast<Mask>(~blank) << 1) | carry;  // the byte before each is in a number
+    carry = static_cast<Mask>(~blank) >> (kWidth - 1);
+    count += Chunk::append_offsets(static_cast<Mask>(~blank & ~shifted), i, starts + count);
+    ended += Chunk::append_offsets(static_cast<Mask>(blank & shifted), i, ends + ended);
+    if (count > limit) break;
+  }
+  return count;
+}
+
 // The AVX2 and AVX-512 loop: each row's numbers marked (16-bit offsets into the row of where each starts and
 // ends: `starts` and `ends` hold `width` + 64 each), then parsed kGroup at a time. Rows are shorter than
 // 65 472 bytes.

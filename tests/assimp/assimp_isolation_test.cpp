@@ -41,6 +41,28 @@ TEST(AssimpIsolation, HostileColladaFilesAreBadInput) {
   }
 }
 
+// Issue 16's sweep found assimp crashing on arnaud.fbx with two bytes flipped: whatever it does with such a
+// file (a crash, an error, a changed scene) ends as an import or an InputError, here at 32 places across it.
+TEST(AssimpIsolation, TwoFlippedBytesEndTheImportNotTheProgram) {
+  MARIONETTE_REQUIRE_SHARED_DATA();
+  const std::string original = read_file(testing::shared_data("skinned/other/ozz_pab/arnaud.fbx"));
+  const TempDir dir;
+  int refused = 0;
+  for (std::size_t place = 0; place < 32; ++place) {
+    std::string bytes = original;
+    const std::size_t at = 27 + place * (bytes.size() - 28) / 32;  // past the FBX magic
+    bytes[at] = static_cast<char>(~bytes[at]);
+    bytes[at + 1] = static_cast<char>(~bytes[at + 1]);
+    const fs::path path = dir / fmt::format("flipped_{}.fbx", at);
+    write_file_atomically(path, bytes);
+    const std::string message = error_of(path);
+    if (message == testing::kNoError) continue;
+    ++refused;
+    EXPECT_EQ(message.rfind(path.string() + ": expected an FBX file that assimp can import, found ", 0), 0u) << message;
+  }
+  RecordProperty("refused", refused);
+}
+
 TEST(AssimpIsolation, TheSceneComesBackAsImported) {
   const fs::path path = testing::shared_data("skinned/other/ozz_pab/arnaud.fbx");
   const AssimpScene direct = import_assimp_in_process(path), isolated = read_assimp(path);

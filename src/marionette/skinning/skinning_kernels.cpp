@@ -157,11 +157,18 @@ HWY_INLINE Matrix34 TransposeMatrices(Vector (&m)[16]) {
   return {column(0), column(1), column(2), column(3)};
 }
 
+// How many influences a kernel is compiled for each count up to (unrolled); above it, one kernel loops over
+// the count it is given (K = 0). Every count compiled separately made 3 modes x 16 counts x 5 targets of
+// inlined kernels, which took an AddressSanitizer build over ten CPU minutes for this file alone.
+constexpr int kUnrolledInfluences = 8;
+
 // sum_k w_k M_jk for each vertex of the group: the blend is a vector operation per influence on each part of
-// a joint's matrix, and the transpose after it puts each entry in a vector of its own.
+// a joint's matrix, and the transpose after it puts each entry in a vector of its own. K influences, or
+// `influences` when K is 0.
 template <int K>
 HWY_INLINE Matrix34 BlendMatrices(const FloatLanes* palette, const FloatLanes* weights,
-                                  const BlockJoints* joints, std::size_t lane) {
+                                  const BlockJoints* joints, std::size_t lane, int influences) {
+  const int count = K > 0 ? K : influences;
   const D d;
   V m[16];
   HWY_UNROLL(16)
@@ -169,7 +176,7 @@ HWY_INLINE Matrix34 BlendMatrices(const FloatLanes* palette, const FloatLanes* w
     for (std::size_t part = 0; part < kMatrixParts; ++part) {
       V sum = hn::Mul(hn::Set(d, weights[0].lanes[lane + v]),
                       hn::Load(d, palette[joints[0][lane + v]].lanes.data() + part * N));
-      for (int k = 1; k < K; ++k)
+      for (int k = 1; k < count; ++k)
         sum = hn::MulAdd(hn::Set(d, weights[k].lanes[lane + v]),
                          hn::Load(d, palette[joints[k][lane + v]].lanes.data() + part * N), sum);
       m[v * kMatrixParts + part] = sum;
@@ -231,17 +238,18 @@ HWY_INLINE void GatherDualQuaternions(const FloatLanes* table, const BlockJoints
 
 // sum_k (+-w_k) q_jk, each influence on the side of the first's real part. The dot products that choose the
 // sides need the quaternions' floats in vectors of their own, so each influence is transposed before the
-// blend.
+// blend. K influences, or `influences` when K is 0.
 template <int K>
 HWY_INLINE DualQuat BlendDualQuaternions(const FloatLanes* table, const FloatLanes* weights,
-                                         const BlockJoints* joints, std::size_t lane) {
+                                         const BlockJoints* joints, std::size_t lane, int influences) {
+  const int count = K > 0 ? K : influences;
   const D d;
   V first[8];
   GatherDualQuaternions(table, joints[0], lane, first);
   const V w0 = hn::Load(d, weights[0].lanes.data() + lane);
   V sum[8];
   for (int c = 0; c < 8; ++c) sum[c] = hn::Mul(w0, first[c]);
-  for (int k = 1; k < K; ++k) {
+  for (int k = 1; k < count; ++k) {
     V q[8];
     GatherDualQuaternions(table, joints[k], lane, q);
     const V dot = hn::MulAdd(q[0], first[0],
@@ -287,11 +295,12 @@ HWY_INLINE Blend<kMode> BlendGroup(const SkinningKernel& kernel, std::size_t gro
   const std::size_t block = group * N / PackedSkin::kBlock, lane = group * N % PackedSkin::kBlock;
   const FloatLanes* weights = kernel.skin->attributes(block) + 6;
   const BlockJoints* joints = kernel.skin->joints(block);
+  const int influences = kernel.skin->influences();
   Blend<kMode> b;
   if constexpr (kMode != KernelMode::DualQuaternion)
-    b.matrix = BlendMatrices<K>(kernel.matrices, weights, joints, lane);
+    b.matrix = BlendMatrices<K>(kernel.matrices, weights, joints, lane, influences);
   if constexpr (kMode != KernelMode::Linear)
-    b.dual = BlendDualQuaternions<K>(kernel.dual_quaternions, weights, joints, lane);
+    b.dual = BlendDualQuaternions<K>(kernel.dual_quaternions, weights, joints, lane, influences);
   return b;
 }
 
@@ -342,18 +351,20 @@ HWY_NOINLINE void SkinRange(const SkinningKernel& kernel, std::size_t begin, std
 
 using Range = void (*)(const SkinningKernel&, std::size_t, std::size_t);
 
+// Entry k - 1 for k influences up to kUnrolledInfluences, then the one that loops over the count.
 template <KernelMode kMode, std::size_t... I>
-constexpr std::array<Range, kMaxInfluences> RangesByInfluences(std::index_sequence<I...>) {
-  return {&SkinRange<kMode, static_cast<int>(I + 1)>...};
+constexpr std::array<Range, kUnrolledInfluences + 1> RangesByInfluences(std::index_sequence<I...>) {
+  return {&SkinRange<kMode, static_cast<int>(I + 1)>..., &SkinRange<kMode, 0>};
 }
 
 void SkinBlocks(const SkinningKernel& kernel, std::size_t begin, std::size_t end) {
-  using Indices = std::make_index_sequence<kMaxInfluences>;
-  static constexpr std::array<std::array<Range, kMaxInfluences>, 3> kRanges = {
+  using Indices = std::make_index_sequence<kUnrolledInfluences>;
+  static constexpr std::array<std::array<Range, kUnrolledInfluences + 1>, 3> kRanges = {
       RangesByInfluences<KernelMode::Linear>(Indices{}),
       RangesByInfluences<KernelMode::DualQuaternion>(Indices{}),
       RangesByInfluences<KernelMode::DualQuaternionWithStretch>(Indices{})};
-  kRanges[static_cast<std::size_t>(kernel.mode)][kernel.skin->influences() - 1](kernel, begin, end);
+  const int influences = std::min(kernel.skin->influences(), kUnrolledInfluences + 1);
+  kRanges[static_cast<std::size_t>(kernel.mode)][static_cast<std::size_t>(influences - 1)](kernel, begin, end);
 }
 
 }  // namespace marionette::detail::HWY_NAMESPACE

@@ -8,7 +8,9 @@
 
 #include "marionette/animation/animation.hpp"
 #include "marionette/animation/bake.hpp"
+#include "marionette/animation/keyframe_sampling.hpp"
 #include "marionette/animation/pose_keys_animation.hpp"
+#include "marionette/animation/retarget.hpp"
 #include "marionette/animation/sampling.hpp"
 #include "marionette/character/character.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
@@ -65,7 +67,37 @@ void RunPoseKeys(benchmark::State& state, const std::string& spec) {
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+// Keyframe tracks sampled between keys: a glTF clip as read, a channel clip as one LINEAR key per frame
+// (2752 keys per track on CMU 01_01) and pose keys baked to 30 fps CUBICSPLINE tracks.
+enum class Tracks { AsRead, LinearFromChannels, CubicBaked };
+
+void RunKeyframes(benchmark::State& state, const std::string& spec, Tracks tracks) {
+  if (spec != "builtin:" && !std::filesystem::exists(spec)) return state.SkipWithError("shared data not found");
+  const Character c = load_character(spec);
+  const KeyframeClip clip =
+      tracks == Tracks::AsRead ? *c.clips[0].keyframes()
+      : tracks == Tracks::LinearFromChannels
+          ? keyframes_from_channels(c.skeleton, *c.clips[0].channels())
+          : keys_to_keyframe_clip(c.skeleton, keys_from_clip(c.skeleton, c.clips[0], 30.0, false), 30.0,
+                                  Interpolation::CubicSpline);
+  Pose pose(c.skeleton.joint_count());
+  const double step = 1.37 / 30.0;
+  double time = 0.0;
+  for (auto _ : state) {
+    time += step;
+    if (time > clip.duration) time -= clip.duration;
+    KeyframeSamplingJob{&c.skeleton, &clip, time, WrapMode::Clamp, &pose}.run();
+    benchmark::DoNotOptimize(pose.rotations.data());
+  }
+  state.counters["ns_per_joint"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * c.skeleton.joint_count()) * 1e-9,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 const std::string kCmu = (std::filesystem::path(MARIONETTE_DATA_DIR) / "bvh/cmu/01_01.bvh").string();
+const std::string kCesiumMan =
+    (std::filesystem::path(MARIONETTE_DATA_DIR) / "skinned/gltf/CesiumMan/cesium_man.gltf").string();
+const std::string kRobot = (std::filesystem::path(MARIONETTE_DATA_DIR) / "skinned/gltf/Robot/robot.glb").string();
 const std::string kGeno = (std::filesystem::path(MARIONETTE_DATA_DIR) / "bvh/lafan1/Geno_bind.bvh").string();
 
 }  // namespace
@@ -77,3 +109,7 @@ BENCHMARK_CAPTURE(Run, sampling_fk_cmu_01_01, kCmu, Work::SamplingAndFk);
 BENCHMARK_CAPTURE(Run, sampling_fk_geno_75_joints, kGeno, Work::SamplingAndFk);
 BENCHMARK_CAPTURE(Run, euler_sampling_fk_cmu_01_01, kCmu, Work::EulerSamplingAndFk);
 BENCHMARK_CAPTURE(RunPoseKeys, pose_keys_cmu_01_01, kCmu);
+BENCHMARK_CAPTURE(RunKeyframes, keyframes_cesium_man, kCesiumMan, Tracks::AsRead);
+BENCHMARK_CAPTURE(RunKeyframes, keyframes_robot_43_joints, kRobot, Tracks::AsRead);
+BENCHMARK_CAPTURE(RunKeyframes, keyframes_linear_cmu_01_01, kCmu, Tracks::LinearFromChannels);
+BENCHMARK_CAPTURE(RunKeyframes, keyframes_cubic_builtin, std::string("builtin:"), Tracks::CubicBaked);

@@ -38,8 +38,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (const MeshProblem problem = validate_skinned_mesh(mesh, warnings))
       bug("a parsed mesh does not validate:", *problem);
   }
-  for (const KeyframeClip& clip : file.clips) {
-    const std::string problem = validate_keyframe_clip(clip, joints);
+  for (const RawTrackClip& clip : file.clips) {
+    const std::string problem = validate_track_clip(clip, joints);
     if (!problem.empty()) bug("a parsed clip does not validate:", problem);
   }
   return 0;

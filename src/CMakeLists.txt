@@ -30,7 +30,8 @@ marionette_library(skeleton SOURCES marionette/skeleton/skeleton.cpp marionette/
                    marionette/skeleton/bind_pose.cpp
                    DEPS marionette::math fmt::fmt)
 marionette_library(animation SOURCES marionette/animation/animation.cpp marionette/animation/sampling.cpp
-                   marionette/animation/keyframe_sampling.cpp marionette/animation/clip.cpp
+                   marionette/animation/raw_track_clip.cpp
+                   marionette/animation/track_animation.cpp marionette/animation/clip.cpp
                    marionette/animation/retarget.cpp marionette/animation/keys.cpp
                    marionette/animation/pose_keys_animation.cpp marionette/animation/bake.cpp
                    DEPS marionette::skeleton)

@@ -8,9 +8,9 @@
 
 #include "marionette/animation/animation.hpp"
 #include "marionette/animation/bake.hpp"
-#include "marionette/animation/keyframe_sampling.hpp"
 #include "marionette/animation/pose_keys_animation.hpp"
 #include "marionette/animation/retarget.hpp"
+#include "marionette/animation/track_animation.hpp"
 #include "marionette/animation/sampling.hpp"
 #include "marionette/character/character.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
@@ -74,19 +74,20 @@ enum class Tracks { AsRead, LinearFromChannels, CubicBaked };
 void RunKeyframes(benchmark::State& state, const std::string& spec, Tracks tracks) {
   if (spec != "builtin:" && !std::filesystem::exists(spec)) return state.SkipWithError("shared data not found");
   const Character c = load_character(spec);
-  const KeyframeClip clip =
-      tracks == Tracks::AsRead ? *c.clips[0].keyframes()
+  const RawTrackClip clip =
+      tracks == Tracks::AsRead ? *c.clips[0].tracks()
       : tracks == Tracks::LinearFromChannels
-          ? keyframes_from_channels(c.skeleton, *c.clips[0].channels())
-          : keys_to_keyframe_clip(c.skeleton, keys_from_clip(c.skeleton, c.clips[0], 30.0, false), 30.0,
-                                  Interpolation::CubicSpline);
+          ? tracks_from_channels(c.skeleton, *c.clips[0].channels())
+          : keys_to_track_clip(c.skeleton, keys_from_clip(c.skeleton, c.clips[0], 30.0, false), 30.0,
+                               TrackInterpolation::CubicSpline);
+  const TrackAnimation animation = TrackAnimationBuilder{}(c.skeleton, clip);
   Pose pose(c.skeleton.joint_count());
   const double step = 1.37 / 30.0;
   double time = 0.0;
   for (auto _ : state) {
     time += step;
     if (time > clip.duration) time -= clip.duration;
-    KeyframeSamplingJob{&c.skeleton, &clip, time, WrapMode::Clamp, &pose}.run();
+    TrackSamplingJob{&animation, time, WrapMode::Clamp, &pose}.run();
     benchmark::DoNotOptimize(pose.rotations.data());
   }
   state.counters["ns_per_joint"] =

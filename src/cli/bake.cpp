@@ -53,11 +53,11 @@ void run_bake(const BakeOptions& o) {
     for (const std::string& w : warnings) fmt::print(stderr, "{}: {}\n", o.out, w);
     summary["frames"] = motion.frame_count;
   } else {
-    const Interpolation interpolation =
-        o.interpolation == "linear" ? Interpolation::Linear : Interpolation::CubicSpline;
-    const Clip clip{keys_to_keyframe_clip(character.skeleton, project.clip, fps, interpolation)};
+    const TrackInterpolation interpolation =
+        o.interpolation == "linear" ? TrackInterpolation::Linear : TrackInterpolation::CubicSpline;
+    const Clip clip{keys_to_track_clip(character.skeleton, project.clip, fps, interpolation)};
     write_glb(out, character.skeleton, character.meshes, std::span<const Clip>(&clip, 1));
-    summary["frames"] = clip.keyframes()->joints.empty() ? 0 : clip.keyframes()->joints[0].rotation.times.size();
+    summary["frames"] = clip.tracks()->joints.empty() ? 0 : clip.tracks()->joints[0].rotation.times.size();
     summary["interpolation"] = o.interpolation;
   }
   print_json(summary);

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "marionette/animation/keyframe_sampling.hpp"
+#include "marionette/animation/track_animation.hpp"
 #include "support/pose_keys.hpp"
 
 namespace marionette {
@@ -15,19 +15,20 @@ using Eigen::Vector3d;
 using Eigen::Vector4d;
 using namespace marionette::testing;
 
-TEST(Bake, KeyframeClipMatchesTheKeysAtItsSamplesAndInBetween) {
+TEST(Bake, TrackClipMatchesTheKeysAtItsSamplesAndInBetween) {
   const Skeleton s = three_joints();
   const RawPoseKeys c = big_moves(s);
-  for (Interpolation interpolation : {Interpolation::Linear, Interpolation::CubicSpline}) {
-    const KeyframeClip k = keys_to_keyframe_clip(s, c, 30.0, interpolation);
-    EXPECT_EQ(validate_keyframe_clip(k, s.joint_count()), "");
+  for (TrackInterpolation interpolation : {TrackInterpolation::Linear, TrackInterpolation::CubicSpline}) {
+    const RawTrackClip k = keys_to_track_clip(s, c, 30.0, interpolation);
+    EXPECT_EQ(validate_track_clip(k, s.joint_count()), "");
     EXPECT_DOUBLE_EQ(k.duration, 4.0);
+    const TrackAnimation animation = TrackAnimationBuilder{}(s, k);
     Pose p(s.joint_count());
     for (double t = 0.0; t <= 4.0; t += 0.01) {
-      KeyframeSamplingJob{&s, &k, t, WrapMode::Clamp, &p}.run();
+      TrackSamplingJob{&animation, t, WrapMode::Clamp, &p}.run();
       const Pose expected = sample(s, c, t);
       const bool on_sample = std::abs(t * 30.0 - std::round(t * 30.0)) < 1e-9;
-      const double tolerance = on_sample ? 1e-9 : interpolation == Interpolation::CubicSpline ? 2e-4 : 2e-2;
+      const double tolerance = on_sample ? 1e-9 : interpolation == TrackInterpolation::CubicSpline ? 2e-4 : 2e-2;
       for (int j = 0; j < s.joint_count(); ++j)
         EXPECT_LT(rotation_distance(p.rotations[j], expected.rotations[j]), tolerance) << t << " " << j;
     }
@@ -37,7 +38,7 @@ TEST(Bake, KeyframeClipMatchesTheKeysAtItsSamplesAndInBetween) {
 TEST(Bake, ClipToKeysFollowsTheClip) {
   const Skeleton s = three_joints();
   const RawPoseKeys c = big_moves(s);
-  const Clip clip{keys_to_keyframe_clip(s, c, 30.0, Interpolation::Linear)};
+  const Clip clip{keys_to_track_clip(s, c, 30.0, TrackInterpolation::Linear)};
   const RawPoseKeys keys = keys_from_clip(s, clip, 10.0, false);
   EXPECT_EQ(keys.keys.size(), 41u);
   EXPECT_DOUBLE_EQ(keys.length, 4.0);
@@ -54,13 +55,13 @@ TEST(Bake, CubicTangentsAreTheCurvesOneSidedDerivatives) {
     c.loop = loop;
     c.keys[2].interpolation = KeyInterpolation::Linear;
     c.keys[3].ease_in = true;
-    const KeyframeClip k = keys_to_keyframe_clip(s, c, 30.0, Interpolation::CubicSpline);
+    const RawTrackClip k = keys_to_track_clip(s, c, 30.0, TrackInterpolation::CubicSpline);
     const double h = 1e-6;
     for (std::size_t i = 0; i < k.joints[0].rotation.times.size(); ++i) {
       const double t = k.joints[0].rotation.times[i];
       const Pose at = sample(s, c, t), after = sample(s, c, t + h), before = sample(s, c, t - h);
       for (int j = 0; j < s.joint_count(); ++j) {
-        const JointTracks& tracks = k.joints[static_cast<std::size_t>(j)];
+        const RawJointTracks& tracks = k.joints[static_cast<std::size_t>(j)];
         const Vector3d move_in = (at.translations[j] - before.translations[j]) / h;
         const Vector3d move_out = (after.translations[j] - at.translations[j]) / h;
         const double scale = 1.0 + move_in.norm() + move_out.norm();

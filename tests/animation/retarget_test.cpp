@@ -1,4 +1,4 @@
-// retarget_clip_by_name and keyframes_from_channels on small skeletons made here.
+// retarget_clip_by_name and tracks_from_channels on small skeletons made here.
 #include <string>
 #include <utility>
 #include <vector>
@@ -38,7 +38,7 @@ ChannelClip two_frames() {
 }
 
 TEST(KeyframesFromChannels, OneKeyPerFrameOnTheChannelsThere) {
-  const KeyframeClip k = keyframes_from_channels(bvh_arm(), two_frames());
+  const RawTrackClip k = tracks_from_channels(bvh_arm(), two_frames());
   EXPECT_EQ(k.name, "wave");
   EXPECT_EQ(k.duration, 0.5);
   ASSERT_EQ(k.joints.size(), 3u);
@@ -70,24 +70,24 @@ TEST(RetargetByName, CopiesTracksToTheJointsOfTheSameName) {
   EXPECT_EQ(r.clip.joints[3].rotation.values.size(), 2u);
   EXPECT_TRUE(r.clip.joints[3].translation.empty());  // the target's own arm length stays
   EXPECT_EQ(r.clip.duration, 0.5);
-  EXPECT_TRUE(validate_keyframe_clip(r.clip, target.joint_count()).empty());
+  EXPECT_TRUE(validate_track_clip(r.clip, target.joint_count()).empty());
 }
 
 TEST(RetargetByName, KeyframeClipsCopyAsTheyAre) {
   const Skeleton source = bvh_arm();
-  KeyframeClip k;
+  RawTrackClip k;
   k.name = "k";
   k.duration = 2.0;
   k.joints.resize(3);
-  k.joints[2].scale = {Interpolation::Step, {0.0, 2.0}, {Eigen::Vector3d::Ones(), Eigen::Vector3d::Constant(2)}};
+  k.joints[2].scale = {TrackInterpolation::Step, {0.0, 2.0}, {Eigen::Vector3d::Ones(), Eigen::Vector3d::Constant(2)}};
   const RetargetedClip r = retarget_clip_by_name(source, Clip{k}, source);
   EXPECT_EQ(r.matched_joints, 3);
-  EXPECT_EQ(r.clip.joints[2].scale.interpolation, Interpolation::Step);
+  EXPECT_EQ(r.clip.joints[2].scale.interpolation, TrackInterpolation::Step);
   EXPECT_EQ(r.clip.joints[2].scale.values, k.joints[2].scale.values);
 }
 
 TEST(RetargetByName, RejectsAClipOfAnotherSkeleton) {
-  KeyframeClip k;
+  RawTrackClip k;
   k.joints.resize(1);
   EXPECT_THROW(retarget_clip_by_name(bvh_arm(), Clip{k}, bvh_arm()), std::invalid_argument);
 }

@@ -7,8 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "marionette/animation/keyframe_sampling.hpp"
 #include "marionette/animation/pose_keys_animation.hpp"
+#include "marionette/animation/track_animation.hpp"
 #include "marionette/bvh/bvh.hpp"
 #include "marionette/gltf/gltf_reader.hpp"
 #include "marionette/io/file.hpp"
@@ -89,13 +89,14 @@ TEST(Bake, GlbReadsBackToTheSampledPoses) {
     ASSERT_EQ(gltf.skeleton.joint_count(), p.character.skeleton.joint_count());
     EXPECT_EQ(gltf.meshes.size(), p.character.meshes.size());  // the skin goes with it
     ASSERT_EQ(gltf.clips.size(), 1u);
-    const KeyframeClip& clip = gltf.clips[0];
+    const RawTrackClip& clip = gltf.clips[0];
     EXPECT_NEAR(clip.duration, 7.0, 1e-6);
     EXPECT_EQ(clip.joints[0].rotation.interpolation,
-              interpolation == "linear" ? Interpolation::Linear : Interpolation::CubicSpline);
+              interpolation == "linear" ? TrackInterpolation::Linear : TrackInterpolation::CubicSpline);
+    const TrackAnimation animation = TrackAnimationBuilder{}(gltf.skeleton, clip);
     Pose pose(gltf.skeleton.joint_count());
     for (int f = 0; f <= 210; ++f) {
-      KeyframeSamplingJob{&gltf.skeleton, &clip, f / 30.0, WrapMode::Clamp, &pose}.run();
+      TrackSamplingJob{&animation, f / 30.0, WrapMode::Clamp, &pose}.run();
       // Stored as float.
       EXPECT_LT(largest_gap(world_positions(gltf.skeleton, pose), keyed_positions(p, f / 30.0)), 1e-5 * kHeight)
           << interpolation << " " << f;
@@ -103,7 +104,7 @@ TEST(Bake, GlbReadsBackToTheSampledPoses) {
     // Between the samples the cubic form follows the keys' curve closely.
     if (interpolation == "cubicspline")
       for (double t = 0.01; t < 7.0; t += 0.37) {
-        KeyframeSamplingJob{&gltf.skeleton, &clip, t, WrapMode::Clamp, &pose}.run();
+        TrackSamplingJob{&animation, t, WrapMode::Clamp, &pose}.run();
         EXPECT_LT(largest_gap(world_positions(gltf.skeleton, pose), keyed_positions(p, t)), 1e-3 * kHeight) << t;
       }
   }

@@ -170,9 +170,9 @@ TEST(GltfFeatures, StepAndCubicSplineTracks) {
                               {{"sampler", 1}, {"target", {{"node", 1}, {"path", "rotation"}}}}}}}};
   const GltfFile f = b.read();
   ASSERT_EQ(f.clips.size(), 1u);
-  const JointTracks& knee = f.clips[0].joints[1];
-  EXPECT_EQ(knee.translation.interpolation, Interpolation::Step);
-  EXPECT_EQ(knee.rotation.interpolation, Interpolation::CubicSpline);
+  const RawJointTracks& knee = f.clips[0].joints[1];
+  EXPECT_EQ(knee.translation.interpolation, TrackInterpolation::Step);
+  EXPECT_EQ(knee.rotation.interpolation, TrackInterpolation::CubicSpline);
   EXPECT_EQ(knee.rotation.values.size(), 6u);
   const Clip clip{f.clips[0]};
   Pose pose(f.skeleton.joint_count());

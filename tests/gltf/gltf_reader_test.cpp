@@ -115,7 +115,7 @@ TEST_P(GltfSharedFile, LoadsWithTheRightCounts) {
     EXPECT_EQ(f.clips[c].name, declared.clips[c].first);
     // Key times are float32 in the file.
     EXPECT_NEAR(f.clips[c].duration, declared.clips[c].second, 1e-6) << f.clips[c].name;
-    EXPECT_EQ(validate_keyframe_clip(f.clips[c], f.skeleton.joint_count()), "");
+    EXPECT_EQ(validate_track_clip(f.clips[c], f.skeleton.joint_count()), "");
   }
 }
 

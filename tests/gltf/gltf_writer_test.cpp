@@ -69,7 +69,7 @@ void expect_same_motion(const Character& c, const GltfFile& back, double toleran
   ASSERT_EQ(back.clips.size(), c.clips.size());
   ASSERT_EQ(back.meshes.size(), c.meshes.size());
   std::vector<Clip> clips;
-  for (const KeyframeClip& k : back.clips) clips.push_back({k});
+  for (const RawTrackClip& k : back.clips) clips.push_back({k});
   for (std::size_t i = 0; i <= clips.size(); ++i) {
     const bool rest = i == clips.size();
     const double duration = rest ? 0.0 : c.clips[i].duration();

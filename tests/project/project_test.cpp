@@ -99,7 +99,7 @@ TEST(Project, TheCharacterPathIsRelativeToTheProject) {
   const Document document = open_document((dir / "projects/p.json").string());
   const Character& with_keys = document.character;
   ASSERT_EQ(with_keys.clips.size(), 2u);
-  ASSERT_NE(with_keys.clips[0].keyframes(), nullptr);
+  ASSERT_NE(with_keys.clips[0].tracks(), nullptr);
   EXPECT_DOUBLE_EQ(with_keys.clips[0].duration(), 3.0);
   EXPECT_NE(with_keys.clips[1].channels(), nullptr);
   EXPECT_EQ(with_keys.source, (dir / "projects/p.json").string());

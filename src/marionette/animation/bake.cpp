@@ -28,15 +28,15 @@ int baked_frame_count(double duration, double fps) {
   return static_cast<int>(frames);
 }
 
-KeyframeClip keys_to_keyframe_clip(const Skeleton& skeleton, const RawPoseKeys& keys, double fps,
-                                   Interpolation interpolation) {
+RawTrackClip keys_to_track_clip(const Skeleton& skeleton, const RawPoseKeys& keys, double fps,
+                                TrackInterpolation interpolation) {
   const int n = skeleton.joint_count();
-  KeyframeClip out;
+  RawTrackClip out;
   out.name = keys.name;
   out.duration = keys.duration();
   const std::vector<double> times = sample_times(out.duration, fps);
   out.joints.resize(static_cast<std::size_t>(n));
-  for (JointTracks& tracks : out.joints) {
+  for (RawJointTracks& tracks : out.joints) {
     tracks.translation = {interpolation, times, {}};
     tracks.rotation = {interpolation, times, {}};
   }
@@ -45,13 +45,13 @@ KeyframeClip keys_to_keyframe_clip(const Skeleton& skeleton, const RawPoseKeys& 
   // The cubic form's tangents: the curve's one-sided derivatives, so that a key where the velocity jumps (a
   // hold, a linear segment) keeps both of its sides.
   PoseKeysSamplingJob::Velocity before, after;
-  const bool cubic = interpolation == Interpolation::CubicSpline;
+  const bool cubic = interpolation == TrackInterpolation::CubicSpline;
   std::vector<Eigen::Quaterniond> previous(static_cast<std::size_t>(n), Eigen::Quaterniond::Identity());
   for (std::size_t k = 0; k < times.size(); ++k) {
     PoseKeysSamplingJob{&animation, times[k], &pose, cubic ? &after : nullptr, SampleSide::After}.run();
     if (cubic) PoseKeysSamplingJob{&animation, times[k], &unused, &before, SampleSide::Before}.run();
     for (int j = 0; j < n; ++j) {
-      JointTracks& tracks = out.joints[static_cast<std::size_t>(j)];
+      RawJointTracks& tracks = out.joints[static_cast<std::size_t>(j)];
       // One hemisphere along the track: glTF interpolates the coefficients as stored.
       Eigen::Quaterniond q = pose.rotations[j];
       const double sign = k > 0 && q.dot(previous[static_cast<std::size_t>(j)]) < 0.0 ? -1.0 : 1.0;

@@ -1,7 +1,5 @@
 #include "marionette/animation/clip.hpp"
 
-#include "marionette/animation/keyframe_sampling.hpp"
-
 namespace marionette {
 
 const std::string& Clip::name() const {
@@ -10,16 +8,20 @@ const std::string& Clip::name() const {
 
 double Clip::duration() const {
   if (const ChannelClip* c = channels()) return c->duration();
-  return keyframes()->duration;
+  return tracks()->duration;
 }
 
-ClipPlayer::ClipPlayer(const Skeleton& skeleton, const Clip& clip) : skeleton_(&skeleton), clip_(&clip) {
-  if (const ChannelClip* c = clip.channels(); c != nullptr && c->frame_count > 0) animation_.emplace(skeleton, *c);
+ClipPlayer::ClipPlayer(const Skeleton& skeleton, const Clip& clip) : skeleton_(&skeleton), duration_(clip.duration()) {
+  if (const ChannelClip* c = clip.channels(); c != nullptr && c->frame_count > 0)
+    animation_.emplace<Animation>(skeleton, *c);
+  else if (const RawTrackClip* t = clip.tracks())
+    animation_ = TrackAnimationBuilder{}(skeleton, *t);
 }
 
 bool ClipPlayer::sample(double time, WrapMode wrap, Pose& out) const {
-  if (animation_) return SamplingJob{&*animation_, time, wrap, &out}.run();
-  if (const KeyframeClip* k = clip_->keyframes()) return KeyframeSamplingJob{skeleton_, k, time, wrap, &out}.run();
+  if (const Animation* a = std::get_if<Animation>(&animation_)) return SamplingJob{a, time, wrap, &out}.run();
+  if (const TrackAnimation* a = std::get_if<TrackAnimation>(&animation_))
+    return TrackSamplingJob{a, time, wrap, &out}.run();
   // A channel clip without frames: the rest pose.
   if (out.joint_count() != skeleton_->joint_count()) return false;
   out = rest_pose(*skeleton_);

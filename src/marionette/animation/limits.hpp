@@ -12,7 +12,7 @@ inline constexpr int kMaxFrames = std::numeric_limits<int>::max();
 inline constexpr double kMaxKeyTime = 86400.0;
 // The highest frame rate of keyed clips and of baking, in frames a second.
 inline constexpr double kMaxFps = 10000.0;
-// The most samples a clip is baked to (keys_to_channel_clip, keys_to_keyframe_clip), so that a long clip at
+// The most samples a clip is baked to (keys_to_channel_clip, keys_to_track_clip), so that a long clip at
 // a high rate fails plainly rather than filling memory.
 inline constexpr double kMaxBakedSamples = 2e5;  // half an hour at 100 fps
 // And the most samples times joints, since each joint sample takes memory (up to about 200 bytes as cubic

@@ -6,9 +6,9 @@
 
 namespace marionette {
 
-KeyframeClip keyframes_from_channels(const Skeleton& skeleton, const ChannelClip& clip) {
+RawTrackClip tracks_from_channels(const Skeleton& skeleton, const ChannelClip& clip) {
   const int n = skeleton.joint_count();
-  KeyframeClip out;
+  RawTrackClip out;
   out.name = clip.name;
   out.duration = clip.duration();
   out.joints.resize(n);
@@ -20,7 +20,7 @@ KeyframeClip keyframes_from_channels(const Skeleton& skeleton, const ChannelClip
     pose_from_channels(skeleton, clip.frame(f), pose);
     const double time = f * clip.frame_time;
     for (int j = 0; j < n; ++j) {
-      JointTracks& tracks = out.joints[j];
+      RawJointTracks& tracks = out.joints[j];
       if (rotates[j]) {
         tracks.rotation.times.push_back(time);
         tracks.rotation.values.push_back(pose.rotations[j]);
@@ -35,8 +35,8 @@ KeyframeClip keyframes_from_channels(const Skeleton& skeleton, const ChannelClip
 }
 
 RetargetedClip retarget_clip_by_name(const Skeleton& source, const Clip& clip, const Skeleton& target) {
-  const KeyframeClip converted = clip.channels() ? keyframes_from_channels(source, *clip.channels()) : KeyframeClip{};
-  const KeyframeClip& keyframes = clip.channels() ? converted : *clip.keyframes();
+  const RawTrackClip converted = clip.channels() ? tracks_from_channels(source, *clip.channels()) : RawTrackClip{};
+  const RawTrackClip& keyframes = clip.channels() ? converted : *clip.tracks();
   if (static_cast<int>(keyframes.joints.size()) != source.joint_count())
     throw std::invalid_argument("retarget_clip_by_name: the clip does not match its source skeleton");
   RetargetedClip out;

@@ -2,7 +2,7 @@
 // Playing a clip made for one skeleton on another whose joints have the same names: an animation-only file
 // (walk.fbx) on the skinned character it was made for (arnaud.fbx), or BVH motion on a mesh of its rig.
 #include "marionette/animation/clip.hpp"
-#include "marionette/animation/keyframe_clip.hpp"
+#include "marionette/animation/raw_track_clip.hpp"
 #include "marionette/skeleton/skeleton.hpp"
 
 namespace marionette {
@@ -10,10 +10,10 @@ namespace marionette {
 // A channel clip as keyframe tracks on its skeleton, one key per frame, LINEAR (shortest-path slerp between
 // frames, as ClipPlayer plays channel clips): rotation tracks for the joints with rotation channels,
 // translation tracks for those with position channels (the others keep their OFFSET).
-KeyframeClip keyframes_from_channels(const Skeleton& skeleton, const ChannelClip& clip);
+RawTrackClip tracks_from_channels(const Skeleton& skeleton, const ChannelClip& clip);
 
 struct RetargetedClip {
-  KeyframeClip clip;
+  RawTrackClip clip;
   int matched_joints = 0;  // target joints that found a source joint of their name
 };
 

@@ -72,8 +72,8 @@ Transform to_transform(const aiMatrix4x4& m) {
 
 Eigen::Vector3d to_eigen(const aiVector3D& v) { return {v.x, v.y, v.z}; }
 
-Track<Eigen::Vector3d> vector_track(const aiVectorKey* keys, unsigned count, double ticks_per_second) {
-  Track<Eigen::Vector3d> track;
+RawTrack<Eigen::Vector3d> vector_track(const aiVectorKey* keys, unsigned count, double ticks_per_second) {
+  RawTrack<Eigen::Vector3d> track;
   for (unsigned k = 0; k < count; ++k) {
     track.times.push_back(keys[k].mTime / ticks_per_second);
     track.values.push_back(to_eigen(keys[k].mValue));
@@ -81,8 +81,8 @@ Track<Eigen::Vector3d> vector_track(const aiVectorKey* keys, unsigned count, dou
   return track;
 }
 
-Track<Eigen::Quaterniond> rotation_track(const aiQuatKey* keys, unsigned count, double ticks_per_second) {
-  Track<Eigen::Quaterniond> track;
+RawTrack<Eigen::Quaterniond> rotation_track(const aiQuatKey* keys, unsigned count, double ticks_per_second) {
+  RawTrack<Eigen::Quaterniond> track;
   for (unsigned k = 0; k < count; ++k) {
     const aiQuaternion& q = keys[k].mValue;
     track.times.push_back(keys[k].mTime / ticks_per_second);
@@ -92,7 +92,7 @@ Track<Eigen::Quaterniond> rotation_track(const aiQuatKey* keys, unsigned count, 
 }
 
 template <class V>
-double last_key_time(const Track<V>& track) {
+double last_key_time(const RawTrack<V>& track) {
   return track.empty() ? 0.0 : track.times.back();
 }
 
@@ -236,9 +236,9 @@ class SceneReader {
     return out;
   }
 
-  KeyframeClip read_animation(unsigned index) {
+  RawTrackClip read_animation(unsigned index) {
     const aiAnimation& anim = *scene_.mAnimations[index];
-    KeyframeClip clip;
+    RawTrackClip clip;
     clip.name = anim.mName.length > 0 ? anim.mName.C_Str() : fmt::format("animation {}", index);
     const double tps = anim.mTicksPerSecond > 0.0 ? anim.mTicksPerSecond : kDefaultTicksPerSecond;
     clip.joints.resize(out_.skeleton.joint_count());
@@ -252,7 +252,7 @@ class SceneReader {
                          channel.mNodeName.C_Str()));
         continue;
       }
-      JointTracks& tracks = clip.joints[*joint];
+      RawJointTracks& tracks = clip.joints[*joint];
       tracks.translation = vector_track(channel.mPositionKeys, channel.mNumPositionKeys, tps);
       tracks.rotation = rotation_track(channel.mRotationKeys, channel.mNumRotationKeys, tps);
       tracks.scale = vector_track(channel.mScalingKeys, channel.mNumScalingKeys, tps);
@@ -266,7 +266,7 @@ class SceneReader {
                        clip.name));
     if (anim.mNumMeshChannels > 0 || anim.mNumMorphMeshChannels > 0)
       warn(fmt::format("animation \"{}\": mesh and morph channels left out", clip.name));
-    const std::string problem = validate_keyframe_clip(clip, out_.skeleton.joint_count());
+    const std::string problem = validate_track_clip(clip, out_.skeleton.joint_count());
     if (!problem.empty()) fail("animation keys with finite values in time order", problem);
     return clip;
   }

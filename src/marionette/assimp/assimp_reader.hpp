@@ -31,7 +31,7 @@
 #include <string_view>
 #include <vector>
 
-#include "marionette/animation/keyframe_clip.hpp"
+#include "marionette/animation/raw_track_clip.hpp"
 #include "marionette/io/child_process.hpp"
 #include "marionette/skeleton/skeleton.hpp"
 #include "marionette/skinning/skinned_mesh.hpp"
@@ -41,7 +41,7 @@ namespace marionette {
 struct AssimpScene {
   Skeleton skeleton;
   std::vector<SkinnedMesh> meshes;  // validated by validate_skinned_mesh
-  std::vector<KeyframeClip> clips;
+  std::vector<RawTrackClip> clips;
   std::optional<double> unit_scale_factor;  // FBX GlobalSettings UnitScaleFactor, when the file has one
   std::vector<std::string> warnings;        // "FILE: warning: ..."
 };

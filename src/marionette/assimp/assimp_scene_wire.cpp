@@ -100,19 +100,19 @@ class ByteReader {
 constexpr std::uint32_t kMagic = 0x4D415353;  // "MASS"
 
 template <class V>
-void write_track(ByteWriter& w, const Track<V>& track) {
+void write_track(ByteWriter& w, const RawTrack<V>& track) {
   w.pod(static_cast<std::uint8_t>(track.interpolation));
   w.array(track.times);
   w.array(track.values);
 }
 
 template <class V>
-Track<V> read_track(ByteReader& r) {
-  Track<V> track;
+RawTrack<V> read_track(ByteReader& r) {
+  RawTrack<V> track;
   const auto interpolation = r.pod<std::uint8_t>();
-  if (interpolation > static_cast<std::uint8_t>(Interpolation::CubicSpline))
+  if (interpolation > static_cast<std::uint8_t>(TrackInterpolation::CubicSpline))
     throw Malformed(fmt::format("interpolation {}", interpolation));
-  track.interpolation = static_cast<Interpolation>(interpolation);
+  track.interpolation = static_cast<TrackInterpolation>(interpolation);
   track.times = r.array<double>();
   track.values = r.array<V>();
   return track;
@@ -151,11 +151,11 @@ std::string encode_assimp_scene(const AssimpScene& scene) {
     w.array(mesh.inverse_bind);
   }
   w.count(scene.clips.size());
-  for (const KeyframeClip& clip : scene.clips) {
+  for (const RawTrackClip& clip : scene.clips) {
     w.string(clip.name);
     w.pod(clip.duration);
     w.count(clip.joints.size());
-    for (const JointTracks& tracks : clip.joints) {
+    for (const RawJointTracks& tracks : clip.joints) {
       write_track(w, tracks.translation);
       write_track(w, tracks.rotation);
       write_track(w, tracks.scale);
@@ -214,16 +214,16 @@ AssimpScene decode_assimp_scene(std::string_view bytes, std::string_view file) {
       scene.meshes.push_back(std::move(mesh));
     }
     for (std::size_t c = 0, n = r.count(kCountBytes); c < n; ++c) {
-      KeyframeClip clip;
+      RawTrackClip clip;
       clip.name = r.string();
       clip.duration = r.pod<double>();
       clip.joints.resize(r.count(3 * (1 + 2 * kCountBytes)));
-      for (JointTracks& tracks : clip.joints) {
+      for (RawJointTracks& tracks : clip.joints) {
         tracks.translation = read_track<Eigen::Vector3d>(r);
         tracks.rotation = read_track<Eigen::Quaterniond>(r);
         tracks.scale = read_track<Eigen::Vector3d>(r);
       }
-      if (const std::string problem = validate_keyframe_clip(clip, static_cast<int>(joint_count)); !problem.empty())
+      if (const std::string problem = validate_track_clip(clip, static_cast<int>(joint_count)); !problem.empty())
         throw Malformed(fmt::format("clip {}: {}", c, problem));
       scene.clips.push_back(std::move(clip));
     }

@@ -3,7 +3,7 @@
 // child_process.hpp): fixed-size little-endian numbers and length-prefixed arrays, in the order of the
 // structs. The reading side trusts nothing: every count is checked against the bytes left before anything
 // is allocated for it, and the result goes through the checks the importers use (Skeleton::add_joint,
-// validate_skinned_mesh, validate_keyframe_clip).
+// validate_skinned_mesh, validate_track_clip).
 #include <string>
 #include <string_view>
 

@@ -22,7 +22,7 @@ Character from_imported(std::string_view spec, Imported imported) {
   c.source = std::string(spec);
   c.skeleton = std::move(imported.skeleton);
   c.meshes = std::move(imported.meshes);
-  for (KeyframeClip& clip : imported.clips) c.clips.push_back({std::move(clip)});
+  for (RawTrackClip& clip : imported.clips) c.clips.push_back({std::move(clip)});
   c.warnings = std::move(imported.warnings);
   if constexpr (requires { imported.unit_scale_factor; }) c.unit_scale_factor = imported.unit_scale_factor;
   return c;

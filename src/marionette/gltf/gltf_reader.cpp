@@ -663,16 +663,16 @@ std::vector<SkinnedMesh> read_meshes(const Source& source, const std::vector<int
 
 // ---- Animations ----
 
-Interpolation interpolation_of(const Source& source, const std::string& name, const std::string& path) {
-  if (name == "LINEAR" || name.empty()) return Interpolation::Linear;
-  if (name == "STEP") return Interpolation::Step;
-  if (name == "CUBICSPLINE") return Interpolation::CubicSpline;
+TrackInterpolation interpolation_of(const Source& source, const std::string& name, const std::string& path) {
+  if (name == "LINEAR" || name.empty()) return TrackInterpolation::Linear;
+  if (name == "STEP") return TrackInterpolation::Step;
+  if (name == "CUBICSPLINE") return TrackInterpolation::CubicSpline;
   source.fail(path, "LINEAR, STEP or CUBICSPLINE", fmt::format("\"{}\"", name));
 }
 
 // A sampler's key times and the count of output values they need.
 struct SamplerKeys {
-  Interpolation interpolation;
+  TrackInterpolation interpolation;
   std::vector<double> times;
   std::size_t value_count;
 };
@@ -686,7 +686,7 @@ SamplerKeys read_sampler_keys(const Source& source, const tinygltf::AnimationSam
     if (keys.times[k] < keys.times[k - 1])
       source.fail(path + ".input", "increasing key times",
                   fmt::format("{} after {} at key {}", keys.times[k], keys.times[k - 1], k));
-  keys.value_count = keys.times.size() * (keys.interpolation == Interpolation::CubicSpline ? 3 : 1);
+  keys.value_count = keys.times.size() * (keys.interpolation == TrackInterpolation::CubicSpline ? 3 : 1);
   return keys;
 }
 
@@ -696,24 +696,24 @@ const Elements& read_sampler_values(const Source& source, const tinygltf::Animat
   if (values.count() != keys.value_count)
     source.fail(path + ".output",
                 fmt::format("{} values for {} {} keys", keys.value_count, keys.times.size(),
-                            keys.interpolation == Interpolation::CubicSpline ? "CUBICSPLINE" : "LINEAR or STEP"),
+                            keys.interpolation == TrackInterpolation::CubicSpline ? "CUBICSPLINE" : "LINEAR or STEP"),
                 std::to_string(values.count()));
   return values;
 }
 
-Track<Eigen::Vector3d> vector_track(const SamplerKeys& keys, const Elements& values) {
-  Track<Eigen::Vector3d> track{keys.interpolation, keys.times, {}};
+RawTrack<Eigen::Vector3d> vector_track(const SamplerKeys& keys, const Elements& values) {
+  RawTrack<Eigen::Vector3d> track{keys.interpolation, keys.times, {}};
   for (std::size_t i = 0; i < values.count(); ++i) track.values.emplace_back(values[i].data());
   return track;
 }
 
-Track<Eigen::Quaterniond> rotation_track(const Source& source, const SamplerKeys& keys, const Elements& values,
-                                         const std::string& path) {
-  Track<Eigen::Quaterniond> track{keys.interpolation, keys.times, {}};
+RawTrack<Eigen::Quaterniond> rotation_track(const Source& source, const SamplerKeys& keys, const Elements& values,
+                                            const std::string& path) {
+  RawTrack<Eigen::Quaterniond> track{keys.interpolation, keys.times, {}};
   for (std::size_t i = 0; i < values.count(); ++i) {
     const auto q = values[i];
     // Cubic tangents are not rotations; only key values are unit quaternions.
-    const bool tangent = keys.interpolation == Interpolation::CubicSpline && i % 3 != 1;
+    const bool tangent = keys.interpolation == TrackInterpolation::CubicSpline && i % 3 != 1;
     track.values.push_back(
         tangent ? Eigen::Quaterniond(q[3], q[0], q[1], q[2])
                 : unit_quaternion(source, q, [&] { return fmt::format("{}.output element {}", path, i); }));
@@ -721,7 +721,7 @@ Track<Eigen::Quaterniond> rotation_track(const Source& source, const SamplerKeys
   return track;
 }
 
-double last_key(const JointTracks& t) {
+double last_key(const RawJointTracks& t) {
   double last = 0.0;
   if (!t.translation.empty()) last = std::max(last, t.translation.times.back());
   if (!t.rotation.empty()) last = std::max(last, t.rotation.times.back());
@@ -729,14 +729,14 @@ double last_key(const JointTracks& t) {
   return last;
 }
 
-KeyframeClip read_animation(const Source& source, int index, const std::vector<int>& joint_of_node, int joint_count,
+RawTrackClip read_animation(const Source& source, int index, const std::vector<int>& joint_of_node, int joint_count,
                             std::vector<std::string>& warnings) {
   const tinygltf::Animation& animation = source.model.animations[index];
   const std::string path = fmt::format("animations[{}]", index);
-  KeyframeClip clip;
+  RawTrackClip clip;
   clip.name = animation.name.empty() ? fmt::format("animation_{}", index) : animation.name;
   // Tracks for every joint in every animation: thousands of empty animations on thousands of joints add up.
-  gltf::count_decoded(source, static_cast<std::uint64_t>(joint_count) * sizeof(JointTracks),
+  gltf::count_decoded(source, static_cast<std::uint64_t>(joint_count) * sizeof(RawJointTracks),
                       fmt::format("tracks for {} joints", joint_count), path);
   clip.joints.resize(joint_count);
   int morph_channels = 0, unplaced_channels = 0;
@@ -763,7 +763,7 @@ KeyframeClip read_animation(const Source& source, int index, const std::vector<i
     const std::string sampler_path = fmt::format("{}.samplers[{}]", path, channel.sampler);
     const tinygltf::AnimationSampler& sampler = animation.samplers[channel.sampler];
     const SamplerKeys keys = read_sampler_keys(source, sampler, sampler_path);
-    JointTracks& tracks = clip.joints[joint];
+    RawJointTracks& tracks = clip.joints[joint];
     const bool repeated = property == "translation" ? !tracks.translation.empty()
                           : property == "rotation"  ? !tracks.rotation.empty()
                                                     : !tracks.scale.empty();
@@ -786,7 +786,7 @@ KeyframeClip read_animation(const Source& source, int index, const std::vector<i
                                fmt::format("{} channels animate nodes outside the skeleton (skinned mesh nodes or "
                                            "nodes of other scenes); ignored",
                                            unplaced_channels)));
-  for (const JointTracks& t : clip.joints) clip.duration = std::max(clip.duration, last_key(t));
+  for (const RawJointTracks& t : clip.joints) clip.duration = std::max(clip.duration, last_key(t));
   return clip;
 }
 

@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-#include "marionette/animation/keyframe_clip.hpp"
+#include "marionette/animation/raw_track_clip.hpp"
 #include "marionette/skeleton/skeleton.hpp"
 #include "marionette/skinning/skinned_mesh.hpp"
 
@@ -20,7 +20,7 @@ struct GltfFile {
   // One per TRIANGLES, TRIANGLE_STRIP or TRIANGLE_FAN primitive of each mesh node, in node index order, then
   // primitive order. A mesh without a skin is bound rigidly to its node.
   std::vector<SkinnedMesh> meshes;
-  std::vector<KeyframeClip> clips;    // one per animation; morph-target weights are left out
+  std::vector<RawTrackClip> clips;    // one per animation; morph-target weights are left out
   std::vector<std::string> warnings;  // "FILE: warning: PATH: ..."
 };
 

@@ -198,11 +198,11 @@ Json mesh_json(Document& d, const SkinnedMesh& mesh, const SkinGroup& group) {
 
 // ---- Animations ----
 
-const char* interpolation_name(Interpolation i) {
+const char* interpolation_name(TrackInterpolation i) {
   switch (i) {
-    case Interpolation::Step: return "STEP";
-    case Interpolation::CubicSpline: return "CUBICSPLINE";
-    case Interpolation::Linear: break;
+    case TrackInterpolation::Step: return "STEP";
+    case TrackInterpolation::CubicSpline: return "CUBICSPLINE";
+    case TrackInterpolation::Linear: break;
   }
   return "LINEAR";
 }
@@ -212,7 +212,7 @@ class AnimationBuilder {
  public:
   explicit AnimationBuilder(Document& d) : d_(d) {}
 
-  void add(int node, const char* path, Interpolation interpolation, const std::vector<double>& times,
+  void add(int node, const char* path, TrackInterpolation interpolation, const std::vector<double>& times,
            const std::vector<float>& values, int components) {
     const int input = input_for(times);
     samplers_.push_back(
@@ -261,12 +261,12 @@ std::vector<float> flat(const std::vector<Eigen::Quaterniond>& values) {
 }
 
 template <class Value>
-void add_track(AnimationBuilder& a, int node, const char* path, const Track<Value>& track) {
+void add_track(AnimationBuilder& a, int node, const char* path, const RawTrack<Value>& track) {
   constexpr int components = std::is_same_v<Value, Eigen::Quaterniond> ? 4 : 3;
   if (!track.empty()) a.add(node, path, track.interpolation, track.times, flat(track.values), components);
 }
 
-void add_keyframe_clip(Document& d, const KeyframeClip& clip) {
+void add_track_clip(Document& d, const RawTrackClip& clip) {
   AnimationBuilder a(d);
   for (std::size_t j = 0; j < clip.joints.size(); ++j) {
     const int node = static_cast<int>(j);
@@ -288,8 +288,8 @@ void add_channel_clip(Document& d, const Skeleton& skeleton, const ChannelClip& 
   const int n = skeleton.joint_count();
   std::vector<double> times(clip.frame_count);
   for (int f = 0; f < clip.frame_count; ++f) times[f] = f * clip.frame_time;
-  std::vector<Track<Eigen::Quaterniond>> rotations(n, {Interpolation::Linear, times, {}});
-  std::vector<Track<Eigen::Vector3d>> translations(n, {Interpolation::Linear, times, {}});
+  std::vector<RawTrack<Eigen::Quaterniond>> rotations(n, {TrackInterpolation::Linear, times, {}});
+  std::vector<RawTrack<Eigen::Vector3d>> translations(n, {TrackInterpolation::Linear, times, {}});
   Pose pose(n);
   for (int f = 0; f < clip.frame_count; ++f) {
     pose_from_channels(skeleton, clip.frame(f), pose);
@@ -355,7 +355,7 @@ std::string format_glb(const Skeleton& skeleton, std::span<const SkinnedMesh> me
     if (const ChannelClip* channels = clip.channels())
       add_channel_clip(d, skeleton, *channels);
     else
-      add_keyframe_clip(d, *clip.keyframes());
+      add_track_clip(d, *clip.tracks());
   }
   if (!d.bin.empty()) {
     d.bin.append((4 - d.bin.size() % 4) % 4, '\0');

@@ -8,7 +8,7 @@
 // - A failed write or other output throws OutputError ("FILE: cannot write: REASON"); writes are atomic
 //   (write_file_atomically), so a failure leaves the old file or none.
 // - Bad command-line usage throws cli::UsageError (src/cli/commands.hpp), or CLI11's own errors.
-// - Validators of a whole structure (validate_pose_keys, validate_keyframe_clip) return the first problem
+// - Validators of a whole structure (validate_pose_keys, validate_track_clip) return the first problem
 //   as text, "" when there is none, so that each caller words the failure: readers throw it as InputError
 //   with the file's name, writers (format_project) as the internal error below.
 // - Jobs (LocalToModelJob, SkinningJob, IkSolveJob, ...) take caller-owned buffers and return bool from

@@ -41,7 +41,7 @@ Document open_document(std::string_view spec) {
       1.0, std::min(kMaxLoadedProjectSamples, std::floor(kMaxBakedJointSamples / std::max(c.skeleton.joint_count(), 1)) - 1));
   const double fps = std::min(keys.fps, samples / std::max(keys.duration(), 1.0));
   try {
-    c.clips.insert(c.clips.begin(), Clip{keys_to_keyframe_clip(c.skeleton, keys, fps, Interpolation::CubicSpline)});
+    c.clips.insert(c.clips.begin(), Clip{keys_to_track_clip(c.skeleton, keys, fps, TrackInterpolation::CubicSpline)});
   } catch (const std::invalid_argument& e) {  // a skeleton of millions of joints
     throw InputError(fmt::format("{}: expected keys that can be sampled, found {}", spec, e.what()));
   }

@@ -1,7 +1,7 @@
 // parse_bvh on arbitrary bytes. InputError is the expected way to fail; anything else (a crash, another
 // exception, a sanitizer report) is a bug. What parses must also survive format_bvh: the text written reads
-// back to the same skeleton and motion, without warnings, and writes the same text again; and it must build an
-// Animation that samples and poses.
+// back to the same skeleton and motion, without warnings, and writes the same text again; and it must build a
+// ChannelAnimation that samples and poses.
 #include <bit>
 #include <cstdint>
 #include <cstdio>
@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-#include "marionette/animation/animation.hpp"
+#include "marionette/animation/channel_animation.hpp"
 #include "marionette/animation/sampling.hpp"
 #include "marionette/bvh/bvh.hpp"
 #include "marionette/io/input_error.hpp"
@@ -88,11 +88,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   // The runtime form, sampled between and at frames, and posed.
   if (first.motion.frame_count > 0) {
-    const Animation animation(s, first.motion);
+    const ChannelAnimation animation = ChannelAnimationBuilder{}(s, first.motion);
     Pose pose(s.joint_count());
     std::vector<Transform> model(s.joint_count());
     for (const double t : {0.0, 0.5 * first.motion.frame_time, first.motion.duration()}) {
-      if (!SamplingJob{&animation, t, WrapMode::Clamp, &pose}.run()) bug("sampling failed");
+      if (!ChannelSamplingJob{&animation, t, WrapMode::Clamp, &pose}.run()) bug("sampling failed");
       if (!LocalToModelJob{&s, &pose, Transform::Identity(), model}.run()) bug("posing failed");
     }
   }

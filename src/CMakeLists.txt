@@ -29,7 +29,8 @@ marionette_library(skeleton SOURCES marionette/skeleton/skeleton.cpp marionette/
                    marionette/skeleton/local_to_model.cpp marionette/skeleton/normalization.cpp
                    marionette/skeleton/bind_pose.cpp
                    DEPS marionette::math fmt::fmt)
-marionette_library(animation SOURCES marionette/animation/animation.cpp marionette/animation/sampling.cpp
+marionette_library(animation SOURCES marionette/animation/channel_clip.cpp marionette/animation/channel_animation.cpp
+                   marionette/animation/sampling.cpp
                    marionette/animation/raw_track_clip.cpp
                    marionette/animation/track_animation.cpp marionette/animation/clip.cpp
                    marionette/animation/retarget.cpp marionette/animation/keys.cpp

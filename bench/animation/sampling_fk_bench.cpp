@@ -6,7 +6,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "marionette/animation/animation.hpp"
+#include "marionette/animation/channel_animation.hpp"
 #include "marionette/animation/bake.hpp"
 #include "marionette/animation/pose_keys_animation.hpp"
 #include "marionette/animation/retarget.hpp"
@@ -25,18 +25,21 @@ void Run(benchmark::State& state, const std::string& spec, Work work) {
   if (spec != "builtin:" && !std::filesystem::exists(spec)) return state.SkipWithError("shared data not found");
   const Character c = load_character(spec);
   const ChannelClip& clip = *c.clips[0].channels();
-  const Animation animation(c.skeleton, clip);
+  const ChannelAnimation animation = ChannelAnimationBuilder{}(c.skeleton, clip);
   Pose pose(c.skeleton.joint_count());
+  std::vector<double> row(static_cast<std::size_t>(clip.channel_count));
   std::vector<Transform> model(c.skeleton.joint_count());
   const double step = animation.frame_time() * 1.37;  // lands between frames
   double time = 0.0;
   for (auto _ : state) {
     time += step;
     if (time > animation.duration()) time -= animation.duration();
-    if (work == Work::EulerSamplingAndFk)
-      EulerSamplingJob{&c.skeleton, &clip, time, WrapMode::Clamp, &pose}.run();
-    else
-      SamplingJob{&animation, time, WrapMode::Clamp, &pose}.run();
+    if (work == Work::EulerSamplingAndFk) {
+      channel_row_at(c.skeleton, clip, time, WrapMode::Clamp, row);
+      pose_from_channels(c.skeleton, row, pose);
+    } else {
+      ChannelSamplingJob{&animation, time, WrapMode::Clamp, &pose}.run();
+    }
     if (work != Work::Sampling) LocalToModelJob{&c.skeleton, &pose, Transform::Identity(), model}.run();
     benchmark::DoNotOptimize(model.data());
     benchmark::DoNotOptimize(pose.rotations.data());

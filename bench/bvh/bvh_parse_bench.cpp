@@ -7,7 +7,7 @@
 #include <assimp/scene.h>
 #include <benchmark/benchmark.h>
 
-#include "marionette/animation/animation.hpp"
+#include "marionette/animation/channel_animation.hpp"
 #include "marionette/bvh/bvh.hpp"
 #include "marionette/io/file.hpp"
 
@@ -32,7 +32,7 @@ void LoadBvhWithTracks(benchmark::State& state, const char* relative) {
   const std::string text = marionette::read_file(path);
   for (auto _ : state) {
     const marionette::BvhFile bvh = marionette::parse_bvh(text, path);
-    benchmark::DoNotOptimize(marionette::Animation(bvh.skeleton, bvh.motion));
+    benchmark::DoNotOptimize(marionette::ChannelAnimationBuilder{}(bvh.skeleton, bvh.motion));
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * text.size()));
 }

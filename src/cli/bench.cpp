@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "marionette/animation/animation.hpp"
+#include "marionette/animation/channel_animation.hpp"
 #include "marionette/animation/clip.hpp"
 #include "marionette/animation/sampling.hpp"
 #include "marionette/bvh/bvh.hpp"
@@ -75,7 +75,7 @@ void bench_fk(const std::string& spec, double seconds) {
   if (clip == nullptr || clip->frame_count < 2)
     throw UsageError(fmt::format("bench fk: {} has no BVH clip of two or more frames", spec));
   const Skeleton& s = c.skeleton;
-  const Animation animation(s, *clip);
+  const ChannelAnimation animation = ChannelAnimationBuilder{}(s, *clip);
   Pose pose(s.joint_count());
   std::vector<Transform> model(s.joint_count());
   // Times between frames, so every joint is interpolated; enough of them that one sample is well above the
@@ -87,14 +87,14 @@ void bench_fk(const std::string& spec, double seconds) {
   double checksum = 0.0;
   const auto sample_and_fk = [&] {
     for (double t : times) {
-      SamplingJob{&animation, t, WrapMode::Clamp, &pose}.run();
+      ChannelSamplingJob{&animation, t, WrapMode::Clamp, &pose}.run();
       LocalToModelJob{&s, &pose, Transform::Identity(), model}.run();
       checksum += model.back().translation().x();
     }
   };
   const auto sample_only = [&] {
     for (double t : times) {
-      SamplingJob{&animation, t, WrapMode::Clamp, &pose}.run();
+      ChannelSamplingJob{&animation, t, WrapMode::Clamp, &pose}.run();
       checksum += pose.translations.back().x();
     }
   };

@@ -37,7 +37,7 @@ ChannelClip two_frames() {
   return c;
 }
 
-TEST(KeyframesFromChannels, OneKeyPerFrameOnTheChannelsThere) {
+TEST(TracksFromChannels, OneKeyPerFrameOnTheChannelsThere) {
   const RawTrackClip k = tracks_from_channels(bvh_arm(), two_frames());
   EXPECT_EQ(k.name, "wave");
   EXPECT_EQ(k.duration, 0.5);
@@ -73,7 +73,7 @@ TEST(RetargetByName, CopiesTracksToTheJointsOfTheSameName) {
   EXPECT_TRUE(validate_track_clip(r.clip, target.joint_count()).empty());
 }
 
-TEST(RetargetByName, KeyframeClipsCopyAsTheyAre) {
+TEST(RetargetByName, TrackClipsCopyAsTheyAre) {
   const Skeleton source = bvh_arm();
   RawTrackClip k;
   k.name = "k";

@@ -1,5 +1,6 @@
-// World joint positions from our pipeline (read_bvh, Animation, SamplingJob, LocalToModelJob) against
-// assimp's BVH importer: its node hierarchy and its per-frame animation keys, composed down the tree here.
+// World joint positions from our pipeline (read_bvh, ChannelAnimation, ChannelSamplingJob, LocalToModelJob)
+// against assimp's BVH importer: its node hierarchy and its per-frame animation keys, composed down the tree
+// here.
 // assimp builds each joint's rotation as R(a1) R(a2) R(a3) over the listed channels (in float) and uses the
 // position channels in place of the OFFSET, the same convention as ours.
 #include <assimp/anim.h>
@@ -15,7 +16,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include "marionette/animation/animation.hpp"
+#include "marionette/animation/channel_animation.hpp"
 #include "marionette/animation/sampling.hpp"
 #include "marionette/bvh/bvh.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
@@ -78,7 +79,7 @@ void cross_check(const std::string& relative) {
   ASSERT_EQ(scene->mNumAnimations, 1u);
   EXPECT_EQ(scene->mAnimations[0]->mDuration, bvh.motion.frame_count - 1);
 
-  const Animation animation(s, bvh.motion);
+  const ChannelAnimation animation = ChannelAnimationBuilder{}(s, bvh.motion);
   Pose pose(s.joint_count());
   std::vector<Transform> model(s.joint_count());
   std::vector<Eigen::Vector3d> tips(s.end_sites().size());
@@ -94,7 +95,7 @@ void cross_check(const std::string& relative) {
   const int n = bvh.motion.frame_count;
   for (const int frame : {0, 1, n / 3, n / 2, n - 2, n - 1}) {
     SCOPED_TRACE(frame);
-    SamplingJob{&animation, frame * bvh.motion.frame_time, WrapMode::Clamp, &pose}.run();
+    ChannelSamplingJob{&animation, frame * bvh.motion.frame_time, WrapMode::Clamp, &pose}.run();
     LocalToModelJob{&s, &pose, Transform::Identity(), model}.run();
     end_site_positions(s, model, tips);
     const std::map<std::string, Eigen::Vector3d> theirs = assimp_world_positions(*scene, frame);

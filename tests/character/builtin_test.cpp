@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "marionette/animation/animation.hpp"
+#include "marionette/animation/channel_animation.hpp"
 #include "marionette/animation/sampling.hpp"
 #include "marionette/io/input_error.hpp"
 #include "marionette/playback/animated_character.hpp"
@@ -23,9 +23,9 @@ struct Posed {
   std::vector<Eigen::Vector3d> tips;
 };
 
-Posed pose_at(const Character& c, const Animation& a, double time) {
+Posed pose_at(const Character& c, const ChannelAnimation& a, double time) {
   Pose pose(c.skeleton.joint_count());
-  SamplingJob{&a, time, WrapMode::Loop, &pose}.run();
+  ChannelSamplingJob{&a, time, WrapMode::Loop, &pose}.run();
   Posed out{std::vector<Transform>(c.skeleton.joint_count()), std::vector<Eigen::Vector3d>(c.skeleton.end_sites().size())};
   LocalToModelJob{&c.skeleton, &pose, Transform::Identity(), out.joints}.run();
   end_site_positions(c.skeleton, out.joints, out.tips);
@@ -59,7 +59,7 @@ TEST(Builtin, WalkLoopsSeamlesslyAndMovesTheFeet) {
   const auto first = walk.frame(0), last = walk.frame(walk.frame_count - 1);
   for (int i = 0; i < walk.channel_count; ++i) EXPECT_NEAR(first[i], last[i], 1e-9);
 
-  const Animation a(c.skeleton, walk);
+  const ChannelAnimation a = ChannelAnimationBuilder{}(c.skeleton, walk);
   const int left_foot = *c.skeleton.find("LeftFoot");
   double min_z = 1e9, max_z = -1e9, lowest_tip = 1e9;
   for (int f = 0; f < 60; ++f) {

@@ -1,9 +1,13 @@
 #pragma once
 // Motion as a BVH stores it: per frame, one value per skeleton channel (degrees and file units).
-// This is the editable, exportable form; Animation is the runtime form built from it.
+// This is the editable, exportable form; ChannelAnimationBuilder (channel_animation.hpp) builds the runtime
+// form that is sampled.
 #include <span>
 #include <string>
 #include <vector>
+
+#include "marionette/animation/sampling.hpp"
+#include "marionette/skeleton/skeleton.hpp"
 
 namespace marionette {
 
@@ -23,5 +27,13 @@ struct ChannelClip {
   // Time of the last frame; a looping clip wraps there.
   double duration() const { return frame_count > 1 ? (frame_count - 1) * frame_time : 0.0; }
 };
+
+// The motion row at `time` as the course reference plays BVH, for parity with it: each value interpolated
+// linearly between the two frames around it, a rotation angle towards the next frame's unwrapped to the
+// nearest turn; pose_from_channels turns the row into the reference's pose (playback slerps instead:
+// ChannelSamplingJob). Returns false, writing nothing, when the clip has no frames, does not fit the skeleton
+// or `row` is not one value per channel.
+bool channel_row_at(const Skeleton& skeleton, const ChannelClip& clip, double time, WrapMode wrap,
+                    std::span<double> row);
 
 }  // namespace marionette

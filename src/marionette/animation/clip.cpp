@@ -13,13 +13,14 @@ double Clip::duration() const {
 
 ClipPlayer::ClipPlayer(const Skeleton& skeleton, const Clip& clip) : skeleton_(&skeleton), duration_(clip.duration()) {
   if (const ChannelClip* c = clip.channels(); c != nullptr && c->frame_count > 0)
-    animation_.emplace<Animation>(skeleton, *c);
+    animation_ = ChannelAnimationBuilder{}(skeleton, *c);
   else if (const RawTrackClip* t = clip.tracks())
     animation_ = TrackAnimationBuilder{}(skeleton, *t);
 }
 
 bool ClipPlayer::sample(double time, WrapMode wrap, Pose& out) const {
-  if (const Animation* a = std::get_if<Animation>(&animation_)) return SamplingJob{a, time, wrap, &out}.run();
+  if (const ChannelAnimation* a = std::get_if<ChannelAnimation>(&animation_))
+    return ChannelSamplingJob{a, time, wrap, &out}.run();
   if (const TrackAnimation* a = std::get_if<TrackAnimation>(&animation_))
     return TrackSamplingJob{a, time, wrap, &out}.run();
   // A channel clip without frames: the rest pose.

@@ -3,7 +3,7 @@
 #include <string>
 #include <variant>
 
-#include "marionette/animation/animation.hpp"
+#include "marionette/animation/channel_animation.hpp"
 #include "marionette/animation/channel_clip.hpp"
 #include "marionette/animation/raw_track_clip.hpp"
 #include "marionette/animation/sampling.hpp"
@@ -21,9 +21,9 @@ struct Clip {
   const RawTrackClip* tracks() const { return std::get_if<RawTrackClip>(&motion); }
 };
 
-// Plays a clip on its skeleton through the clip's runtime form, built once here (Animation for channel clips,
-// TrackAnimation for tracks). The skeleton must outlive the player. Throws std::invalid_argument when the clip
-// does not fit the skeleton.
+// Plays a clip on its skeleton through the clip's runtime form, built once here (ChannelAnimation for channel
+// clips, TrackAnimation for tracks). The skeleton must outlive the player. Throws std::invalid_argument when
+// the clip does not fit the skeleton.
 class ClipPlayer {
  public:
   ClipPlayer(const Skeleton& skeleton, const Clip& clip);
@@ -35,7 +35,7 @@ class ClipPlayer {
   const Skeleton* skeleton_;
   double duration_;
   // None for a channel clip without frames, which plays the rest pose.
-  std::variant<std::monostate, Animation, TrackAnimation> animation_;
+  std::variant<std::monostate, ChannelAnimation, TrackAnimation> animation_;
 };
 
 }  // namespace marionette

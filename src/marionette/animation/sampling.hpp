@@ -1,10 +1,5 @@
 #pragma once
-// Sampling a clip at any time into a Pose.
-#include "marionette/animation/animation.hpp"
-#include "marionette/animation/channel_clip.hpp"
-#include "marionette/skeleton/pose.hpp"
-#include "marionette/skeleton/skeleton.hpp"
-
+// What sampling a clip of any kind at a time shares: how the time wraps, and where it falls between frames.
 namespace marionette {
 
 enum class WrapMode { Clamp, Loop };
@@ -15,29 +10,5 @@ struct FramePosition {
   double alpha = 0.0;
 };
 FramePosition frame_position(double time, double frame_time, int frame_count, WrapMode wrap);
-
-// Rotations by shortest-path slerp between frames, translations linearly.
-struct SamplingJob {
-  const Animation* animation = nullptr;
-  double time = 0.0;
-  WrapMode wrap = WrapMode::Clamp;
-  Pose* output = nullptr;
-
-  bool validate() const;
-  bool run() const;
-};
-
-// Parity with the course reference: the Euler channel values are interpolated linearly (each angle unwrapped
-// to the nearest turn of the previous frame's), then turned into rotations. Slower; it calls trigonometry.
-struct EulerSamplingJob {
-  const Skeleton* skeleton = nullptr;
-  const ChannelClip* clip = nullptr;
-  double time = 0.0;
-  WrapMode wrap = WrapMode::Clamp;
-  Pose* output = nullptr;
-
-  bool validate() const;
-  bool run() const;
-};
 
 }  // namespace marionette

@@ -1,21 +1,22 @@
 #pragma once
-// The runtime form of a clip: per frame and joint a unit quaternion and a translation, plus the slerp arc
-// between consecutive frames. Built once from a ChannelClip; sampling it does no trigonometry.
+// The runtime form of a channel clip (ChannelClip, channel_clip.hpp): per frame and joint a unit quaternion
+// and a translation, plus the slerp arc between consecutive frames. Built once by ChannelAnimationBuilder;
+// sampling it does no trigonometry.
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include "marionette/animation/channel_clip.hpp"
+#include "marionette/animation/sampling.hpp"
 #include "marionette/math/slerp.hpp"
+#include "marionette/skeleton/pose.hpp"
 #include "marionette/skeleton/skeleton.hpp"
 
 namespace marionette {
 
-class Animation {
+class ChannelAnimation {
  public:
-  Animation() = default;
-  // Throws std::invalid_argument when the clip's channel count differs from the skeleton's.
-  Animation(const Skeleton& skeleton, const ChannelClip& clip);
+  ChannelAnimation() = default;
 
   int joint_count() const { return joint_count_; }
   int frame_count() const { return frame_count_; }
@@ -35,6 +36,7 @@ class Animation {
   const SlerpArc& arc(int f, int j) const { return arcs_[index(f, j)]; }
 
  private:
+  friend struct ChannelAnimationBuilder;
   std::size_t index(int f, int j) const { return static_cast<std::size_t>(f) * joint_count_ + j; }
 
   int joint_count_ = 0;
@@ -46,6 +48,26 @@ class Animation {
   std::vector<Eigen::Vector3d> rest_translations_;
   std::vector<Eigen::Vector3d> translations_;  // frame-major, translation_track_count_ per frame
   std::vector<SlerpArc> arcs_;
+};
+
+// Builds the runtime form of `clip` on `skeleton`. Throws std::invalid_argument when the clip's channel count
+// differs from the skeleton's.
+struct ChannelAnimationBuilder {
+  ChannelAnimation operator()(const Skeleton& skeleton, const ChannelClip& clip) const;
+};
+
+// Samples into a caller-owned pose: rotations by shortest-path slerp between frames, translations linearly.
+// The course reference's Euler interpolation is not a mode of this job: it works on the raw values, not on
+// this form, so it is channel_row_at (channel_clip.hpp), a motion row to turn into a pose like any other.
+struct ChannelSamplingJob {
+  const ChannelAnimation* animation = nullptr;
+  double time = 0.0;
+  WrapMode wrap = WrapMode::Clamp;
+  Pose* output = nullptr;
+
+  bool validate() const;
+  // Returns false, writing nothing, when validate() fails.
+  bool run() const;
 };
 
 }  // namespace marionette

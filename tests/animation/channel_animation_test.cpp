@@ -1,4 +1,4 @@
-#include "marionette/animation/sampling.hpp"
+#include "marionette/animation/channel_animation.hpp"
 #include "marionette/math/transform.hpp"
 
 #include <cmath>
@@ -24,14 +24,17 @@ struct Fixture {
     for (const auto& r : rows) clip.values.insert(clip.values.end(), r.begin(), r.end());
   }
   Pose sample(double time, WrapMode wrap = WrapMode::Clamp) const {
-    const Animation animation(skeleton, clip);
+    const ChannelAnimation animation = ChannelAnimationBuilder{}(skeleton, clip);
     Pose pose(1);
-    EXPECT_TRUE((SamplingJob{&animation, time, wrap, &pose}.run()));
+    EXPECT_TRUE((ChannelSamplingJob{&animation, time, wrap, &pose}.run()));
     return pose;
   }
+  // The course reference's in-between pose: the Euler values interpolated, then turned into a rotation.
   Pose sample_euler(double time, WrapMode wrap = WrapMode::Clamp) const {
+    std::vector<double> row(static_cast<std::size_t>(clip.channel_count));
+    EXPECT_TRUE(channel_row_at(skeleton, clip, time, wrap, row));
     Pose pose(1);
-    EXPECT_TRUE((EulerSamplingJob{&skeleton, &clip, time, wrap, &pose}.run()));
+    pose_from_channels(skeleton, row, pose);
     return pose;
   }
 };
@@ -59,7 +62,7 @@ TEST(FramePosition, ClampAndLoop) {
   EXPECT_EQ(frame_position(std::nan(""), 0.1, 5, WrapMode::Loop).frame, 0);
 }
 
-TEST(Sampling, FramesAreHitExactly) {
+TEST(ChannelSampling, FramesAreHitExactly) {
   const Fixture f({{1, 2, 3, 10, 20, 30}, {4, 5, 6, 40, 50, 60}});
   const Pose p = f.sample(0.1);
   EXPECT_TRUE(p.translations[0].isApprox(Eigen::Vector3d(4, 5, 6)));
@@ -69,9 +72,9 @@ TEST(Sampling, FramesAreHitExactly) {
   EXPECT_NEAR(angle_between(p.rotations[0], expected), 0.0, 1e-12);
 }
 
-TEST(Sampling, SlerpBetweenFramesAndLerpForTranslations) {
+TEST(ChannelSampling, SlerpBetweenFramesAndLerpForTranslations) {
   const Fixture f({{0, 0, 0, 10, 20, 30}, {10, 20, 30, -50, 70, 5}});
-  const Animation animation(f.skeleton, f.clip);
+  const ChannelAnimation animation = ChannelAnimationBuilder{}(f.skeleton, f.clip);
   for (double alpha : {0.1, 0.25, 0.5, 0.9}) {
     const Pose p = f.sample(alpha * 0.1);
     const Eigen::Quaterniond a = animation.rotation(0, 0), b = animation.rotation(1, 0);
@@ -81,16 +84,16 @@ TEST(Sampling, SlerpBetweenFramesAndLerpForTranslations) {
   }
 }
 
-TEST(Sampling, TakesTheShortestPathAcrossTheHalfTurn) {
+TEST(ChannelSampling, TakesTheShortestPathAcrossTheHalfTurn) {
   // 170 degrees to -170 degrees about z is 20 degrees through 180, not 340 through 0.
   const Fixture f({{0, 0, 0, 170, 0, 0}, {0, 0, 0, -170, 0, 0}});
   const Pose mid = f.sample(0.05);
   EXPECT_NEAR(angle_between(mid.rotations[0], about_z(180)), 0.0, 1e-12);
-  const Animation animation(f.skeleton, f.clip);
+  const ChannelAnimation animation = ChannelAnimationBuilder{}(f.skeleton, f.clip);
   EXPECT_GE(animation.rotation(0, 0).dot(animation.rotation(1, 0)), 0.0);
 }
 
-TEST(Sampling, LoopWrapsAtTheLastFrame) {
+TEST(ChannelSampling, LoopWrapsAtTheLastFrame) {
   const Fixture f({{0, 0, 0, 0, 0, 0}, {1, 0, 0, 30, 0, 0}, {2, 0, 0, 60, 0, 0}});
   const Pose wrapped = f.sample(0.2 + 0.05, WrapMode::Loop);
   const Pose start = f.sample(0.05, WrapMode::Loop);
@@ -100,28 +103,32 @@ TEST(Sampling, LoopWrapsAtTheLastFrame) {
   EXPECT_TRUE(clamped.translations[0].isApprox(Eigen::Vector3d(2, 0, 0)));
 }
 
-TEST(EulerSampling, UnwrapsAnglesToTheNearestTurn) {
+TEST(ChannelRowAt, UnwrapsAnglesToTheNearestTurn) {
   const Fixture f({{0, 0, 0, 179, 0, 0}, {0, 0, 0, -179, 0, 0}});
   const Pose mid = f.sample_euler(0.05);
   EXPECT_NEAR(angle_between(mid.rotations[0], about_z(180)), 0.0, 1e-12);
 }
 
-TEST(EulerSampling, InterpolatesChannelsLinearly) {
+TEST(ChannelRowAt, InterpolatesChannelsLinearly) {
   const Fixture f({{0, 0, 0, 0, 0, 0}, {2, 4, 6, 40, 0, 0}});
   const Pose p = f.sample_euler(0.025);
   EXPECT_TRUE(p.translations[0].isApprox(Eigen::Vector3d(0.5, 1, 1.5), 1e-12));
   EXPECT_NEAR(angle_between(p.rotations[0], about_z(10)), 0.0, 1e-12);
 }
 
-TEST(Sampling, ValidateRejectsMismatches) {
+TEST(ChannelSampling, ValidateRejectsMismatches) {
   const Fixture f({{0, 0, 0, 0, 0, 0}});
-  const Animation animation(f.skeleton, f.clip);
+  const ChannelAnimation animation = ChannelAnimationBuilder{}(f.skeleton, f.clip);
   Pose wrong(3);
-  EXPECT_FALSE((SamplingJob{&animation, 0.0, WrapMode::Clamp, &wrong}.run()));
-  EXPECT_FALSE((SamplingJob{nullptr, 0.0, WrapMode::Clamp, &wrong}.validate()));
+  EXPECT_FALSE((ChannelSamplingJob{&animation, 0.0, WrapMode::Clamp, &wrong}.run()));
+  EXPECT_FALSE((ChannelSamplingJob{nullptr, 0.0, WrapMode::Clamp, &wrong}.validate()));
   ChannelClip bad = f.clip;
   bad.channel_count = 5;
-  EXPECT_THROW(Animation(f.skeleton, bad), std::invalid_argument);
+  EXPECT_THROW(ChannelAnimationBuilder{}(f.skeleton, bad), std::invalid_argument);
+  std::vector<double> row(6);
+  EXPECT_FALSE(channel_row_at(f.skeleton, bad, 0.0, WrapMode::Clamp, row));
+  std::vector<double> short_row(5);
+  EXPECT_FALSE(channel_row_at(f.skeleton, f.clip, 0.0, WrapMode::Clamp, short_row));
 }
 
 }  // namespace

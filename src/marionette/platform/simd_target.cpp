@@ -117,7 +117,7 @@ SimdTarget set_simd_target(SimdTarget limit) { return apply(limit); }
 std::string cpu_model() {
 #if defined(__x86_64__) || defined(__i386__)
   unsigned registers[12] = {};
-  if (__get_cpuid_max(0x80000000u, nullptr) >= 0x80000004u) {
+  if (static_cast<unsigned>(__get_cpuid_max(0x80000000u, nullptr)) >= 0x80000004u) {  // int in clang, unsigned in GCC
     for (unsigned leaf = 0; leaf < 3; ++leaf)
       __get_cpuid(0x80000002u + leaf, &registers[4 * leaf], &registers[4 * leaf + 1], &registers[4 * leaf + 2],
                   &registers[4 * leaf + 3]);

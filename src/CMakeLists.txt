@@ -10,9 +10,11 @@ endfunction()
 # The layers, bottom up; nothing below knows what is above it:
 #   platform                                                the SIMD target in force (CPU, MARIONETTE_SIMD)
 #   math -> skeleton -> animation -> skinning, ik           the core: no files, no JSON, no InputError
+#                          animation, ik -> retarget        (retarget: humanoid maps, motion between skeletons)
 #   -> io                                                   format-independent reading and writing: files,
 #                                                           text and JSON cursors, InputError, the mesh every
-#                                                           importer ends with, joint-limits files
+#                                                           importer ends with, joint-limits and humanoid-map
+#                                                           files
 #   -> bvh, course, gltf, assimp                            one folder per file format
 #   -> character                                            load_character: a character from any of them
 #   -> playback                                             a character's per-frame state (sample, FK, skin)
@@ -44,12 +46,15 @@ marionette_library(skinning SOURCES marionette/skinning/skinned_mesh.cpp marione
 marionette_library(ik SOURCES marionette/ik/ik_solve_job.cpp marionette/ik/joint_limits.cpp
                    marionette/ik/ik_problems.cpp
                    DEPS marionette::skeleton)
+# Retargeting between skeletons: humanoid maps found from topology and the rest pose, the per-frame job.
+marionette_library(retarget SOURCES marionette/retarget/humanoid_map.cpp
+                   DEPS marionette::animation marionette::ik fmt::fmt)
 
 find_package(nlohmann_json 3 REQUIRED)
 marionette_library(io SOURCES marionette/io/text_cursor.cpp marionette/io/file.cpp marionette/io/json_input.cpp
                    marionette/io/imported_mesh.cpp marionette/io/joint_limits_file.cpp
-                   marionette/io/unique_names.cpp marionette/io/child_process.cpp
-                   DEPS marionette::skinning marionette::ik fmt::fmt nlohmann_json::nlohmann_json)
+                   marionette/io/humanoid_map_file.cpp marionette/io/unique_names.cpp marionette/io/child_process.cpp
+                   DEPS marionette::skinning marionette::ik marionette::retarget fmt::fmt nlohmann_json::nlohmann_json)
 marionette_library(bvh SOURCES marionette/bvh/bvh_motion.cpp marionette/bvh/bvh_motion_sse41.cpp
                    marionette/bvh/bvh_motion_avx2.cpp marionette/bvh/bvh_motion_avx512.cpp
                    marionette/bvh/bvh_reader.cpp marionette/bvh/bvh_writer.cpp marionette/bvh/bvh_export.cpp

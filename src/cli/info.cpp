@@ -10,7 +10,9 @@
 
 #include "commands.hpp"
 #include "marionette/animation/clip.hpp"
+#include "marionette/io/humanoid_map_file.hpp"
 #include "marionette/platform/simd_target.hpp"
+#include "marionette/retarget/humanoid_map.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
 #include "marionette/skeleton/normalization.hpp"
 
@@ -186,6 +188,36 @@ void run_info(const std::string& spec, const std::string& clip_file, bool json) 
                    : "");
 }
 
+// The humanoid map found on the character's rest pose: the map file's JSON with the roles left empty and the
+// detection's notes, or the same as text.
+void run_humanoid_info(const std::string& spec, const std::string& clip_file, bool json) {
+  const Character c = load_for_command(spec, clip_file);
+  const HumanoidDetection found =
+      find_humanoid_reference(c.skeleton, c.clips.empty() ? nullptr : &c.clips.front(), std::nullopt).detection;
+  std::vector<std::string> unfilled, missing_core;
+  for (int r = 0; r < kHumanoidRoleCount; ++r)
+    if (found.map.roles[r].empty()) unfilled.emplace_back(humanoid_role_name(static_cast<HumanoidRole>(r)));
+  for (HumanoidRole role : found.map.missing_core_roles()) missing_core.emplace_back(humanoid_role_name(role));
+  if (json) {
+    nlohmann::ordered_json out = nlohmann::ordered_json::parse(format_humanoid_map(c.skeleton, found.map));
+    out["unfilled"] = unfilled;
+    out["missing_core"] = missing_core;
+    out["notes"] = found.notes;
+    return print_json(out, 2);
+  }
+  fmt::print("source:     {}\n", c.source);
+  for (int r = 0; r < kHumanoidRoleCount; ++r) {
+    if (found.map.roles[r].empty()) continue;
+    std::vector<std::string_view> names;
+    for (int j : found.map.roles[r]) names.push_back(c.skeleton.joint(j).name);
+    fmt::print("  {:<16} {}\n", humanoid_role_name(static_cast<HumanoidRole>(r)), fmt::join(names, ", "));
+  }
+  fmt::print("unfilled:   {}\n", unfilled.empty() ? "none" : fmt::format("{}", fmt::join(unfilled, ", ")));
+  fmt::print("humanoid:   {}\n", missing_core.empty() ? "yes (every core role filled)"
+                                                       : fmt::format("no, missing {}", fmt::join(missing_core, ", ")));
+  for (const std::string& note : found.notes) fmt::print("note:       {}\n", note);
+}
+
 // The machine the SIMD code runs on: the CPU, the target in force (MARIONETTE_SIMD), the hardware threads.
 void run_system_info(bool json) {
   if (const std::optional<std::string> error = simd_environment_error()) throw UsageError(*error);
@@ -205,14 +237,18 @@ void add_info_command(CLI::App& app) {
   auto json = std::make_shared<bool>(false);
   auto clip_file = std::make_shared<std::string>();
   auto system = std::make_shared<bool>(false);
+  auto humanoid = std::make_shared<bool>(false);
   auto* file = cmd->add_option("FILE", *spec, "a character file (.bvh, .gltf, .glb, ...) or builtin:");
   add_clip_file_option(*cmd, *clip_file);
   cmd->add_flag("--json", *json, "print JSON");
   cmd->add_flag("--system", *system, "describe this machine instead: CPU, SIMD target in force, threads")
       ->excludes(file);
-  cmd->callback([spec, clip_file, json, system] {
+  cmd->add_flag("--humanoid", *humanoid,
+                "print the humanoid map found on the rest pose (the --map file of retarget) and the roles left empty");
+  cmd->callback([spec, clip_file, json, system, humanoid] {
     if (*system) return run_system_info(*json);
     if (spec->empty()) throw UsageError("info: FILE is required (or --system)");
+    if (*humanoid) return run_humanoid_info(*spec, *clip_file, *json);
     run_info(*spec, *clip_file, *json);
   });
 }

@@ -47,7 +47,8 @@ marionette_library(ik SOURCES marionette/ik/ik_solve_job.cpp marionette/ik/joint
                    marionette/ik/ik_problems.cpp
                    DEPS marionette::skeleton)
 # Retargeting between skeletons: humanoid maps found from topology and the rest pose, the per-frame job.
-marionette_library(retarget SOURCES marionette/retarget/humanoid_map.cpp
+marionette_library(retarget SOURCES marionette/retarget/humanoid_map.cpp marionette/retarget/retarget_job.cpp
+                   marionette/retarget/retarget_clip.cpp
                    DEPS marionette::animation marionette::ik fmt::fmt)
 
 find_package(nlohmann_json 3 REQUIRED)

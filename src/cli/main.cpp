@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   cli::add_bench_render_command(app);
   cli::add_bake_command(app);
   cli::add_ik_command(app);
+  cli::add_retarget_command(app);
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) cli::run_default_view();

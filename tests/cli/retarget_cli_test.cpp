@@ -1,11 +1,14 @@
 // `marionette info --humanoid` and `marionette retarget`, run as child processes.
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "marionette/bvh/bvh.hpp"
 #include "marionette/io/errors.hpp"
+#include "marionette/io/file.hpp"
 #include "support/program.hpp"
 #include "support/shared_data.hpp"
 
@@ -36,6 +39,74 @@ TEST(InfoHumanoid, ANonHumanoidListsWhatIsMissing) {
   EXPECT_NE(r.out.find("humanoid:   no, missing left_upper_leg, left_lower_leg, right_upper_leg, right_lower_leg"),
             std::string::npos)
       << r.out;
+}
+
+TEST(RetargetCli, WritesTheTargetSkeletonWithTheNewMotionAsBvh) {
+  MARIONETTE_REQUIRE_SHARED_DATA();
+  const testing::TempDir dir;
+  const std::string out = (dir / "walk.bvh").string();
+  const Result r = run({"retarget", data("bvh/bandai-locomotion/dataset-2_walk_normal_001.bvh"), "--to", "builtin:",
+                        "--out", out});
+  ASSERT_EQ(r.code, exit_code::kDone) << r.err;
+  const json summary = json::parse(r.out);
+  EXPECT_EQ(summary["frames"], 273);
+  EXPECT_TRUE(summary["planted"].get<bool>());
+  EXPECT_GT(summary["contact_frames"][0].get<int>(), 50);
+  const BvhFile written = read_bvh(out);
+  EXPECT_EQ(written.skeleton.joint_count(), 22);
+  EXPECT_EQ(written.skeleton.joint(0).name, "Hips");
+  EXPECT_EQ(written.motion.frame_count, 273);
+}
+
+TEST(RetargetCli, WritesTheTargetCharacterWithItsSkinAsGlb) {
+  MARIONETTE_REQUIRE_SHARED_DATA();
+  const testing::TempDir dir;
+  const std::string out = (dir / "cesium.glb").string();
+  const Result r = run({"retarget", "builtin:", "--to", data("skinned/gltf/CesiumMan/cesium_man.gltf"), "--out", out,
+                        "--no-contacts"});
+  ASSERT_EQ(r.code, exit_code::kDone) << r.err;
+  EXPECT_FALSE(json::parse(r.out)["planted"].get<bool>());
+  const Result info = run({"info", out, "--json"});
+  ASSERT_EQ(info.code, exit_code::kDone) << info.err;
+  const json described = json::parse(info.out);
+  EXPECT_EQ(described["meshes"], 1);
+  ASSERT_EQ(described["clips"].size(), 1u);
+  EXPECT_EQ(described["clips"][0]["name"], "walk");
+}
+
+TEST(RetargetCli, ANonHumanoidTargetIsBadInputListingTheMissingRoles) {
+  MARIONETTE_REQUIRE_SHARED_DATA();
+  const testing::TempDir dir;
+  const Result r = run({"retarget", "builtin:", "--to", data("skinned/gltf/Fox/Fox.glb"), "--out", (dir / "x.glb").string()});
+  EXPECT_EQ(r.code, exit_code::kBadInput);
+  EXPECT_NE(r.err.find("Fox.glb: expected a humanoid skeleton, found no left_upper_leg, left_lower_leg, right_upper_leg, "
+                       "right_lower_leg"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.glb"));
+}
+
+TEST(RetargetCli, AMapNamingAnUnknownJointIsBadInputAtItsLineAndColumn) {
+  const testing::TempDir dir;
+  const std::string map = (dir / "walk.map.json").string();
+  write_file_atomically(map, "{\"roles\": {\n  \"hips\": \"Pelvis\"}}");
+  const Result r = run({"retarget", "builtin:", "--to", "builtin:", "--map", map, "--out", (dir / "x.bvh").string()});
+  EXPECT_EQ(r.code, exit_code::kBadInput);
+  EXPECT_NE(r.err.find(map + ":2:11: expected the name of a joint of the skeleton, found \"Pelvis\""), std::string::npos)
+      << r.err;
+}
+
+TEST(RetargetCli, UsageErrorsExitTwo) {
+  const testing::TempDir dir;
+  const std::string out = (dir / "x.bvh").string();
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"retarget", "builtin:", "--out", out},
+        {"retarget", "builtin:", "--to", "builtin:", "--out", (dir / "x.txt").string()},
+        {"retarget", "builtin:", "--to", "builtin:", "--reference-frame", "1000", "--out", out},
+        {"retarget", "builtin:", "--to", "builtin:", "--clip", "run", "--out", out}}) {
+    const Result r = run(args);
+    EXPECT_EQ(r.code, exit_code::kBadUsage) << args[args.size() - 2] << ": " << r.err;
+  }
 }
 
 }  // namespace

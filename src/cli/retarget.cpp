@@ -1,0 +1,122 @@
+// `marionette retarget SOURCE --to TARGET --out OUT.bvh|OUT.glb`: a clip of one humanoid on another, through
+// their humanoid maps (found, or read from --map / --target-map).
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "marionette/animation/bake.hpp"
+#include "marionette/animation/limits.hpp"
+#include "marionette/bvh/bvh.hpp"
+#include "marionette/gltf/gltf_writer.hpp"
+#include "marionette/io/humanoid_map_file.hpp"
+#include "marionette/io/input_error.hpp"
+#include "marionette/retarget/retarget_clip.hpp"
+
+namespace marionette::cli {
+namespace {
+
+struct RetargetOptions {
+  std::string source, target, out, clip, map, target_map;
+  std::optional<int> reference_frame;
+  bool no_contacts = false;
+};
+
+// A character's map and the pose it holds: from the file where one is given, else found on the reference.
+struct MappedCharacter {
+  HumanoidReference reference;
+  HumanoidMap map;
+};
+
+MappedCharacter map_character(const Character& c, const Clip* clip, std::optional<double> time,
+                              const std::string& map_file) {
+  MappedCharacter out{find_humanoid_reference(c.skeleton, clip, time), {}};
+  out.map = map_file.empty() ? out.reference.detection.map : read_humanoid_map(c.skeleton, map_file);
+  std::vector<std::string_view> missing;
+  for (HumanoidRole role : out.map.missing_core_roles()) missing.push_back(humanoid_role_name(role));
+  if (!missing.empty()) {
+    std::string why;
+    for (const std::string& note : out.reference.detection.notes) why += fmt::format("; {}", note);
+    throw InputError(fmt::format("{}: expected a humanoid skeleton, found no {}{}{}", map_file.empty() ? c.source : map_file,
+                                 fmt::join(missing, ", "), map_file.empty() ? "" : " in the map", why));
+  }
+  return out;
+}
+
+void run_retarget(const RetargetOptions& o) {
+  require_extension("--out", o.out, {".bvh", ".glb"});
+  const Character source = load_for_command(o.source);
+  const Character target = load_for_command(o.target);
+  const std::optional<int> chosen = select_clip(source, o.clip);
+  if (!chosen) throw InputError(fmt::format("{}: expected a clip to retarget, found none", source.source));
+  const Clip& clip = source.clips[static_cast<std::size_t>(*chosen)];
+  const double fps = clip.channels() ? 1.0 / clip.channels()->frame_time : kKeyframedClipFps;
+  const int joints = std::max(std::max(source.skeleton.joint_count(), target.skeleton.joint_count()), 1);
+  if (!(clip.duration() * fps < kMaxBakedSamples) || (clip.duration() * fps + 2.0) * joints > kMaxBakedJointSamples)
+    throw InputError(fmt::format("{}: expected at most {} frames and {} joint frames to retarget, found {} s at {} fps",
+                                 source.source, kMaxBakedSamples, kMaxBakedJointSamples, clip.duration(), fps));
+  std::optional<double> reference_time;
+  if (o.reference_frame) {
+    const int frames = baked_frame_count(clip.duration(), fps);
+    if (*o.reference_frame < 0 || *o.reference_frame >= frames)
+      throw UsageError(fmt::format("--reference-frame: expected a frame 0..{} of clip \"{}\", found {}", frames - 1,
+                                   clip.name(), *o.reference_frame));
+    reference_time = *o.reference_frame / fps;
+  }
+  const MappedCharacter from = map_character(source, &clip, reference_time, o.map);
+  const MappedCharacter to =
+      map_character(target, target.clips.empty() ? nullptr : &target.clips.front(), std::nullopt, o.target_map);
+  const RetargetRig rig = build_retarget_rig({&source.skeleton, &from.map, &from.reference.pose},
+                                             {&target.skeleton, &to.map, &to.reference.pose});
+  const RetargetedFrames frames = retarget_clip(rig, clip, {.fps = fps, .plant_feet = !o.no_contacts});
+
+  const std::filesystem::path out(o.out);
+  if (out.extension() == ".bvh") {
+    const Skeleton skeleton = bvh_export_skeleton(target.skeleton, frames.keys);
+    const ChannelClip motion = keys_to_channel_clip(target.skeleton, frames.keys, skeleton, fps);
+    std::vector<std::string> warnings;
+    write_bvh(out, skeleton, motion, &warnings);
+    for (const std::string& w : warnings) fmt::print(stderr, "{}: {}\n", o.out, w);
+  } else {
+    const Clip retargeted{keys_to_keyframe_clip(target.skeleton, frames.keys, fps, Interpolation::Linear)};
+    write_glb(out, target.skeleton, target.meshes, std::span<const Clip>(&retargeted, 1));
+  }
+  const auto count = [](const std::vector<char>& contact) { return std::count(contact.begin(), contact.end(), 1); };
+  nlohmann::ordered_json summary;
+  summary["out"] = o.out;
+  summary["clip"] = clip.name();
+  summary["frames"] = frames.keys.keys.size();
+  summary["fps"] = fps;
+  summary["leg_ratio"] = rig.leg_ratio;
+  summary["contact_frames"] = {count(frames.contacts[0]), count(frames.contacts[1])};
+  summary["planted"] = !o.no_contacts && (rig.target_feet[0] >= 0 || rig.target_feet[1] >= 0);
+  print_json(summary);
+}
+
+}  // namespace
+
+void add_retarget_command(CLI::App& app) {
+  auto o = std::make_shared<RetargetOptions>();
+  auto* cmd = app.add_subcommand("retarget", "Play a clip of one humanoid (SOURCE) on another (--to TARGET)");
+  cmd->add_option("SOURCE", o->source, "the character whose clip is retargeted (any file it reads, or builtin:)")
+      ->required();
+  cmd->add_option("--to", o->target, "the character the clip is retargeted to")->required();
+  add_clip_option(*cmd, o->clip);
+  cmd->add_option("--map", o->map, "SOURCE's humanoid map (JSON, as info --humanoid --json prints); default: found");
+  cmd->add_option("--target-map", o->target_map, "TARGET's humanoid map; default: found");
+  cmd->add_option("--reference-frame", o->reference_frame,
+                  "the SOURCE frame that lines up with TARGET's rest pose (CMU clips hold a T-pose at 0); default: "
+                  "SOURCE's rest pose");
+  cmd->add_flag("--no-contacts", o->no_contacts, "do not plant the feet while the source's are on the ground");
+  cmd->add_option("--out", o->out,
+                  "output, written atomically: .bvh (TARGET's skeleton with the new motion) or .glb (TARGET, its "
+                  "skin and the new clip)")
+      ->required();
+  cmd->callback([o] { run_retarget(*o); });
+}
+
+}  // namespace marionette::cli

@@ -1,0 +1,248 @@
+#include "marionette/retarget/retarget_job.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "marionette/skeleton/local_to_model.hpp"
+
+namespace marionette {
+namespace {
+
+using R = HumanoidRole;
+
+// q_i = q_parent(i) r_i: world rotations, without the scales (uniform in every rig that has any).
+void world_rotations(const Skeleton& s, const Pose& pose, std::vector<Eigen::Quaterniond>& out) {
+  out.resize(static_cast<std::size_t>(s.joint_count()));
+  for (int j = 0; j < s.joint_count(); ++j) {
+    const int parent = s.joint(j).parent;
+    out[j] = parent < 0 ? pose.rotations[j] : out[parent] * pose.rotations[j];
+  }
+}
+
+// One skeleton's reference: model transforms, world rotations and what the rig needs from its map.
+struct Reference {
+  const Skeleton& skeleton;
+  const HumanoidMap& map;
+  std::vector<Transform> model;
+  std::vector<Eigen::Quaterniond> world;
+
+  explicit Reference(const RetargetSkeleton& side)
+      : skeleton(*side.skeleton), map(*side.map), model(static_cast<std::size_t>(skeleton.joint_count())) {
+    const LocalToModelJob fk{side.skeleton, side.reference, Transform::Identity(), model};
+    if (!fk.run()) throw std::invalid_argument("retarget: a reference pose does not fit its skeleton");
+    world_rotations(skeleton, *side.reference, world);
+  }
+
+  Eigen::Vector3d at(int joint) const { return model[joint].translation(); }
+  Eigen::Vector3d at(R role) const { return at(map.joint(role)); }
+
+  // Where a joint's bone ends without a next role: its farthest end site, else its farthest child.
+  std::optional<Eigen::Vector3d> tip(int joint) const {
+    std::optional<Eigen::Vector3d> best;
+    const auto consider = [&](const Eigen::Vector3d& p) {
+      if ((p - at(joint)).norm() > 0.0 && (!best || (p - at(joint)).norm() > (*best - at(joint)).norm())) best = p;
+    };
+    for (const EndSite& site : skeleton.end_sites())
+      if (site.parent == joint) consider(model[joint] * site.offset);
+    if (best) return best;
+    for (int c = joint + 1; c < skeleton.joint_count(); ++c)
+      if (skeleton.joint(c).parent == joint) consider(at(c));
+    return best;
+  }
+
+  // The joint after chain element `index` of `role` along the body (see the header), or -1.
+  int next_joint(R role, std::size_t index) const {
+    const std::span<const int> chain = map.chain(role);
+    if (index + 1 < chain.size()) return chain[index + 1];
+    const auto first_of = [&](R r) { return map.chain(r).empty() ? -1 : map.chain(r).front(); };
+    switch (role) {
+      case R::Spine: return map.has(R::Neck) ? first_of(R::Neck) : map.joint(R::Head);
+      case R::Neck: return map.joint(R::Head);
+      default: break;
+    }
+    // Each limb's four roles (shoulder, upper, lower, hand; upper, lower, foot, toes) follow one another.
+    const int r = static_cast<int>(role), first_limb_role = static_cast<int>(R::LeftShoulder);
+    const int base = first_limb_role + (r - first_limb_role) / 4 * 4;
+    return r - base < 3 ? map.joint(static_cast<R>(r + 1)) : -1;
+  }
+
+  // The bone of chain element `index` of `role`, or none (the hips and head: the body frame aligns them).
+  std::optional<Eigen::Vector3d> bone(R role, std::size_t index) const {
+    if (role == R::Hips || role == R::Head) return std::nullopt;
+    const int joint = map.chain(role)[index];
+    const int next = next_joint(role, index);
+    const std::optional<Eigen::Vector3d> end = next >= 0 ? std::optional<Eigen::Vector3d>(at(next)) : tip(joint);
+    if (!end || (*end - at(joint)).norm() == 0.0) return std::nullopt;
+    return (*end - at(joint)).normalized();
+  }
+
+  // Columns left, up, forward: up from between the upper legs to the head (the hips joint may lie anywhere:
+  // Greenman's is behind the body), left from the right upper leg to the left one.
+  Eigen::Matrix3d body_frame() const {
+    const Eigen::Vector3d up = (at(R::Head) - (at(R::LeftUpperLeg) + at(R::RightUpperLeg)) / 2.0).normalized();
+    // Across the first pair of left and right joints that are apart (Greenman's upper legs are at one place).
+    Eigen::Vector3d left = Eigen::Vector3d::UnitX();
+    for (R role : {R::LeftUpperLeg, R::LeftLowerLeg, R::LeftUpperArm, R::LeftHand}) {
+      if (!map.has(role) || !map.has(sided(role, BodySide::Right))) continue;
+      const Eigen::Vector3d across = at(role) - at(sided(role, BodySide::Right));
+      if ((across - across.dot(up) * up).norm() > 1e-9 * across.norm() && across.norm() > 0.0) {
+        left = across;
+        break;
+      }
+    }
+    left = (left - left.dot(up) * up).normalized();
+    Eigen::Matrix3d frame;
+    frame << left, up, left.cross(up);
+    return frame;
+  }
+
+  // Upper leg to the leg's last mapped joint (or the lower leg's tip), the mean of both legs.
+  double leg_length() const {
+    double total = 0.0;
+    for (BodySide side : {BodySide::Left, BodySide::Right}) {
+      const int upper = map.joint(sided(R::LeftUpperLeg, side)), lower = map.joint(sided(R::LeftLowerLeg, side));
+      const int foot = map.joint(sided(R::LeftFoot, side));
+      total += (at(lower) - at(upper)).norm();
+      if (foot >= 0) total += (at(foot) - at(lower)).norm();
+      else if (const auto end = tip(lower)) total += (*end - at(lower)).norm();
+    }
+    return total / 2.0;
+  }
+};
+
+void check_side(const RetargetSkeleton& side, const char* which) {
+  if (!side.skeleton || !side.map || !side.reference) throw std::invalid_argument(fmt::format("retarget: no {}", which));
+  if (const std::string problem = validate_humanoid_map(*side.skeleton, *side.map); !problem.empty())
+    throw std::invalid_argument(fmt::format("retarget: the {} map: {}", which, problem));
+  std::vector<std::string_view> missing;
+  for (R role : side.map->missing_core_roles()) missing.push_back(humanoid_role_name(role));
+  if (!missing.empty())
+    throw std::invalid_argument(fmt::format("retarget: the {} map misses {}", which, fmt::join(missing, ", ")));
+}
+
+}  // namespace
+
+RetargetRig build_retarget_rig(const RetargetSkeleton& source_side, const RetargetSkeleton& target_side) {
+  check_side(source_side, "source");
+  check_side(target_side, "target");
+  const Reference source(source_side), target(target_side);
+  RetargetRig rig;
+  rig.source = source_side.skeleton;
+  rig.target = target_side.skeleton;
+  rig.target_rest = rest_pose(*rig.target);
+
+  const Eigen::Quaterniond target_to_source(Eigen::Matrix3d(source.body_frame() * target.body_frame().transpose()));
+  rig.target_from_source = target_to_source.inverse();
+  rig.source_reference_inverse.resize(source.world.size());
+  for (std::size_t j = 0; j < source.world.size(); ++j) rig.source_reference_inverse[j] = source.world[j].inverse();
+
+  // A = (shortest arc from the G-turned target bone to the source bone) G, stored as A W_t,ref.
+  rig.drivers.resize(static_cast<std::size_t>(rig.target->joint_count()));
+  const auto drive = [&](int joint, int first, int second, double blend, const std::optional<Eigen::Vector3d>& target_bone,
+                         const std::optional<Eigen::Vector3d>& source_bone) {
+    Eigen::Quaterniond align = target_to_source;
+    if (target_bone && source_bone)
+      align = Eigen::Quaterniond::FromTwoVectors(target_to_source * *target_bone, *source_bone) * target_to_source;
+    rig.drivers[joint] = {first, second, blend, (align * target.world[joint]).normalized()};
+  };
+  for (int r = 0; r < kHumanoidRoleCount; ++r) {
+    const R role = static_cast<R>(r);
+    const std::span<const int> to = target.map.chain(role), from = source.map.chain(role);
+    if (!is_chain_role(role)) {
+      if (!to.empty() && !from.empty()) drive(to[0], from[0], from[0], 0.0, target.bone(role, 0), source.bone(role, 0));
+      continue;
+    }
+    // Target chain joint i of n follows the source chain [base, from...] at (i + 1) / n of its length.
+    const int base = role == R::Spine ? source.map.joint(R::Hips) : source.map.joint(R::Spine);
+    const std::size_t m = from.size(), n = to.size();
+    const auto element = [&](std::size_t k) { return k == 0 ? base : from[k - 1]; };
+    for (std::size_t i = 0; i < n; ++i) {
+      const double x = static_cast<double>((i + 1) * m) / static_cast<double>(n);
+      const std::size_t k = static_cast<std::size_t>(std::floor(x));
+      const std::size_t k2 = std::min(k + 1, m);
+      // The source bone on which the target joint's bone lies: the one starting at or before x.
+      const std::optional<Eigen::Vector3d> source_bone =
+          m == 0 ? std::nullopt : source.bone(role, std::min(x > 0.0 ? static_cast<std::size_t>(std::ceil(x)) - 1 : 0, m - 1));
+      drive(to[i], element(k), element(k2), x - static_cast<double>(k), target.bone(role, i), source_bone);
+    }
+  }
+
+  rig.source_hips = source.map.joint(R::Hips);
+  rig.target_hips = target.map.joint(R::Hips);
+  rig.source_hips_reference = source.at(rig.source_hips);
+  rig.target_hips_reference = target.at(rig.target_hips);
+  rig.source_up = source.body_frame().col(1);
+  rig.target_up = target.body_frame().col(1);
+  rig.source_leg_length = source.leg_length();
+  rig.target_leg_length = target.leg_length();
+  rig.leg_ratio = rig.source_leg_length > 0.0 ? rig.target_leg_length / rig.source_leg_length : 1.0;
+  for (BodySide side : {BodySide::Left, BodySide::Right}) {
+    rig.source_feet[static_cast<int>(side)] = source.map.joint(sided(R::LeftFoot, side));
+    rig.target_feet[static_cast<int>(side)] = target.map.joint(sided(R::LeftFoot, side));
+  }
+  return rig;
+}
+
+bool RetargetJob::validate() const {
+  return rig && rig->source && rig->target && source && output && workspace &&
+         source->joint_count() == rig->source->joint_count() && plants.size() <= 2 &&
+         rig->drivers.size() == static_cast<std::size_t>(rig->target->joint_count());
+}
+
+bool RetargetJob::run() const {
+  if (!validate()) return false;
+  const Skeleton& target = *rig->target;
+  RetargetWorkspace& w = *workspace;
+  w.source_model.resize(static_cast<std::size_t>(rig->source->joint_count()));
+  LocalToModelJob{rig->source, source, Transform::Identity(), w.source_model}.run();
+  world_rotations(*rig->source, *source, w.source_world);
+
+  const int n = target.joint_count();
+  *output = rig->target_rest;
+  w.target_world.resize(static_cast<std::size_t>(n));
+  w.target_model.resize(static_cast<std::size_t>(n));
+  const auto change = [&](int s) { return w.source_world[s] * rig->source_reference_inverse[s]; };
+  for (int j = 0; j < n; ++j) {
+    const int parent = target.joint(j).parent;
+    const Eigen::Quaterniond parent_world = parent < 0 ? Eigen::Quaterniond::Identity() : w.target_world[parent];
+    const RetargetRig::Driver& d = rig->drivers[j];
+    if (d.first >= 0) {
+      const Eigen::Quaterniond world =
+          rig->target_from_source * change(d.first).slerp(d.blend, change(d.second)) * d.aligned;
+      output->rotations[j] = (parent_world.inverse() * world).normalized();
+    }
+    w.target_world[j] = parent_world * output->rotations[j];
+    const Transform parent_model = parent < 0 ? Transform::Identity() : w.target_model[parent];
+    if (j == rig->target_hips) {
+      const Eigen::Vector3d moved = rig->target_from_source *
+                                    (w.source_model[rig->source_hips].translation() - rig->source_hips_reference);
+      output->translations[j] = parent_model.inverse() * (rig->target_hips_reference + rig->leg_ratio * moved);
+    }
+    Transform local = Transform::Identity();
+    local.translate(output->translations[j]).rotate(output->rotations[j]);
+    if (!output->scales.empty()) local.scale(output->scales[j]);
+    w.target_model[j] = parent_model * local;
+  }
+
+  w.effectors.clear();
+  for (std::size_t side = 0; side < plants.size(); ++side)
+    if (plants[side].planted && rig->target_feet[side] >= 0)
+      w.effectors.push_back({rig->target_feet[side], plants[side].position, 1.0});
+  if (w.effectors.empty()) return true;
+  IkSolveJob ik;
+  ik.skeleton = &target;
+  ik.start = output;
+  ik.effectors = w.effectors;
+  ik.chain_length = 2;  // the lower and upper leg
+  ik.options.max_iterations = 12;
+  ik.options.tolerance = 1e-3 * rig->target_leg_length;
+  ik.workspace = &w.ik;
+  ik.output = output;
+  ik.run();
+  return true;
+}
+
+}  // namespace marionette

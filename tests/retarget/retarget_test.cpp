@@ -1,0 +1,232 @@
+// Retargeting on the pairs of the issue, measured: every mapped bone's world direction against the source's,
+// the hips' speed in leg lengths a second, the feet's sliding while the source's are in contact and the
+// contact frames; and exactly on the built-in character onto itself.
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "marionette/character/builtin.hpp"
+#include "marionette/io/humanoid_map_file.hpp"
+#include "marionette/retarget/retarget_clip.hpp"
+#include "marionette/skeleton/local_to_model.hpp"
+#include "rigs.hpp"
+
+namespace marionette {
+namespace {
+
+using R = HumanoidRole;
+
+struct Mapped {
+  HumanoidReference reference;
+  HumanoidMap map;
+};
+
+Mapped mapped(const Character& c, const std::string& map_file) {
+  Mapped m{find_humanoid_reference(c.skeleton, c.clips.empty() ? nullptr : &c.clips.front(), std::nullopt), {}};
+  m.map = map_file.empty() ? m.reference.detection.map : read_humanoid_map(c.skeleton, map_file);
+  return m;
+}
+
+std::vector<Transform> model_of(const Skeleton& s, const Pose& pose) {
+  std::vector<Transform> model(static_cast<std::size_t>(s.joint_count()));
+  LocalToModelJob{&s, &pose, Transform::Identity(), model}.run();
+  return model;
+}
+
+double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+Eigen::Vector3d horizontal(const Eigen::Vector3d& v, const Eigen::Vector3d& up) { return v - v.dot(up) * up; }
+
+// A source clip on a target, with both sides' joints at every frame.
+struct RetargetRun {
+  Mapped from, to;
+  RetargetRig rig;
+  RetargetedFrames frames;
+  double fps = 30.0;
+  std::vector<std::vector<Transform>> source, target;
+
+  RetargetRun(const Character& source_character, const Character& target_character, const std::string& target_map)
+      : from(mapped(source_character, "")), to(mapped(target_character, target_map)) {
+    rig = build_retarget_rig({&source_character.skeleton, &from.map, &from.reference.pose},
+                             {&target_character.skeleton, &to.map, &to.reference.pose});
+    const Clip& clip = source_character.clips.front();
+    fps = clip.channels() ? 1.0 / clip.channels()->frame_time : 30.0;
+    frames = retarget_clip(rig, clip, {.fps = fps});
+    const ClipPlayer player(source_character.skeleton, clip);
+    Pose pose(source_character.skeleton.joint_count());
+    for (const PoseKey& key : frames.keys.keys) {
+      player.sample(key.time, WrapMode::Clamp, pose);
+      source.push_back(model_of(source_character.skeleton, pose));
+      target.push_back(model_of(target_character.skeleton, key.pose));
+    }
+  }
+};
+
+struct PairCase {
+  const char* source;
+  const char* target;
+  const char* target_map = "";  // a preset in tests/data/retarget, for a target the detection refuses
+};
+
+class RetargetPair : public ::testing::TestWithParam<PairCase> {
+ protected:
+  void SetUp() override {
+    MARIONETTE_REQUIRE_SHARED_DATA();
+    const std::string map = *GetParam().target_map ? testing::test_data(GetParam().target_map).string() : "";
+    run_.emplace(testing::rig(GetParam().source), testing::rig(GetParam().target), map);
+  }
+  std::optional<RetargetRun> run_;
+};
+
+TEST_P(RetargetPair, EveryMappedBonePointsWhereTheSourcesDoes) {
+  const RetargetRun& r = *run_;
+  const Eigen::Quaterniond target_to_source = r.rig.target_from_source.inverse();
+  // Each bone from a role to the next one along the body, where both maps have both, and across the hips and
+  // shoulders (which way the body faces).
+  std::vector<std::pair<R, R>> bones = {
+      {R::Spine, R::Head}, {R::RightUpperLeg, R::LeftUpperLeg}, {R::RightUpperArm, R::LeftUpperArm}};
+  for (BodySide side : {BodySide::Left, BodySide::Right})
+    for (auto [from, to] : {std::pair{R::LeftUpperArm, R::LeftForearm}, {R::LeftForearm, R::LeftHand},
+                            {R::LeftUpperLeg, R::LeftLowerLeg}, {R::LeftLowerLeg, R::LeftFoot}, {R::LeftFoot, R::LeftToes}})
+      bones.emplace_back(sided(from, side), sided(to, side));
+  int measured = 0;
+  for (auto [from, to] : bones) {
+    if (!r.from.map.has(from) || !r.from.map.has(to) || !r.to.map.has(from) || !r.to.map.has(to)) continue;
+    const auto length = [&](const std::vector<Transform>& model, const HumanoidMap& map) {
+      return (model[map.joint(to)].translation() - model[map.joint(from)].translation()).norm();
+    };
+    if (length(r.target.front(), r.to.map) == 0.0 || length(r.source.front(), r.from.map) == 0.0) continue;  // Greenman's hips
+    std::vector<double> degrees;
+    for (std::size_t f = 0; f < r.source.size(); ++f) {
+      const auto direction = [&](const std::vector<Transform>& model, const HumanoidMap& map) {
+        return (model[map.joint(to)].translation() - model[map.joint(from)].translation()).normalized();
+      };
+      const double cosine = (target_to_source * direction(r.target[f], r.to.map)).dot(direction(r.source[f], r.from.map));
+      degrees.push_back(std::acos(std::clamp(cosine, -1.0, 1.0)) / kDegreesToRadians);
+    }
+    EXPECT_LE(median(degrees), 10.0) << humanoid_role_name(from) << " to " << humanoid_role_name(to);
+    ++measured;
+  }
+  EXPECT_GE(measured, 3);
+}
+
+TEST_P(RetargetPair, TheHipsMoveAsFastInLegLengths) {
+  const RetargetRun& r = *run_;
+  const auto speed = [&](const std::vector<std::vector<Transform>>& frames, int hips, const Eigen::Vector3d& up,
+                         double leg) {
+    double path = 0.0;
+    for (std::size_t f = 1; f < frames.size(); ++f)
+      path += horizontal(frames[f][hips].translation() - frames[f - 1][hips].translation(), up).norm();
+    return path * r.fps / static_cast<double>(std::max<std::size_t>(frames.size() - 1, 1)) / leg;
+  };
+  const double source = speed(r.source, r.rig.source_hips, r.rig.source_up, r.rig.source_leg_length);
+  const double target = speed(r.target, r.rig.target_hips, r.rig.target_up, r.rig.target_leg_length);
+  EXPECT_NEAR(target, source, 0.05 * source) << "leg lengths a second";
+}
+
+TEST_P(RetargetPair, PlantedFeetSlideNoMoreThanTheSourcesAndTouchDownTogether) {
+  const RetargetRun& r = *run_;
+  for (int side = 0; side < 2; ++side) {
+    const int source_foot = r.rig.source_feet[side], target_foot = r.rig.target_feet[side];
+    if (source_foot < 0 || target_foot < 0) continue;
+    const std::vector<char>& contact = r.frames.contacts[side];
+    // Horizontal foot speed in leg lengths a second, over the frames in contact with the one before.
+    double source_slide = 0.0, target_slide = 0.0;
+    int frames = 0;
+    for (std::size_t f = 1; f < contact.size(); ++f) {
+      if (!contact[f] || !contact[f - 1]) continue;
+      const auto slide = [&](const std::vector<std::vector<Transform>>& model, int foot, const Eigen::Vector3d& up,
+                             double leg) {
+        return horizontal(model[f][foot].translation() - model[f - 1][foot].translation(), up).norm() * r.fps / leg;
+      };
+      source_slide += slide(r.source, source_foot, r.rig.source_up, r.rig.source_leg_length);
+      target_slide += slide(r.target, target_foot, r.rig.target_up, r.rig.target_leg_length);
+      ++frames;
+    }
+    if (frames == 0) continue;
+    EXPECT_LE(target_slide / frames, source_slide / frames + 0.005) << "side " << side << ", " << frames << " frames";
+    // The target's own contacts, found the same way, differ only next to a source touch-down or lift-off.
+    std::vector<Eigen::Vector3d> feet;
+    for (const auto& model : r.target) feet.push_back(model[target_foot].translation());
+    const std::vector<char> target_contact = foot_contacts(feet, r.rig.target_up, r.rig.target_leg_length, r.fps);
+    for (std::size_t f = 0; f < contact.size(); ++f) {
+      if (target_contact[f] == contact[f]) continue;
+      const bool near_change = (f > 0 && contact[f - 1] != contact[f]) || (f + 1 < contact.size() && contact[f + 1] != contact[f]);
+      EXPECT_TRUE(near_change) << "side " << side << ", frame " << f;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedData, RetargetPair,
+                         ::testing::Values(PairCase{"bvh/cmu/01_01.bvh", "builtin:"},
+                                           PairCase{testing::kBandaiWalk, "builtin:"},
+                                           PairCase{"builtin:", "skinned/gltf/CesiumMan/cesium_man.gltf"},
+                                           PairCase{"builtin:", "skinned/gltf/RiggedFigure/RiggedFigure.glb"},
+                                           PairCase{"builtin:", "skinned/gltf/Robot/robot.glb"},
+                                           PairCase{"bvh/misc/mixamo_test_freebvh.bvh", testing::kBandaiWalk},
+                                           PairCase{"bvh/lafan1/Geno_stance.bvh", "builtin:"},
+                                           PairCase{testing::kBandaiStyledWalk, "skinned/gltf/Greenman/greenman.glb",
+                                                    "retarget/greenman.humanoid.json"}),
+                         [](const ::testing::TestParamInfo<PairCase>& pair) {
+                           std::string name = std::to_string(pair.index) + "_" +
+                                              std::filesystem::path(pair.param.source).stem().string() + "_to_" +
+                                              std::filesystem::path(pair.param.target).stem().string();
+                           for (char& c : name)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return name;
+                         });
+
+TEST(Retarget, TheBuiltInWalkOntoItselfIsTheWalk) {
+  const Character c = builtin_character();
+  const Pose rest = rest_pose(c.skeleton);
+  const HumanoidMap map = detect_humanoid_map(c.skeleton, rest).map;
+  const RetargetRig rig = build_retarget_rig({&c.skeleton, &map, &rest}, {&c.skeleton, &map, &rest});
+  EXPECT_DOUBLE_EQ(rig.leg_ratio, 1.0);
+  const RetargetedFrames frames = retarget_clip(rig, c.clips.front(), {.fps = 30.0, .plant_feet = false});
+  const ClipPlayer player(c.skeleton, c.clips.front());
+  Pose expected(c.skeleton.joint_count());
+  for (const PoseKey& key : frames.keys.keys) {
+    player.sample(key.time, WrapMode::Clamp, expected);
+    for (int j = 0; j < c.skeleton.joint_count(); ++j) {
+      EXPECT_LT(key.pose.rotations[j].angularDistance(expected.rotations[j]), 1e-9) << c.skeleton.joint(j).name;
+      EXPECT_LT((key.pose.translations[j] - expected.translations[j]).norm(), 1e-9) << c.skeleton.joint(j).name;
+    }
+  }
+}
+
+TEST(Retarget, ARigThatIsNotHumanoidIsRefused) {
+  const Character c = builtin_character();
+  const Pose rest = rest_pose(c.skeleton);
+  const HumanoidMap map = detect_humanoid_map(c.skeleton, rest).map;
+  HumanoidMap legless = map;
+  legless.roles[static_cast<int>(R::LeftLowerLeg)].clear();
+  EXPECT_THROW(build_retarget_rig({&c.skeleton, &map, &rest}, {&c.skeleton, &legless, &rest}), std::invalid_argument);
+  const Pose wrong(3);
+  EXPECT_THROW(build_retarget_rig({&c.skeleton, &map, &wrong}, {&c.skeleton, &map, &rest}), std::invalid_argument);
+}
+
+TEST(Retarget, TheJobRefusesBuffersThatDoNotFit) {
+  const Character c = builtin_character();
+  const Pose rest = rest_pose(c.skeleton);
+  const HumanoidMap map = detect_humanoid_map(c.skeleton, rest).map;
+  const RetargetRig rig = build_retarget_rig({&c.skeleton, &map, &rest}, {&c.skeleton, &map, &rest});
+  RetargetWorkspace workspace;
+  Pose out;
+  const Pose too_small(2);
+  EXPECT_FALSE(RetargetJob({&rig, &too_small, {}, &workspace, &out}).run());
+  EXPECT_FALSE(RetargetJob({&rig, &rest, {}, nullptr, &out}).run());
+  EXPECT_TRUE(RetargetJob({&rig, &rest, {}, &workspace, &out}).run());
+  EXPECT_EQ(out.joint_count(), c.skeleton.joint_count());
+}
+
+}  // namespace
+}  // namespace marionette

@@ -1,0 +1,1 @@
+marionette_bench(retarget_bench SOURCES retarget_bench.cpp DEPS marionette::retarget marionette::character)

@@ -13,3 +13,4 @@ marionette_fuzzer(gltf marionette::gltf)          # .gltf and .glb
 marionette_fuzzer(course marionette::course)     # .bvhobj, .names, .weights
 marionette_fuzzer(project marionette::project)   # animation projects (keys on a character)
 marionette_fuzzer(limits marionette::io marionette::character)  # joint limits (FILE.limits.json)
+marionette_fuzzer(humanoid_map marionette::io marionette::character marionette::retarget)  # humanoid maps (--map)

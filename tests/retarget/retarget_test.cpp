@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -99,6 +100,7 @@ TEST_P(RetargetPair, EveryMappedBonePointsWhereTheSourcesDoes) {
                             {R::LeftUpperLeg, R::LeftLowerLeg}, {R::LeftLowerLeg, R::LeftFoot}, {R::LeftFoot, R::LeftToes}})
       bones.emplace_back(sided(from, side), sided(to, side));
   int measured = 0;
+  double worst = 0.0;
   for (auto [from, to] : bones) {
     if (!r.from.map.has(from) || !r.from.map.has(to) || !r.to.map.has(from) || !r.to.map.has(to)) continue;
     const auto length = [&](const std::vector<Transform>& model, const HumanoidMap& map) {
@@ -114,8 +116,10 @@ TEST_P(RetargetPair, EveryMappedBonePointsWhereTheSourcesDoes) {
       degrees.push_back(std::acos(std::clamp(cosine, -1.0, 1.0)) / kDegreesToRadians);
     }
     EXPECT_LE(median(degrees), 10.0) << humanoid_role_name(from) << " to " << humanoid_role_name(to);
+    worst = std::max(worst, median(degrees));
     ++measured;
   }
+  std::printf("figure: %d bones, the worst median angle to the source's %.2f degrees\n", measured, worst);
   EXPECT_GE(measured, 3);
 }
 
@@ -131,6 +135,7 @@ TEST_P(RetargetPair, TheHipsMoveAsFastInLegLengths) {
   const double source = speed(r.source, r.rig.source_hips, r.rig.source_up, r.rig.source_leg_length);
   const double target = speed(r.target, r.rig.target_hips, r.rig.target_up, r.rig.target_leg_length);
   EXPECT_NEAR(target, source, 0.05 * source) << "leg lengths a second";
+  std::printf("figure: hips %.4f leg lengths/s, source %.4f\n", target, source);
 }
 
 TEST_P(RetargetPair, PlantedFeetSlideNoMoreThanTheSourcesAndTouchDownTogether) {
@@ -154,6 +159,8 @@ TEST_P(RetargetPair, PlantedFeetSlideNoMoreThanTheSourcesAndTouchDownTogether) {
     }
     if (frames == 0) continue;
     EXPECT_LE(target_slide / frames, source_slide / frames + 0.005) << "side " << side << ", " << frames << " frames";
+    std::printf("figure: side %d, %d contact frames, sliding %.5f leg lengths/s, source %.5f\n", side, frames,
+                target_slide / frames, source_slide / frames);
     // The target's own contacts, found the same way, differ only next to a source touch-down or lift-off.
     std::vector<Eigen::Vector3d> feet;
     for (const auto& model : r.target) feet.push_back(model[target_foot].translation());

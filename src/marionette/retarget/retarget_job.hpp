@@ -35,7 +35,7 @@
 
 namespace marionette {
 
-// One skeleton as retargeting sees it; all three must outlive the rig built from it.
+// One skeleton as retargeting sees it; the skeleton must outlive the rig built from it.
 struct RetargetSkeleton {
   const Skeleton* skeleton = nullptr;
   const HumanoidMap* map = nullptr;

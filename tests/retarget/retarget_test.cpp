@@ -210,6 +210,120 @@ TEST(Retarget, TheBuiltInWalkOntoItselfIsTheWalk) {
   }
 }
 
+// The built-in walk onto `changed`, the built-in skeleton in another rest pose or frame, without planting:
+// every bone between two mapped roles points exactly where the source's does once turned into the source's
+// world. Returns the frames.
+RetargetedFrames expect_exact_directions(const Skeleton& changed) {
+  const Character c = builtin_character();
+  const Pose rest = rest_pose(c.skeleton), changed_rest = rest_pose(changed);
+  const HumanoidMap map = detect_humanoid_map(c.skeleton, rest).map;
+  const HumanoidMap changed_map = detect_humanoid_map(changed, changed_rest).map;
+  EXPECT_TRUE(changed_map.missing_core_roles().empty());
+  const RetargetRig rig = build_retarget_rig({&c.skeleton, &map, &rest}, {&changed, &changed_map, &changed_rest});
+  const RetargetedFrames frames = retarget_clip(rig, c.clips.front(), {.fps = 30.0, .plant_feet = false});
+  const ClipPlayer player(c.skeleton, c.clips.front());
+  Pose source(c.skeleton.joint_count());
+  for (const PoseKey& key : frames.keys.keys) {
+    player.sample(key.time, WrapMode::Clamp, source);
+    const std::vector<Transform> from = model_of(c.skeleton, source), to = model_of(changed, key.pose);
+    for (auto [a, b] : {std::pair{"LeftArm", "LeftForeArm"}, {"RightForeArm", "RightHand"}, {"LeftUpLeg", "LeftLeg"},
+                        {"RightFoot", "RightToeBase"}, {"Spine2", "Head"}}) {
+      const int i = *c.skeleton.find(a), k = *c.skeleton.find(b), ci = *changed.find(a), ck = *changed.find(b);
+      const Eigen::Vector3d expected = (from[k].translation() - from[i].translation()).normalized();
+      const Eigen::Vector3d got = rig.target_from_source.inverse() * (to[ck].translation() - to[ci].translation()).normalized();
+      EXPECT_LT((got - expected).norm(), 1e-9) << a << " at " << key.time << " s";
+    }
+  }
+  return frames;
+}
+
+TEST(Retarget, TPoseMotionOnAnAPoseCharacterKeepsItsBoneDirections) {
+  // The arms 40 degrees down in the target's rest pose.
+  const Character builtin = builtin_character();
+  Skeleton a_pose;
+  for (Joint joint : builtin.skeleton.joints()) {
+    if (joint.name == "LeftArm") joint.rest_rotation = Eigen::AngleAxisd(-40.0 * kDegreesToRadians, Eigen::Vector3d::UnitZ());
+    if (joint.name == "RightArm") joint.rest_rotation = Eigen::AngleAxisd(40.0 * kDegreesToRadians, Eigen::Vector3d::UnitZ());
+    a_pose.add_joint(joint);
+  }
+  for (const EndSite& site : builtin.skeleton.end_sites()) a_pose.add_end_site(site);
+  expect_exact_directions(a_pose);
+}
+
+TEST(Retarget, AZUpCharacterFacingAnotherWayWithOtherJointFramesKeepsItsBoneDirections) {
+  // The body turned to Z-up and a quarter turn about its up axis, and every joint's frame turned by its own
+  // twist T_j (rest rotation T_parent^-1 T_j, offsets T_parent^-1 offset), so the same body stands there with
+  // joint axes of its own, as a glTF export of a BVH rig has.
+  const Character character = builtin_character();
+  const Skeleton& builtin = character.skeleton;
+  const Eigen::Quaterniond z_up = Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ()) *
+                                  Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitX());
+  const auto twist = [](int j) { return Eigen::Quaterniond(Eigen::AngleAxisd(0.3 * j + 0.2, Eigen::Vector3d(1, 2, 3).normalized())); };
+  Skeleton turned;
+  for (int j = 0; j < builtin.joint_count(); ++j) {
+    Joint joint = builtin.joint(j);
+    if (joint.parent < 0) {
+      joint.rest_rotation = z_up * twist(j);
+      joint.offset = z_up * joint.offset;
+    } else {
+      joint.rest_rotation = twist(joint.parent).inverse() * twist(j);
+      joint.offset = twist(joint.parent).inverse() * joint.offset;
+    }
+    turned.add_joint(joint);
+  }
+  for (EndSite site : builtin.end_sites()) {
+    site.offset = twist(site.parent).inverse() * site.offset;
+    turned.add_end_site(site);
+  }
+  expect_exact_directions(turned);
+}
+
+// The built-in skeleton with its three spine joints (Spine, Spine1, Spine2: 34 cm) replaced by `spine`, the
+// last of them named Spine2 (the chest).
+Skeleton with_spine(const std::vector<std::pair<std::string, double>>& spine) {
+  const Character c = builtin_character();
+  Skeleton out;
+  const auto parent_name = [&](const Joint& j) { return j.parent < 0 ? std::string() : c.skeleton.joint(j.parent).name; };
+  for (const Joint& source : c.skeleton.joints()) {
+    if (source.name == "Spine" || source.name == "Spine1") continue;
+    if (source.name == "Spine2") {
+      for (const auto& [name, height] : spine) {  // each on the joint before: the hips, then the spine
+        Joint joint = source;
+        joint.name = name;
+        joint.parent = out.joint_count() - 1;
+        joint.offset = Eigen::Vector3d(0, height, 0);
+        out.add_joint(joint);
+      }
+      continue;
+    }
+    Joint joint = source;
+    joint.parent = joint.parent < 0 ? -1 : *out.find(parent_name(source));
+    out.add_joint(joint);
+  }
+  for (EndSite site : c.skeleton.end_sites()) {
+    site.parent = *out.find(c.skeleton.joint(site.parent).name);
+    out.add_end_site(site);
+  }
+  return out;
+}
+
+TEST(Retarget, ThreeSpineJointsOntoOneOrFiveShareTheTurn) {
+  const Skeleton one = with_spine({{"Spine2", 34.0}});
+  EXPECT_EQ(detect_humanoid_map(one, rest_pose(one)).map.chain(R::Spine).size(), 1u);
+  expect_exact_directions(one);
+  const Skeleton five = with_spine({{"Spine", 10.0}, {"SpineA", 6.0}, {"SpineB", 6.0}, {"SpineC", 6.0}, {"Spine2", 6.0}});
+  EXPECT_EQ(detect_humanoid_map(five, rest_pose(five)).map.chain(R::Spine).size(), 5u);
+  // The turn from the hips to the chest is spread over the five: none takes more than half of it.
+  const RetargetedFrames frames = expect_exact_directions(five);
+  for (const PoseKey& key : frames.keys.keys) {
+    Eigen::Quaterniond total = Eigen::Quaterniond::Identity();
+    for (const char* name : {"Spine", "SpineA", "SpineB", "SpineC", "Spine2"}) total = total * key.pose.rotations[*five.find(name)];
+    const double whole = Eigen::AngleAxisd(total).angle();
+    for (const char* name : {"Spine", "SpineA", "SpineB", "SpineC", "Spine2"})
+      EXPECT_LE(Eigen::AngleAxisd(key.pose.rotations[*five.find(name)]).angle(), 0.5 * whole + 1e-9) << name;
+  }
+}
+
 TEST(Retarget, ARigThatIsNotHumanoidIsRefused) {
   const Character c = builtin_character();
   const Pose rest = rest_pose(c.skeleton);

@@ -96,6 +96,18 @@ TEST(RetargetCli, AMapNamingAnUnknownJointIsBadInputAtItsLineAndColumn) {
       << r.err;
 }
 
+TEST(RetargetCli, TheMapInfoPrintsIsAMapFile) {
+  const testing::TempDir dir;
+  const Result info = run({"info", "builtin:", "--humanoid", "--json"});
+  ASSERT_EQ(info.code, exit_code::kDone) << info.err;
+  const std::string map = (dir / "builtin.humanoid.json").string();
+  write_file_atomically(map, info.out);
+  const Result r = run({"retarget", "builtin:", "--to", "builtin:", "--map", map, "--target-map", map, "--out",
+                        (dir / "walk.bvh").string()});
+  EXPECT_EQ(r.code, exit_code::kDone) << r.err;
+  EXPECT_EQ(json::parse(r.out)["leg_ratio"], 1.0);
+}
+
 TEST(RetargetCli, UsageErrorsExitTwo) {
   const testing::TempDir dir;
   const std::string out = (dir / "x.bvh").string();

@@ -41,6 +41,14 @@ TEST(HumanoidMapFile, ChainsTakeOneNameAndRolesMayBeNull) {
   EXPECT_EQ(map.missing_core_roles().size(), 4u);  // the legs
 }
 
+TEST(HumanoidMapFile, OtherTopLevelFieldsAreSkipped) {
+  const HumanoidMap map = parse_humanoid_map(
+      skeleton(), R"({"notes": ["a", {"b": [1, "c"]}], "roles": {"head": "Head"}, "unfilled": "x", "n": 3})", "x.json");
+  EXPECT_EQ(map.joint(HumanoidRole::Head), *skeleton().find("Head"));
+  EXPECT_EQ(error_of(R"({"notes": [{"x": "y"}], "roles": {"head": "Tail"}})"),
+            "walk.map.json:1:43: expected the name of a joint of the skeleton, found \"Tail\"");
+}
+
 TEST(HumanoidMapFile, ErrorsNameTheLineAndColumnOfTheWrongToken) {
   EXPECT_EQ(error_of("{\"roles\": {\n  \"hips\": \"Hips\",\n  \"tail\": \"Spine\"}}"),
             "walk.map.json:3:3: expected a role (hips, spine, neck, head, left_shoulder, left_upper_arm, left_forearm, "
@@ -57,7 +65,6 @@ TEST(HumanoidMapFile, ErrorsNameTheLineAndColumnOfTheWrongToken) {
   EXPECT_EQ(error_of("{\"roles\": {\"spine\": [\"Spine\", 7]}}"),
             "walk.map.json:1:31: expected a joint name, found 7 (number)");
   EXPECT_EQ(error_of("{\"roles\": {\"hips\": 3.5}}"), "walk.map.json:1:20: expected a joint name or null, found 3.5 (number)");
-  EXPECT_EQ(error_of("{\"bones\": {}}"), "walk.map.json:1:2: expected \"roles\", found \"bones\"");
   EXPECT_EQ(error_of("  [1]"), "walk.map.json:1:3: expected an object {\"roles\": {...}}, found an array");
   EXPECT_EQ(error_of("{\"roles\": 5}"), "walk.map.json:1:11: expected an object of roles, found 5 (number)");
   EXPECT_NE(error_of("{\"roles\": {\"hips\": \"Hips\",}}").find("walk.map.json:1:"), std::string::npos);

@@ -58,6 +58,7 @@ class MapReader : public nlohmann::json_sax<json> {
   bool string(string_t& value) override {
     const StringToken token = next_token();
     array_opened_ = false;
+    if (level_ == Level::Other) return skipped_value();
     if (level_ == Level::Role || level_ == Level::Chain) {
       add_joint(value, token);
       return true;
@@ -66,9 +67,9 @@ class MapReader : public nlohmann::json_sax<json> {
   }
   bool key(string_t& name) override {
     const StringToken token = next_token();
+    if (level_ == Level::Other) return true;
     if (level_ == Level::Root) {
-      if (name != "roles") fail_at(token.begin, "\"roles\"", quoted(token));
-      level_ = Level::RootKey;
+      level_ = name == "roles" ? Level::RootKey : Level::Other;
       return true;
     }
     const std::optional<HumanoidRole> role = parse_humanoid_role(name);
@@ -80,22 +81,26 @@ class MapReader : public nlohmann::json_sax<json> {
     return true;
   }
   bool start_object(std::size_t) override {
-    if (level_ == Level::Document) level_ = Level::Root;
+    if (level_ == Level::Other) ++other_depth_;
+    else if (level_ == Level::Document) level_ = Level::Root;
     else if (level_ == Level::RootKey) level_ = Level::Roles;
     else fail_at(value_start(), expected_here(), "an object");
     return true;
   }
   bool end_object() override {
+    if (level_ == Level::Other) return skipped_end();
     level_ = level_ == Level::Roles ? Level::Root : Level::Done;
     return true;
   }
   bool start_array(std::size_t) override {
+    if (level_ == Level::Other) return ++other_depth_, true;
     if (level_ != Level::Role || !is_chain_role(role_)) fail_at(value_start(), expected_here(), "an array");
     level_ = Level::Chain;
     array_opened_ = true;
     return true;
   }
   bool end_array() override {
+    if (level_ == Level::Other) return skipped_end();
     level_ = Level::Roles;
     return true;
   }
@@ -104,9 +109,19 @@ class MapReader : public nlohmann::json_sax<json> {
   }
 
  private:
-  enum class Level { Document, Root, RootKey, Roles, Role, Chain, Done };
+  // Other: the value of a top-level field other than "roles" (what info --humanoid --json adds), skipped.
+  enum class Level { Document, Root, RootKey, Roles, Role, Chain, Other, Done };
 
+  bool skipped_value() {
+    if (other_depth_ == 0) level_ = Level::Root;
+    return true;
+  }
+  bool skipped_end() {
+    --other_depth_;
+    return skipped_value();
+  }
   bool scalar(const json& value) {
+    if (level_ == Level::Other) return skipped_value();
     if (level_ == Level::Role && value.is_null()) {  // explicitly unmapped
       level_ = Level::Roles;
       return true;
@@ -128,7 +143,6 @@ class MapReader : public nlohmann::json_sax<json> {
   std::string expected_here() const {
     switch (level_) {
       case Level::Document: return "an object {\"roles\": {...}}";
-      case Level::Root: return "\"roles\"";
       case Level::RootKey: return "an object of roles";
       case Level::Role:
         return is_chain_role(role_) ? "a joint name, an array of joint names or null" : "a joint name or null";
@@ -167,6 +181,7 @@ class MapReader : public nlohmann::json_sax<json> {
   std::array<bool, kHumanoidRoleCount> seen_{};
   Level level_ = Level::Document;
   bool array_opened_ = false;  // no element of the current chain read yet
+  int other_depth_ = 0;        // arrays and objects open inside a skipped field
   HumanoidRole role_ = HumanoidRole::Hips;
 };
 

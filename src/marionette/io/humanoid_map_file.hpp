@@ -3,7 +3,8 @@
 //   {"roles": {"hips": "Hips", "spine": ["Spine", "Spine1"], "neck": ["Neck"], "head": "Head",
 //              "left_upper_arm": "LeftArm", ...}}
 // Joints by name, so that the file survives edits that renumber joints; the chain roles (spine, neck) take an
-// array from the hips (chest) outwards, or one name; a role that is absent or null is unmapped.
+// array from the hips (chest) outwards, or one name; a role that is absent or null is unmapped. Other
+// top-level fields are skipped (info --humanoid --json adds the roles it left empty and its notes).
 #include <filesystem>
 #include <string>
 #include <string_view>

@@ -106,11 +106,6 @@ struct Body {
     }
     return best;
   }
-  bool is_ancestor(int ancestor, int joint) const {
-    for (int j = joint; j >= 0; j = skeleton.joint(j).parent)
-      if (j == ancestor) return true;
-    return false;
-  }
 };
 
 // A limb's joints and its end.

@@ -197,7 +197,7 @@ bool RetargetJob::run() const {
   const Skeleton& target = *rig->target;
   RetargetWorkspace& w = *workspace;
   w.source_model.resize(static_cast<std::size_t>(rig->source->joint_count()));
-  LocalToModelJob{rig->source, source, Transform::Identity(), w.source_model}.run();
+  if (!LocalToModelJob{rig->source, source, Transform::Identity(), w.source_model}.run()) return false;
   world_rotations(*rig->source, *source, w.source_world);
 
   const int n = target.joint_count();

@@ -21,6 +21,7 @@ constexpr std::array<std::string_view, kHumanoidRoleCount> kRoleNames = {
 // neck and head (CesiumMan's: a fifth of an arm) are; twist and tip joints, at the joint itself, are not.
 // Relative to the joint rather than the body, since a root may lie far from the body (Bandai's at the origin).
 constexpr double kLongBranch = 0.1;
+constexpr std::size_t kMostHipsCandidates = 16;
 // A leg must point down (against hips-to-chest) at least this much: cos 60 degrees.
 constexpr double kLegDownCosine = 0.5;
 
@@ -44,6 +45,7 @@ struct Body {
   std::vector<std::vector<int>> children;
   std::vector<double> reach;  // the longest path from the joint down to a tip or leaf
   std::vector<int> depth;
+  std::vector<int> shallowest_branch;  // see shallowest_branch_point
   double size = 0.0;
 
   Body(const Skeleton& s, std::span<const Transform> model)
@@ -70,6 +72,18 @@ struct Body {
       if (tip[j]) reach[j] = (*tip[j] - position[j]).norm();
       for (int c : children[j]) reach[j] = std::max(reach[j], branch_reach(j, c));
     }
+    // Bottom up too, so that finding the hips stays linear in the joints however the tree is shaped.
+    shallowest_branch.assign(position.size(), -1);
+    for (int j = s.joint_count() - 1; j >= 0; --j) {
+      if (is_branch_point(j)) {
+        shallowest_branch[j] = j;
+        continue;
+      }
+      for (int c : children[j]) {
+        const int below = shallowest_branch[c];
+        if (below >= 0 && (shallowest_branch[j] < 0 || depth[below] < depth[shallowest_branch[j]])) shallowest_branch[j] = below;
+      }
+    }
   }
 
   double branch_reach(int joint, int child) const { return (position[child] - position[joint]).norm() + reach[child]; }
@@ -95,17 +109,7 @@ struct Body {
     return tip[chain.back()].value_or(position[chain.back()]);
   }
   // The shallowest branch point under `joint` (itself included), or -1.
-  int shallowest_branch_point(int joint) const {
-    int best = -1;
-    std::vector<int> stack{joint};
-    while (!stack.empty()) {
-      const int j = stack.back();
-      stack.pop_back();
-      if (is_branch_point(j) && (best < 0 || depth[j] < depth[best])) best = j;
-      stack.insert(stack.end(), children[j].begin(), children[j].end());
-    }
-    return best;
-  }
+  int shallowest_branch_point(int joint) const { return shallowest_branch[joint]; }
 };
 
 // A limb's joints and its end.
@@ -330,6 +334,9 @@ HumanoidDetection detect_humanoid_map(const Skeleton& skeleton, const Pose& refe
   };
   Candidate chosen = candidates.front();
   std::vector<std::vector<int>> legs;
+  // The hips are among the shallowest few (Robot's root and Greenman's armature come first); trying every
+  // branch point of a hostile tree would take time quadratic in its joints.
+  if (candidates.size() > kMostHipsCandidates) candidates.resize(kMostHipsCandidates);
   for (const Candidate& c : candidates)
     if (legs = find_legs(c); !legs.empty()) {
       chosen = c;

@@ -96,6 +96,19 @@ TEST(RetargetCli, AMapNamingAnUnknownJointIsBadInputAtItsLineAndColumn) {
       << r.err;
 }
 
+TEST(RetargetCli, ASourceFrameCanBeTheReference) {
+  MARIONETTE_REQUIRE_SHARED_DATA();
+  const testing::TempDir dir;
+  const std::string cmu = data("bvh/cmu/01_01.bvh");
+  const Result rest = run({"retarget", cmu, "--to", "builtin:", "--out", (dir / "rest.bvh").string()});
+  const Result t_pose =
+      run({"retarget", cmu, "--to", "builtin:", "--reference-frame", "0", "--out", (dir / "frame0.bvh").string()});
+  ASSERT_EQ(rest.code, exit_code::kDone) << rest.err;
+  ASSERT_EQ(t_pose.code, exit_code::kDone) << t_pose.err;
+  // CMU's frame 0 is not quite its rest pose: the motion differs.
+  EXPECT_NE(read_bvh((dir / "rest.bvh").string()).motion.values, read_bvh((dir / "frame0.bvh").string()).motion.values);
+}
+
 TEST(RetargetCli, TheMapInfoPrintsIsAMapFile) {
   const testing::TempDir dir;
   const Result info = run({"info", "builtin:", "--humanoid", "--json"});

@@ -57,9 +57,8 @@ struct Reference {
   int next_joint(R role, std::size_t index) const {
     const std::span<const int> chain = map.chain(role);
     if (index + 1 < chain.size()) return chain[index + 1];
-    const auto first_of = [&](R r) { return map.chain(r).empty() ? -1 : map.chain(r).front(); };
     switch (role) {
-      case R::Spine: return map.has(R::Neck) ? first_of(R::Neck) : map.joint(R::Head);
+      case R::Spine: return map.has(R::Neck) ? map.chain(R::Neck).front() : map.joint(R::Head);
       case R::Neck: return map.joint(R::Head);
       default: break;
     }

@@ -82,7 +82,7 @@ void run_retarget(const RetargetOptions& o) {
     write_bvh(out, skeleton, motion, &warnings);
     for (const std::string& w : warnings) fmt::print(stderr, "{}: {}\n", o.out, w);
   } else {
-    const Clip retargeted{keys_to_keyframe_clip(target.skeleton, frames.keys, fps, Interpolation::Linear)};
+    const Clip retargeted{keys_to_track_clip(target.skeleton, frames.keys, fps, TrackInterpolation::Linear)};
     write_glb(out, target.skeleton, target.meshes, std::span<const Clip>(&retargeted, 1));
   }
   const auto count = [](const std::vector<char>& contact) { return std::count(contact.begin(), contact.end(), 1); };

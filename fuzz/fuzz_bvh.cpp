@@ -39,12 +39,14 @@ std::vector<EndSite> end_sites_by_parent(const Skeleton& s) {
   return out;
 }
 
-void check_equal(const BvhFile& a, const BvhFile& b) {
+// `names_exact`: the writer wrote every name as it is (it replaces control characters and blanks at the ends,
+// with a warning, since the reader could not read them back).
+void check_equal(const BvhFile& a, const BvhFile& b, bool names_exact) {
   if (a.skeleton.joint_count() != b.skeleton.joint_count()) bug("joint count changed on the round trip");
   for (int j = 0; j < a.skeleton.joint_count(); ++j) {
     const Joint& x = a.skeleton.joint(j);
     const Joint& y = b.skeleton.joint(j);
-    if (x.name != y.name || x.parent != y.parent || x.channels != y.channels || !same(x.offset, y.offset))
+    if ((names_exact && x.name != y.name) || x.parent != y.parent || x.channels != y.channels || !same(x.offset, y.offset))
       bug("joint changed on the round trip:", x.name);
   }
   const std::vector<EndSite> ea = end_sites_by_parent(a.skeleton), eb = end_sites_by_parent(b.skeleton);
@@ -75,14 +77,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       first.motion.values.size() != static_cast<std::size_t>(first.motion.frame_count) * s.channel_count())
     bug("the motion does not match the skeleton");
 
-  const std::string written = format_bvh(s, first.motion);
+  std::vector<std::string> write_warnings;
+  const std::string written = format_bvh(s, first.motion, &write_warnings);
   BvhFile second;
   try {
     second = parse_bvh(written, "written.bvh");
   } catch (const InputError& e) {
     bug("the written text does not parse:", e.what());
   }
-  check_equal(first, second);
+  check_equal(first, second, write_warnings.empty());
   if (!second.warnings.empty()) bug("the written text reads with a warning:", second.warnings[0]);
   if (format_bvh(second.skeleton, second.motion) != written) bug("writing the read-back text changes it");
 

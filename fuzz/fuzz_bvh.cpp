@@ -46,7 +46,8 @@ void check_equal(const BvhFile& a, const BvhFile& b, bool names_exact) {
   for (int j = 0; j < a.skeleton.joint_count(); ++j) {
     const Joint& x = a.skeleton.joint(j);
     const Joint& y = b.skeleton.joint(j);
-    if ((names_exact && x.name != y.name) || x.parent != y.parent || x.channels != y.channels || !same(x.offset, y.offset))
+    if ((names_exact && x.name != y.name) || x.parent != y.parent || x.channels != y.channels ||
+        !same(x.offset, y.offset))
       bug("joint changed on the round trip:", x.name);
   }
   const std::vector<EndSite> ea = end_sites_by_parent(a.skeleton), eb = end_sites_by_parent(b.skeleton);

@@ -4,7 +4,7 @@ set -euo pipefail
 
 packages=(
   # toolchain
-  g++ cmake ninja-build pkg-config clang libclang-rt-14-dev ccache
+  g++ cmake ninja-build pkg-config clang libclang-rt-14-dev ccache clang-format
   # libraries
   libeigen3-dev libcli11-dev libfmt-dev nlohmann-json3-dev libassimp-dev
   # glTF: tinygltf's header (its implementation is compiled in src/marionette/gltf/gltf_tinygltf.cpp) and draco

@@ -31,6 +31,12 @@ report_times() {
 }
 trap report_times EXIT
 
+stage "format check (.clang-format)"
+if ! git ls-files -z '*.cpp' '*.hpp' | xargs -0 clang-format --dry-run --Werror; then
+  echo "format: run \`git ls-files '*.cpp' '*.hpp' | xargs clang-format -i\` and commit the result"
+  exit 1
+fi
+
 stage "release build"
 cmake --preset release >/dev/null
 cmake --build --preset release

@@ -77,12 +77,11 @@ enum class Tracks { AsRead, LinearFromChannels, CubicBaked };
 void RunKeyframes(benchmark::State& state, const std::string& spec, Tracks tracks) {
   if (spec != "builtin:" && !std::filesystem::exists(spec)) return state.SkipWithError("shared data not found");
   const Character c = load_character(spec);
-  const RawTrackClip clip =
-      tracks == Tracks::AsRead ? *c.clips[0].tracks()
-      : tracks == Tracks::LinearFromChannels
-          ? tracks_from_channels(c.skeleton, *c.clips[0].channels())
-          : keys_to_track_clip(c.skeleton, keys_from_clip(c.skeleton, c.clips[0], 30.0, false), 30.0,
-                               TrackInterpolation::CubicSpline);
+  const RawTrackClip clip = tracks == Tracks::AsRead ? *c.clips[0].tracks()
+                            : tracks == Tracks::LinearFromChannels
+                                ? tracks_from_channels(c.skeleton, *c.clips[0].channels())
+                                : keys_to_track_clip(c.skeleton, keys_from_clip(c.skeleton, c.clips[0], 30.0, false),
+                                                     30.0, TrackInterpolation::CubicSpline);
   const TrackAnimation animation = TrackAnimationBuilder{}(c.skeleton, clip);
   Pose pose(c.skeleton.joint_count());
   const double step = 1.37 / 30.0;

@@ -13,9 +13,7 @@
 
 namespace {
 
-std::string data_file(const char* relative) {
-  return (std::filesystem::path(MARIONETTE_DATA_DIR) / relative).string();
-}
+std::string data_file(const char* relative) { return (std::filesystem::path(MARIONETTE_DATA_DIR) / relative).string(); }
 
 void ParseBvh(benchmark::State& state, const char* relative) {
   const std::string path = data_file(relative);

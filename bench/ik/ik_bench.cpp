@@ -45,9 +45,8 @@ void Run(benchmark::State& state, const std::string& spec, Problem kind) {
   state.counters["converged"] = result.converged ? 1 : 0;
   if (kind == Problem::Arm)
     // Seconds per solver iteration (shown with an SI prefix: 1.9u is 1.9 microseconds).
-    state.counters["per_iteration"] =
-        benchmark::Counter(static_cast<double>(state.iterations()) * result.iterations,
-                           benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+    state.counters["per_iteration"] = benchmark::Counter(static_cast<double>(state.iterations()) * result.iterations,
+                                                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 const std::string kCmu = (std::filesystem::path(MARIONETTE_DATA_DIR) / "bvh/cmu/01_01.bvh").string();

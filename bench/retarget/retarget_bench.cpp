@@ -40,7 +40,8 @@ void Run(benchmark::State& state, const std::string& source_spec, bool planted_f
     RetargetJob{&rig, &pose, {}, &workspace, &out}.run();
     for (int side = 0; side < 2; ++side) {
       const bool contact = retargeted.contacts[side][f] != 0;
-      if (contact && !held[side].planted) held[side].position = workspace.target_model[rig.target_feet[side]].translation();
+      if (contact && !held[side].planted)
+        held[side].position = workspace.target_model[rig.target_feet[side]].translation();
       held[side].planted = contact;
     }
     if (planted_frames && !held[0].planted && !held[1].planted) continue;

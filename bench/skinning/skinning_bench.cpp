@@ -115,12 +115,11 @@ void PlainCases(benchmark::internal::Benchmark* b) { Cases(b, false); }
 // lbs/avx2/..., plain/avx2/...: each target beside the plain loop built for its instruction set.
 const bool kRegistered = [] {
   using bench::plain_skinning_avx2, bench::plain_skinning_avx512, bench::plain_skinning_sse4;
-  const std::array<void (*)(const bench::PlainSkin&), 4> kPlain = {nullptr, plain_skinning_sse4,
-                                                                    plain_skinning_avx2, plain_skinning_avx512};
+  const std::array<void (*)(const bench::PlainSkin&), 4> kPlain = {nullptr, plain_skinning_sse4, plain_skinning_avx2,
+                                                                   plain_skinning_avx512};
   for (const SimdTarget target : kSimdTargets) {
     const std::string name(simd_target_name(target));
-    benchmark::RegisterBenchmark(("lbs/" + name).c_str(), BM_Skin, target, SkinningMethod::Linear)
-        ->Apply(SkinCases);
+    benchmark::RegisterBenchmark(("lbs/" + name).c_str(), BM_Skin, target, SkinningMethod::Linear)->Apply(SkinCases);
     benchmark::RegisterBenchmark(("dqs/" + name).c_str(), BM_Skin, target, SkinningMethod::DualQuaternion)
         ->Apply(SkinCases);
     if (const auto plain = kPlain[static_cast<int>(target)])

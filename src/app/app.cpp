@@ -38,18 +38,20 @@ class Window {
   Window(int width, int height) {
     glfwSetErrorCallback(record_glfw_error);
     if (glfwInit() != GLFW_TRUE)
-      throw WindowError(fmt::format("no display to open a window on ({}); `marionette render FILE --out OUT.png` "
-                                    "draws images without one",
-                                    last_glfw_error));
+      throw WindowError(
+          fmt::format("no display to open a window on ({}); `marionette render FILE --out OUT.png` "
+                      "draws images without one",
+                      last_glfw_error));
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
     window_ = glfwCreateWindow(width, height, "Marionette", nullptr, nullptr);
     if (window_ == nullptr) {
       glfwTerminate();
-      throw WindowError(fmt::format("could not open an OpenGL 3.3 core window ({}); `marionette render FILE "
-                                    "--out OUT.png` draws images without one",
-                                    last_glfw_error));
+      throw WindowError(
+          fmt::format("could not open an OpenGL 3.3 core window ({}); `marionette render FILE "
+                      "--out OUT.png` draws images without one",
+                      last_glfw_error));
     }
     glfwMakeContextCurrent(window_);
   }
@@ -110,7 +112,8 @@ void install_callbacks(GLFWwindow* window) {
   });
   glfwSetCursorPosCallback(window, [](GLFWwindow* w, double x, double y) {
     Session& s = session(w);
-    const bool shift = glfwGetKey(w, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS || glfwGetKey(w, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS;
+    const bool shift =
+        glfwGetKey(w, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS || glfwGetKey(w, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS;
     if (!ik_drag_to(s.state, x, y, shift)) on_mouse_move(s.state, s.pointer, x, y);
   });
   glfwSetScrollCallback(window, [](GLFWwindow* w, double, double dy) {
@@ -311,7 +314,9 @@ void run_app(const AppOptions& options) {
   if (options.quit_after > 0.0) {
     const double seconds = glfwGetTime() - start;
     const nlohmann::ordered_json out = {
-        {"view", view_name(state.draw.view)}, {"frames", frames}, {"seconds", seconds},
+        {"view", view_name(state.draw.view)},
+        {"frames", frames},
+        {"seconds", seconds},
         {"fps", static_cast<double>(frames) / seconds},
         {"process_cpu_ms_per_frame", 1e3 * (process_cpu_seconds() - cpu_start) / static_cast<double>(frames)},
         {"renderer", context.renderer},

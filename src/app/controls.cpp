@@ -12,7 +12,6 @@
 namespace marionette::app {
 namespace {
 
-
 const auto kControlList = std::to_array<Control>({
     {"1 2 3 4 5", "views: skeleton, CPU LBS, GPU LBS, CPU DQS, GPU DQS"},
     {"Q / W, click", "select the previous / next joint, or the joint clicked"},
@@ -94,10 +93,14 @@ void cycle_shading(AppState& state) {
 bool on_key(AppState& state, int key, int mods) {
   const bool control = (mods & GLFW_MOD_CONTROL) != 0;
   if (control) {
-    if (key == GLFW_KEY_Q) state.quit = true;
-    else if (key == GLFW_KEY_O) state.show_browser = !state.show_browser;
-    else if (key == GLFW_KEY_S) save_project(state);
-    else return false;
+    if (key == GLFW_KEY_Q)
+      state.quit = true;
+    else if (key == GLFW_KEY_O)
+      state.show_browser = !state.show_browser;
+    else if (key == GLFW_KEY_S)
+      save_project(state);
+    else
+      return false;
     return true;
   }
   if (key >= GLFW_KEY_1 && key < GLFW_KEY_1 + kViewCount) {

@@ -51,8 +51,8 @@ void remember_file(std::vector<std::string>& recent, const std::string& file) {
 std::vector<FolderEntry> list_folder(const std::filesystem::path& folder) {
   std::vector<FolderEntry> out;
   std::error_code error;
-  for (auto it = std::filesystem::directory_iterator(folder, error); !error && it != std::filesystem::directory_iterator();
-       it.increment(error)) {
+  for (auto it = std::filesystem::directory_iterator(folder, error);
+       !error && it != std::filesystem::directory_iterator(); it.increment(error)) {
     std::string name = it->path().filename().string();
     if (name.starts_with(".")) continue;
     out.push_back({std::move(name), it->is_directory(error)});

@@ -102,8 +102,8 @@ void playback_section(AppState& state) {
   ImGui::SetNextItemWidth(-50.0f);
   ImGui::SliderScalar("Time", ImGuiDataType_Double, &p.time, &zero, &duration, "%.3f s");
   if (const ChannelClip* channels = c.clips[p.clip].channels())
-    ImGui::TextColored(kDimColour, "frame %.2f of %d, %.4g fps", p.time / channels->frame_time,
-                       channels->frame_count, 1.0 / channels->frame_time);
+    ImGui::TextColored(kDimColour, "frame %.2f of %d, %.4g fps", p.time / channels->frame_time, channels->frame_count,
+                       1.0 / channels->frame_time);
   ImGui::SetNextItemWidth(-50.0f);
   ImGui::SliderInt("Speed", &p.speed_exponent, -4, 4, speed_label(p.speed_exponent).c_str());
   if (c.clips.size() > 1 && ImGui::BeginListBox("##clips", ImVec2(-1.0f, 5 * ImGui::GetTextLineHeightWithSpacing()))) {
@@ -141,7 +141,8 @@ void joint_section(AppState& state) {
   }
   if (changed) set_joint_angles(state, angles);
   const bool edited = state.overrides.contains(selected);
-  ImGui::TextColored(kDimColour, "%s order, %s", axis_names(order).c_str(), edited ? "edited: holds over the clip" : "from the clip");
+  ImGui::TextColored(kDimColour, "%s order, %s", axis_names(order).c_str(),
+                     edited ? "edited: holds over the clip" : "from the clip");
   ImGui::BeginDisabled(!edited);
   if (ImGui::Button("Reset (R)")) reset_joint(state);
   ImGui::EndDisabled();
@@ -204,8 +205,10 @@ void stats_overlay(const AppState& state, const GuiContext& context) {
 
 void status_bar(const AppState& state) {
   if (!state.character || state.character->skeleton().joint_count() == 0) return;
-  overlay("##status", ImVec2(static_cast<float>(state.scene.x) + 8.0f, static_cast<float>(state.scene.y + state.scene.height) - 8.0f),
-          ImVec2(0.0f, 1.0f));
+  overlay(
+      "##status",
+      ImVec2(static_cast<float>(state.scene.x) + 8.0f, static_cast<float>(state.scene.y + state.scene.height) - 8.0f),
+      ImVec2(0.0f, 1.0f));
   const int j = state.selected_joint;
   const Skeleton& s = state.character->skeleton();
   const Eigen::Vector3d a = joint_angles(state);

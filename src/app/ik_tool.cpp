@@ -214,8 +214,10 @@ void ik_toggle_pin(AppState& state) {
   const int joint = ik.hovered >= 0 ? ik.hovered : state.selected_joint;
   if (joint < 0 || joint >= state.character->skeleton().joint_count()) return;
   const auto it = std::lower_bound(ik.pins.begin(), ik.pins.end(), joint);
-  if (it != ik.pins.end() && *it == joint) ik.pins.erase(it);
-  else ik.pins.insert(it, joint);
+  if (it != ik.pins.end() && *it == joint)
+    ik.pins.erase(it);
+  else
+    ik.pins.insert(it, joint);
   ik.dragged = -1;  // pin targets are taken when a drag begins
 }
 
@@ -335,7 +337,8 @@ void draw_ik_overlay(const AppState& state) {
   const int hovered = ik.dragged >= 0 ? ik.dragged : ik.hovered;
   if (hovered >= 0 && hovered < static_cast<int>(model.size())) {
     const ScreenPoint p = at(hovered);
-    if (p.w > 0.0) draw->AddCircle(ImVec2(static_cast<float>(p.x), static_cast<float>(p.y)), 9.0f, kHoverColour, 0, 2.0f);
+    if (p.w > 0.0)
+      draw->AddCircle(ImVec2(static_cast<float>(p.x), static_cast<float>(p.y)), 9.0f, kHoverColour, 0, 2.0f);
   }
   if (ik.dragged >= 0) {
     const ScreenPoint t = to_screen(state, world_to_clip(state), ik.target);

@@ -17,17 +17,17 @@ struct AppState;
 
 struct IkTool {
   bool enabled = true;
-  int chain_length = 4;        // ancestors of the dragged joint (and of each pin) the solve may turn; 0: all
-  std::vector<int> pins;       // joints that hold their world position while another is dragged, sorted
-  int hovered = -1;            // the joint under the cursor
-  int dragged = -1;            // the joint being dragged, or -1
+  int chain_length = 4;   // ancestors of the dragged joint (and of each pin) the solve may turn; 0: all
+  std::vector<int> pins;  // joints that hold their world position while another is dragged, sorted
+  int hovered = -1;       // the joint under the cursor
+  int dragged = -1;       // the joint being dragged, or -1
   Eigen::Vector3d target = Eigen::Vector3d::Zero();  // where the dragged joint should be, in the world
   std::vector<Eigen::Vector3d> pin_targets;          // the pins' world positions when the drag began
-  double cursor_y = 0.0;       // the cursor's last height while dragging (window pixels)
-  JointLimits limits;          // one entry per joint of the character; stored beside its file
-  std::string limits_message;  // the last load or save of the limits, for the panel
+  double cursor_y = 0.0;                             // the cursor's last height while dragging (window pixels)
+  JointLimits limits;                                // one entry per joint of the character; stored beside its file
+  std::string limits_message;                        // the last load or save of the limits, for the panel
   IkWorkspace workspace;
-  IkResult last;               // of the last solve
+  IkResult last;  // of the last solve
   double last_solve_ms = 0.0;
 };
 

@@ -34,7 +34,7 @@ struct AppState {
   std::unique_ptr<AnimatedCharacter> character;
   JointOverrides overrides;
   Timeline timeline;  // keys laid on the character: while there are any, they drive the pose
-  IkTool ik;  // right-drag inverse kinematics, pins and joint limits
+  IkTool ik;          // right-drag inverse kinematics, pins and joint limits
   int selected_joint = 0;
   Playback playback;
   bool bind_pose = false;
@@ -43,17 +43,17 @@ struct AppState {
   bool frame_camera = false;  // frame the character at the next frame, when the viewport size is known
   bool follow = true;         // the camera keeps its offset from the root as the character walks
   Eigen::Vector3f follow_offset = Eigen::Vector3f::Zero();
-  bool antialias = true;      // 4x multisampling; off by default on Mesa's CPU rasterisers (llvmpipe)
-  Viewport scene;             // where the scene is drawn, in window coordinates: right of the panel
+  bool antialias = true;  // 4x multisampling; off by default on Mesa's CPU rasterisers (llvmpipe)
+  Viewport scene;         // where the scene is drawn, in window coordinates: right of the panel
 
   // GUI
   bool show_gui = true;
   bool show_help = false;
   bool show_browser = false;
-  std::string path_field;                // what the File panel's path field holds
+  std::string path_field;                   // what the File panel's path field holds
   std::optional<std::string> open_request;  // a file to open before the next frame (GUI, drop, command line)
-  std::string error;                     // why the last open failed, shown until the next one
-  std::vector<std::string> recent;       // most recent first
+  std::string error;                        // why the last open failed, shown until the next one
+  std::vector<std::string> recent;          // most recent first
   std::filesystem::path browser_folder;
   std::vector<FolderEntry> browser_entries;  // browser_folder's, listed when it changes
   std::filesystem::path browser_listed;

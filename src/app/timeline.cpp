@@ -54,9 +54,7 @@ void draw_strip(AppState& state, double span) {
   const float width = std::max(ImGui::GetContentRegionAvail().x, 4.0f * kStripPad);
   ImGui::InvisibleButton("##strip", ImVec2(width, kStripHeight));
   const float usable = width - 2.0f * kStripPad;
-  const auto x_of = [&](double time) {
-    return origin.x + kStripPad + static_cast<float>(time / span) * usable;
-  };
+  const auto x_of = [&](double time) { return origin.x + kStripPad + static_cast<float>(time / span) * usable; };
   const auto time_of = [&](float x) {
     return std::clamp(static_cast<double>((x - origin.x - kStripPad) / usable) * span, 0.0, span);
   };
@@ -91,7 +89,8 @@ void draw_strip(AppState& state, double span) {
   while (span / step > 40.0) step *= 10.0;
   for (double s = 0.0; s <= span + 1e-9; s += step) {
     const float x = x_of(s);
-    draw->AddLine(ImVec2(x, origin.y + kStripHeight - 8.0f), ImVec2(x, origin.y + kStripHeight), IM_COL32(120, 120, 130, 255));
+    draw->AddLine(ImVec2(x, origin.y + kStripHeight - 8.0f), ImVec2(x, origin.y + kStripHeight),
+                  IM_COL32(120, 120, 130, 255));
     draw->AddText(ImVec2(x + 2.0f, origin.y), IM_COL32(140, 140, 150, 255), fmt::format("{:g}", s).c_str());
   }
   if (t.clip.length < span) {  // keys past the set length extend the clip: shade that part
@@ -101,10 +100,10 @@ void draw_strip(AppState& state, double span) {
   for (int k = 0; k < static_cast<int>(t.clip.keys.size()); ++k) {
     const PoseKey& key = t.clip.keys[static_cast<std::size_t>(k)];
     const float x = x_of(key.time), r = k == t.selected ? 7.0f : 5.5f;
-    const ImU32 colour = k == t.selected ? IM_COL32(255, 200, 60, 255)
-                         : key.interpolation == KeyInterpolation::Step ? IM_COL32(200, 110, 110, 255)
+    const ImU32 colour = k == t.selected                                 ? IM_COL32(255, 200, 60, 255)
+                         : key.interpolation == KeyInterpolation::Step   ? IM_COL32(200, 110, 110, 255)
                          : key.interpolation == KeyInterpolation::Linear ? IM_COL32(120, 190, 240, 255)
-                                                                          : IM_COL32(140, 230, 140, 255);
+                                                                         : IM_COL32(140, 230, 140, 255);
     draw->AddQuadFilled(ImVec2(x, mid - r), ImVec2(x + r, mid), ImVec2(x, mid + r), ImVec2(x - r, mid), colour);
   }
   const float head = x_of(std::clamp(state.playback.time, 0.0, span));
@@ -206,8 +205,9 @@ void key_current_pose(AppState& state) {
   t.selected = set_key(t.clip, std::move(key));
   state.overrides.clear();
   if (t.clip.keys.size() == 1) t.clip.loop = state.playback.loop;  // the first key keeps the playback's looping
-  report(t, fmt::format("keyed at {:.3f} s ({} keys)", t.clip.keys[static_cast<std::size_t>(t.selected)].time,
-                        t.clip.keys.size()),
+  report(t,
+         fmt::format("keyed at {:.3f} s ({} keys)", t.clip.keys[static_cast<std::size_t>(t.selected)].time,
+                     t.clip.keys.size()),
          false);
 }
 
@@ -300,7 +300,8 @@ void timeline_on_character_changed(AppState& state, const std::string& spec, std
     return;
   }
   const std::filesystem::path path(spec);
-  t.project_path = spec == kBuiltinSpec ? "builtin.keys.json" : std::filesystem::path(path).replace_extension(".keys.json").string();
+  t.project_path =
+      spec == kBuiltinSpec ? "builtin.keys.json" : std::filesystem::path(path).replace_extension(".keys.json").string();
 }
 
 bool timeline_on_key(AppState& state, int key) {

@@ -82,8 +82,7 @@ void bench_fk(const std::string& spec, double seconds) {
   // clock's resolution.
   const int per_sample = std::max(256, animation.frame_count() - 1);
   std::vector<double> times(per_sample);
-  for (int i = 0; i < per_sample; ++i)
-    times[i] = (i % (animation.frame_count() - 1) + 0.37) * animation.frame_time();
+  for (int i = 0; i < per_sample; ++i) times[i] = (i % (animation.frame_count() - 1) + 0.37) * animation.frame_time();
   double checksum = 0.0;
   const auto sample_and_fk = [&] {
     for (double t : times) {
@@ -133,7 +132,11 @@ double skin_seconds(std::span<const SkinnedMesh> meshes, std::span<const std::ve
   std::vector<SkinningJob> jobs;
   for (std::size_t m = 0; m < meshes.size(); ++m)
     jobs.push_back({method, matrices[m], &packed[m], positions[m], normals[m], threads});
-  return median_seconds([&] { for (const SkinningJob& job : jobs) job.run(); }, seconds);
+  return median_seconds(
+      [&] {
+        for (const SkinningJob& job : jobs) job.run();
+      },
+      seconds);
 }
 
 // The character's meshes posed half way through its first clip (the rest pose without clips).
@@ -256,15 +259,12 @@ void add_bench_command(CLI::App& app) {
   auto skin = std::make_shared<SkinBenchOptions>();
   auto* sk = bench->add_subcommand("skin", "Skinning positions and normals on the CPU: {ns_per_vertex, ...}");
   sk->add_option("FILE", skin->file, "a skinned character (its meshes, posed half way through its first clip)");
-  sk->add_option("--synthetic", skin->vertices, "skin a random mesh of this many vertices")
-      ->check(CLI::PositiveNumber);
-  sk->add_option("--joints", skin->joints, "joints of the synthetic mesh (default 64)")
-      ->check(CLI::Range(1, 65536));
+  sk->add_option("--synthetic", skin->vertices, "skin a random mesh of this many vertices")->check(CLI::PositiveNumber);
+  sk->add_option("--joints", skin->joints, "joints of the synthetic mesh (default 64)")->check(CLI::Range(1, 65536));
   sk->add_option("--influences", skin->influences, "influences per vertex of the synthetic mesh (default 4)")
       ->check(CLI::Range(1, kMaxInfluences));
   sk->add_option("--method", skin->method, "lbs or dqs (default lbs)")->check(CLI::IsMember({"lbs", "dqs"}));
-  sk->add_option("--threads", skin->threads, "at most this many threads (default 1)")
-      ->check(CLI::PositiveNumber);
+  sk->add_option("--threads", skin->threads, "at most this many threads (default 1)")->check(CLI::PositiveNumber);
   sk->add_option("--seconds", skin->seconds, "time to spend measuring (default 1)");
   sk->callback([skin] { bench_skin(*skin); });
   auto ik_file = std::make_shared<std::string>("builtin:");

@@ -100,15 +100,14 @@ void run_ik(const IkCommandOptions& o) {
   require_extension("--out", o.out, {".bvh"});
   const Character c = load_for_command(o.spec);
   const Skeleton& s = c.skeleton;
-  if (s.channel_count() == 0)
-    throw UsageError(fmt::format("ik: {} has no BVH channels, and --out writes BVH", o.spec));
+  if (s.channel_count() == 0) throw UsageError(fmt::format("ik: {} has no BVH channels, and --out writes BVH", o.spec));
   const ChannelClip* clip = c.clips.empty() ? nullptr : c.clips[0].channels();
   if (!c.clips.empty() && clip == nullptr)
     throw UsageError(fmt::format("ik: the first clip of {} is keyframed; BVH output takes channel motion", o.spec));
   const int frame_count = clip != nullptr ? clip->frame_count : 0;
   if (o.frame < 0 || (frame_count > 0 && o.frame >= frame_count) || (frame_count == 0 && o.frame != 0))
-    throw UsageError(fmt::format("--frame: expected a frame from 0 to {}, found {}", std::max(0, frame_count - 1),
-                                 o.frame));
+    throw UsageError(
+        fmt::format("--frame: expected a frame from 0 to {}, found {}", std::max(0, frame_count - 1), o.frame));
 
   std::vector<IkEffector> effectors;
   for (const std::string& t : o.targets) effectors.push_back(parse_target(s, t));
@@ -138,8 +137,10 @@ void run_ik(const IkCommandOptions& o) {
   std::string limits_file;
   if (!o.no_limits) {
     limits_file = o.limits.empty() ? joint_limits_path(o.spec).string() : o.limits;
-    if (!o.limits.empty() || std::filesystem::exists(limits_file)) limits = read_joint_limits(s, limits_file);
-    else limits_file.clear();
+    if (!o.limits.empty() || std::filesystem::exists(limits_file))
+      limits = read_joint_limits(s, limits_file);
+    else
+      limits_file.clear();
   }
 
   Pose solved;
@@ -191,15 +192,16 @@ void run_ik(const IkCommandOptions& o) {
                     {"position", vec(p)},
                     {"residual", (p - target).norm()}});
   }
-  nlohmann::ordered_json out = {{"file", o.spec},
-                                {"frame", o.frame},
-                                {"iterations", result.iterations},
-                                {"converged", result.converged},
-                                {"tolerance", job.options.tolerance},
-                                {"degrees_of_freedom", result.degrees_of_freedom},
-                                {"limits", limits_file.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(limits_file)},
-                                {"effectors", list},
-                                {"out", o.out}};
+  nlohmann::ordered_json out = {
+      {"file", o.spec},
+      {"frame", o.frame},
+      {"iterations", result.iterations},
+      {"converged", result.converged},
+      {"tolerance", job.options.tolerance},
+      {"degrees_of_freedom", result.degrees_of_freedom},
+      {"limits", limits_file.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(limits_file)},
+      {"effectors", list},
+      {"out", o.out}};
   print_json(out);
 }
 

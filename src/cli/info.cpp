@@ -84,10 +84,11 @@ void run_info(const std::string& spec, const std::string& clip_file, bool json) 
   for (int j = 0; j < s.joint_count(); ++j) {
     const Joint& joint = s.joint(j);
     ++orders[order_name(s, j)];
-    joints.push_back({{"name", joint.name},
-                      {"parent", joint.parent < 0 ? nlohmann::ordered_json() : nlohmann::ordered_json(s.joint(joint.parent).name)},
-                      {"channels", channel_list(joint)},
-                      {"order", order_name(s, j)}});
+    joints.push_back(
+        {{"name", joint.name},
+         {"parent", joint.parent < 0 ? nlohmann::ordered_json() : nlohmann::ordered_json(s.joint(joint.parent).name)},
+         {"channels", channel_list(joint)},
+         {"order", order_name(s, j)}});
   }
   out["euler_orders"] = orders;
   out["height"] = rest.isEmpty() ? 0.0 : rest.sizes().y();
@@ -149,16 +150,15 @@ void run_info(const std::string& spec, const std::string& clip_file, bool json) 
   }
   fmt::print("source:     {}\n", c.source);
   fmt::print("roots:      {}\n", fmt::join(roots, ", "));
-  fmt::print("joints:     {} ({} end sites, {} channels)\n", s.joint_count(), s.end_sites().size(),
-             s.channel_count());
+  fmt::print("joints:     {} ({} end sites, {} channels)\n", s.joint_count(), s.end_sites().size(), s.channel_count());
   std::vector<std::string> order_counts;
   for (const auto& [name, count] : orders) order_counts.push_back(fmt::format("{} x{}", name, count));
   fmt::print("orders:     {}\n", fmt::join(order_counts, ", "));
   fmt::print("height:     {:.6g} (rest pose, file units)\n", out["height"].get<double>());
   if (c.unit_scale_factor) fmt::print("units:      {:.6g} cm per unit (FBX UnitScaleFactor)\n", *c.unit_scale_factor);
   if (!rest.isEmpty())
-    fmt::print("bounds:     ({:.6g}, {:.6g}, {:.6g}) to ({:.6g}, {:.6g}, {:.6g})\n", rest.min().x(),
-               rest.min().y(), rest.min().z(), rest.max().x(), rest.max().y(), rest.max().z());
+    fmt::print("bounds:     ({:.6g}, {:.6g}, {:.6g}) to ({:.6g}, {:.6g}, {:.6g})\n", rest.min().x(), rest.min().y(),
+               rest.min().z(), rest.max().x(), rest.max().y(), rest.max().z());
   if (!c.meshes.empty()) {
     fmt::print("meshes:     {} ({} vertices, {} triangles, {} skin{})\n", c.meshes.size(), vertices, triangles,
                out["skins"].get<std::size_t>(), out["skins"].get<std::size_t>() == 1 ? "" : "s");
@@ -214,7 +214,7 @@ void run_humanoid_info(const std::string& spec, const std::string& clip_file, bo
   }
   fmt::print("unfilled:   {}\n", unfilled.empty() ? "none" : fmt::format("{}", fmt::join(unfilled, ", ")));
   fmt::print("humanoid:   {}\n", missing_core.empty() ? "yes (every core role filled)"
-                                                       : fmt::format("no, missing {}", fmt::join(missing_core, ", ")));
+                                                      : fmt::format("no, missing {}", fmt::join(missing_core, ", ")));
   for (const std::string& note : found.notes) fmt::print("note:       {}\n", note);
 }
 

@@ -32,10 +32,9 @@ std::vector<std::pair<std::string, double>> parse_frames(const std::string& list
     const std::string token = list.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin);
     double f = 0.0;
     const auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), f);
-    if (ec != std::errc() || end != token.data() + token.size() || !std::isfinite(f) || f < 0.0 ||
-        f > frame_count - 1)
-      throw UsageError(fmt::format("--frames: expected frame numbers from 0 to {}, found \"{}\"", frame_count - 1,
-                                   token));
+    if (ec != std::errc() || end != token.data() + token.size() || !std::isfinite(f) || f < 0.0 || f > frame_count - 1)
+      throw UsageError(
+          fmt::format("--frames: expected frame numbers from 0 to {}, found \"{}\"", frame_count - 1, token));
     frames.emplace_back(token, f);
     if (comma == std::string::npos) return frames;
     begin = comma + 1;
@@ -76,8 +75,10 @@ void run_pose(const PoseOptions& o) {
   nlohmann::ordered_json out;
   std::vector<std::string> names;
   for (const HierarchyItem& item : order) {
-    if (!item.is_end_site) names.push_back(s.joint(item.index).name);
-    else if (o.end_sites) names.push_back(end_site_name(s, item.index));
+    if (!item.is_end_site)
+      names.push_back(s.joint(item.index).name);
+    else if (o.end_sites)
+      names.push_back(end_site_name(s, item.index));
   }
   out["joints"] = names;
   out["frame_time"] = frame_time;

@@ -103,10 +103,12 @@ std::vector<Shot> plan_shots(const RenderOptions& o, const Character& c, std::op
       if (colon == std::string_view::npos) break;
       rest.remove_prefix(colon + 1);
     }
-    const bool valid = (parts.size() == 2 || parts.size() == 3) && std::ranges::all_of(parts, [](auto p) { return p.has_value(); });
+    const bool valid =
+        (parts.size() == 2 || parts.size() == 3) && std::ranges::all_of(parts, [](auto p) { return p.has_value(); });
     const int step = valid && parts.size() == 3 ? *parts[2] : 1;
     if (!valid || *parts[0] < 0 || *parts[1] < *parts[0] || step <= 0)
-      throw UsageError(fmt::format("render: expected --frames A:B or A:B:STEP with 0 <= A <= B and STEP > 0, found \"{}\"", o.frames));
+      throw UsageError(fmt::format(
+          "render: expected --frames A:B or A:B:STEP with 0 <= A <= B and STEP > 0, found \"{}\"", o.frames));
     for (int f = *parts[0]; f <= *parts[1]; f += step) shots.push_back({f * dt, 0.0, sequence_path(o.out, f)});
   } else {
     shots.push_back({time, 0.0, o.out});
@@ -217,12 +219,8 @@ nlohmann::ordered_json bench_view(AnimatedCharacter& character, Renderer& render
     draw_ms.push_back(1e3 * draw);
     gpu_ms.push_back(timer.milliseconds());
   }
-  return {{"frame_ms", median(frame_ms)},
-          {"fps", 1e3 / median(frame_ms)},
-          {"cpu_skinning_ms", median(skinning_ms)},
-          {"draw_call_ms", median(draw_ms)},
-          {"gpu_ms", median(gpu_ms)},
-          {"process_cpu_ms", median(cpu_ms)},
+  return {{"frame_ms", median(frame_ms)},    {"fps", 1e3 / median(frame_ms)}, {"cpu_skinning_ms", median(skinning_ms)},
+          {"draw_call_ms", median(draw_ms)}, {"gpu_ms", median(gpu_ms)},      {"process_cpu_ms", median(cpu_ms)},
           {"frames", frame_ms.size()}};
 }
 
@@ -281,18 +279,20 @@ void add_render_command(CLI::App& app) {
   add_clip_file_option(*cmd, o->clip_file);
   auto time_value = std::make_shared<double>(0.0), frame_value = std::make_shared<double>(0.0);
   auto* time = cmd->add_option("--time", *time_value, "seconds into the clip (default 0; clamped to its duration)");
-  auto* frame = cmd->add_option("--frame", *frame_value,
-                                "frame F of a BVH clip; for keyframed clips the time F / 30 s");
+  auto* frame =
+      cmd->add_option("--frame", *frame_value, "frame F of a BVH clip; for keyframed clips the time F / 30 s");
   auto* frames = cmd->add_option("--frames", o->frames, "A:B[:STEP]: frames A to B, one PNG each, numbered by frame");
   auto* turntable = cmd->add_option("--turntable", o->turntable, "N views around the character, numbered 0 to N-1")
                         ->check(CLI::Range(1, 100000));
   time->excludes(frame)->excludes(frames);
   frame->excludes(frames);
   turntable->excludes(frames);
-  cmd->add_option("--view", o->view, "skeleton, skin (lit), weights or difference (|LBS - DQS|); default skin, or "
-                                     "skeleton for a file without one")
+  cmd->add_option("--view", o->view,
+                  "skeleton, skin (lit), weights or difference (|LBS - DQS|); default skin, or "
+                  "skeleton for a file without one")
       ->check(CLI::IsMember({"skeleton", "skin", "weights", "difference"}));
-  cmd->add_option("--skinning", o->skinning, "gpu (vertex shader, default) or cpu")->check(CLI::IsMember({"cpu", "gpu"}));
+  cmd->add_option("--skinning", o->skinning, "gpu (vertex shader, default) or cpu")
+      ->check(CLI::IsMember({"cpu", "gpu"}));
   cmd->add_option("--method", o->method, "lbs (linear blend, default) or dqs (dual quaternions)")
       ->check(CLI::IsMember({"lbs", "dqs"}));
   cmd->add_option("--size", o->size, "image size WxH (default 1280x720)");
@@ -301,8 +301,9 @@ void add_render_command(CLI::App& app) {
       ->check(CLI::Range(0, 16));
   cmd->add_option("--context", o->context, "auto (default), egl-device, egl-surfaceless or glfw")
       ->check(CLI::IsMember(kContextNames));
-  cmd->add_option("--out", o->out, "OUT.png, written atomically; with --frames or --turntable a %04d in it numbers "
-                                   "the images")
+  cmd->add_option("--out", o->out,
+                  "OUT.png, written atomically; with --frames or --turntable a %04d in it numbers "
+                  "the images")
       ->required();
   cmd->callback([=] {
     if (time->count() > 0) o->time = *time_value;
@@ -320,8 +321,9 @@ void add_bench_render_command(CLI::App& app) {
   cmd->add_option("--seconds", o->seconds, "time to spend measuring each view (default 2)");
   cmd->add_option("--size", o->size, "image size WxH (default 1280x720)");
   auto samples = std::make_shared<int>(0);
-  auto* samples_option = cmd->add_option("--samples", *samples, "multisampling (default as the app: 4 on a GPU, 0 on llvmpipe)")
-                             ->check(CLI::Range(0, 16));
+  auto* samples_option =
+      cmd->add_option("--samples", *samples, "multisampling (default as the app: 4 on a GPU, 0 on llvmpipe)")
+          ->check(CLI::Range(0, 16));
   cmd->add_option("--context", o->context, "auto (default), egl-device, egl-surfaceless or glfw")
       ->check(CLI::IsMember(kContextNames));
   cmd->callback([=] {

@@ -41,8 +41,9 @@ MappedCharacter map_character(const Character& c, const Clip* clip, std::optiona
   if (!missing.empty()) {
     std::string why;
     for (const std::string& note : out.reference.detection.notes) why += fmt::format("; {}", note);
-    throw InputError(fmt::format("{}: expected a humanoid skeleton, found no {}{}{}", map_file.empty() ? c.source : map_file,
-                                 fmt::join(missing, ", "), map_file.empty() ? "" : " in the map", why));
+    throw InputError(fmt::format("{}: expected a humanoid skeleton, found no {}{}{}",
+                                 map_file.empty() ? c.source : map_file, fmt::join(missing, ", "),
+                                 map_file.empty() ? "" : " in the map", why));
   }
   return out;
 }

@@ -10,10 +10,10 @@ namespace marionette::cli {
 namespace {
 
 const std::map<std::string, View> kViewNames = {{"skeleton", View::Skeleton},
-                                                 {"cpu-lbs", View::CpuLinear},
-                                                 {"gpu-lbs", View::GpuLinear},
-                                                 {"cpu-dqs", View::CpuDualQuaternion},
-                                                 {"gpu-dqs", View::GpuDualQuaternion}};
+                                                {"cpu-lbs", View::CpuLinear},
+                                                {"gpu-lbs", View::GpuLinear},
+                                                {"cpu-dqs", View::CpuDualQuaternion},
+                                                {"gpu-dqs", View::GpuDualQuaternion}};
 
 struct ViewOptions {
   std::string file = "builtin:";

@@ -69,7 +69,9 @@ TEST(Bake, CubicTangentsAreTheCurvesOneSidedDerivatives) {
         EXPECT_LT((tracks.translation.values[3 * i] - move_in).norm(), 1e-4 * scale) << t << " " << j;
         EXPECT_LT((tracks.translation.values[3 * i + 2] - move_out).norm(), 1e-4 * scale) << t << " " << j;
         const Quaterniond& q = tracks.rotation.values[3 * i + 1];
-        const auto aligned = [&q](const Quaterniond& r) { return r.dot(q) < 0.0 ? Vector4d(-r.coeffs()) : Vector4d(r.coeffs()); };
+        const auto aligned = [&q](const Quaterniond& r) {
+          return r.dot(q) < 0.0 ? Vector4d(-r.coeffs()) : Vector4d(r.coeffs());
+        };
         const Vector4d turn_in = (q.coeffs() - aligned(before.rotations[j])) / h;
         const Vector4d turn_out = (aligned(after.rotations[j]) - q.coeffs()) / h;
         const double turn_scale = 1.0 + turn_in.norm() + turn_out.norm();

@@ -16,7 +16,9 @@ struct Fixture {
   Skeleton skeleton;
   ChannelClip clip;
   Fixture(const std::vector<std::vector<double>>& rows, double frame_time = 0.1) {
-    skeleton.add_joint({"root", -1, Eigen::Vector3d::Zero(),
+    skeleton.add_joint({"root",
+                        -1,
+                        Eigen::Vector3d::Zero(),
                         {C::Xposition, C::Yposition, C::Zposition, C::Zrotation, C::Yrotation, C::Xrotation}});
     clip.frame_time = frame_time;
     clip.channel_count = 6;

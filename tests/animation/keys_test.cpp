@@ -84,7 +84,8 @@ TEST(Keys, A350DegreeTurnGoesTheWayTheKeysSay) {
   c.length = 5.0;
   const double yaws[] = {0, 90, 180, 270, 350};
   const double times[] = {0, 1, 1.5, 3, 5};
-  for (int k = 0; k < 5; ++k) c.keys.push_back(key_at(s, times[k], turn(yaws[k], {0, 1, 0}), {0, 1, 0}, turn(0, {1, 0, 0})));
+  for (int k = 0; k < 5; ++k)
+    c.keys.push_back(key_at(s, times[k], turn(yaws[k], {0, 1, 0}), {0, 1, 0}, turn(0, {1, 0, 0})));
   for (KeyInterpolation interpolation : {KeyInterpolation::Spline, KeyInterpolation::Linear}) {
     for (PoseKey& k : c.keys) k.interpolation = interpolation;
     double yaw = 0.0, previous = 0.0;

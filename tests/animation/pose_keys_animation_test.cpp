@@ -41,7 +41,7 @@ RawPoseKeys random_keys(std::mt19937& rng, const Skeleton& s, int count, bool wi
     angle += step(rng);
     key.pose.rotations[1] = turn(angle, {1, 2, 3});
     const double pick = chance(rng);
-    key.interpolation = pick < 0.1 ? KeyInterpolation::Step
+    key.interpolation = pick < 0.1                  ? KeyInterpolation::Step
                         : with_linear && pick < 0.3 ? KeyInterpolation::Linear
                                                     : KeyInterpolation::Spline;
     key.ease_in = chance(rng) < 0.15;

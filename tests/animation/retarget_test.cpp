@@ -19,8 +19,8 @@ using testing::joint;
 Skeleton bvh_arm() {
   Skeleton s;
   s.add_joint(joint("Root", -1, {0, 0, 0},
-                    {Channel::Xposition, Channel::Yposition, Channel::Zposition, Channel::Zrotation,
-                     Channel::Xrotation, Channel::Yrotation}));
+                    {Channel::Xposition, Channel::Yposition, Channel::Zposition, Channel::Zrotation, Channel::Xrotation,
+                     Channel::Yrotation}));
   s.add_joint(joint("Arm", 0, {10, 0, 0}, {Channel::Zrotation}));
   s.add_joint(joint("Hand", 1, {5, 0, 0}));
   return s;
@@ -32,7 +32,7 @@ ChannelClip two_frames() {
   c.frame_time = 0.5;
   c.frame_count = 2;
   c.channel_count = 7;
-  c.values = {0, 0, 0, 0, 0, 0, 0,  //
+  c.values = {0, 0, 0, 0,  0, 0, 0,  //
               1, 2, 3, 90, 0, 0, 45};
   return c;
 }

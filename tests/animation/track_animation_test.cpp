@@ -63,8 +63,8 @@ TEST(TrackSampling, CubicSplineIsGltfsHermite) {
   RawTrackClip c = clip_for(s);
   c.duration = 2.0;
   // Zero tangents: smoothstep between the values.
-  c.joints[1].translation = {TrackInterpolation::CubicSpline, {0.0, 2.0},
-                             {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}, {1, 0, 0}, {0, 0, 0}}};
+  c.joints[1].translation = {
+      TrackInterpolation::CubicSpline, {0.0, 2.0}, {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}, {1, 0, 0}, {0, 0, 0}}};
   EXPECT_NEAR(sample(s, c, 0.5).translations[1].x(), 3 * 0.0625 - 2 * 0.015625, 1e-12);
   // Tangent 1 per second at both ends, values 0 and 2 over 2 s: the straight line.
   c.joints[1].translation.values = {{0, 0, 0}, {0, 0, 0}, {1, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 0, 0}};

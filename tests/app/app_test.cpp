@@ -54,8 +54,8 @@ class Xvfb {
     if (pid_ == 0) {
       ::close(fds[0]);
       const std::string fd = std::to_string(fds[1]);
-      ::execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1280x800x24", "-nolisten", "tcp",
-               "-noreset", static_cast<char*>(nullptr));
+      ::execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1280x800x24", "-nolisten", "tcp", "-noreset",
+               static_cast<char*>(nullptr));
       ::_exit(127);
     }
     ::close(fds[1]);
@@ -98,7 +98,9 @@ class App : public ::testing::Test {
     }
   }
 
-  std::vector<std::string> env() const { return {"DISPLAY=" + xvfb_->display(), "XDG_CONFIG_HOME=" + dir_.path().string()}; }
+  std::vector<std::string> env() const {
+    return {"DISPLAY=" + xvfb_->display(), "XDG_CONFIG_HOME=" + dir_.path().string()};
+  }
 
   // Starts the app and waits for its window; the pointer rests in it, so that keys go there.
   void start(std::vector<std::string> args) {
@@ -188,8 +190,8 @@ class App : public ::testing::Test {
   bool app_running() const { return ::waitpid(app_, nullptr, WNOHANG) == 0; }
 
   int drop(const fs::path& file) const {
-    return testing::run({MARIONETTE_XDND_DROP, window_, std::to_string(kWidth / 2),
-                         std::to_string(kHeight / 2), fs::absolute(file).string()},
+    return testing::run({MARIONETTE_XDND_DROP, window_, std::to_string(kWidth / 2), std::to_string(kHeight / 2),
+                         fs::absolute(file).string()},
                         env())
         .code;
   }

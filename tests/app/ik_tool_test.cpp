@@ -27,7 +27,8 @@ class IkTool : public ::testing::Test {
   }
   Eigen::Vector2d screen(const Eigen::Vector3d& p) const {
     const Eigen::Vector4d clip = state.camera.view_projection(state.scene.aspect()).cast<double>() * p.homogeneous();
-    return {(clip.x() / clip.w() + 1.0) / 2.0 * state.scene.width, (1.0 - clip.y() / clip.w()) / 2.0 * state.scene.height};
+    return {(clip.x() / clip.w() + 1.0) / 2.0 * state.scene.width,
+            (1.0 - clip.y() / clip.w()) / 2.0 * state.scene.height};
   }
   // One frame of the app while dragging: solve, then pose with the overrides.
   void frame() {

@@ -62,7 +62,9 @@ bool await(Display* d, const Atoms& atoms, Atom type, const std::string& uri, XE
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
   while (std::chrono::steady_clock::now() < deadline) {
     if (XPending(d) == 0) {
-      struct timespec pause{0, 5'000'000};
+      struct timespec pause {
+        0, 5'000'000
+      };
       nanosleep(&pause, nullptr);
       continue;
     }

@@ -22,8 +22,8 @@ namespace marionette::testing {
 // The import read_assimp documents: pivots folded, triangulated, identical vertices joined.
 inline const aiScene* import_as_documented(Assimp::Importer& importer, const std::filesystem::path& path) {
   importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
-  return importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                              aiProcess_ValidateDataStructure);
+  return importer.ReadFile(path.string(),
+                           aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_ValidateDataStructure);
 }
 
 inline Eigen::Matrix4d to_matrix(const aiMatrix4x4& m) {

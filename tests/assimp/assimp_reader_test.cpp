@@ -133,8 +133,10 @@ TEST_P(AssimpFile, HasTheCounts) {
     EXPECT_EQ(scene_.clips[0].name, oracle_->mAnimations[0]->mName.C_Str());
   }
   // Every FBX here says 1 cm per unit; COLLADA has no such setting.
-  if (e.file.ends_with(".fbx")) EXPECT_EQ(scene_.unit_scale_factor, 1.0);
-  else EXPECT_FALSE(scene_.unit_scale_factor.has_value());
+  if (e.file.ends_with(".fbx"))
+    EXPECT_EQ(scene_.unit_scale_factor, 1.0);
+  else
+    EXPECT_FALSE(scene_.unit_scale_factor.has_value());
 }
 
 TEST_P(AssimpFile, NamesEveryNodeInDepthFirstOrder) {
@@ -208,7 +210,8 @@ TEST_P(AssimpFile, SkinsAsAssimpsBones) {
 INSTANTIATE_TEST_SUITE_P(SharedData, AssimpFile, ::testing::ValuesIn(expected_files()),
                          [](const ::testing::TestParamInfo<Expected>& p) {
                            std::string name = std::filesystem::path(p.param.file).stem().string();
-                           std::replace_if(name.begin(), name.end(), [](char c) { return !std::isalnum(c); }, '_');
+                           std::replace_if(
+                               name.begin(), name.end(), [](char c) { return !std::isalnum(c); }, '_');
                            return name;
                          });
 

@@ -114,7 +114,8 @@ void cross_check(const std::string& relative) {
       EXPECT_LE((it->second - tips[e]).norm(), tolerance) << name;
     }
     EXPECT_EQ(theirs.size(), static_cast<std::size_t>(s.joint_count()) + tips.size());
-    ::testing::Test::RecordProperty("worst_" + std::to_string(frame), fmt::format("{:.3g}", worst / box.sizes().maxCoeff()));
+    ::testing::Test::RecordProperty("worst_" + std::to_string(frame),
+                                    fmt::format("{:.3g}", worst / box.sizes().maxCoeff()));
   }
 }
 

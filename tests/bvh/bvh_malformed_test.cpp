@@ -16,10 +16,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const testing::Corpus kCorpus = {
-    testing::test_data("bvh_malformed"),
-    [](const fs::directory_entry& e) { return e.path().extension() == ".bvh"; },
-    [](const fs::path& p) { return fs::path(p).replace_extension(".expected"); }};
+const testing::Corpus kCorpus = {testing::test_data("bvh_malformed"),
+                                 [](const fs::directory_entry& e) { return e.path().extension() == ".bvh"; },
+                                 [](const fs::path& p) { return fs::path(p).replace_extension(".expected"); }};
 
 TEST(BvhMalformedCorpus, EveryFileHasItsExpectedMessage) { kCorpus.expect_complete(45); }
 

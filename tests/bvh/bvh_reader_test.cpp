@@ -129,9 +129,9 @@ TEST(BvhReader, SeveralRootsAndATopLevelJoint) {
 TEST(BvhReader, JointSiteWithoutChannelsOrChildrenIsAnEndSite) {
   const BvhFile f = parse_bvh(
       "HIERARCHY\nROOT R\n{\n\tOFFSET 0 0 0\n\tCHANNELS 1 Zrotation\n"
-      "\tJOINT Site\n\t{\n\t\tOFFSET 1 2 3\n\t\tCHANNELS 0\n\t}\n"          // becomes an End Site
+      "\tJOINT Site\n\t{\n\t\tOFFSET 1 2 3\n\t\tCHANNELS 0\n\t}\n"  // becomes an End Site
       "\tJOINT Arm\n\t{\n\t\tOFFSET 0 1 0\n\t\tCHANNELS 1 Xrotation\n"
-      "\t\tJOINT Site\n\t\t{\n\t\t\tOFFSET 4 5 6\n\t\t}\n"                  // no CHANNELS line: also one
+      "\t\tJOINT Site\n\t\t{\n\t\t\tOFFSET 4 5 6\n\t\t}\n"  // no CHANNELS line: also one
       "\t}\n"
       "\tJOINT Site\n\t{\n\t\tOFFSET 7 8 9\n\t\tCHANNELS 1 Yrotation\n\t}\n"  // animated: a joint
       "}\n"
@@ -166,9 +166,10 @@ TEST(BvhReader, JointSiteWithAChildStaysAJoint) {
 
 TEST(BvhReader, RootNamedSiteStaysAJoint) {
   // An End Site needs a parent, so a childless, channel-less root named Site is kept as a joint.
-  const BvhFile f = parse_bvh("HIERARCHY\nROOT Site\n{\nOFFSET 1 2 3\nCHANNELS 0\n}\n"
-                              "MOTION\nFrames: 1\nFrame Time: 1\n",
-                              "t.bvh");
+  const BvhFile f = parse_bvh(
+      "HIERARCHY\nROOT Site\n{\nOFFSET 1 2 3\nCHANNELS 0\n}\n"
+      "MOTION\nFrames: 1\nFrame Time: 1\n",
+      "t.bvh");
   ASSERT_EQ(f.skeleton.joint_count(), 1);
   EXPECT_EQ(f.skeleton.joint(0).name, "Site");
   EXPECT_EQ(f.skeleton.joint(0).offset, Eigen::Vector3d(1, 2, 3));
@@ -399,10 +400,11 @@ TEST(BvhReader, TwentyThousandJointsOfOneNameAreRenamedInOnePass) {
 }
 
 TEST(BvhReader, AJointNamedSiteThatBecomesAnEndSiteGivesItsNameBack) {
-  const BvhFile f = parse_bvh("HIERARCHY\nROOT a\n{\nOFFSET 0 0 0\nCHANNELS 0\nJOINT Site\n{\nOFFSET 0 1 0\n}\n"
-                              "JOINT Site\n{\nOFFSET 0 1 0\nCHANNELS 0\nJOINT b\n{\nOFFSET 0 1 0\nCHANNELS 0\n}\n}\n}\n"
-                              "MOTION\nFrames: 0\nFrame Time: 0.1\n",
-                              "site.bvh");
+  const BvhFile f = parse_bvh(
+      "HIERARCHY\nROOT a\n{\nOFFSET 0 0 0\nCHANNELS 0\nJOINT Site\n{\nOFFSET 0 1 0\n}\n"
+      "JOINT Site\n{\nOFFSET 0 1 0\nCHANNELS 0\nJOINT b\n{\nOFFSET 0 1 0\nCHANNELS 0\n}\n}\n}\n"
+      "MOTION\nFrames: 0\nFrame Time: 0.1\n",
+      "site.bvh");
   ASSERT_EQ(f.skeleton.joint_count(), 3);
   EXPECT_EQ(f.skeleton.joint(1).name, "Site");
   EXPECT_EQ(f.skeleton.end_sites().size(), 1u);
@@ -421,13 +423,12 @@ TEST(BvhReader, MoreRowsThanDeclaredReadsTheDeclaredCountWithAWarning) {
 }
 
 TEST(BvhReader, ExtraRowsAfterZeroFramesAreIgnoredWithAWarning) {
-  const BvhFile f = parse_bvh(one_root("OFFSET 0 0 0\nCHANNELS 1 Xrotation",
-                                       "MOTION\r\nFrames: 0\r\nFrame Time: 1\r\n\r\n  x y\r\n"),
-                              "t.bvh");
+  const BvhFile f = parse_bvh(
+      one_root("OFFSET 0 0 0\nCHANNELS 1 Xrotation", "MOTION\r\nFrames: 0\r\nFrame Time: 1\r\n\r\n  x y\r\n"), "t.bvh");
   EXPECT_EQ(f.motion.frame_count, 0);
   EXPECT_TRUE(f.motion.values.empty());
-  EXPECT_EQ(f.warnings, std::vector<std::string>{
-                            "t.bvh:11:3: warning: 1 motion row after the 0 declared by \"Frames:\" ignored"});
+  EXPECT_EQ(f.warnings,
+            std::vector<std::string>{"t.bvh:11:3: warning: 1 motion row after the 0 declared by \"Frames:\" ignored"});
 }
 
 TEST(BvhReader, BlankLinesBetweenMotionRowsAreSkipped) {
@@ -439,8 +440,8 @@ TEST(BvhReader, BlankLinesBetweenMotionRowsAreSkipped) {
 }
 
 TEST(BvhReader, SkeletonWithoutChannels) {
-  const BvhFile f = parse_bvh(one_root("OFFSET 1 2 3\nCHANNELS 0", "MOTION\nFrames: 2\nFrame Time: 0.5\n\n\n"),
-                              "t.bvh");
+  const BvhFile f =
+      parse_bvh(one_root("OFFSET 1 2 3\nCHANNELS 0", "MOTION\nFrames: 2\nFrame Time: 0.5\n\n\n"), "t.bvh");
   EXPECT_EQ(f.motion.channel_count, 0);
   EXPECT_EQ(f.motion.frame_count, 2);
   EXPECT_TRUE(f.motion.values.empty());
@@ -468,25 +469,27 @@ TEST(BvhReader, DeepChainLoadsWithoutRecursion) {
 }
 
 TEST(BvhReader, Utf8ByteOrderMarkIsSkipped) {
-  const BvhFile f = parse_bvh("\xEF\xBB\xBFHIERARCHY\nROOT a\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n}\nMOTION\n"
-                              "Frames: 1\nFrame Time: 0.5\n7\n",
-                              "bom.bvh");
+  const BvhFile f = parse_bvh(
+      "\xEF\xBB\xBFHIERARCHY\nROOT a\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n}\nMOTION\n"
+      "Frames: 1\nFrame Time: 0.5\n7\n",
+      "bom.bvh");
   EXPECT_EQ(f.skeleton.joint(0).name, "a");
   EXPECT_EQ(f.motion.values, std::vector<double>{7});
 }
 
 TEST(BvhReader, FrameCountBeyondIntFailsCleanly) {
-  EXPECT_EQ(parse_error(one_root("OFFSET 0 0 0\nCHANNELS 1 Xrotation",
-                                 "MOTION\nFrames: 99999999999\nFrame Time: 1\n1\n")),
-            "8:9: expected a frame count (a whole number from 0 to 2147483647), found \"99999999999\"");
+  EXPECT_EQ(
+      parse_error(one_root("OFFSET 0 0 0\nCHANNELS 1 Xrotation", "MOTION\nFrames: 99999999999\nFrame Time: 1\n1\n")),
+      "8:9: expected a frame count (a whole number from 0 to 2147483647), found \"99999999999\"");
 }
 
 TEST(BvhReader, HugeDeclaredFrameCountAllocatesOnlyWhatTheTextHolds) {
   const std::string text = one_root("OFFSET 0 0 0\nCHANNELS 3 Xrotation Yrotation Zrotation",
                                     "MOTION\nFrames: 2000000000\nFrame Time: 1\n1 2 3\n");
   testing::reset_largest_allocation();
-  EXPECT_EQ(parse_error(text), "11:1: expected 2000000000 motion rows (\"Frames: 2000000000\"), found end of file "
-                               "after 1 row");
+  EXPECT_EQ(parse_error(text),
+            "11:1: expected 2000000000 motion rows (\"Frames: 2000000000\"), found end of file "
+            "after 1 row");
   // 6e9 values were declared; a few KiB is all this text can justify.
   EXPECT_LT(testing::largest_allocation(), std::size_t{1} << 20);
 }
@@ -494,8 +497,9 @@ TEST(BvhReader, HugeDeclaredFrameCountAllocatesOnlyWhatTheTextHolds) {
 TEST(BvhReader, HugeFrameCountWithoutChannelsIsRejected) {
   // Rows of a skeleton without channels are empty, so only the lines after the frame time back the count.
   const std::string text = one_root("OFFSET 0 0 0\nCHANNELS 0", "MOTION\nFrames: 2000000000\nFrame Time: 1\n\n");
-  EXPECT_EQ(parse_error(text), "8:9: expected a frame count of at most 3 for a skeleton without channels (one "
-                               "line per frame), found \"2000000000\"");
+  EXPECT_EQ(parse_error(text),
+            "8:9: expected a frame count of at most 3 for a skeleton without channels (one "
+            "line per frame), found \"2000000000\"");
 }
 
 // Motion rows of random layout and number forms against a naive reader: many short rows, and rows of 12 000
@@ -527,12 +531,17 @@ TEST(BvhReader, MotionMatchesANaiveReader) {
         if (c > 0) row += blanks[rng() % 6];
         std::string number;
         switch (rng() % 6) {
-          case 0: number = fmt::format("{}", static_cast<double>(static_cast<std::int64_t>(rng() % 2000001) - 1000000) / 1e4); break;
+          case 0:
+            number = fmt::format("{}", static_cast<double>(static_cast<std::int64_t>(rng() % 2000001) - 1000000) / 1e4);
+            break;
           case 1: number = fmt::format("{:.6f}", std::ldexp(static_cast<double>(rng() % 1000000), -10)); break;
           case 2: number = fmt::format("{:e}", static_cast<double>(rng()) * 1e-15); break;
           case 3: number = fmt::format("-{}.{:07}", rng() % 1000, rng() % 10000000); break;
           case 4: number = fmt::format("{}", rng() % 100); break;
-          default: number = fmt::format("{:.17g}", std::bit_cast<double>((rng() & 0x3fffffffffffffffULL) | 0x3000000000000000ULL)); break;
+          default:
+            number =
+                fmt::format("{:.17g}", std::bit_cast<double>((rng() & 0x3fffffffffffffffULL) | 0x3000000000000000ULL));
+            break;
         }
         double v = 0;
         std::from_chars(number.data(), number.data() + number.size(), v);
@@ -544,7 +553,8 @@ TEST(BvhReader, MotionMatchesANaiveReader) {
     const BvhFile parsed = parse_bvh(text, "t.bvh");
     ASSERT_EQ(parsed.motion.values.size(), expected.size());
     for (std::size_t i = 0; i < expected.size(); ++i)
-      ASSERT_TRUE(same_bits(parsed.motion.values[i], expected[i])) << i << ": " << parsed.motion.values[i] << " vs " << expected[i];
+      ASSERT_TRUE(same_bits(parsed.motion.values[i], expected[i]))
+          << i << ": " << parsed.motion.values[i] << " vs " << expected[i];
     EXPECT_TRUE(parsed.warnings.empty());
   }
 }

@@ -141,16 +141,16 @@ TEST(BvhSharedData, GenoBindAndStance) {
     EXPECT_TRUE(f.warnings.empty());
   }
   const BvhFile bind = read_bvh(shared_data("bvh/lafan1/Geno_bind.bvh"));
-  EXPECT_EQ(first_values(bind, 0, 7),
-            (std::vector<double>{0.0136489431, 85.5290222, -2.13670418, -0.106775223, 0.990737582, -1.95232655,
-                                 2.30099286e-05}));
+  EXPECT_EQ(first_values(bind, 0, 7), (std::vector<double>{0.0136489431, 85.5290222, -2.13670418, -0.106775223,
+                                                           0.990737582, -1.95232655, 2.30099286e-05}));
 }
 
 TEST(BvhSharedData, BandaiAllJointsSixChannelZxy) {
   MARIONETTE_REQUIRE_SHARED_DATA();
-  const std::vector<std::pair<const char*, int>> files = {{"bvh/misc/bandai/dataset-1_dance-short_normal_001.bvh", 1901},
-                                                          {"bvh/misc/bandai/dataset-1_walk_normal_001.bvh", 195},
-                                                          {"bvh/misc/bandai/dataset-2_run_normal_001.bvh", 68}};
+  const std::vector<std::pair<const char*, int>> files = {
+      {"bvh/misc/bandai/dataset-1_dance-short_normal_001.bvh", 1901},
+      {"bvh/misc/bandai/dataset-1_walk_normal_001.bvh", 195},
+      {"bvh/misc/bandai/dataset-2_run_normal_001.bvh", 68}};
   for (const auto& [name, frames] : files) {
     SCOPED_TRACE(name);
     const BvhFile f = read_bvh(shared_data(name));
@@ -161,8 +161,8 @@ TEST(BvhSharedData, BandaiAllJointsSixChannelZxy) {
     EXPECT_EQ(f.motion.frame_time, 0.0333333);
     EXPECT_EQ(s.joint(0).name, "joint_Root");
     for (int j = 0; j < s.joint_count(); ++j)
-      EXPECT_EQ(s.joint(j).channels, (std::vector<C>{C::Xposition, C::Yposition, C::Zposition, C::Zrotation,
-                                                     C::Xrotation, C::Yrotation}))
+      EXPECT_EQ(s.joint(j).channels,
+                (std::vector<C>{C::Xposition, C::Yposition, C::Zposition, C::Zrotation, C::Xrotation, C::Yrotation}))
           << s.joint(j).name;
     EXPECT_EQ(order_counts(s), (std::map<std::string, int>{{"ZXY", 22}}));
   }
@@ -177,7 +177,8 @@ TEST(BvhSharedData, SambaMixedOrdersPerJoint) {
   EXPECT_EQ(s.end_sites().size(), 13u);
   EXPECT_EQ(f.motion.frame_count, 717);
   EXPECT_EQ(f.motion.frame_time, 0.0333333);
-  EXPECT_EQ(order_counts(s), (std::map<std::string, int>{{"XYZ", 14}, {"XZY", 2}, {"YXZ", 1}, {"ZXY", 34}, {"ZYX", 2}}));
+  EXPECT_EQ(order_counts(s),
+            (std::map<std::string, int>{{"XYZ", 14}, {"XZY", 2}, {"YXZ", 1}, {"ZXY", 34}, {"ZYX", 2}}));
   const auto order_of = [&](const char* joint) { return s.euler_order(*s.find(joint))->name(); };
   EXPECT_EQ(s.joint(0).name, "Beta:Hips");
   EXPECT_EQ(order_of("Beta:Hips"), "YXZ");
@@ -212,8 +213,8 @@ TEST(BvhSharedData, TposeJointSitesBecomeEndSites) {
   EXPECT_EQ(s.channel_count(), 6 + 52 * 3);
   // The head's tip: "JOINT Site" below Beta:Head with OFFSET 0.0000 23.0297 0.1231.
   const int head = *s.find("Beta:Head");
-  const auto tip = std::find_if(s.end_sites().begin(), s.end_sites().end(),
-                                [&](const EndSite& e) { return e.parent == head; });
+  const auto tip =
+      std::find_if(s.end_sites().begin(), s.end_sites().end(), [&](const EndSite& e) { return e.parent == head; });
   ASSERT_NE(tip, s.end_sites().end());
   EXPECT_EQ(tip->offset, Eigen::Vector3d(0, 23.0297, 0.1231));
   EXPECT_TRUE(f.warnings.empty());

@@ -48,12 +48,12 @@ inline ::testing::AssertionResult same_bvh(const BvhFile& a, const BvhFile& b) {
     const Joint& ja = sa.joint(j);
     const Joint& jb = sb.joint(j);
     if (ja.name != jb.name || ja.parent != jb.parent || ja.channels != jb.channels)
-      return ::testing::AssertionFailure() << "joint " << j << " \"" << ja.name << "\" differs from \"" << jb.name
-                                           << "\"";
+      return ::testing::AssertionFailure()
+             << "joint " << j << " \"" << ja.name << "\" differs from \"" << jb.name << "\"";
     for (int i = 0; i < 3; ++i)
       if (!same_bits(ja.offset[i], jb.offset[i]))
-        return ::testing::AssertionFailure() << "offset of joint " << ja.name << ": " << ja.offset.transpose()
-                                             << " vs " << jb.offset.transpose();
+        return ::testing::AssertionFailure()
+               << "offset of joint " << ja.name << ": " << ja.offset.transpose() << " vs " << jb.offset.transpose();
   }
   const std::vector<EndSite> ea = end_sites_by_parent(sa), eb = end_sites_by_parent(sb);
   if (ea.size() != eb.size())

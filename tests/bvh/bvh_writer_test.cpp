@@ -83,9 +83,24 @@ TEST(BvhWriter, RoundTripIsExactForHardValues) {
   m.frame_time = 0.0083333;
   m.frame_count = 3;
   m.channel_count = 6;
-  m.values = {-0.0, 0.1, 1.0 / 3.0, 2.0 / 3.0, 1e21, 1e-7,
-              123456789.123456789, -9999999.9999999, 2.2250738585072014e-308, 4.9e-324, 1e308, 0.30000000000000004,
-              std::nextafter(1.0, 2.0), std::nextafter(1.0, 0.0), 17.0, -17.000001, 3.14159265358979, 1e-05};
+  m.values = {-0.0,
+              0.1,
+              1.0 / 3.0,
+              2.0 / 3.0,
+              1e21,
+              1e-7,
+              123456789.123456789,
+              -9999999.9999999,
+              2.2250738585072014e-308,
+              4.9e-324,
+              1e308,
+              0.30000000000000004,
+              std::nextafter(1.0, 2.0),
+              std::nextafter(1.0, 0.0),
+              17.0,
+              -17.000001,
+              3.14159265358979,
+              1e-05};
   BvhFile f;
   f.skeleton = s;
   f.motion = m;
@@ -205,9 +220,10 @@ class BvhWriteFile : public ::testing::Test {
   }
 
   static BvhFile sample() {
-    return parse_bvh("HIERARCHY\nROOT R\n{\nOFFSET 0 0 0\nCHANNELS 3 Zrotation Xrotation Yrotation\n}\n"
-                     "MOTION\nFrames: 2\nFrame Time: 0.1\n1 2 3\n4 5 6\n",
-                     "sample.bvh");
+    return parse_bvh(
+        "HIERARCHY\nROOT R\n{\nOFFSET 0 0 0\nCHANNELS 3 Zrotation Xrotation Yrotation\n}\n"
+        "MOTION\nFrames: 2\nFrame Time: 0.1\n1 2 3\n4 5 6\n",
+        "sample.bvh");
   }
 
   fs::path dir_;

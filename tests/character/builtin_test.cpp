@@ -26,7 +26,8 @@ struct Posed {
 Posed pose_at(const Character& c, const ChannelAnimation& a, double time) {
   Pose pose(c.skeleton.joint_count());
   ChannelSamplingJob{&a, time, WrapMode::Loop, &pose}.run();
-  Posed out{std::vector<Transform>(c.skeleton.joint_count()), std::vector<Eigen::Vector3d>(c.skeleton.end_sites().size())};
+  Posed out{std::vector<Transform>(c.skeleton.joint_count()),
+            std::vector<Eigen::Vector3d>(c.skeleton.end_sites().size())};
   LocalToModelJob{&c.skeleton, &pose, Transform::Identity(), out.joints}.run();
   end_site_positions(c.skeleton, out.joints, out.tips);
   return out;
@@ -69,8 +70,8 @@ TEST(Builtin, WalkLoopsSeamlesslyAndMovesTheFeet) {
     for (const auto& tip : p.tips) lowest_tip = std::min(lowest_tip, tip.y());
   }
   EXPECT_GT(max_z - min_z, 30.0);  // a stride of several tens of centimetres
-  EXPECT_GT(lowest_tip, -5.0);      // feet do not sink far into the ground
-  EXPECT_LT(lowest_tip, 8.0);       // and do reach it
+  EXPECT_GT(lowest_tip, -5.0);     // feet do not sink far into the ground
+  EXPECT_LT(lowest_tip, 8.0);      // and do reach it
 }
 
 TEST(Character, UnknownKindsAreBadInput) {
@@ -137,7 +138,9 @@ TEST(BuiltinSkin, WalkDeformsWellWithLbsAndDqs) {
       worst_volume = std::max(worst_volume, std::abs(volume(mesh, p) / rest_volume - 1.0));
     }
     std::sort(ratios.begin(), ratios.end());
-    const auto at = [&](double q) { return ratios[static_cast<std::size_t>(q * static_cast<double>(ratios.size() - 1))]; };
+    const auto at = [&](double q) {
+      return ratios[static_cast<std::size_t>(q * static_cast<double>(ratios.size() - 1))];
+    };
     std::printf("method %d: edge length ratios min %.3f, 1%% %.3f, 50%% %.3f, 99%% %.3f, max %.3f; volume %.2f%%\n",
                 static_cast<int>(method), at(0), at(0.01), at(0.5), at(0.99), at(1), 100 * worst_volume);
     // The arms hang 72 degrees below the T-pose they were bound in, so the armpits fold: a few edges there

@@ -113,9 +113,12 @@ TEST(Bake, GlbReadsBackToTheSampledPoses) {
 TEST(Bake, BadProjectsExitWithOneAndSayWhy) {
   TempDir dir;
   write_file_atomically(dir / "broken.json", "{\n  \"format\": \"marionette-keys\",\n  \"version\": 1\n  \"x\": 2}");
-  Result r = run({testing::marionette_bin(), "bake", (dir / "broken.json").string(), "--out", (dir / "o.bvh").string()});
+  Result r =
+      run({testing::marionette_bin(), "bake", (dir / "broken.json").string(), "--out", (dir / "o.bvh").string()});
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find((dir / "broken.json").string() + ":4:3: expected JSON, found the string \"x\""), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find((dir / "broken.json").string() + ":4:3: expected JSON, found the string \"x\""),
+            std::string::npos)
+      << r.err;
   write_file_atomically(dir / "newer.json", R"({"format": "marionette-keys", "version": 2, "keys": []})");
   r = run({testing::marionette_bin(), "bake", (dir / "newer.json").string(), "--out", (dir / "o.glb").string()});
   EXPECT_EQ(r.code, 1);

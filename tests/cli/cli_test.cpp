@@ -60,16 +60,16 @@ TEST(Cli, HelpExitsZero) {
 
 TEST(Cli, UsageErrorsExitTwo) {
   const std::vector<std::vector<std::string>> cases = {
-      {},                                          // no subcommand
-      {"dance", "builtin:"},                       // unknown subcommand
-      {"info", "builtin:", "--bogus"},             // unknown option
-      {"info"},                                    // missing FILE
-      {"pose", "builtin:"},                        // missing --frames
-      {"pose", "builtin:", "--frames"},            // --frames without its value
-      {"convert", "builtin:"},                     // missing OUT
+      {},                                // no subcommand
+      {"dance", "builtin:"},             // unknown subcommand
+      {"info", "builtin:", "--bogus"},   // unknown option
+      {"info"},                          // missing FILE
+      {"pose", "builtin:"},              // missing --frames
+      {"pose", "builtin:", "--frames"},  // --frames without its value
+      {"convert", "builtin:"},           // missing OUT
       {"pose", "builtin:", "--frames", "0", "--clip", "x"},
       {"pose", kSmall, "--frames", "0", "--clip", "1"},  // a BVH file has one clip
-      {"convert", "builtin:", "out.txt"},          // OUT must end in .bvh
+      {"convert", "builtin:", "out.txt"},                // OUT must end in .bvh
   };
   for (const auto& args : cases) {
     const Result r = run(args);
@@ -308,7 +308,8 @@ TEST(Cli, WarningsGoToStderrAndJsonStaysClean) {
   const fs::path path = testing::test_data("bvh_valid/names_and_braces.bvh");
   const Result r = run({"pose", path.string(), "--frames", "0"});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(r.err, path.string() + ":18:11: warning: joint name \"Left Upper Arm\" repeats; renamed \"Left Upper Arm_2\"\n");
+  EXPECT_EQ(r.err,
+            path.string() + ":18:11: warning: joint name \"Left Upper Arm\" repeats; renamed \"Left Upper Arm_2\"\n");
   const json j = parse_json(r);
   EXPECT_EQ(j.at("joints").at(0), "mixamorig:Hips");
   EXPECT_EQ(j.at("joints").at(3), "Left Upper Arm_2");
@@ -354,11 +355,10 @@ TEST(Cli, InfoJsonFields) {
   // Over the three frames the root goes from y 90 to 91, Prop's y from 0 to 2; the head's tip stays above.
   EXPECT_EQ(clip.at("motion_bounds").at("min").at(1), 0.0);
   ASSERT_EQ(j.at("joint_list").size(), 4u);
-  EXPECT_EQ(j.at("joint_list").at(0),
-            json({{"name", "Body"},
-                  {"parent", nullptr},
-                  {"channels", "Xposition Yposition Zposition Zrotation Xrotation Yrotation"},
-                  {"order", "ZXY"}}));
+  EXPECT_EQ(j.at("joint_list").at(0), json({{"name", "Body"},
+                                            {"parent", nullptr},
+                                            {"channels", "Xposition Yposition Zposition Zrotation Xrotation Yrotation"},
+                                            {"order", "ZXY"}}));
   EXPECT_EQ(j.at("joint_list").at(1).at("parent"), "Body");
   EXPECT_EQ(j.at("joint_list").at(2).at("order"), "none");
   EXPECT_EQ(j.at("joint_list").at(3).at("channels"), "");
@@ -368,8 +368,9 @@ TEST(Cli, InfoSamplesChannelClipsByFrame) {
   // 3 frames 1e-300 s apart: sampling by time in steps of the frame time, with an epsilon in seconds, would not
   // end.
   const TempDir dir;
-  write_file_atomically(dir / "tiny.bvh", "HIERARCHY\nROOT R\n{\nOFFSET 0 0 0\nCHANNELS 1 Xposition\n}\n"
-                                          "MOTION\nFrames: 3\nFrame Time: 1e-300\n1\n2\n-3\n");
+  write_file_atomically(dir / "tiny.bvh",
+                        "HIERARCHY\nROOT R\n{\nOFFSET 0 0 0\nCHANNELS 1 Xposition\n}\n"
+                        "MOTION\nFrames: 3\nFrame Time: 1e-300\n1\n2\n-3\n");
   const Result r = run({"info", (dir / "tiny.bvh").string(), "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = parse_json(r);
@@ -416,7 +417,9 @@ TEST(Cli, ClipFileOnInfoAndSkin) {
   EXPECT_EQ(own.size(), walking.size());
   EXPECT_NE(own, walking);
   EXPECT_EQ(run({"skin", arnaud, "--time", "0", "--clip-file", (dir / "none.fbx").string(), "--out",
-                 (dir / "x.obj").string()}).code, 1);
+                 (dir / "x.obj").string()})
+                .code,
+            1);
 }
 
 }  // namespace

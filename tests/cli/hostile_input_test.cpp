@@ -28,12 +28,12 @@ std::string project(const std::string& character, const std::string& keys, const
                      character, length, keys);
 }
 
-#define EXPECT_BAD_INPUT(result, message)                                      \
-  do {                                                                         \
-    const Result& r_ = (result);                                               \
-    EXPECT_EQ(r_.code, 1) << r_.err;                                           \
-    EXPECT_NE(r_.err.find(message), std::string::npos) << r_.err;              \
-    EXPECT_EQ(r_.err.find("internal error"), std::string::npos) << r_.err;     \
+#define EXPECT_BAD_INPUT(result, message)                                  \
+  do {                                                                     \
+    const Result& r_ = (result);                                           \
+    EXPECT_EQ(r_.code, 1) << r_.err;                                       \
+    EXPECT_NE(r_.err.find(message), std::string::npos) << r_.err;          \
+    EXPECT_EQ(r_.err.find("internal error"), std::string::npos) << r_.err; \
   } while (false)
 
 TEST(HostileInput, FifosFoldersAndDevicesAreRefusedWithoutBlocking) {
@@ -44,7 +44,8 @@ TEST(HostileInput, FifosFoldersAndDevicesAreRefusedWithoutBlocking) {
   write_file_atomically(dir / "p.json", project("pipe.bvh", ""));
   EXPECT_BAD_INPUT(run({"info", (dir / "p.json").string()}), "expected a file, found a FIFO (named pipe)");
   // A glTF buffer beside the model.
-  write_file_atomically(dir / "m.gltf", R"({"asset": {"version": "2.0"}, "buffers": [{"uri": "pipe.bvh", "byteLength": 4}]})");
+  write_file_atomically(dir / "m.gltf",
+                        R"({"asset": {"version": "2.0"}, "buffers": [{"uri": "pipe.bvh", "byteLength": 4}]})");
   EXPECT_BAD_INPUT(run({"info", (dir / "m.gltf").string()}), "buffers[0].uri: expected a regular file");
   EXPECT_BAD_INPUT(run({"info", dir.path().string()}), dir.path().string() + ": expected a file, found a folder");
   fs::create_directory(dir / "folder.bvh");
@@ -78,10 +79,11 @@ TEST(HostileInput, NumbersOutOfRangeAreBadInput) {
   EXPECT_BAD_INPUT(run({"info", (dir / "digits.json").string()}), "expected a number in the range of a double");
   write_file_atomically(dir / "far.json",
                         project("builtin:", R"({"time": 0, "joints": {"Hips": {"translation": [1e308, 0, 0]}}})"));
-  EXPECT_BAD_INPUT(run({"info", (dir / "far.json").string()}), "keys[0].joints.Hips.translation: expected a translation");
+  EXPECT_BAD_INPUT(run({"info", (dir / "far.json").string()}),
+                   "keys[0].joints.Hips.translation: expected a translation");
   write_file_atomically(dir / "limits.json", std::string("{\"joints\": ") + std::string(400, '1') + "}");
-  EXPECT_BAD_INPUT(run({"ik", "builtin:", "--limits", (dir / "limits.json").string(), "--target", "Hips=0,0,0",
-                        "--out", (dir / "o.bvh").string()}),
+  EXPECT_BAD_INPUT(run({"ik", "builtin:", "--limits", (dir / "limits.json").string(), "--target", "Hips=0,0,0", "--out",
+                        (dir / "o.bvh").string()}),
                    "limits.json:1:12: expected a number in the range of a double");
 }
 
@@ -122,8 +124,8 @@ TEST(HostileInput, OutputThatCannotBeWrittenExitsFourAndLeavesNothing) {
   const TempDir dir;
   const std::string small = MARIONETTE_TEST_DATA_DIR "/bvh_valid/multi_root.bvh";
   // Past RLIMIT_FSIZE: once killed by SIGXFSZ, leaving .out.bvh.XXXXXX behind.
-  const Result big = testing::run({"prlimit", "--fsize=100", testing::marionette_bin(), "convert", small,
-                                   (dir / "out.bvh").string()});
+  const Result big =
+      testing::run({"prlimit", "--fsize=100", testing::marionette_bin(), "convert", small, (dir / "out.bvh").string()});
   EXPECT_EQ(big.code, 4) << big.err;
   EXPECT_EQ(big.err, (dir / "out.bvh").string() + ": cannot write: File too large\n");
   EXPECT_TRUE(fs::is_empty(dir.path()));

@@ -45,8 +45,8 @@ TEST(RetargetCli, WritesTheTargetSkeletonWithTheNewMotionAsBvh) {
   MARIONETTE_REQUIRE_SHARED_DATA();
   const testing::TempDir dir;
   const std::string out = (dir / "walk.bvh").string();
-  const Result r = run({"retarget", data("bvh/bandai-locomotion/dataset-2_walk_normal_001.bvh"), "--to", "builtin:",
-                        "--out", out});
+  const Result r =
+      run({"retarget", data("bvh/bandai-locomotion/dataset-2_walk_normal_001.bvh"), "--to", "builtin:", "--out", out});
   ASSERT_EQ(r.code, exit_code::kDone) << r.err;
   const json summary = json::parse(r.out);
   EXPECT_EQ(summary["frames"], 273);
@@ -62,8 +62,8 @@ TEST(RetargetCli, WritesTheTargetCharacterWithItsSkinAsGlb) {
   MARIONETTE_REQUIRE_SHARED_DATA();
   const testing::TempDir dir;
   const std::string out = (dir / "cesium.glb").string();
-  const Result r = run({"retarget", "builtin:", "--to", data("skinned/gltf/CesiumMan/cesium_man.gltf"), "--out", out,
-                        "--no-contacts"});
+  const Result r = run(
+      {"retarget", "builtin:", "--to", data("skinned/gltf/CesiumMan/cesium_man.gltf"), "--out", out, "--no-contacts"});
   ASSERT_EQ(r.code, exit_code::kDone) << r.err;
   EXPECT_FALSE(json::parse(r.out)["planted"].get<bool>());
   const Result info = run({"info", out, "--json"});
@@ -77,11 +77,13 @@ TEST(RetargetCli, WritesTheTargetCharacterWithItsSkinAsGlb) {
 TEST(RetargetCli, ANonHumanoidTargetIsBadInputListingTheMissingRoles) {
   MARIONETTE_REQUIRE_SHARED_DATA();
   const testing::TempDir dir;
-  const Result r = run({"retarget", "builtin:", "--to", data("skinned/gltf/Fox/Fox.glb"), "--out", (dir / "x.glb").string()});
+  const Result r =
+      run({"retarget", "builtin:", "--to", data("skinned/gltf/Fox/Fox.glb"), "--out", (dir / "x.glb").string()});
   EXPECT_EQ(r.code, exit_code::kBadInput);
-  EXPECT_NE(r.err.find("Fox.glb: expected a humanoid skeleton, found no left_upper_leg, left_lower_leg, right_upper_leg, "
-                       "right_lower_leg"),
-            std::string::npos)
+  EXPECT_NE(
+      r.err.find("Fox.glb: expected a humanoid skeleton, found no left_upper_leg, left_lower_leg, right_upper_leg, "
+                 "right_lower_leg"),
+      std::string::npos)
       << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "x.glb"));
 }
@@ -92,7 +94,8 @@ TEST(RetargetCli, AMapNamingAnUnknownJointIsBadInputAtItsLineAndColumn) {
   write_file_atomically(map, "{\"roles\": {\n  \"hips\": \"Pelvis\"}}");
   const Result r = run({"retarget", "builtin:", "--to", "builtin:", "--map", map, "--out", (dir / "x.bvh").string()});
   EXPECT_EQ(r.code, exit_code::kBadInput);
-  EXPECT_NE(r.err.find(map + ":2:11: expected the name of a joint of the skeleton, found \"Pelvis\""), std::string::npos)
+  EXPECT_NE(r.err.find(map + ":2:11: expected the name of a joint of the skeleton, found \"Pelvis\""),
+            std::string::npos)
       << r.err;
 }
 

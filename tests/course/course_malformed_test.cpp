@@ -39,8 +39,7 @@ class CourseMalformed : public ::testing::TestWithParam<fs::path> {};
 
 TEST_P(CourseMalformed, FailsWithTheExpectedMessage) {
   const fs::path dir = assemble(GetParam());
-  const std::string message =
-      testing::input_error_of([&] { load_character((dir / "arm.bvh").string()); });
+  const std::string message = testing::input_error_of([&] { load_character((dir / "arm.bvh").string()); });
   const std::string prefix = dir.string() + "/";
   ASSERT_EQ(message.rfind(prefix, 0), 0u) << message;
   const std::string relative = message.substr(prefix.size());

@@ -137,7 +137,7 @@ TEST(CourseMesh, FollowsTheMotion) {
   pose_from_channels(s, arm.bvh.motion.frame(1), pose);
   std::vector<Eigen::Vector3d> p = testing::posed_skin(s, pose, arm.mesh);
   expect_near(p[0], {0, 1, 1});
-  expect_near(p[16], {9, 10, 1});  // (20, 1, 1): 10 along the forearm from the elbow, 1 to its side
+  expect_near(p[16], {9, 10, 1});    // (20, 1, 1): 10 along the forearm from the elbow, 1 to its side
   expect_near(p[8], {9.5, 0.5, 1});  // the elbow ring: half of (10, 1, 1), half of (9, 0, 1)
   // Frame 2: the root moved to x = 5 and turned 90 degrees about z, the elbow back by 90.
   pose_from_channels(s, arm.bvh.motion.frame(2), pose);
@@ -161,15 +161,14 @@ TEST(CourseObj, FanTriangulatesAndIgnoresOtherStatements) {
 
 TEST(CourseNames, MapToSkeletonJoints) {
   const Skeleton s = shoulder_elbow_wrist();
-  EXPECT_EQ(parse_course_names("Wrist\n\nShoulder\r\n  Elbow  \n", "x.names", s, "x.bvh"),
-            (std::vector<int>{2, 0, 1}));
+  EXPECT_EQ(parse_course_names("Wrist\n\nShoulder\r\n  Elbow  \n", "x.names", s, "x.bvh"), (std::vector<int>{2, 0, 1}));
 }
 
 TEST(CourseWeights, CountNamesFromTheEnd) {
   // Names Wrist, Shoulder, Elbow: k = 0 is Elbow, k = 1 Shoulder, k = 2 Wrist.
   const std::vector<int> names = {2, 0, 1};
-  const auto influences = parse_course_weights("1 0.0 1\n2 2.0 0.25 1.0 0.75\n1 2.5 1\n1 1 1\n", "x.weights", names,
-                                               4, "x.bvhobj");
+  const auto influences =
+      parse_course_weights("1 0.0 1\n2 2.0 0.25 1.0 0.75\n1 2.5 1\n1 1 1\n", "x.weights", names, 4, "x.bvhobj");
   ASSERT_EQ(influences.size(), 4u);
   EXPECT_EQ(influences[0][0].joint, 1);
   ASSERT_EQ(influences[1].size(), 2u);

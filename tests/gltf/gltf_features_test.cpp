@@ -77,8 +77,8 @@ class GltfBuilder {
   GltfFile read() {
     // One folder per process and test: ctest runs the tests of this binary in parallel processes.
     const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
-    const fs::path dir = fs::temp_directory_path() / ("marionette-gltf-features-" + std::to_string(::getpid()) +
-                                                      "-" + test->test_suite_name() + "." + test->name());
+    const fs::path dir = fs::temp_directory_path() / ("marionette-gltf-features-" + std::to_string(::getpid()) + "-" +
+                                                      test->test_suite_name() + "." + test->name());
     fs::remove_all(dir);
     fs::create_directories(dir);
     doc_["buffers"] = {{{"uri", "f.bin"}, {"byteLength", bin_.size()}}};

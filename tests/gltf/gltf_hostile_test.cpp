@@ -149,8 +149,8 @@ TEST(GltfHostile, ANegativeWeightNamesItsAttributeAndVertex) {
   write_file_atomically(dir / "t.bin", triangle_bin(-5.0f));
   write_file_atomically(dir / "t.gltf", skinned_triangle("t.bin").dump());
   EXPECT_EQ(read_error(dir / "t.gltf"), (dir / "t.gltf").string() +
-                                          ": meshes[0].primitives[0].attributes.WEIGHTS_0[1]: expected weights of at "
-                                          "least 0, found -5 for its joint 0");
+                                            ": meshes[0].primitives[0].attributes.WEIGHTS_0[1]: expected weights of at "
+                                            "least 0, found -5 for its joint 0");
 }
 
 // ---- Buffer files ----

@@ -27,7 +27,6 @@
 namespace marionette {
 namespace {
 
-
 struct Expected {
   const char* path;
   int joints;      // nodes in the skeleton (skinned-mesh-only leaf nodes left out)
@@ -36,10 +35,14 @@ struct Expected {
 
 const std::vector<Expected>& expected_files() {
   static const std::vector<Expected> files = {
-      {"skinned/gltf/BrainStem/BrainStem.glb", 20, 1},        {"skinned/gltf/CesiumMan/cesium_man.gltf", 21, 4},
-      {"skinned/gltf/Fox/Fox.glb", 25, 4},                    {"skinned/gltf/Greenman/greenman.glb", 13, 4},
-      {"skinned/gltf/QuadSkin/quad_skin.glb", 22, 10},         {"skinned/gltf/RiggedFigure/RiggedFigure.glb", 21, 4},
-      {"skinned/gltf/RiggedSimple/rigged_simple.gltf", 4, 2}, {"skinned/gltf/Robot/robot.glb", 44, 4},
+      {"skinned/gltf/BrainStem/BrainStem.glb", 20, 1},
+      {"skinned/gltf/CesiumMan/cesium_man.gltf", 21, 4},
+      {"skinned/gltf/Fox/Fox.glb", 25, 4},
+      {"skinned/gltf/Greenman/greenman.glb", 13, 4},
+      {"skinned/gltf/QuadSkin/quad_skin.glb", 22, 10},
+      {"skinned/gltf/RiggedFigure/RiggedFigure.glb", 21, 4},
+      {"skinned/gltf/RiggedSimple/rigged_simple.gltf", 4, 2},
+      {"skinned/gltf/Robot/robot.glb", 44, 4},
       {"skinned/gltf/SimpleSkin/simple_skin.gltf", 3, 2},
   };
   return files;
@@ -82,8 +85,7 @@ DeclaredCounts declared_counts(const std::filesystem::path& path) {
   for (const nlohmann::json& animation : doc.value("animations", nlohmann::json::array())) {
     double duration = 0.0;
     for (const nlohmann::json& sampler : animation.at("samplers"))
-      duration =
-          std::max(duration, accessors.at(sampler.at("input").get<std::size_t>()).at("max").at(0).get<double>());
+      duration = std::max(duration, accessors.at(sampler.at("input").get<std::size_t>()).at("max").at(0).get<double>());
     counts.clips.emplace_back(animation.value("name", fmt::format("animation_{}", counts.clips.size())), duration);
   }
   return counts;

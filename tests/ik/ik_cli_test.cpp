@@ -57,7 +57,8 @@ void expect_solve_reaches(const std::string& spec, const std::string& hand, cons
   }();
   const double height = box.sizes().maxCoeff();
   // A short way from where the hand is, towards the body: reachable.
-  const Eigen::Vector3d target = start[static_cast<std::size_t>(h)].translation() + Eigen::Vector3d(0.05, 0.08, 0.06) * height;
+  const Eigen::Vector3d target =
+      start[static_cast<std::size_t>(h)].translation() + Eigen::Vector3d(0.05, 0.08, 0.06) * height;
   const std::string out = (dir / "pose.bvh").string();
   const Result r = run({"ik", source, "--frame", std::to_string(frame), "--target", target_arg(hand, target), "--pin",
                         pin, "--chain", "6", "--max-iterations", "200", "--out", out});
@@ -75,13 +76,15 @@ void expect_solve_reaches(const std::string& spec, const std::string& hand, cons
   ASSERT_EQ(after.skeleton.channel_count(), s.channel_count());
   const std::vector<Transform> solved = model_of(after, 0);
   EXPECT_LE((solved[static_cast<std::size_t>(h)].translation() - target).norm(), 1e-4 * height);
-  EXPECT_LE((solved[static_cast<std::size_t>(p)].translation() - start[static_cast<std::size_t>(p)].translation()).norm(),
-            1e-4 * height);
+  EXPECT_LE(
+      (solved[static_cast<std::size_t>(p)].translation() - start[static_cast<std::size_t>(p)].translation()).norm(),
+      1e-4 * height);
   // Only the ancestors of the hand (6) and of the pin (6) may change.
   std::vector<bool> may_move(static_cast<std::size_t>(s.joint_count()), false);
   for (int effector : {h, p}) {
     int a = s.joint(effector).parent;
-    for (int count = 0; a >= 0 && count < 6; ++count, a = s.joint(a).parent) may_move[static_cast<std::size_t>(a)] = true;
+    for (int count = 0; a >= 0 && count < 6; ++count, a = s.joint(a).parent)
+      may_move[static_cast<std::size_t>(a)] = true;
   }
   const std::span<const double> a = before.motion.frame(frame), b = after.motion.frame(0);
   for (int joint = 0; joint < s.joint_count(); ++joint) {
@@ -103,8 +106,8 @@ TEST(IkCli, SolvesSharedBvhFiles) {
 
 TEST(IkCli, UnreachableTargetEndsFinite) {
   const TempDir dir;
-  const Result r = run({"ik", "builtin:", "--target", "LeftHand=1000,100,0", "--chain", "3", "--out",
-                        (dir / "far.bvh").string()});
+  const Result r =
+      run({"ik", "builtin:", "--target", "LeftHand=1000,100,0", "--chain", "3", "--out", (dir / "far.bvh").string()});
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
   EXPECT_FALSE(j.at("converged").get<bool>());

@@ -107,7 +107,8 @@ void expect_jacobian_matches_central_differences(const IkSolveJob& job) {
       const double weight = e < job.effectors.size() ? job.effectors[e].weight : job.options.pin_weight;
       const Eigen::Vector3d numeric = weight *
                                       (mp[static_cast<std::size_t>(effectors[e])].translation() -
-                                       mm[static_cast<std::size_t>(effectors[e])].translation()) / (2.0 * h);
+                                       mm[static_cast<std::size_t>(effectors[e])].translation()) /
+                                      (2.0 * h);
       const Eigen::Vector3d got = analytic.block<3, 1>(static_cast<Eigen::Index>(3 * e), static_cast<Eigen::Index>(c));
       worst = std::max(worst, (numeric - got).cwiseAbs().maxCoeff());
     }
@@ -221,8 +222,8 @@ TEST(IkSolve, ReachableTargetsConvergeOnSharedBvhSkeletons) {
   MARIONETTE_REQUIRE_SHARED_DATA();
   const std::string dir = testing::shared_data_dir().string();
   expect_reachable_targets_converge({dir + "/bvh/cmu/01_01.bvh", {"LeftHand"}, 4}, 5);
-  expect_reachable_targets_converge(
-      {dir + "/bvh/cmu/01_01.bvh", {"LeftHand", "RightHand", "LeftFoot", "RightFoot"}, 0}, 6);
+  expect_reachable_targets_converge({dir + "/bvh/cmu/01_01.bvh", {"LeftHand", "RightHand", "LeftFoot", "RightFoot"}, 0},
+                                    6);
   expect_reachable_targets_converge({dir + "/bvh/lafan1/Geno_bind.bvh", {"LeftHand", "RightFoot"}, 0}, 7);
   expect_reachable_targets_converge(
       {dir + "/bvh/bandai-locomotion/dataset-2_walk-turn-left_normal_001.bvh", {"Hand_L", "Foot_R"}, 0}, 8);
@@ -251,7 +252,8 @@ TEST(IkSolve, PinsHoldWhileAnotherJointIsDragged) {
   const std::vector<Transform> before = model_of(s, start), after = model_of(s, out);
   EXPECT_LE((after[static_cast<std::size_t>(hand)].translation() - effectors[0].target).norm(), 1e-4 * height);
   for (int pin : pins)
-    EXPECT_LE((after[static_cast<std::size_t>(pin)].translation() - before[static_cast<std::size_t>(pin)].translation()).norm(),
+    EXPECT_LE((after[static_cast<std::size_t>(pin)].translation() - before[static_cast<std::size_t>(pin)].translation())
+                  .norm(),
               1e-4 * height)
         << s.joint(pin).name;
 }
@@ -302,9 +304,9 @@ TEST(IkSolve, StraightArmIsStable) {
   const Pose start = rest_pose(s);
   const int hand = joint(s, "LeftHand");
   const Eigen::Vector3d at = position(s, start, hand);
-  for (const Eigen::Vector3d& target : {Eigen::Vector3d(at + Eigen::Vector3d(50, 0, 0)),
-                                        Eigen::Vector3d(at - Eigen::Vector3d(20, 0, 0)),
-                                        Eigen::Vector3d(at + Eigen::Vector3d(0, 1e-3, 0))}) {
+  for (const Eigen::Vector3d& target :
+       {Eigen::Vector3d(at + Eigen::Vector3d(50, 0, 0)), Eigen::Vector3d(at - Eigen::Vector3d(20, 0, 0)),
+        Eigen::Vector3d(at + Eigen::Vector3d(0, 1e-3, 0))}) {
     Pose out;
     std::vector<double> history;
     const std::vector<IkEffector> effectors = {{hand, target, 1.0}};

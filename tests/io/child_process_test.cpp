@@ -35,10 +35,12 @@ TEST(ChildProcess, ACrashEndsTheChildOnly) {
 TEST(ChildProcess, AHangIsKilledAtTheTimeLimit) {
   ChildLimits limits;
   limits.seconds = 0.3;
-  const ChildOutcome o = run_in_child([](std::string& reply) {
-    reply = "never sent";
-    for (;;) ::pause();
-  }, limits);
+  const ChildOutcome o = run_in_child(
+      [](std::string& reply) {
+        reply = "never sent";
+        for (;;) ::pause();
+      },
+      limits);
   EXPECT_EQ(o.end, End::TimedOut);
   EXPECT_TRUE(o.reply.empty());
   EXPECT_EQ(o.describe(limits), "one that it did not finish within 0.3 s");
@@ -55,10 +57,12 @@ TEST(ChildProcess, MemoryIsLimited) {
   if (kAddressSanitizer) GTEST_SKIP() << "RLIMIT_AS is not applied under AddressSanitizer";
   ChildLimits limits;
   limits.memory_bytes = std::size_t{64} << 20;
-  const ChildOutcome o = run_in_child([](std::string& reply) {
-    std::vector<char> big(std::size_t{1} << 30, 'x');
-    reply = big.back();
-  }, limits);
+  const ChildOutcome o = run_in_child(
+      [](std::string& reply) {
+        std::vector<char> big(std::size_t{1} << 30, 'x');
+        reply = big.back();
+      },
+      limits);
   EXPECT_EQ(o.end, End::OutOfMemory);
   EXPECT_EQ(o.describe(limits), "one that needs more than 64 MiB of memory");
 }

@@ -42,10 +42,13 @@ TEST(ReadFile, RefusesWhatIsNoRegularFileWithoutOpeningIt) {
   const fs::path fifo = dir / "pipe.bvh";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   // Opening a FIFO without a writer would block for ever.
-  EXPECT_EQ(error_of<InputError>([&] { read_file(fifo); }), fifo.string() + ": expected a file, found a FIFO (named pipe)");
-  EXPECT_EQ(error_of<InputError>([&] { read_file(dir.path()); }), dir.path().string() + ": expected a file, found a folder");
+  EXPECT_EQ(error_of<InputError>([&] { read_file(fifo); }),
+            fifo.string() + ": expected a file, found a FIFO (named pipe)");
+  EXPECT_EQ(error_of<InputError>([&] { read_file(dir.path()); }),
+            dir.path().string() + ": expected a file, found a folder");
   // Devices used to be read up to the size cap.
-  EXPECT_EQ(error_of<InputError>([&] { read_file("/dev/zero"); }), "/dev/zero: expected a file, found a character device");
+  EXPECT_EQ(error_of<InputError>([&] { read_file("/dev/zero"); }),
+            "/dev/zero: expected a file, found a character device");
   EXPECT_EQ(error_of<InputError>([&] { require_readable_file(fifo); }),
             fifo.string() + ": expected a file, found a FIFO (named pipe)");
   EXPECT_EQ(describe_non_regular_file(fifo), "a FIFO (named pipe)");
@@ -101,7 +104,8 @@ TEST(WriteFile, AWritePastTheFileSizeLimitFailsAndLeavesNothing) {
   rlimit small = saved;
   small.rlim_cur = 4096;
   ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
-  const std::string message = error_of<OutputError>([&] { write_file_atomically(dir / "big.bvh", std::string(100000, 'x')); });
+  const std::string message =
+      error_of<OutputError>([&] { write_file_atomically(dir / "big.bvh", std::string(100000, 'x')); });
   ::setrlimit(RLIMIT_FSIZE, &saved);
   std::signal(SIGXFSZ, previous);
   EXPECT_EQ(message, (dir / "big.bvh").string() + ": cannot write: File too large");
@@ -123,7 +127,8 @@ TEST(ReadRegularFile, ReadsAFileOfTheGivenSize) {
 TEST(ReadRegularFile, RefusesFifosFoldersAndDevicesWithoutBlocking) {
   const TempDir dir;
   ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0600), 0);
-  EXPECT_EQ(regular_file_error(dir / "fifo", 1), (dir / "fifo").string() + ": expected a file, found a FIFO (named pipe)");
+  EXPECT_EQ(regular_file_error(dir / "fifo", 1),
+            (dir / "fifo").string() + ": expected a file, found a FIFO (named pipe)");
   EXPECT_NE(regular_file_error(dir.path(), 1), testing::kNoError);
   EXPECT_EQ(regular_file_error("/dev/zero", 1), "/dev/zero: expected a file, found a character device");
   EXPECT_NE(regular_file_error(dir / "missing", 1).find("cannot open"), std::string::npos);

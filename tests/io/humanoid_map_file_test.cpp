@@ -28,7 +28,8 @@ std::string error_of(std::string_view text) {
 TEST(HumanoidMapFile, RoundTripsTheDetectedMap) {
   const HumanoidMap map = detect_humanoid_map(skeleton(), rest_pose(skeleton())).map;
   const std::string text = format_humanoid_map(skeleton(), map);
-  EXPECT_NE(text.find("\"spine\": [\n      \"Spine\",\n      \"Spine1\",\n      \"Spine2\"\n    ]"), std::string::npos) << text;
+  EXPECT_NE(text.find("\"spine\": [\n      \"Spine\",\n      \"Spine1\",\n      \"Spine2\"\n    ]"), std::string::npos)
+      << text;
   EXPECT_NE(text.find("\"left_upper_arm\": \"LeftArm\""), std::string::npos) << text;
   EXPECT_EQ(parse_humanoid_map(skeleton(), text, "x.json").roles, map.roles);
 }
@@ -64,11 +65,13 @@ TEST(HumanoidMapFile, ErrorsNameTheLineAndColumnOfTheWrongToken) {
             "walk.map.json:1:20: expected a joint name or null, found an array");
   EXPECT_EQ(error_of("{\"roles\": {\"spine\": [\"Spine\", 7]}}"),
             "walk.map.json:1:31: expected a joint name, found 7 (number)");
-  EXPECT_EQ(error_of("{\"roles\": {\"hips\": 3.5}}"), "walk.map.json:1:20: expected a joint name or null, found 3.5 (number)");
+  EXPECT_EQ(error_of("{\"roles\": {\"hips\": 3.5}}"),
+            "walk.map.json:1:20: expected a joint name or null, found 3.5 (number)");
   EXPECT_EQ(error_of("  [1]"), "walk.map.json:1:3: expected an object {\"roles\": {...}}, found an array");
   EXPECT_EQ(error_of("{\"roles\": 5}"), "walk.map.json:1:11: expected an object of roles, found 5 (number)");
   EXPECT_NE(error_of("{\"roles\": {\"hips\": \"Hips\",}}").find("walk.map.json:1:"), std::string::npos);
-  EXPECT_EQ(error_of("{\"roles\": {\"spine\": [[\"Spine\"]]}}"), "walk.map.json:1:22: expected a joint name, found an array");
+  EXPECT_EQ(error_of("{\"roles\": {\"spine\": [[\"Spine\"]]}}"),
+            "walk.map.json:1:22: expected a joint name, found an array");
 }
 
 }  // namespace

@@ -63,7 +63,8 @@ TEST(JointLimitsFile, MalformedFilesAreInputErrors) {
 
 TEST(JointLimitsFile, DeeplyNestedFilesAreRefusedBeforeTheyAreParsed) {
   const std::string deep = std::string(50000, '[') + std::string(50000, ']');
-  expect_error(R"({"joints": {"LeftArm": )" + deep + "}}", "x.limits.json:1:534: expected at most 512 levels of nesting");
+  expect_error(R"({"joints": {"LeftArm": )" + deep + "}}",
+               "x.limits.json:1:534: expected at most 512 levels of nesting");
 }
 
 TEST(JointLimitsFile, PathBesideTheCharacter) {

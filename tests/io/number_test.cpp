@@ -27,13 +27,12 @@ namespace {
   const char* const result = parse_number(begin, end, got);
   if (ec != std::errc()) {
     if (result == nullptr) return ::testing::AssertionSuccess();
-    return ::testing::AssertionFailure() << "\"" << text << "\": from_chars fails, parse_number read "
-                                         << result - begin << " bytes";
+    return ::testing::AssertionFailure() << "\"" << text << "\": from_chars fails, parse_number read " << result - begin
+                                         << " bytes";
   }
   if (result != stop)
     return ::testing::AssertionFailure() << "\"" << text << "\" + " << padding.size() << " bytes: from_chars read "
-                                         << stop - begin << " bytes, parse_number "
-                                         << (result ? result - begin : -1);
+                                         << stop - begin << " bytes, parse_number " << (result ? result - begin : -1);
   if (std::bit_cast<std::uint64_t>(got) != std::bit_cast<std::uint64_t>(expected))
     return ::testing::AssertionFailure() << "\"" << text << "\": " << fmt::format("{} vs {}", got, expected);
   return ::testing::AssertionSuccess();
@@ -43,24 +42,95 @@ namespace {
 // various bytes right after the number.
 const std::vector<std::string>& paddings() {
   static const std::vector<std::string> p = {
-      "", " ", "\n", "x", "e", ".", "5", " 1.5", "\r\n2 3 4",
-      std::string(23, ' '), std::string(24, ' '), std::string(40, ' '),
-      " 12.25 -3.5 1e3 0.0001 7\n", "\t-0.000001 99999.5 12 13 14 15 16", "e+5 and some more text after it",
-      ".5 0000000000000000000000000", std::string(30, '7'),
+      "",
+      " ",
+      "\n",
+      "x",
+      "e",
+      ".",
+      "5",
+      " 1.5",
+      "\r\n2 3 4",
+      std::string(23, ' '),
+      std::string(24, ' '),
+      std::string(40, ' '),
+      " 12.25 -3.5 1e3 0.0001 7\n",
+      "\t-0.000001 99999.5 12 13 14 15 16",
+      "e+5 and some more text after it",
+      ".5 0000000000000000000000000",
+      std::string(30, '7'),
   };
   return p;
 }
 
 TEST(ParseNumber, EdgeInputs) {
   const std::vector<std::string> inputs = {
-      "0", "-0", "0.0", "-0.0", "-0.0000", "00000", "-00000.00000", ".0", "-.0", "0.", "-0.", ".",
-      "-", "+1", "", " 1", "1", "9", "-9", ".5", "-.5", "5.", ".0083333", "0.0083333", "0.0333333",
-      "1e-05", "1E5", "1e", "1e+", "1e-", "-1.5e+2", "1.5E-300", "1e308", "1e309", "-1e309", "1e-400",
-      "5e-324", "2.2250738585072014e-308", "inf", "-inf", "nan", "infinity", "0x10", "1.2.3", "--1", "-+1",
-      "1234567", "12345678", "123456789", "1234567.1234567", "1234567.12345678", "12345678.1234567",
-      "9999999.9999999", "-9999999.9999999", "0.1234567", "0.12345678", "0000001.0000001",
-      "123456789012345678901234567890", "0.30000000000000004", "179769313486231570000000000000000000000",
-      "4.9406564584124654e-324", "123.456e7", "1.e5", "-12.3456", "12,5", "1_000",
+      "0",
+      "-0",
+      "0.0",
+      "-0.0",
+      "-0.0000",
+      "00000",
+      "-00000.00000",
+      ".0",
+      "-.0",
+      "0.",
+      "-0.",
+      ".",
+      "-",
+      "+1",
+      "",
+      " 1",
+      "1",
+      "9",
+      "-9",
+      ".5",
+      "-.5",
+      "5.",
+      ".0083333",
+      "0.0083333",
+      "0.0333333",
+      "1e-05",
+      "1E5",
+      "1e",
+      "1e+",
+      "1e-",
+      "-1.5e+2",
+      "1.5E-300",
+      "1e308",
+      "1e309",
+      "-1e309",
+      "1e-400",
+      "5e-324",
+      "2.2250738585072014e-308",
+      "inf",
+      "-inf",
+      "nan",
+      "infinity",
+      "0x10",
+      "1.2.3",
+      "--1",
+      "-+1",
+      "1234567",
+      "12345678",
+      "123456789",
+      "1234567.1234567",
+      "1234567.12345678",
+      "12345678.1234567",
+      "9999999.9999999",
+      "-9999999.9999999",
+      "0.1234567",
+      "0.12345678",
+      "0000001.0000001",
+      "123456789012345678901234567890",
+      "0.30000000000000004",
+      "179769313486231570000000000000000000000",
+      "4.9406564584124654e-324",
+      "123.456e7",
+      "1.e5",
+      "-12.3456",
+      "12,5",
+      "1_000",
   };
   for (const std::string& in : inputs)
     for (const std::string& pad : paddings()) EXPECT_TRUE(agrees(in, pad));

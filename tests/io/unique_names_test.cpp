@@ -13,7 +13,7 @@ TEST(UniqueNames, RepeatsGetTheFirstFreeSuffix) {
   EXPECT_EQ(names.take("a"), "a");
   EXPECT_EQ(names.take("a_3"), "a_3");  // a name the file gives itself
   EXPECT_EQ(names.take("a"), "a_2");
-  EXPECT_EQ(names.take("a"), "a_4");    // past a_3, which is taken
+  EXPECT_EQ(names.take("a"), "a_4");  // past a_3, which is taken
   EXPECT_EQ(names.take("a_2"), "a_2_2");
   EXPECT_EQ(names.take(""), "");
   EXPECT_EQ(names.take(""), "_2");

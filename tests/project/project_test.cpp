@@ -23,8 +23,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using Eigen::Quaterniond;
-using testing::TempDir;
 using Eigen::Vector3d;
+using testing::TempDir;
 
 RawPoseKeys some_keys(const Skeleton& s) {
   RawPoseKeys c;
@@ -163,15 +163,23 @@ TEST(Project, JointNamesThatAreNotUtf8RoundTripExactly) {
 TEST(Project, JointNamesThatAreNotUtf8StillFindTheirJoints) {
   TempDir dir;
   // Files written before the escape hold U+FFFD (EF BF BD) for the stray bytes.
-  write_file_atomically(dir / "latin1.bvh", two_joint_bvh("H\xFC" "fte", "Kn\xE9" "e"));
+  write_file_atomically(dir / "latin1.bvh", two_joint_bvh("H\xFC"
+                                                          "fte",
+                                                          "Kn\xE9"
+                                                          "e"));
   const Character c = load_character((dir / "latin1.bvh").string());
-  ASSERT_EQ(c.skeleton.joint(1).name, "Kn\xE9" "e");
+  ASSERT_EQ(c.skeleton.joint(1).name,
+            "Kn\xE9"
+            "e");
   const RawPoseKeys keys = some_keys(c.skeleton);
   std::string text = format_project(dir / "p.json", (dir / "latin1.bvh").string(), c.skeleton, keys);
   for (const std::string escaped : {R"(\\xFC)", R"(\\xE9)"})
     for (std::size_t at = text.find(escaped); at != std::string::npos; at = text.find(escaped, at))
       text.replace(at, escaped.size(), "\xEF\xBF\xBD");
-  ASSERT_NE(text.find("\"Kn\xEF\xBF\xBD" "e\""), std::string::npos) << text;
+  ASSERT_NE(text.find("\"Kn\xEF\xBF\xBD"
+                      "e\""),
+            std::string::npos)
+      << text;
   write_file_atomically(dir / "p.json", text);
   const Project p = read_project(dir / "p.json");
   expect_same_rotations(p.clip, keys);
@@ -197,9 +205,13 @@ TEST(Project, HandWrittenKeysTakeEulerAnglesAndTheRestPose) {
 
 TEST(Project, BrokenFilesGiveClearErrors) {
   const std::string head = R"({"format": "marionette-keys", "version": 1, "character": "builtin:", "length": 2, )";
-  EXPECT_EQ(error_of("{\n  \"format\": \"marionette-keys\",\n  \"version\": 1,,\n}", "a.json").rfind("a.json:3:16: expected JSON, found \",\"", 0), 0u)
+  EXPECT_EQ(error_of("{\n  \"format\": \"marionette-keys\",\n  \"version\": 1,,\n}", "a.json")
+                .rfind("a.json:3:16: expected JSON, found \",\"", 0),
+            0u)
       << error_of("{\n  \"format\": \"marionette-keys\",\n  \"version\": 1,,\n}", "a.json");
-  EXPECT_EQ(error_of("{\"format\": \"marionette-keys\"", "a.json").rfind("a.json:1:29: expected JSON, found the end of the file", 0), 0u)
+  EXPECT_EQ(error_of("{\"format\": \"marionette-keys\"", "a.json")
+                .rfind("a.json:1:29: expected JSON, found the end of the file", 0),
+            0u)
       << error_of("{\"format\": \"marionette-keys\"", "a.json");
   EXPECT_EQ(error_of(R"({"format": "marionette-keys", "version": 7, "keys": []})", "new.json"),
             "new.json: made by a newer Marionette (version 7), this one reads version 1");
@@ -220,9 +232,11 @@ TEST(Project, BrokenFilesGiveClearErrors) {
             "a.json: keys[0].time: expected a time in [0, 86400] seconds, found -1 (number)");
   EXPECT_EQ(error_of(R"({"format": "marionette-keys", "version": 1, "character": "builtin:", "keys": []})", "a.json"),
             "a.json: (top): expected a field \"length\", found none");
-  EXPECT_EQ(error_of(R"({"format": "marionette-keys", "version": 1, "character": "other.json", "length": 1, "keys": []})", "d/a.json"),
-            "d/a.json: character: expected a character file (.bvh, .gltf, .glb, .fbx, .dae) or \"builtin:\", found "
-            "\"other.json\"");
+  EXPECT_EQ(
+      error_of(R"({"format": "marionette-keys", "version": 1, "character": "other.json", "length": 1, "keys": []})",
+               "d/a.json"),
+      "d/a.json: character: expected a character file (.bvh, .gltf, .glb, .fbx, .dae) or \"builtin:\", found "
+      "\"other.json\"");
   EXPECT_EQ(error_of("[1, 2]", "a.json"), "a.json: (top): expected a project object, found an array of 2");
   EXPECT_NE(error_of("\xff\xfe", "a.json").find("a.json:1:1: expected JSON"), std::string::npos);
   EXPECT_THROW(read_project("/nonexistent/p.json"), InputError);
@@ -261,7 +275,8 @@ TEST(Project, TheExampleTurns350DegreesTheWayItsKeysGo) {
 namespace marionette {
 namespace {
 
-constexpr std::string_view kHead = R"({"format": "marionette-keys", "version": 1, "character": "builtin:", "length": 2, )";
+constexpr std::string_view kHead =
+    R"({"format": "marionette-keys", "version": 1, "character": "builtin:", "length": 2, )";
 
 // `count` keys as JSON, key k at time(k), no joints: each takes the rest pose.
 std::string keys_json(std::size_t count, double (*time)(std::size_t)) {
@@ -283,22 +298,23 @@ TEST(ProjectHostile, ACharacterThatIsAProjectIsRefusedInAnySpelling) {
                           path.string(), name));
   }
   // Another project, in capitals: no chain of projects either.
-  EXPECT_EQ(error_of(R"({"format": "marionette-keys", "version": 1, "character": "other.JSON", "length": 1, "keys": []})",
-                     "a.json"),
-            "a.json: character: expected a character file (.bvh, .gltf, .glb, .fbx, .dae) or \"builtin:\", found "
-            "\"other.JSON\"");
+  EXPECT_EQ(
+      error_of(R"({"format": "marionette-keys", "version": 1, "character": "other.JSON", "length": 1, "keys": []})",
+               "a.json"),
+      "a.json: character: expected a character file (.bvh, .gltf, .glb, .fbx, .dae) or \"builtin:\", found "
+      "\"other.JSON\"");
 }
 
 TEST(ProjectHostile, AnEmptyCharacterOrOneWithANulNamesTheField) {
-  EXPECT_EQ(error_of(R"({"format": "marionette-keys", "version": 1, "character": "", "length": 1, "keys": []})",
-                     "d/a.json"),
-            "d/a.json: character: expected a character file (.bvh, .gltf, .glb, .fbx, .dae) or \"builtin:\", found "
-            "the string \"\"");
-  const std::string message =
-      error_of(R"({"format": "marionette-keys", "version": 1, "character": "a\u0000b.bvh", "length": 1, "keys": []})",
-               "a.json");
-  EXPECT_EQ(message, "a.json: character: expected a character file (.bvh, .gltf, .glb, .fbx, .dae) or \"builtin:\", "
-                     "found the string \"a\\u0000b.bvh\"");
+  EXPECT_EQ(
+      error_of(R"({"format": "marionette-keys", "version": 1, "character": "", "length": 1, "keys": []})", "d/a.json"),
+      "d/a.json: character: expected a character file (.bvh, .gltf, .glb, .fbx, .dae) or \"builtin:\", found "
+      "the string \"\"");
+  const std::string message = error_of(
+      R"({"format": "marionette-keys", "version": 1, "character": "a\u0000b.bvh", "length": 1, "keys": []})", "a.json");
+  EXPECT_EQ(message,
+            "a.json: character: expected a character file (.bvh, .gltf, .glb, .fbx, .dae) or \"builtin:\", "
+            "found the string \"a\\u0000b.bvh\"");
 }
 
 TEST(ProjectHostile, NumbersPastADoubleGiveTheirLineAndColumn) {
@@ -321,15 +337,16 @@ TEST(ProjectHostile, TranslationsAndRotationsThatWouldOverflowAreRefusedWhereWri
                      "a.json"),
             "a.json: keys[1].joints.Spine.rotation: expected a unit quaternion x y z w, found an array of 4");
   // Components near the largest double normalise without overflowing to NaN.
-  const Project p =
-      parse_project(head + R"("keys": [{"time": 0, "joints": {"Hips": {"rotation": [0, 0, 1e308, 1e308]}}}]})", "a.json");
+  const Project p = parse_project(
+      head + R"("keys": [{"time": 0, "joints": {"Hips": {"rotation": [0, 0, 1e308, 1e308]}}}]})", "a.json");
   EXPECT_NEAR(p.clip.keys[0].pose.rotations[0].z(), std::sqrt(0.5), 1e-12);
   EXPECT_NEAR(p.clip.keys[0].pose.rotations[0].w(), std::sqrt(0.5), 1e-12);
 }
 
 TEST(ProjectHostile, KeyCountsAreBoundedBeforeAnyPoseIsMade) {
   const std::string head(kHead);
-  const std::string too_many = error_of(head + keys_json(kMaxProjectKeys + 1, [](std::size_t) { return 0.0; }), "a.json");
+  const std::string too_many =
+      error_of(head + keys_json(kMaxProjectKeys + 1, [](std::size_t) { return 0.0; }), "a.json");
   EXPECT_EQ(too_many, fmt::format("a.json: keys: expected at most {} keys, found an array of {}", kMaxProjectKeys,
                                   kMaxProjectKeys + 1));
   // keys times joints: a large skeleton takes fewer keys.

@@ -68,8 +68,8 @@ void expect_gpu_matches_cpu(AnimatedCharacter& character, Renderer& renderer, co
   for (SkinningMethod method : {SkinningMethod::Linear, SkinningMethod::DualQuaternion}) {
     character.skin_on_cpu(method);
     for (std::size_t m = 0; m < character.meshes().size(); ++m) {
-      const Errors e = compare(renderer.capture_gpu_skinning(character, m, method),
-                               widen(character.cpu_positions(m)), widen(character.cpu_normals(m)));
+      const Errors e = compare(renderer.capture_gpu_skinning(character, m, method), widen(character.cpu_positions(m)),
+                               widen(character.cpu_normals(m)));
       const char* name = method == SkinningMethod::Linear ? "LBS" : "DQS";
       EXPECT_LT(e.position, 1e-4) << what << ", mesh " << m << ", " << name;
       EXPECT_LT(e.normal, 1e-3) << what << ", mesh " << m << ", " << name;
@@ -110,8 +110,8 @@ TEST(GpuSkinning, MatchesSkinningJobOnTheBuiltInCharacterWithAnEditedJoint) {
 TEST(GpuSkinning, MatchesSkinningJobOnGltfCharacters) {
   MARIONETTE_REQUIRE_GL();
   MARIONETTE_REQUIRE_SHARED_DATA();
-  for (const char* file : {"skinned/gltf/CesiumMan/cesium_man.gltf", "skinned/gltf/BrainStem/BrainStem.glb",
-                           "skinned/gltf/Fox/Fox.glb"}) {
+  for (const char* file :
+       {"skinned/gltf/CesiumMan/cesium_man.gltf", "skinned/gltf/BrainStem/BrainStem.glb", "skinned/gltf/Fox/Fox.glb"}) {
     AnimatedCharacter character(load_character(testing::shared_data(file).string()));
     Renderer renderer;
     renderer.set_character(character);

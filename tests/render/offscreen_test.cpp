@@ -183,7 +183,8 @@ TEST(OrbitCamera, FramingShowsTheWholeBox) {
     camera.frame(box, aspect);
     const Eigen::Matrix4f to_clip = camera.view_projection(aspect);
     for (int corner = 0; corner < 8; ++corner) {
-      const Eigen::Vector4f clip = to_clip * box.corner(static_cast<Eigen::AlignedBox3f::CornerType>(corner)).homogeneous();
+      const Eigen::Vector4f clip =
+          to_clip * box.corner(static_cast<Eigen::AlignedBox3f::CornerType>(corner)).homogeneous();
       ASSERT_GT(clip.w(), 0.0f);
       EXPECT_LE(std::abs(clip.x() / clip.w()), 1.0f) << "aspect " << aspect << ", corner " << corner;
       EXPECT_LE(std::abs(clip.y() / clip.w()), 1.0f) << "aspect " << aspect << ", corner " << corner;

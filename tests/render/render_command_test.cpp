@@ -36,7 +36,8 @@ Image render_image(const TempDir& dir, const std::string& name, std::vector<std:
 TEST(RenderCommand, WritesTheImageAndSaysWhere) {
   MARIONETTE_REQUIRE_GL();
   TempDir dir;
-  const testing::Result r = render({"builtin:", "--time", "0.3", "--size", "200x150", "--out", (dir / "a.png").string()});
+  const testing::Result r =
+      render({"builtin:", "--time", "0.3", "--size", "200x150", "--out", (dir / "a.png").string()});
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json summary = nlohmann::json::parse(r.out);
   EXPECT_EQ(summary["files"], nlohmann::json::array({(dir / "a.png").string()}));
@@ -74,8 +75,8 @@ TEST(RenderCommand, CpuAndGpuSkinningRenderAlike) {
 TEST(RenderCommand, FramesWriteANumberedSequence) {
   MARIONETTE_REQUIRE_GL();
   TempDir dir;
-  const testing::Result r = render(
-      {"builtin:", "--frames", "2:11:3", "--size", "160x120", "--out", (dir / "walk_%04d.png").string()});
+  const testing::Result r =
+      render({"builtin:", "--frames", "2:11:3", "--size", "160x120", "--out", (dir / "walk_%04d.png").string()});
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* name : {"walk_0002.png", "walk_0005.png", "walk_0008.png", "walk_0011.png"})
     EXPECT_TRUE(fs::exists(dir / name)) << name;
@@ -97,7 +98,7 @@ TEST(RenderCommand, TurntableGoesAroundTheCharacter) {
 TEST(RenderCommand, BadUsageExitsWithTwoAndBadInputWithOne) {
   TempDir dir;
   const std::string out = (dir / "x.png").string();
-  EXPECT_EQ(render({"builtin:", "--frames", "0:3", "--out", out}).code, 2);  // no %d for the numbers
+  EXPECT_EQ(render({"builtin:", "--frames", "0:3", "--out", out}).code, 2);        // no %d for the numbers
   EXPECT_EQ(render({"builtin:", "--out", (dir / "x%04d.png").string()}).code, 2);  // a %d but one image
   EXPECT_EQ(render({"builtin:", "--frames", "5:1", "--out", (dir / "x%d.png").string()}).code, 2);
   EXPECT_EQ(render({"builtin:", "--size", "12x", "--out", out}).code, 2);
@@ -120,8 +121,8 @@ TEST(RenderCommand, SkeletonOnlyFilesRenderTheirSkeleton) {
 
 TEST(BenchRender, ComparesCpuAndGpuSkinningPerFrame) {
   MARIONETTE_REQUIRE_GL();
-  const testing::Result r = testing::run({testing::marionette_bin(), "bench", "render", "--vertices", "20000",
-                                          "--seconds", "0.2", "--size", "160x120"});
+  const testing::Result r = testing::run(
+      {testing::marionette_bin(), "bench", "render", "--vertices", "20000", "--seconds", "0.2", "--size", "160x120"});
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_GT(j["vertices"].get<int>(), 10000);

@@ -78,11 +78,11 @@ inline HeadlessContext* headless_context(std::string& why) {
 }  // namespace marionette::testing
 
 // Skips the test without an OpenGL context (fails in CI, where Mesa's EGL must be installed).
-#define MARIONETTE_REQUIRE_GL()                                                           \
-  do {                                                                                    \
-    std::string why_no_gl;                                                                \
-    if (::marionette::testing::headless_context(why_no_gl) == nullptr) {                  \
-      if (::marionette::testing::running_in_ci()) FAIL() << why_no_gl;                    \
-      GTEST_SKIP() << why_no_gl;                                                          \
-    }                                                                                     \
+#define MARIONETTE_REQUIRE_GL()                                          \
+  do {                                                                   \
+    std::string why_no_gl;                                               \
+    if (::marionette::testing::headless_context(why_no_gl) == nullptr) { \
+      if (::marionette::testing::running_in_ci()) FAIL() << why_no_gl;   \
+      GTEST_SKIP() << why_no_gl;                                         \
+    }                                                                    \
   } while (0)

@@ -73,7 +73,8 @@ TEST(HumanoidDetection, TheBuiltInCharacterFillsEveryRole) {
   EXPECT_EQ(name(R::RightLowerLeg), "RightLeg");
   EXPECT_EQ(name(R::LeftFoot), "LeftFoot");
   EXPECT_EQ(name(R::RightToes), "RightToeBase");
-  for (int r = 0; r < kHumanoidRoleCount; ++r) EXPECT_FALSE(found.map.roles[r].empty()) << humanoid_role_name(static_cast<R>(r));
+  for (int r = 0; r < kHumanoidRoleCount; ++r)
+    EXPECT_FALSE(found.map.roles[r].empty()) << humanoid_role_name(static_cast<R>(r));
   EXPECT_EQ(validate_humanoid_map(c.skeleton, found.map), "");
   EXPECT_TRUE(found.notes.empty());
 }
@@ -137,23 +138,23 @@ TEST_P(HumanoidRig, MapsEveryCoreRoleWithLeftOnTheLeft) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    SharedData, HumanoidRig,
-    ::testing::Values(RigCase{"bvh/cmu/01_01.bvh", "LeftArm", "LeftUpLeg"},
-                      RigCase{testing::kBandaiWalk, "UpperArm_L", "UpperLeg_L"},
-                      RigCase{"bvh/misc/mixamo_test_freebvh.bvh", "mixamorig:LeftArm", "mixamorig:LeftUpLeg"},
-                      RigCase{"bvh/lafan1/Geno_bind.bvh", "LeftArm", "LeftUpLeg"},
-                      RigCase{"skinned/other/Geno/Geno.fbx", "LeftArm", "LeftUpLeg"},
-                      RigCase{"skinned/gltf/CesiumMan/cesium_man.gltf", "", ""},
-                      RigCase{"skinned/gltf/RiggedFigure/RiggedFigure.glb", "", ""},
-                      RigCase{"skinned/gltf/Robot/robot.glb", "UpperArm.L", "UpperLeg.L"},
-                      RigCase{"skinned/gltf/BrainStem/BrainStem.glb", "", ""}),
-    [](const ::testing::TestParamInfo<RigCase>& rig_case) {
-      std::string name = std::filesystem::path(rig_case.param.path).stem().string();
-      for (char& c : name)
-        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-      return name;
-    });
+INSTANTIATE_TEST_SUITE_P(SharedData, HumanoidRig,
+                         ::testing::Values(RigCase{"bvh/cmu/01_01.bvh", "LeftArm", "LeftUpLeg"},
+                                           RigCase{testing::kBandaiWalk, "UpperArm_L", "UpperLeg_L"},
+                                           RigCase{"bvh/misc/mixamo_test_freebvh.bvh", "mixamorig:LeftArm",
+                                                   "mixamorig:LeftUpLeg"},
+                                           RigCase{"bvh/lafan1/Geno_bind.bvh", "LeftArm", "LeftUpLeg"},
+                                           RigCase{"skinned/other/Geno/Geno.fbx", "LeftArm", "LeftUpLeg"},
+                                           RigCase{"skinned/gltf/CesiumMan/cesium_man.gltf", "", ""},
+                                           RigCase{"skinned/gltf/RiggedFigure/RiggedFigure.glb", "", ""},
+                                           RigCase{"skinned/gltf/Robot/robot.glb", "UpperArm.L", "UpperLeg.L"},
+                                           RigCase{"skinned/gltf/BrainStem/BrainStem.glb", "", ""}),
+                         [](const ::testing::TestParamInfo<RigCase>& rig_case) {
+                           std::string name = std::filesystem::path(rig_case.param.path).stem().string();
+                           for (char& c : name)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return name;
+                         });
 
 TEST(HumanoidDetection, QuadrupedsAndLooseBonesAreRefusedWithTheMissingRoles) {
   MARIONETTE_REQUIRE_SHARED_DATA();

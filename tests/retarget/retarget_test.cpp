@@ -96,8 +96,11 @@ TEST_P(RetargetPair, EveryMappedBonePointsWhereTheSourcesDoes) {
   std::vector<std::pair<R, R>> bones = {
       {R::Spine, R::Head}, {R::RightUpperLeg, R::LeftUpperLeg}, {R::RightUpperArm, R::LeftUpperArm}};
   for (BodySide side : {BodySide::Left, BodySide::Right})
-    for (auto [from, to] : {std::pair{R::LeftUpperArm, R::LeftForearm}, {R::LeftForearm, R::LeftHand},
-                            {R::LeftUpperLeg, R::LeftLowerLeg}, {R::LeftLowerLeg, R::LeftFoot}, {R::LeftFoot, R::LeftToes}})
+    for (auto [from, to] : {std::pair{R::LeftUpperArm, R::LeftForearm},
+                            {R::LeftForearm, R::LeftHand},
+                            {R::LeftUpperLeg, R::LeftLowerLeg},
+                            {R::LeftLowerLeg, R::LeftFoot},
+                            {R::LeftFoot, R::LeftToes}})
       bones.emplace_back(sided(from, side), sided(to, side));
   int measured = 0;
   double worst = 0.0;
@@ -106,13 +109,15 @@ TEST_P(RetargetPair, EveryMappedBonePointsWhereTheSourcesDoes) {
     const auto length = [&](const std::vector<Transform>& model, const HumanoidMap& map) {
       return (model[map.joint(to)].translation() - model[map.joint(from)].translation()).norm();
     };
-    if (length(r.target.front(), r.to.map) == 0.0 || length(r.source.front(), r.from.map) == 0.0) continue;  // Greenman's hips
+    if (length(r.target.front(), r.to.map) == 0.0 || length(r.source.front(), r.from.map) == 0.0)
+      continue;  // Greenman's hips
     std::vector<double> degrees;
     for (std::size_t f = 0; f < r.source.size(); ++f) {
       const auto direction = [&](const std::vector<Transform>& model, const HumanoidMap& map) {
         return (model[map.joint(to)].translation() - model[map.joint(from)].translation()).normalized();
       };
-      const double cosine = (target_to_source * direction(r.target[f], r.to.map)).dot(direction(r.source[f], r.from.map));
+      const double cosine =
+          (target_to_source * direction(r.target[f], r.to.map)).dot(direction(r.source[f], r.from.map));
       degrees.push_back(std::acos(std::clamp(cosine, -1.0, 1.0)) / kDegreesToRadians);
     }
     EXPECT_LE(median(degrees), 10.0) << humanoid_role_name(from) << " to " << humanoid_role_name(to);
@@ -167,7 +172,8 @@ TEST_P(RetargetPair, PlantedFeetSlideNoMoreThanTheSourcesAndTouchDownTogether) {
     const std::vector<char> target_contact = foot_contacts(feet, r.rig.target_up, r.rig.target_leg_length, r.fps);
     for (std::size_t f = 0; f < contact.size(); ++f) {
       if (target_contact[f] == contact[f]) continue;
-      const bool near_change = (f > 0 && contact[f - 1] != contact[f]) || (f + 1 < contact.size() && contact[f + 1] != contact[f]);
+      const bool near_change =
+          (f > 0 && contact[f - 1] != contact[f]) || (f + 1 < contact.size() && contact[f + 1] != contact[f]);
       EXPECT_TRUE(near_change) << "side " << side << ", frame " << f;
     }
   }
@@ -226,11 +232,15 @@ RetargetedFrames expect_exact_directions(const Skeleton& changed) {
   for (const PoseKey& key : frames.keys.keys) {
     player.sample(key.time, WrapMode::Clamp, source);
     const std::vector<Transform> from = model_of(c.skeleton, source), to = model_of(changed, key.pose);
-    for (auto [a, b] : {std::pair{"LeftArm", "LeftForeArm"}, {"RightForeArm", "RightHand"}, {"LeftUpLeg", "LeftLeg"},
-                        {"RightFoot", "RightToeBase"}, {"Spine2", "Head"}}) {
+    for (auto [a, b] : {std::pair{"LeftArm", "LeftForeArm"},
+                        {"RightForeArm", "RightHand"},
+                        {"LeftUpLeg", "LeftLeg"},
+                        {"RightFoot", "RightToeBase"},
+                        {"Spine2", "Head"}}) {
       const int i = *c.skeleton.find(a), k = *c.skeleton.find(b), ci = *changed.find(a), ck = *changed.find(b);
       const Eigen::Vector3d expected = (from[k].translation() - from[i].translation()).normalized();
-      const Eigen::Vector3d got = rig.target_from_source.inverse() * (to[ck].translation() - to[ci].translation()).normalized();
+      const Eigen::Vector3d got =
+          rig.target_from_source.inverse() * (to[ck].translation() - to[ci].translation()).normalized();
       EXPECT_LT((got - expected).norm(), 1e-9) << a << " at " << key.time << " s";
     }
   }
@@ -242,8 +252,10 @@ TEST(Retarget, TPoseMotionOnAnAPoseCharacterKeepsItsBoneDirections) {
   const Character builtin = builtin_character();
   Skeleton a_pose;
   for (Joint joint : builtin.skeleton.joints()) {
-    if (joint.name == "LeftArm") joint.rest_rotation = Eigen::AngleAxisd(-40.0 * kDegreesToRadians, Eigen::Vector3d::UnitZ());
-    if (joint.name == "RightArm") joint.rest_rotation = Eigen::AngleAxisd(40.0 * kDegreesToRadians, Eigen::Vector3d::UnitZ());
+    if (joint.name == "LeftArm")
+      joint.rest_rotation = Eigen::AngleAxisd(-40.0 * kDegreesToRadians, Eigen::Vector3d::UnitZ());
+    if (joint.name == "RightArm")
+      joint.rest_rotation = Eigen::AngleAxisd(40.0 * kDegreesToRadians, Eigen::Vector3d::UnitZ());
     a_pose.add_joint(joint);
   }
   for (const EndSite& site : builtin.skeleton.end_sites()) a_pose.add_end_site(site);
@@ -256,9 +268,11 @@ TEST(Retarget, AZUpCharacterFacingAnotherWayWithOtherJointFramesKeepsItsBoneDire
   // joint axes of its own, as a glTF export of a BVH rig has.
   const Character character = builtin_character();
   const Skeleton& builtin = character.skeleton;
-  const Eigen::Quaterniond z_up = Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ()) *
-                                  Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitX());
-  const auto twist = [](int j) { return Eigen::Quaterniond(Eigen::AngleAxisd(0.3 * j + 0.2, Eigen::Vector3d(1, 2, 3).normalized())); };
+  const Eigen::Quaterniond z_up =
+      Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitX());
+  const auto twist = [](int j) {
+    return Eigen::Quaterniond(Eigen::AngleAxisd(0.3 * j + 0.2, Eigen::Vector3d(1, 2, 3).normalized()));
+  };
   Skeleton turned;
   for (int j = 0; j < builtin.joint_count(); ++j) {
     Joint joint = builtin.joint(j);
@@ -283,7 +297,9 @@ TEST(Retarget, AZUpCharacterFacingAnotherWayWithOtherJointFramesKeepsItsBoneDire
 Skeleton with_spine(const std::vector<std::pair<std::string, double>>& spine) {
   const Character c = builtin_character();
   Skeleton out;
-  const auto parent_name = [&](const Joint& j) { return j.parent < 0 ? std::string() : c.skeleton.joint(j.parent).name; };
+  const auto parent_name = [&](const Joint& j) {
+    return j.parent < 0 ? std::string() : c.skeleton.joint(j.parent).name;
+  };
   for (const Joint& source : c.skeleton.joints()) {
     if (source.name == "Spine" || source.name == "Spine1") continue;
     if (source.name == "Spine2") {
@@ -311,13 +327,15 @@ TEST(Retarget, ThreeSpineJointsOntoOneOrFiveShareTheTurn) {
   const Skeleton one = with_spine({{"Spine2", 34.0}});
   EXPECT_EQ(detect_humanoid_map(one, rest_pose(one)).map.chain(R::Spine).size(), 1u);
   expect_exact_directions(one);
-  const Skeleton five = with_spine({{"Spine", 10.0}, {"SpineA", 6.0}, {"SpineB", 6.0}, {"SpineC", 6.0}, {"Spine2", 6.0}});
+  const Skeleton five =
+      with_spine({{"Spine", 10.0}, {"SpineA", 6.0}, {"SpineB", 6.0}, {"SpineC", 6.0}, {"Spine2", 6.0}});
   EXPECT_EQ(detect_humanoid_map(five, rest_pose(five)).map.chain(R::Spine).size(), 5u);
   // The turn from the hips to the chest is spread over the five: none takes more than half of it.
   const RetargetedFrames frames = expect_exact_directions(five);
   for (const PoseKey& key : frames.keys.keys) {
     Eigen::Quaterniond total = Eigen::Quaterniond::Identity();
-    for (const char* name : {"Spine", "SpineA", "SpineB", "SpineC", "Spine2"}) total = total * key.pose.rotations[*five.find(name)];
+    for (const char* name : {"Spine", "SpineA", "SpineB", "SpineC", "Spine2"})
+      total = total * key.pose.rotations[*five.find(name)];
     const double whole = Eigen::AngleAxisd(total).angle();
     for (const char* name : {"Spine", "SpineA", "SpineB", "SpineC", "Spine2"})
       EXPECT_LE(Eigen::AngleAxisd(key.pose.rotations[*five.find(name)]).angle(), 0.5 * whole + 1e-9) << name;

@@ -13,7 +13,8 @@ using C = Channel;
 
 Skeleton arm() {
   Skeleton s;
-  s.add_joint({"root", -1, {1, 2, 3}, {C::Xposition, C::Yposition, C::Zposition, C::Zrotation, C::Xrotation, C::Yrotation}});
+  s.add_joint(
+      {"root", -1, {1, 2, 3}, {C::Xposition, C::Yposition, C::Zposition, C::Zrotation, C::Xrotation, C::Yrotation}});
   s.add_joint({"upper", 0, {0, 10, 0}, {C::Xrotation, C::Yrotation, C::Zrotation}});
   s.add_joint({"lower", 1, {0, 5, 0}, {C::Zrotation}});
   s.add_end_site({2, {0, 4, 0}});

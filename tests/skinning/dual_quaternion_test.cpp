@@ -11,9 +11,7 @@
 namespace marionette {
 namespace {
 
-double max_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-  return (a - b).cwiseAbs().maxCoeff();
-}
+double max_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).cwiseAbs().maxCoeff(); }
 
 TEST(DualQuaternion, HoldsTheRigidTransformItWasMadeFrom) {
   for (const Transform& m : testing::moderate_pose(20, 1, 3.0)) {

@@ -51,9 +51,8 @@ TEST(ValidateSkinnedMesh, RenormalisesWeightsWithOneWarning) {
   ASSERT_EQ(validate_skinned_mesh(mesh, warnings), std::nullopt);
   EXPECT_THAT(mesh.weights, ElementsAre(0.75f, 0.25f, 0.5f, 0.5f));
   ASSERT_EQ(warnings.size(), 1u);
-  EXPECT_THAT(warnings[0],
-              AllOf(HasSubstr("mesh \"arm\""), HasSubstr("weights do not sum to 1 at 2 vertices"),
-                    HasSubstr("vertex 0"), HasSubstr("sum 0.8"), HasSubstr("renormalised")));
+  EXPECT_THAT(warnings[0], AllOf(HasSubstr("mesh \"arm\""), HasSubstr("weights do not sum to 1 at 2 vertices"),
+                                 HasSubstr("vertex 0"), HasSubstr("sum 0.8"), HasSubstr("renormalised")));
 }
 
 TEST(ValidateSkinnedMesh, ToleratesRoundingInTheSum) {
@@ -77,8 +76,8 @@ TEST(ValidateSkinnedMesh, AnUnusedSlotMayNameAnyJoint) {
 TEST(ValidateSkinnedMesh, ErrorsNameTheMeshThePlaceAndTheValue) {
   SkinnedMesh mesh = two_vertices();
   mesh.joints[3] = 4;
-  EXPECT_THAT(validation_error(mesh), AllOf(HasSubstr("mesh \"arm\""), HasSubstr("vertex 1"),
-                                            HasSubstr("joint 4"), HasSubstr("4 joints")));
+  EXPECT_THAT(validation_error(mesh),
+              AllOf(HasSubstr("mesh \"arm\""), HasSubstr("vertex 1"), HasSubstr("joint 4"), HasSubstr("4 joints")));
   mesh = two_vertices();
   mesh.positions[1].y() = std::numeric_limits<float>::quiet_NaN();
   EXPECT_THAT(validation_error(mesh), AllOf(HasSubstr("vertex 1"), HasSubstr("position (1, nan, 0)")));
@@ -203,8 +202,7 @@ TEST(AreaWeightedNormals, FlatCubeHasFaceNormals) {
     for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
       if (mesh.triangles[f][0] == v || mesh.triangles[f][1] == v || mesh.triangles[f][2] == v) {
         const auto& t = mesh.triangles[f];
-        expected =
-            (mesh.positions[t[1]] - mesh.positions[t[0]]).cross(mesh.positions[t[2]] - mesh.positions[t[0]]);
+        expected = (mesh.positions[t[1]] - mesh.positions[t[0]]).cross(mesh.positions[t[2]] - mesh.positions[t[0]]);
         break;
       }
     EXPECT_NEAR((normals[v] - expected.normalized()).norm(), 0.0f, 1e-6f) << v;

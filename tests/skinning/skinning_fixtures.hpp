@@ -74,8 +74,7 @@ inline SkinnedMesh icosphere(int subdivisions) {
   mesh.name = "icosphere";
   const float g = static_cast<float>(std::numbers::phi);
   for (const auto& [a, b] : {std::pair{-1.0f, g}, {1.0f, g}, {-1.0f, -g}, {1.0f, -g}})
-    for (const Eigen::Vector3f& p :
-         {Eigen::Vector3f(a, b, 0), Eigen::Vector3f(0, a, b), Eigen::Vector3f(b, 0, a)})
+    for (const Eigen::Vector3f& p : {Eigen::Vector3f(a, b, 0), Eigen::Vector3f(0, a, b), Eigen::Vector3f(b, 0, a)})
       mesh.positions.push_back(p.normalized());
   // The 20 faces: the triples of mutually nearest vertices (edge length 2 before normalising).
   const float edge2 = (mesh.positions[0] - mesh.positions[3]).squaredNorm() * 1.01f;
@@ -85,8 +84,7 @@ inline SkinnedMesh icosphere(int subdivisions) {
         const auto& pa = mesh.positions[a];
         const auto& pb = mesh.positions[b];
         const auto& pc = mesh.positions[c];
-        if ((pa - pb).squaredNorm() > edge2 || (pb - pc).squaredNorm() > edge2 ||
-            (pc - pa).squaredNorm() > edge2)
+        if ((pa - pb).squaredNorm() > edge2 || (pb - pc).squaredNorm() > edge2 || (pc - pa).squaredNorm() > edge2)
           continue;
         // Counter-clockwise seen from outside.
         if ((pb - pa).cross(pc - pa).dot(pa + pb + pc) > 0)
@@ -154,8 +152,7 @@ inline Eigen::Vector3d random_vector(std::mt19937& rng) {
 // Rotations about random axes by at most `max_angle`, translations in [-1, 1]^3. Blends of rotations this
 // close stay well conditioned, so that single-precision normals keep their digits (blending opposite
 // rotations collapses the cofactor, and the direction of a tiny normal is noise).
-inline std::vector<Transform> moderate_pose(int joints, std::uint32_t seed,
-                                            double max_angle = kPi / 2) {
+inline std::vector<Transform> moderate_pose(int joints, std::uint32_t seed, double max_angle = kPi / 2) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> angle(-max_angle, max_angle);
   std::vector<Transform> pose;
@@ -168,8 +165,7 @@ inline std::vector<Transform> moderate_pose(int joints, std::uint32_t seed,
 }
 
 // moderate_pose with each matrix scaling its axes by 0.5 to 2 and shearing by up to 0.3 first.
-inline std::vector<Transform> stretched_pose(int joints, std::uint32_t seed,
-                                             double max_angle = kPi / 2) {
+inline std::vector<Transform> stretched_pose(int joints, std::uint32_t seed, double max_angle = kPi / 2) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> scale(0.5, 2.0), shear(-0.3, 0.3);
   std::vector<Transform> pose = moderate_pose(joints, seed + 1, max_angle);
@@ -191,8 +187,7 @@ struct Skinned {
 
 inline Skinned skin(Implementation implementation, SkinningMethod method, const SkinnedMesh& mesh,
                     std::span<const Transform> matrices, int threads = 1) {
-  Skinned out{std::vector<Eigen::Vector3d>(mesh.vertex_count()),
-              std::vector<Eigen::Vector3d>(mesh.vertex_count())};
+  Skinned out{std::vector<Eigen::Vector3d>(mesh.vertex_count()), std::vector<Eigen::Vector3d>(mesh.vertex_count())};
   if (implementation == Implementation::Reference) {
     reference_skinning(method, mesh, matrices, out.positions, out.normals);
     return out;
@@ -209,8 +204,7 @@ inline Skinned skin(Implementation implementation, SkinningMethod method, const 
 }
 
 // The largest distance between corresponding points, relative to the largest |expected| (at least 1).
-inline double relative_error(std::span<const Eigen::Vector3d> actual,
-                             std::span<const Eigen::Vector3d> expected) {
+inline double relative_error(std::span<const Eigen::Vector3d> actual, std::span<const Eigen::Vector3d> expected) {
   double error = 0.0, scale = 1.0;
   for (std::size_t v = 0; v < expected.size(); ++v) {
     error = std::max(error, (actual[v] - expected[v]).norm());

@@ -66,11 +66,10 @@ struct Case {
 // influence count, vertex counts that leave partial SIMD groups and blocks, one thread and two (20011
 // vertices is enough for the job to split the work).
 TEST(SkinningJob, MatchesTheReferenceOnEveryTargetInfluenceCountAndThreadCount) {
-  const std::vector<Case> cases = {
-      {"linear", SkinningMethod::Linear, false},
-      {"linear with scale and shear", SkinningMethod::Linear, true},
-      {"dual quaternion", SkinningMethod::DualQuaternion, false},
-      {"dual quaternion with scale and shear", SkinningMethod::DualQuaternion, true}};
+  const std::vector<Case> cases = {{"linear", SkinningMethod::Linear, false},
+                                   {"linear with scale and shear", SkinningMethod::Linear, true},
+                                   {"dual quaternion", SkinningMethod::DualQuaternion, false},
+                                   {"dual quaternion with scale and shear", SkinningMethod::DualQuaternion, true}};
   constexpr int kJoints = 24;
   for (const Case& c : cases)
     for (int influences = 1; influences <= kMaxInfluences; ++influences)
@@ -79,18 +78,15 @@ TEST(SkinningJob, MatchesTheReferenceOnEveryTargetInfluenceCountAndThreadCount) 
         const SkinnedMesh mesh = synthetic_skinned_mesh(vertices, kJoints, influences, seed);
         // Rotations within 45 degrees of each other blend into well-conditioned matrices (see moderate_pose).
         const double angle = kPi / 4;
-        const std::vector<Transform> pose = c.stretched ? testing::stretched_pose(kJoints, seed, angle)
-                                                        : testing::moderate_pose(kJoints, seed, angle);
-        const testing::Skinned expected =
-            testing::skin(testing::Implementation::Reference, c.method, mesh, pose);
+        const std::vector<Transform> pose =
+            c.stretched ? testing::stretched_pose(kJoints, seed, angle) : testing::moderate_pose(kJoints, seed, angle);
+        const testing::Skinned expected = testing::skin(testing::Implementation::Reference, c.method, mesh, pose);
         for (const SimdTarget target : supported_simd_targets()) {
           ASSERT_EQ(set_simd_target(target), target);
           for (int threads : {1, 2}) {
-            SCOPED_TRACE(::testing::Message()
-                         << c.name << ", " << simd_target_name(target) << ", " << influences << " influences, "
-                         << vertices << " vertices, " << threads << " threads");
-            const testing::Skinned out =
-                testing::skin(testing::Implementation::Fast, c.method, mesh, pose, threads);
+            SCOPED_TRACE(::testing::Message() << c.name << ", " << simd_target_name(target) << ", " << influences
+                                              << " influences, " << vertices << " vertices, " << threads << " threads");
+            const testing::Skinned out = testing::skin(testing::Implementation::Fast, c.method, mesh, pose, threads);
             EXPECT_LT(testing::relative_error(out.positions, expected.positions), 1e-5);
             EXPECT_LT(testing::relative_error(out.normals, expected.normals), 1e-5);
           }

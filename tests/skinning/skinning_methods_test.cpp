@@ -15,7 +15,6 @@ namespace {
 using testing::Implementation;
 using testing::Skinned;
 
-
 Transform rotation(double degrees, const Eigen::Vector3d& axis,
                    const Eigen::Vector3d& pivot = Eigen::Vector3d::Zero()) {
   return Eigen::Translation3d(pivot) * Eigen::AngleAxisd(degrees * kDegreesToRadians, axis.normalized()) *
@@ -59,8 +58,7 @@ class SkinningMethods : public ::testing::TestWithParam<Implementation> {
   }
 };
 
-INSTANTIATE_TEST_SUITE_P(, SkinningMethods,
-                         ::testing::Values(Implementation::Reference, Implementation::Fast),
+INSTANTIATE_TEST_SUITE_P(, SkinningMethods, ::testing::Values(Implementation::Reference, Implementation::Fast),
                          [](const auto& test) {
                            return test.param == Implementation::Reference ? "Reference" : "Fast";
                          });
@@ -72,13 +70,11 @@ TEST_P(SkinningMethods, LinearBlendKnownAnswers) {
   // transpose of 0.5 (I + Rz90), a 45 degree turn scaled in xy.
   const std::vector<Transform> quarter_turn = {Transform::Identity(), rotation(90, kZ)};
   const double h = std::sqrt(0.5);
-  expect_vertex(SkinningMethod::Linear, one_vertex({1, 0, 0}, {1, 0, 0}, 0.5f), quarter_turn, {0.5, 0.5, 0},
-                {h, h, 0});
+  expect_vertex(SkinningMethod::Linear, one_vertex({1, 0, 0}, {1, 0, 0}, 0.5f), quarter_turn, {0.5, 0.5, 0}, {h, h, 0});
   const std::vector<Transform> shift = {Transform::Identity(), translation(4, 0, 0)};
   expect_vertex(SkinningMethod::Linear, one_vertex({0, 1, 0}, {0, 1, 0}, 0.25f), shift, {1, 1, 0}, {0, 1, 0});
   // A scale blends linearly: 0.5 (2 + 4) = 3.
-  const std::vector<Transform> scales = {scaling(Eigen::Vector3d::Constant(2)),
-                                         scaling(Eigen::Vector3d::Constant(4))};
+  const std::vector<Transform> scales = {scaling(Eigen::Vector3d::Constant(2)), scaling(Eigen::Vector3d::Constant(4))};
   expect_vertex(SkinningMethod::Linear, one_vertex({1, 2, 3}, {0, 0, 1}, 0.5f), scales, {3, 6, 9}, {0, 0, 1});
 }
 
@@ -86,11 +82,10 @@ TEST_P(SkinningMethods, DualQuaternionKnownAnswers) {
   // Halfway to a quarter turn is the eighth turn, on the arc.
   const std::vector<Transform> quarter_turn = {Transform::Identity(), rotation(90, kZ)};
   const double h = std::sqrt(0.5);
-  expect_vertex(SkinningMethod::DualQuaternion, one_vertex({1, 0, 0}, {1, 0, 0}, 0.5f), quarter_turn,
-                {h, h, 0}, {h, h, 0});
+  expect_vertex(SkinningMethod::DualQuaternion, one_vertex({1, 0, 0}, {1, 0, 0}, 0.5f), quarter_turn, {h, h, 0},
+                {h, h, 0});
   const std::vector<Transform> shift = {Transform::Identity(), translation(4, 0, 0)};
-  expect_vertex(SkinningMethod::DualQuaternion, one_vertex({0, 1, 0}, {0, 1, 0}, 0.25f), shift, {1, 1, 0},
-                {0, 1, 0});
+  expect_vertex(SkinningMethod::DualQuaternion, one_vertex({0, 1, 0}, {0, 1, 0}, 0.25f), shift, {1, 1, 0}, {0, 1, 0});
   // Rotation and translation blend as one screw motion: halfway to a quarter turn about the vertical line
   // through (1, 0, 0) is an eighth turn about that line.
   const Eigen::Vector3d pivot(1, 0, 0);
@@ -100,13 +95,10 @@ TEST_P(SkinningMethods, DualQuaternionKnownAnswers) {
   // +170 and -170 degrees are 20 degrees apart across 180: the blend takes that short way (the second
   // quaternion is flipped into the first one's hemisphere), not the 340 degrees through 0.
   const std::vector<Transform> across = {rotation(170, kZ), rotation(-170, kZ)};
-  expect_vertex(SkinningMethod::DualQuaternion, one_vertex({1, 0, 0}, {0, 1, 0}, 0.5f), across, {-1, 0, 0},
-                {0, -1, 0});
+  expect_vertex(SkinningMethod::DualQuaternion, one_vertex({1, 0, 0}, {0, 1, 0}, 0.5f), across, {-1, 0, 0}, {0, -1, 0});
   // Scale takes the linear phase: 0.5 (2 + 4) = 3, as Linear.
-  const std::vector<Transform> scales = {scaling(Eigen::Vector3d::Constant(2)),
-                                         scaling(Eigen::Vector3d::Constant(4))};
-  expect_vertex(SkinningMethod::DualQuaternion, one_vertex({1, 2, 3}, {0, 0, 1}, 0.5f), scales, {3, 6, 9},
-                {0, 0, 1});
+  const std::vector<Transform> scales = {scaling(Eigen::Vector3d::Constant(2)), scaling(Eigen::Vector3d::Constant(4))};
+  expect_vertex(SkinningMethod::DualQuaternion, one_vertex({1, 2, 3}, {0, 0, 1}, 0.5f), scales, {3, 6, 9}, {0, 0, 1});
 }
 
 TEST_P(SkinningMethods, AgreeOnSingleInfluenceVertices) {

@@ -46,8 +46,7 @@ struct Corpus {
     if (!std::filesystem::is_directory(dir)) return;
     for (const auto& entry : std::filesystem::directory_iterator(dir)) {
       if (entry.path().extension() != ".expected") continue;
-      EXPECT_TRUE(std::binary_search(expected.begin(), expected.end(), entry.path()))
-          << entry.path() << " has no case";
+      EXPECT_TRUE(std::binary_search(expected.begin(), expected.end(), entry.path())) << entry.path() << " has no case";
     }
   }
 };

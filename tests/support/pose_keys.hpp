@@ -14,7 +14,8 @@ namespace marionette::testing {
 inline Skeleton three_joints() {
   using C = Channel;
   Skeleton s;
-  s.add_joint({"root", -1, {0, 1, 0}, {C::Xposition, C::Yposition, C::Zposition, C::Zrotation, C::Xrotation, C::Yrotation}});
+  s.add_joint(
+      {"root", -1, {0, 1, 0}, {C::Xposition, C::Yposition, C::Zposition, C::Zrotation, C::Xrotation, C::Yrotation}});
   s.add_joint({"arm", 0, {1, 0, 0}, {C::Yrotation, C::Xrotation, C::Zrotation}});
   s.add_joint({"hand", 1, {1, 0, 0}, {}});
   s.add_end_site({2, {0.5, 0, 0}});

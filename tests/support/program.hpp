@@ -92,8 +92,7 @@ inline int wait_for(pid_t pid) {
 }
 
 // Runs `args` (the program first) to its end.
-inline Result run(const std::vector<std::string>& args, const std::vector<std::string>& env = {},
-                  Limits limits = {}) {
+inline Result run(const std::vector<std::string>& args, const std::vector<std::string>& env = {}, Limits limits = {}) {
   const TempDir dir;
   const pid_t pid = spawn(args, env, dir / "out", dir / "err", limits);
   Result r;

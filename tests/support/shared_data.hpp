@@ -22,13 +22,13 @@ inline bool running_in_ci() {
 
 }  // namespace marionette::testing
 
-#define MARIONETTE_REQUIRE_SHARED_DATA()                                                                \
-  do {                                                                                                  \
-    if (!std::filesystem::is_directory(::marionette::testing::shared_data_dir())) {                    \
-      if (::marionette::testing::running_in_ci())                                                       \
-        FAIL() << "shared test data missing at " << ::marionette::testing::shared_data_dir()            \
-               << " (set -DMARIONETTE_DATA_DIR=...)";                                                   \
-      GTEST_SKIP() << "shared test data not found at " << ::marionette::testing::shared_data_dir()      \
-                   << "; set -DMARIONETTE_DATA_DIR to run these tests";                                 \
-    }                                                                                                   \
+#define MARIONETTE_REQUIRE_SHARED_DATA()                                                           \
+  do {                                                                                             \
+    if (!std::filesystem::is_directory(::marionette::testing::shared_data_dir())) {                \
+      if (::marionette::testing::running_in_ci())                                                  \
+        FAIL() << "shared test data missing at " << ::marionette::testing::shared_data_dir()       \
+               << " (set -DMARIONETTE_DATA_DIR=...)";                                              \
+      GTEST_SKIP() << "shared test data not found at " << ::marionette::testing::shared_data_dir() \
+                   << "; set -DMARIONETTE_DATA_DIR to run these tests";                            \
+    }                                                                                              \
   } while (0)

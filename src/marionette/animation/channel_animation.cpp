@@ -42,8 +42,7 @@ ChannelAnimation ChannelAnimationBuilder::operator()(const Skeleton& skeleton, c
 
 bool ChannelSamplingJob::validate() const {
   return animation != nullptr && output != nullptr && animation->frame_count() > 0 &&
-         output->joint_count() == animation->joint_count() &&
-         output->translations.size() == output->rotations.size();
+         output->joint_count() == animation->joint_count() && output->translations.size() == output->rotations.size();
 }
 
 bool ChannelSamplingJob::run() const {
@@ -62,9 +61,10 @@ bool ChannelSamplingJob::run() const {
   const double t = at.alpha;
   for (int j = 0; j < n; ++j) {
     output->rotations[j] = slerp(a.rotation(at.frame, j), a.rotation(at.frame + 1, j), a.arc(at.frame, j), t);
-    output->translations[j] = a.has_translation_track(j)
-                                  ? Eigen::Vector3d((1.0 - t) * a.translation(at.frame, j) + t * a.translation(at.frame + 1, j))
-                                  : a.translation(at.frame, j);
+    output->translations[j] =
+        a.has_translation_track(j)
+            ? Eigen::Vector3d((1.0 - t) * a.translation(at.frame, j) + t * a.translation(at.frame + 1, j))
+            : a.translation(at.frame, j);
   }
   return true;
 }

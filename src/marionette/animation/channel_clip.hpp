@@ -16,7 +16,7 @@ struct ChannelClip {
   double frame_time = 1.0 / 30.0;  // seconds
   int frame_count = 0;
   int channel_count = 0;
-  std::vector<double> values;      // frame-major: frame_count * channel_count
+  std::vector<double> values;  // frame-major: frame_count * channel_count
 
   std::span<const double> frame(int f) const {
     return std::span<const double>(values).subspan(static_cast<std::size_t>(f) * channel_count, channel_count);

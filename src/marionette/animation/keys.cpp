@@ -36,8 +36,7 @@ std::string validate_pose_keys(const RawPoseKeys& clip, int joint_count) {
     if (k > 0 && key.time < clip.keys[k - 1].time)
       return fmt::format("key {}: time {} is before the previous key's {}", k, key.time, clip.keys[k - 1].time);
     if (key.pose.joint_count() != joint_count || static_cast<int>(key.pose.translations.size()) != joint_count)
-      return fmt::format("key {}: a pose of {} joints, the skeleton has {}", k, key.pose.joint_count(),
-                         joint_count);
+      return fmt::format("key {}: a pose of {} joints, the skeleton has {}", k, key.pose.joint_count(), joint_count);
     for (int j = 0; j < joint_count; ++j) {
       const Eigen::Quaterniond& q = key.pose.rotations[j];
       if (!q.coeffs().allFinite() || std::abs(q.norm() - 1.0) > 1e-6)

@@ -56,8 +56,7 @@ Quaterniond slerp_along(const Quaterniond& a, const Quaterniond& b, double t) {
 template <class V>
 V hermite(const V& v0, const V& m0, const V& v1, const V& m1, double u, double span) {
   const double u2 = u * u, u3 = u2 * u;
-  return (2 * u3 - 3 * u2 + 1) * v0 + (u3 - 2 * u2 + u) * span * m0 + (-2 * u3 + 3 * u2) * v1 +
-         (u3 - u2) * span * m1;
+  return (2 * u3 - 3 * u2 + 1) * v0 + (u3 - 2 * u2 + u) * span * m0 + (-2 * u3 + 3 * u2) * v1 + (u3 - u2) * span * m1;
 }
 template <class V>
 V hermite_derivative(const V& v0, const V& m0, const V& v1, const V& m1, double u, double span) {
@@ -126,8 +125,7 @@ Moving moving_bezier_rotation(const JointCurve& c, double u) {
 
 // The automatic velocity at a key from the slopes of its two segments (see RawPoseKeys).
 Vector3d key_velocity(const std::optional<Vector3d>& slope_in, KeyInterpolation in,
-                      const std::optional<Vector3d>& slope_out, KeyInterpolation out, double span_in,
-                      double span_out) {
+                      const std::optional<Vector3d>& slope_out, KeyInterpolation out, double span_in, double span_out) {
   if (slope_in && slope_out && in == KeyInterpolation::Spline && out == KeyInterpolation::Spline) {
     Vector3d v = (span_out * *slope_in + span_in * *slope_out) / (span_in + span_out);
     // Fritsch and Carlson's limit, per component, so that the curve does not overshoot a key it comes to a
@@ -242,7 +240,8 @@ PoseKeysAnimation PoseKeysBuilder::operator()(const Skeleton& skeleton, const Ra
   for (std::size_t k = 0; k < raw.keys.size(); ++k) {
     const Pose& p = raw.keys[k].pose;
     if (p.joint_count() != n || static_cast<int>(p.translations.size()) != n)
-      throw std::invalid_argument(fmt::format("key {}: a pose of {} joints, the skeleton has {}", k, p.joint_count(), n));
+      throw std::invalid_argument(
+          fmt::format("key {}: a pose of {} joints, the skeleton has {}", k, p.joint_count(), n));
     if (k > 0 && !(raw.keys[k].time >= raw.keys[k - 1].time))
       throw std::invalid_argument(fmt::format("key {}: time {} is not after the previous key's", k, raw.keys[k].time));
   }
@@ -323,8 +322,8 @@ bool PoseKeysSamplingJob::run() const {
       out.translations[j] = a.curve(std::max(index, 0), j).translations[0];
     }
   } else {
-    const double u = ease(std::clamp((t - segment.start) / segment.span, 0.0, 1.0), segment.ease_start,
-                          segment.ease_end);
+    const double u =
+        ease(std::clamp((t - segment.start) / segment.span, 0.0, 1.0), segment.ease_start, segment.ease_end);
     for (int j = 0; j < n; ++j) {
       const JointCurve& c = a.curve(index, j);
       if (segment.interpolation == KeyInterpolation::Linear) {
@@ -332,8 +331,8 @@ bool PoseKeysSamplingJob::run() const {
         out.translations[j] = (1.0 - u) * c.translations[0] + u * c.translations[1];
       } else {
         out.rotations[j] = bezier_rotation(c, u);
-        out.translations[j] = hermite(c.translations[0], c.velocities[0], c.translations[1], c.velocities[1], u,
-                                      segment.span);
+        out.translations[j] =
+            hermite(c.translations[0], c.velocities[0], c.translations[1], c.velocities[1], u, segment.span);
       }
     }
   }
@@ -351,14 +350,13 @@ bool PoseKeysSamplingJob::run() const {
     if (moving.interpolation == KeyInterpolation::Linear) {
       Quaterniond end = c.rotations[3];
       if (c.rotations[0].dot(end) < 0.0) end.coeffs() = -end.coeffs();
-      rotation = normalized(slerp_along(Moving{c.rotations[0].coeffs(), Vector4d::Zero()},
-                                        Moving{end.coeffs(), Vector4d::Zero()}, u));
+      rotation = normalized(
+          slerp_along(Moving{c.rotations[0].coeffs(), Vector4d::Zero()}, Moving{end.coeffs(), Vector4d::Zero()}, u));
       velocity->translations[j] = (c.translations[1] - c.translations[0]) * u_per_second;
     } else {
       rotation = moving_bezier_rotation(c, u);
       velocity->translations[j] =
-          hermite_derivative(c.translations[0], c.velocities[0], c.translations[1], c.velocities[1], u,
-                             moving.span) *
+          hermite_derivative(c.translations[0], c.velocities[0], c.translations[1], c.velocities[1], u, moving.span) *
           u_per_second;
     }
     // The derivative of the rotation as written (the side before a key ends the previous segment, which may

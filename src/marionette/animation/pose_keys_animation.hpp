@@ -48,9 +48,7 @@ class PoseKeysAnimation {
   int segment_count() const { return static_cast<int>(segments_.size()); }
   std::span<const Segment> segments() const { return segments_; }
   const Segment& segment(int s) const { return segments_[s]; }
-  const JointCurve& curve(int s, int j) const {
-    return curves_[static_cast<std::size_t>(s) * joint_count() + j];
-  }
+  const JointCurve& curve(int s, int j) const { return curves_[static_cast<std::size_t>(s) * joint_count() + j]; }
   // The skeleton's rest pose (with its rest scales, when any is not one): what a clip without keys plays.
   const Pose& rest() const { return rest_; }
 

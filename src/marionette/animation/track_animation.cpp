@@ -30,8 +30,8 @@ Segment find_segment(std::span<const double> times, double step, double time) {
   std::size_t next = 0;
   if (step > 0.0) {
     next = std::clamp(static_cast<std::size_t>((time - times.front()) / step) + 1, std::size_t{1}, last);
-    while (times[next] <= time) ++next;      // ends: times.back() > time
-    while (times[next - 1] > time) --next;   // ends: times.front() < time
+    while (times[next] <= time) ++next;     // ends: times.back() > time
+    while (times[next - 1] > time) --next;  // ends: times.front() < time
   } else {
     next = static_cast<std::size_t>(std::upper_bound(times.begin(), times.end(), time) - times.begin());
   }
@@ -44,16 +44,13 @@ Segment find_segment(std::span<const double> times, double step, double time) {
 template <class V>
 V hermite(const V& v0, const V& b0, const V& v1, const V& a1, double u, double span) {
   const double u2 = u * u, u3 = u2 * u;
-  return (2 * u3 - 3 * u2 + 1) * v0 + (u3 - 2 * u2 + u) * span * b0 + (-2 * u3 + 3 * u2) * v1 +
-         (u3 - u2) * span * a1;
+  return (2 * u3 - 3 * u2 + 1) * v0 + (u3 - 2 * u2 + u) * span * b0 + (-2 * u3 + 3 * u2) * v1 + (u3 - u2) * span * a1;
 }
 
 Vector3d sample_vector(const Vector3d* v, TrackInterpolation interpolation, const Segment& s) {
   switch (interpolation) {
-    case TrackInterpolation::Step:
-      return v[s.k];
-    case TrackInterpolation::Linear:
-      return (1.0 - s.u) * v[s.k] + s.u * v[s.next];
+    case TrackInterpolation::Step: return v[s.k];
+    case TrackInterpolation::Linear: return (1.0 - s.u) * v[s.k] + s.u * v[s.next];
     case TrackInterpolation::CubicSpline:
       if (s.next == s.k) return v[3 * s.k + 1];
       return hermite(v[3 * s.k + 1], v[3 * s.k + 2], v[3 * s.next + 1], v[3 * s.next], s.u, s.span);
@@ -64,15 +61,14 @@ Vector3d sample_vector(const Vector3d* v, TrackInterpolation interpolation, cons
 Quaterniond sample_rotation(const Quaterniond* q, const SlerpArc* arcs, TrackInterpolation interpolation,
                             const Segment& s) {
   switch (interpolation) {
-    case TrackInterpolation::Step:
-      return q[s.k];
+    case TrackInterpolation::Step: return q[s.k];
     case TrackInterpolation::Linear:
       if (s.next == s.k) return q[s.k].normalized();
       return slerp(q[s.k], q[s.next], arcs[s.k], s.u);
     case TrackInterpolation::CubicSpline: {
       if (s.next == s.k) return q[3 * s.k + 1].normalized();
-      const Eigen::Vector4d c = hermite(q[3 * s.k + 1].coeffs(), q[3 * s.k + 2].coeffs(),
-                                        q[3 * s.next + 1].coeffs(), q[3 * s.next].coeffs(), s.u, s.span);
+      const Eigen::Vector4d c = hermite(q[3 * s.k + 1].coeffs(), q[3 * s.k + 2].coeffs(), q[3 * s.next + 1].coeffs(),
+                                        q[3 * s.next].coeffs(), s.u, s.span);
       return Quaterniond(c.normalized());
     }
   }
@@ -178,9 +174,8 @@ bool TrackSamplingJob::run() const {
   out.scales = a.rest_.scales;
   using Target = TrackAnimation::Target;
   for (const TrackAnimation::Timeline& timeline : a.timelines_) {
-    const Segment s =
-        find_segment(std::span<const double>(a.times_).subspan(timeline.first_time, timeline.key_count),
-                     timeline.step, t);
+    const Segment s = find_segment(std::span<const double>(a.times_).subspan(timeline.first_time, timeline.key_count),
+                                   timeline.step, t);
     for (std::size_t i = timeline.first_track; i < timeline.first_track + timeline.track_count; ++i) {
       const TrackAnimation::Track& track = a.tracks_[i];
       switch (track.target) {

@@ -149,9 +149,10 @@ class SceneReader {
       const std::string name = item.node->mName.C_Str();
       const TrsDecomposition trs = decompose_affine(to_eigen(item.node->mTransformation));
       if (trs.residual > kShearTolerance)
-        warn(fmt::format("node \"{}\" has a shearing transform ({:.2g} off as translation, rotation and scale); "
-                         "its rest transform leaves the shear out",
-                         name, trs.residual));
+        warn(
+            fmt::format("node \"{}\" has a shearing transform ({:.2g} off as translation, rotation and scale); "
+                        "its rest transform leaves the shear out",
+                        name, trs.residual));
       Joint joint;
       joint.name = unique_name(name);
       joint.parent = item.parent;
@@ -199,8 +200,10 @@ class SceneReader {
     std::size_t dropped = 0;
     for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
       const aiFace& face = mesh.mFaces[f];
-      if (face.mNumIndices == 3) out.triangles.push_back({face.mIndices[0], face.mIndices[1], face.mIndices[2]});
-      else ++dropped;
+      if (face.mNumIndices == 3)
+        out.triangles.push_back({face.mIndices[0], face.mIndices[1], face.mIndices[2]});
+      else
+        ++dropped;
     }
     if (dropped > 0) warn(fmt::format("mesh \"{}\": left out {} faces that are points or lines", out.name, dropped));
 
@@ -276,17 +279,19 @@ class SceneReader {
     // FBX stores it as a float or a double depending on the exporter's SDK.
     float f = 0.0f;
     double d = 0.0;
-    if (scene_.mMetaData->Get("UnitScaleFactor", f)) out_.unit_scale_factor = f;
-    else if (scene_.mMetaData->Get("UnitScaleFactor", d)) out_.unit_scale_factor = d;
+    if (scene_.mMetaData->Get("UnitScaleFactor", f))
+      out_.unit_scale_factor = f;
+    else if (scene_.mMetaData->Get("UnitScaleFactor", d))
+      out_.unit_scale_factor = d;
   }
 
   const aiScene& scene_;
   std::string file_;
   AssimpScene out_;
-  std::vector<OrderedNode> nodes_;                           // joint j is nodes_[j]
+  std::vector<OrderedNode> nodes_;                          // joint j is nodes_[j]
   std::unordered_map<std::string, int> first_joint_named_;  // by assimp's name, before renaming
-  std::vector<Transform> inverse_rest_;                      // per joint, from the rest pose
-  UniqueNames names_;                                        // the joints'
+  std::vector<Transform> inverse_rest_;                     // per joint, from the rest pose
+  UniqueNames names_;                                       // the joints'
 };
 
 }  // namespace

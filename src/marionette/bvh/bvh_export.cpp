@@ -60,7 +60,8 @@ std::vector<double> channels_from_pose(const Skeleton& skeleton, const Pose& pos
     std::optional<Vector3d> reference;
     if (continuous) {
       Vector3d r = Vector3d::Zero();
-      for (std::size_t k = 0; k < rotation_slots.size() && k < 3; ++k) r[static_cast<int>(k)] = previous_row[rotation_slots[k]];
+      for (std::size_t k = 0; k < rotation_slots.size() && k < 3; ++k)
+        r[static_cast<int>(k)] = previous_row[rotation_slots[k]];
       reference = r;
     }
     const Vector3d angles = euler_degrees_near(pose.rotations[j], order, reference);

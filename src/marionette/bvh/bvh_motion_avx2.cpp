@@ -50,8 +50,8 @@ struct Chunk {
 // The `n` (1 to 4) numbers that start at row + starts[j] and end at row + ends[j], into out[0, n). A number
 // is read by the vector path when it is a plain decimal of at most 8 characters after its sign: m / 10^k, one
 // correctly rounded division, as from_chars rounds. Groups with anything else go to the portable parser.
-inline bool parse_group(const char* row, const char* text_end, const std::uint16_t* starts,
-                        const std::uint16_t* ends, unsigned n, double* out) {
+inline bool parse_group(const char* row, const char* text_end, const std::uint16_t* starts, const std::uint16_t* ends,
+                        unsigned n, double* out) {
   if (text_end - (row + starts[n - 1]) >= 9) {  // 8 bytes past each sign
     std::uint64_t bytes[4];
     long long sign[4];
@@ -81,12 +81,12 @@ inline bool parse_group(const char* row, const char* text_end, const std::uint16
     const __m256i no_dot = _mm256_cmpeq_epi64(dot_bit, zero);
     const __m256i count = _mm256_add_epi64(length, _mm256_andnot_si256(no_dot, ones));  // digits
     // Every byte a digit or the dot, at most one dot, 1 to 8 characters, at least one digit.
-    const __m256i well_formed = _mm256_cmpeq_epi64(
-        _mm256_or_si256(_mm256_and_si256(dot_bit, below_dot_bit),
-                        _mm256_xor_si256(_mm256_andnot_si256(is_digit, keep), dot)),
-        zero);
-    const __m256i out_of_range = _mm256_or_si256(_mm256_cmpgt_epi64(_mm256_sub_epi64(length, one), _mm256_set1_epi64x(7)),
-                                                 _mm256_cmpeq_epi64(count, zero));
+    const __m256i well_formed =
+        _mm256_cmpeq_epi64(_mm256_or_si256(_mm256_and_si256(dot_bit, below_dot_bit),
+                                           _mm256_xor_si256(_mm256_andnot_si256(is_digit, keep), dot)),
+                           zero);
+    const __m256i out_of_range = _mm256_or_si256(
+        _mm256_cmpgt_epi64(_mm256_sub_epi64(length, one), _mm256_set1_epi64x(7)), _mm256_cmpeq_epi64(count, zero));
     if (_mm256_testc_si256(_mm256_andnot_si256(out_of_range, well_formed), lanes)) {
       // The dot squeezed out, the last digit moved to the lane's top byte.
       const __m256i packed = _mm256_or_si256(_mm256_and_si256(before_dot, digits),
@@ -109,8 +109,8 @@ inline bool parse_group(const char* row, const char* text_end, const std::uint16
       };
       const __m256d scale = _mm256_blendv_pd(table(kPowersOfTenLow), table(kPowersOfTenHigh),
                                              _mm256_castsi256_pd(_mm256_cmpgt_epi64(fraction, _mm256_set1_epi64x(3))));
-      const __m128i low_halves = _mm256_castsi256_si128(
-          _mm256_permutevar8x32_epi32(mantissa, _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6)));
+      const __m128i low_halves =
+          _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(mantissa, _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6)));
       __m256d value = _mm256_div_pd(_mm256_cvtepi32_pd(low_halves), scale);
       value = _mm256_xor_pd(value, _mm256_and_pd(_mm256_castsi256_pd(negative), _mm256_set1_pd(-0.0)));
       if (n == 4)
@@ -126,8 +126,7 @@ inline bool parse_group(const char* row, const char* text_end, const std::uint16
 }  // namespace
 
 bool parse_rows_avx2(const char* text, std::size_t size, const std::uint32_t* begin, const std::uint32_t* end,
-                     std::size_t rows, std::size_t width, double* values, std::uint16_t* starts,
-                     std::uint16_t* ends) {
+                     std::size_t rows, std::size_t width, double* values, std::uint16_t* starts, std::uint16_t* ends) {
   return parse_rows_in_groups<4>(text, size, begin, end, rows, width, values, starts, ends, mark_numbers<Chunk>,
                                  parse_group);
 }

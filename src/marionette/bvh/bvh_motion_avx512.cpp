@@ -20,10 +20,10 @@ const char* parse_number_portable(const char* p, const char* end, double& out);
 namespace {
 
 struct Tables {
-  alignas(64) std::uint8_t iota[64];       // 0 to 63
-  alignas(64) std::uint8_t spread[64];     // byte k of qword j <- byte 2j: the low byte of 16-bit offset j
-  alignas(64) std::uint8_t in_qword[64];   // byte k of qword j <- k
-  alignas(64) double powers_of_ten[8];     // 1e0 to 1e7
+  alignas(64) std::uint8_t iota[64];      // 0 to 63
+  alignas(64) std::uint8_t spread[64];    // byte k of qword j <- byte 2j: the low byte of 16-bit offset j
+  alignas(64) std::uint8_t in_qword[64];  // byte k of qword j <- k
+  alignas(64) double powers_of_ten[8];    // 1e0 to 1e7
   constexpr Tables() : iota{}, spread{}, in_qword{}, powers_of_ten{1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7} {
     for (int i = 0; i < 64; ++i) {
       iota[i] = static_cast<std::uint8_t>(i);
@@ -61,8 +61,8 @@ struct Chunk {
 // is read by the vector path when it is a plain decimal of at most 8 characters after its sign: the digits,
 // the dot squeezed out, right-aligned in a 64-bit lane and summed by multiply-adds, then m / 10^k, one
 // correctly rounded division, as from_chars rounds. Groups with anything else go to the portable parser.
-inline bool parse_group(const char* row, const char* text_end, const std::uint16_t* starts,
-                        const std::uint16_t* ends, unsigned n, double* out) {
+inline bool parse_group(const char* row, const char* text_end, const std::uint16_t* starts, const std::uint16_t* ends,
+                        unsigned n, double* out) {
   const char* const window = row + starts[0];
   const auto lanes = static_cast<__mmask8>((1u << n) - 1);
   if (text_end - window >= 128) {
@@ -101,11 +101,12 @@ inline bool parse_group(const char* row, const char* text_end, const std::uint16
         const __m512i packed = _mm512_ternarylogic_epi64(before_dot, digits, _mm512_srli_epi64(digits, 8), 0xCA);
         const __m512i aligned =
             _mm512_sllv_epi64(packed, _mm512_sub_epi64(_mm512_set1_epi64(64), _mm512_slli_epi64(count, 3)));
-        const __m512i pairs = _mm512_maddubs_epi16(aligned, _mm512_set1_epi16(0x010A));     // 10 a + b
-        const __m512i quads = _mm512_madd_epi16(pairs, _mm512_set1_epi32(0x00010064));      // 100 a + b
+        const __m512i pairs = _mm512_maddubs_epi16(aligned, _mm512_set1_epi16(0x010A));  // 10 a + b
+        const __m512i quads = _mm512_madd_epi16(pairs, _mm512_set1_epi32(0x00010064));   // 100 a + b
         const __m512i mantissa = _mm512_add_epi64(_mm512_mul_epu32(quads, _mm512_set1_epi64(10000)),
-                                                  _mm512_srli_epi64(quads, 32));            // 10^4 a + b
-        const __m512i dot_at = _mm512_srli_epi64(_mm512_sub_epi64(_mm512_set1_epi64(64), _mm512_lzcnt_epi64(before_dot)), 3);
+                                                  _mm512_srli_epi64(quads, 32));  // 10^4 a + b
+        const __m512i dot_at =
+            _mm512_srli_epi64(_mm512_sub_epi64(_mm512_set1_epi64(64), _mm512_lzcnt_epi64(before_dot)), 3);
         const __m512i fraction = _mm512_maskz_sub_epi64(has_dot, _mm512_sub_epi64(length, one), dot_at);
         const __m512d scale = _mm512_permutexvar_pd(fraction, _mm512_load_pd(kTables.powers_of_ten));
         __m512d value = _mm512_div_pd(_mm512_cvtepu64_pd(mantissa), scale);
@@ -125,8 +126,8 @@ std::size_t find_line_break_avx512(const char* text, std::size_t from, std::size
   std::size_t i = from;
   for (; i + 64 <= size; i += 64) {
     const __m512i bytes = _mm512_loadu_si512(text + i);
-    const std::uint64_t breaks = _mm512_cmpeq_epi8_mask(bytes, _mm512_set1_epi8('\n')) |
-                                 _mm512_cmpeq_epi8_mask(bytes, _mm512_set1_epi8('\r'));
+    const std::uint64_t breaks =
+        _mm512_cmpeq_epi8_mask(bytes, _mm512_set1_epi8('\n')) | _mm512_cmpeq_epi8_mask(bytes, _mm512_set1_epi8('\r'));
     if (breaks != 0) return i + static_cast<std::size_t>(__builtin_ctzll(breaks));
   }
   while (i < size && text[i] != '\n' && text[i] != '\r') ++i;

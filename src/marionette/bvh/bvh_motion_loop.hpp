@@ -85,7 +85,8 @@ std::size_t mark_numbers(const char* row, std::size_t length, std::size_t readab
       blank = Chunk::blank_bits(tail);
     }
     if (length - i < kWidth) blank |= static_cast<Mask>(~Mask{0} << (length - i));  // past the row: blank
-    const Mask shifted = static_cast<Mask>(static_cast<Mask>(~blank) << 1) | carry;  // the byte before each is in a number
+    const Mask shifted =
+        static_cast<Mask>(static_cast<Mask>(~blank) << 1) | carry;  // the byte before each is in a number
     carry = static_cast<Mask>(~blank) >> (kWidth - 1);
     count += Chunk::append_offsets(static_cast<Mask>(~blank & ~shifted), i, starts + count);
     ended += Chunk::append_offsets(static_cast<Mask>(blank & shifted), i, ends + ended);

@@ -29,7 +29,8 @@ struct GatherMasks {
 };
 constexpr GatherMasks kGather;
 
-constexpr double kPowersOfTen[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
+constexpr double kPowersOfTen[] = {1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                   1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
 
 // A plain decimal of at most 15 digits that ends inside one 16-byte window: the digits are gathered (the dot
 // shuffled out) into 16 right-aligned lanes and summed by multiply-adds, then m / 10^k is one correctly rounded
@@ -53,16 +54,17 @@ template <bool kChecked>
     const unsigned length = int_digits + dot + frac_digits;
     const unsigned count = int_digits + frac_digits;
     if (length < 16 && count > 0 && (p[length] | 0x20) != 'e') {
-      const __m128i source =
-          _mm_load_si128(reinterpret_cast<const __m128i*>(kGather.masks[int_digits][count]));
+      const __m128i source = _mm_load_si128(reinterpret_cast<const __m128i*>(kGather.masks[int_digits][count]));
       const __m128i aligned = _mm_shuffle_epi8(digits, source);
-      const __m128i pairs = _mm_maddubs_epi16(aligned, _mm_setr_epi8(10, 1, 10, 1, 10, 1, 10, 1, 10, 1, 10, 1, 10, 1, 10, 1));
+      const __m128i pairs =
+          _mm_maddubs_epi16(aligned, _mm_setr_epi8(10, 1, 10, 1, 10, 1, 10, 1, 10, 1, 10, 1, 10, 1, 10, 1));
       const __m128i quads = _mm_madd_epi16(pairs, _mm_setr_epi16(100, 1, 100, 1, 100, 1, 100, 1));
       const __m128i packed = _mm_packus_epi32(quads, quads);
       const __m128i octets = _mm_madd_epi16(packed, _mm_setr_epi16(10000, 1, 10000, 1, 10000, 1, 10000, 1));
       const auto high = static_cast<std::uint32_t>(_mm_cvtsi128_si32(octets));
       const auto low = static_cast<std::uint32_t>(_mm_extract_epi32(octets, 1));
-      const __m128d v = _mm_set_sd(static_cast<double>(std::uint64_t{high} * 100000000u + low) / kPowersOfTen[frac_digits]);
+      const __m128d v =
+          _mm_set_sd(static_cast<double>(std::uint64_t{high} * 100000000u + low) / kPowersOfTen[frac_digits]);
       const __m128i sign = _mm_cvtsi64_si128(static_cast<long long>(std::uint64_t{negative} << 63));
       out = _mm_cvtsd_f64(_mm_xor_pd(v, _mm_castsi128_pd(sign)));
       return p + length;

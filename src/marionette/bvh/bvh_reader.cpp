@@ -15,8 +15,9 @@
 namespace marionette {
 namespace {
 
-constexpr std::string_view kChannelList = "a channel name (Xposition, Yposition, Zposition, Xrotation, "
-                                          "Yrotation or Zrotation)";
+constexpr std::string_view kChannelList =
+    "a channel name (Xposition, Yposition, Zposition, Xrotation, "
+    "Yrotation or Zrotation)";
 
 class BvhParser {
  public:
@@ -57,8 +58,7 @@ class BvhParser {
       in_.fail(at, "a joint name", brace_on_same_line ? "\"{\"" : in_.at_end() ? "end of file" : "end of line");
     std::string unique = names_.take(name);
     if (unique != name)
-      out_.warnings.push_back(
-          in_.warning(at, fmt::format("joint name \"{}\" repeats; renamed \"{}\"", name, unique)));
+      out_.warnings.push_back(in_.warning(at, fmt::format("joint name \"{}\" repeats; renamed \"{}\"", name, unique)));
     return unique;
   }
 
@@ -207,8 +207,7 @@ class BvhParser {
         lines += rest[i] == '\n' || (rest[i] == '\r' && (i + 1 == rest.size() || rest[i + 1] != '\n'));
       if (frames > lines)
         in_.fail(frames_at,
-                 fmt::format("a frame count of at most {} for a skeleton without channels (one line per frame)",
-                             lines),
+                 fmt::format("a frame count of at most {} for a skeleton without channels (one line per frame)", lines),
                  TextCursor::quote(frames_token));
       in_.skip_whitespace();
       if (!in_.at_end()) in_.fail_expected("end of file (the skeleton has no channels)");
@@ -282,10 +281,9 @@ class BvhParser {
       ++extra;
       rest.skip_whitespace();
     }
-    out_.warnings.push_back(
-        in_.warning(in_.location_at(base + first),
-                    fmt::format("{} motion row{} after the {} declared by \"Frames:\" ignored", extra,
-                                extra == 1 ? "" : "s", frames)));
+    out_.warnings.push_back(in_.warning(in_.location_at(base + first),
+                                        fmt::format("{} motion row{} after the {} declared by \"Frames:\" ignored",
+                                                    extra, extra == 1 ? "" : "s", frames)));
   }
 
   static std::string_view token_at(std::string_view block, std::size_t offset) {

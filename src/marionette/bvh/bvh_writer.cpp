@@ -50,10 +50,9 @@ std::vector<std::string> written_names(const Skeleton& skeleton, std::vector<std
     for (std::size_t i = replaced.size(); i-- > 0 && (replaced[i] == ' ' || replaced[i] == '\t');) replaced[i] = '_';
     names.push_back(taken.take(replaced));
     if (warnings != nullptr)
-      warnings->push_back(fmt::format("warning: joint name {} cannot be written to BVH as it is; written as \"{}\"",
-                                      nlohmann::json(joint.name).dump(-1, ' ', true,
-                                                                      nlohmann::json::error_handler_t::replace),
-                                      names.back()));
+      warnings->push_back(fmt::format(
+          "warning: joint name {} cannot be written to BVH as it is; written as \"{}\"",
+          nlohmann::json(joint.name).dump(-1, ' ', true, nlohmann::json::error_handler_t::replace), names.back()));
   }
   return names;
 }

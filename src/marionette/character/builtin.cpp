@@ -44,7 +44,7 @@ const JointSpec kJoints[] = {
 };
 
 const std::pair<const char*, Eigen::Vector3d> kEndSites[] = {
-    {"Head", {0, 18, 0}},      {"LeftHand", {18, 0, 0}}, {"RightHand", {-18, 0, 0}},
+    {"Head", {0, 18, 0}},       {"LeftHand", {18, 0, 0}},    {"RightHand", {-18, 0, 0}},
     {"LeftToeBase", {0, 0, 7}}, {"RightToeBase", {0, 0, 7}},
 };
 

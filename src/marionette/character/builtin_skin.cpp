@@ -84,8 +84,7 @@ Grid sample_field(const std::vector<FleshSegment>& flesh, double cell) {
     const Eigen::Vector3d lo = s.a.cwiseMin(s.b) - Eigen::Vector3d::Constant(margin);
     const Eigen::Vector3d hi = s.a.cwiseMax(s.b) + Eigen::Vector3d::Constant(margin);
     const Eigen::Vector3i first = ((lo - g.origin) / cell).array().floor().cast<int>().max(0).matrix();
-    const Eigen::Vector3i last =
-        ((hi - g.origin) / cell).array().ceil().cast<int>().min((g.n.array() - 1)).matrix();
+    const Eigen::Vector3i last = ((hi - g.origin) / cell).array().ceil().cast<int>().min((g.n.array() - 1)).matrix();
     for (int k = first.z(); k <= last.z(); ++k)
       for (int j = first.y(); j <= last.y(); ++j)
         for (int i = first.x(); i <= last.x(); ++i) {
@@ -189,7 +188,8 @@ void compute_weights(const Skeleton& skeleton, const std::vector<FleshSegment>& 
         float around = 0.0f;
         for (std::uint32_t u : neighbours[v]) around += w[u * nj + j];
         const float own = total > 0.0f ? w[v * nj + j] / total : 0.0f;
-        next[v * nj + j] = 0.5f * own + (neighbours[v].empty() ? own : 0.5f * around / static_cast<float>(neighbours[v].size()));
+        next[v * nj + j] =
+            0.5f * own + (neighbours[v].empty() ? own : 0.5f * around / static_cast<float>(neighbours[v].size()));
       }
     }
     w.swap(next);
@@ -233,23 +233,27 @@ std::vector<FleshSegment> builtin_flesh(const Skeleton& skeleton) {
   };
   // Radii in centimetres; the head is a capsule in the middle of its bone.
   const Spec specs[] = {
-      {"Hips", "Spine", 13, 13.5},     {"LeftUpLeg", "RightUpLeg", 9.5, 9.5},
-      {"Spine", "Spine1", 13.5, 13.5}, {"Spine1", "Spine2", 13.5, 14.5},
-      {"Spine2", "Neck", 14.5, 7},     {"Neck", "Head", 5.5, 5.5},
+      {"Hips", "Spine", 13, 13.5},
+      {"LeftUpLeg", "RightUpLeg", 9.5, 9.5},
+      {"Spine", "Spine1", 13.5, 13.5},
+      {"Spine1", "Spine2", 13.5, 14.5},
+      {"Spine2", "Neck", 14.5, 7},
+      {"Neck", "Head", 5.5, 5.5},
       {"Head", "Head_End", 9.5, 9.5, 0.35, 0.55},
   };
   const Spec limbs[] = {
-      {"Shoulder", "Arm", 6, 5.5},    {"Arm", "ForeArm", 5.5, 4.2}, {"ForeArm", "Hand", 4.2, 3.2},
-      {"Hand", "Hand_End", 3.4, 2.2, 0.0, 0.8}, {"UpLeg", "Leg", 8.5, 5.5}, {"Leg", "Foot", 5.5, 4},
-      {"Foot", "ToeBase", 4, 2.8},    {"ToeBase", "ToeBase_End", 2.8, 2.4, 0.0, 0.8},
+      {"Shoulder", "Arm", 6, 5.5},   {"Arm", "ForeArm", 5.5, 4.2},
+      {"ForeArm", "Hand", 4.2, 3.2}, {"Hand", "Hand_End", 3.4, 2.2, 0.0, 0.8},
+      {"UpLeg", "Leg", 8.5, 5.5},    {"Leg", "Foot", 5.5, 4},
+      {"Foot", "ToeBase", 4, 2.8},   {"ToeBase", "ToeBase_End", 2.8, 2.4, 0.0, 0.8},
   };
   std::vector<FleshSegment> flesh;
   const auto add = [&](const std::string& from, const std::string& to, const Spec& s) {
     const auto owner = skeleton.find(from);
     if (!owner) return;
     const Eigen::Vector3d a = position(from), b = position(to);
-    flesh.push_back({from == "LeftUpLeg" ? *skeleton.find("Hips") : *owner, a + s.f0 * (b - a),
-                     a + s.f1 * (b - a), s.r0, s.r1});
+    flesh.push_back(
+        {from == "LeftUpLeg" ? *skeleton.find("Hips") : *owner, a + s.f0 * (b - a), a + s.f1 * (b - a), s.r0, s.r1});
   };
   for (const Spec& s : specs) add(s.from, s.to, s);
   for (const char* side : {"Left", "Right"})

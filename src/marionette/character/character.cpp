@@ -58,8 +58,10 @@ Character load_character(std::string_view spec) {
   }
   if (is_gltf_extension(ext)) return from_imported(spec, read_gltf(path));
   if (is_assimp_extension(ext)) return from_imported(spec, read_assimp(path));
-  throw InputError(fmt::format("{}: expected a file ending in .bvh, .gltf, .glb, .fbx or .dae, or \"builtin:\", "
-                               "found \"{}\"", spec, ext.empty() ? path.filename().string() : ext));
+  throw InputError(
+      fmt::format("{}: expected a file ending in .bvh, .gltf, .glb, .fbx or .dae, or \"builtin:\", "
+                  "found \"{}\"",
+                  spec, ext.empty() ? path.filename().string() : ext));
 }
 
 }  // namespace marionette

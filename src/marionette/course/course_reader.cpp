@@ -35,8 +35,7 @@ float float_on_line(TextCursor& in, std::string_view what, double min) {
   const std::string_view token = in.peek_word();
   const double value = in.number(what);
   // Compared before the cast: converting a double past float's range is undefined behaviour.
-  if (std::abs(value) > std::numeric_limits<float>::max() || value < min)
-    in.fail(at, what, TextCursor::quote(token));
+  if (std::abs(value) > std::numeric_limits<float>::max() || value < min) in.fail(at, what, TextCursor::quote(token));
   return static_cast<float>(value);
 }
 
@@ -103,9 +102,10 @@ std::vector<Influence> read_vertex_weights(TextCursor& in, std::span<const int> 
 // passes over: anything else means the file is no OBJ at all.
 bool is_obj_keyword(std::string_view word) {
   static constexpr std::array<std::string_view, 38> kKeywords = {
-      "vt", "vn", "vp", "l", "p", "g", "o", "s", "mg", "usemtl", "mtllib", "usemap", "maplib", "cstype", "deg", "bmat",
-      "step", "curv", "curv2", "surf", "parm", "trim", "hole", "scrv", "sp", "end", "con", "lod", "shadow_obj",
-      "trace_obj", "ctech", "stech", "bevel", "c_interp", "d_interp", "call", "csh", "res"};
+      "vt",     "vn",     "vp",     "l",        "p",        "g",    "o",    "s",    "mg",         "usemtl",
+      "mtllib", "usemap", "maplib", "cstype",   "deg",      "bmat", "step", "curv", "curv2",      "surf",
+      "parm",   "trim",   "hole",   "scrv",     "sp",       "end",  "con",  "lod",  "shadow_obj", "trace_obj",
+      "ctech",  "stech",  "bevel",  "c_interp", "d_interp", "call", "csh",  "res"};
   return word.starts_with('#') || std::find(kKeywords.begin(), kKeywords.end(), word) != kKeywords.end();
 }
 
@@ -122,8 +122,7 @@ CourseObj parse_course_obj(std::string_view text, std::string_view file) {
     if (keyword == "v") {
       Eigen::Vector3f p;
       for (int axis = 0; axis < 3; ++axis)
-        p[axis] = float_on_line(in, "a coordinate (a number within float range)",
-                                std::numeric_limits<float>::lowest());
+        p[axis] = float_on_line(in, "a coordinate (a number within float range)", std::numeric_limits<float>::lowest());
       obj.positions.push_back(p);
     } else if (keyword == "f") {
       read_face(in, obj);
@@ -180,8 +179,8 @@ std::optional<CourseFiles> find_course_files(const std::filesystem::path& bvh, s
   }
   if (missing.empty()) return files;
   if (!present.empty())
-    warnings.push_back(fmt::format("{}: warning: {} lies beside it but {} does not; read as motion only",
-                                   bvh.string(), present.front(), missing.front()));
+    warnings.push_back(fmt::format("{}: warning: {} lies beside it but {} does not; read as motion only", bvh.string(),
+                                   present.front(), missing.front()));
   return std::nullopt;
 }
 

@@ -380,8 +380,7 @@ TrsDecomposition node_rest_transform(const Source& source, int index) {
   }
   TrsDecomposition t;
   if (!node.translation.empty()) t.translation = Eigen::Vector3d(node.translation.data());
-  if (!node.rotation.empty())
-    t.rotation = unit_quaternion(source, node.rotation, [&] { return path + ".rotation"; });
+  if (!node.rotation.empty()) t.rotation = unit_quaternion(source, node.rotation, [&] { return path + ".rotation"; });
   if (!node.scale.empty()) t.scale = Eigen::Vector3d(node.scale.data());
   return t;
 }
@@ -714,9 +713,9 @@ RawTrack<Eigen::Quaterniond> rotation_track(const Source& source, const SamplerK
     const auto q = values[i];
     // Cubic tangents are not rotations; only key values are unit quaternions.
     const bool tangent = keys.interpolation == TrackInterpolation::CubicSpline && i % 3 != 1;
-    track.values.push_back(
-        tangent ? Eigen::Quaterniond(q[3], q[0], q[1], q[2])
-                : unit_quaternion(source, q, [&] { return fmt::format("{}.output element {}", path, i); }));
+    track.values.push_back(tangent ? Eigen::Quaterniond(q[3], q[0], q[1], q[2]) : unit_quaternion(source, q, [&] {
+      return fmt::format("{}.output element {}", path, i);
+    }));
   }
   return track;
 }

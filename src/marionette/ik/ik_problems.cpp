@@ -82,7 +82,8 @@ IkProblem full_body_problem(const Skeleton& skeleton, const Pose& start, std::ui
   p.chain_length = 0;
   p.solve_root_translation = true;
   for (const char* part : {"hand", "foot"})
-    for (bool left : {true, false}) p.effectors.push_back({require_limb(skeleton, part, left), Eigen::Vector3d::Zero(), 1.0});
+    for (bool left : {true, false})
+      p.effectors.push_back({require_limb(skeleton, part, left), Eigen::Vector3d::Zero(), 1.0});
   Pose goal = start;
   std::mt19937 rng(seed);
   for (const IkEffector& e : p.effectors) perturb(skeleton, e.joint, 0, 10.0, rng, goal);

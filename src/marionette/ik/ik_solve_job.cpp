@@ -34,8 +34,8 @@ void chain_fk(const Skeleton& skeleton, const Pose& start, const Eigen::VectorXd
     const IkWorkspace::Active& a = w.active[s];
     const int parent = skeleton.joint(a.joint).parent;
     const Transform& above = a.parent_slot >= 0 ? w.world[static_cast<std::size_t>(a.parent_slot)]
-                             : parent >= 0       ? w.start_model[static_cast<std::size_t>(parent)]
-                                                 : Transform::Identity();
+                             : parent >= 0      ? w.start_model[static_cast<std::size_t>(parent)]
+                                                : Transform::Identity();
     Eigen::Matrix3d rotation;
     if (a.dof >= 0) {
       const EulerOrder& order = w.order[s];
@@ -102,8 +102,7 @@ void fill_jacobian(const Pose& start, IkWorkspace& w) {
         }
       }
       // A root's translation is in the model frame (the identity above it).
-      if (a.translation_dof >= 0)
-        w.jacobian.block<3, 3>(row, a.translation_dof) = weight * Eigen::Matrix3d::Identity();
+      if (a.translation_dof >= 0) w.jacobian.block<3, 3>(row, a.translation_dof) = weight * Eigen::Matrix3d::Identity();
     }
   }
 }
@@ -161,7 +160,8 @@ double prepare(const IkSolveJob& job, IkWorkspace& w, IkResult& result) {
       w.mark[static_cast<std::size_t>(j)] = std::max(w.mark[static_cast<std::size_t>(j)], ik_can_rotate(s, j) ? 2 : 1);
     // A moving root carries everything below it down to the effector.
     if (options.solve_root_translation)
-      for (; j >= 0; j = s.joint(j).parent) w.mark[static_cast<std::size_t>(j)] = std::max(w.mark[static_cast<std::size_t>(j)], 1);
+      for (; j >= 0; j = s.joint(j).parent)
+        w.mark[static_cast<std::size_t>(j)] = std::max(w.mark[static_cast<std::size_t>(j)], 1);
   }
   w.active.clear();
   w.order.clear();
@@ -209,7 +209,8 @@ double prepare(const IkSolveJob& job, IkWorkspace& w, IkResult& result) {
       const int joint = w.active[static_cast<std::size_t>(t)].joint, parent = s.joint(joint).parent;
       if (parent >= 0)
         length += (w.start_model[static_cast<std::size_t>(joint)].translation() -
-                   w.start_model[static_cast<std::size_t>(parent)].translation()).norm();
+                   w.start_model[static_cast<std::size_t>(parent)].translation())
+                      .norm();
     }
     reach = std::max(reach, length);
   }
@@ -378,15 +379,13 @@ IkResult IkSolveJob::run() const {
       // Each retry multiplies the damping by 4; 12 of them span any useful range.
       for (int attempt = 0; attempt < 12 && !accepted; ++attempt) {
         const double damping2 = damping * damping;
-        for (Eigen::Index i = 0; i < rows; ++i)
-          w.scaled(i) = w.projected(i) / (w.singular2(i) + damping2);
+        for (Eigen::Index i = 0; i < rows; ++i) w.scaled(i) = w.projected(i) / (w.singular2(i) + damping2);
         w.solved.noalias() = w.basis * w.scaled;
         w.step.noalias() = w.jacobian.transpose() * w.solved;
         // The clamp: no angle turns more than max_step, no root moves more than max_step x reach.
         double shrink = 1.0;
         for (const IkWorkspace::Active& a : w.active) {
-          if (a.dof >= 0)
-            shrink = std::max(shrink, w.step.segment<3>(a.dof).cwiseAbs().maxCoeff() / options.max_step);
+          if (a.dof >= 0) shrink = std::max(shrink, w.step.segment<3>(a.dof).cwiseAbs().maxCoeff() / options.max_step);
           if (a.translation_dof >= 0)
             shrink = std::max(shrink, w.step.segment<3>(a.translation_dof).norm() / (options.max_step * reach));
         }

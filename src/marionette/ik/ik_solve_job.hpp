@@ -55,9 +55,9 @@ struct IkDof {
 };
 
 struct IkResult {
-  bool valid = false;       // false: validate() failed and nothing was written
-  bool converged = false;   // every residual within the tolerance
-  int iterations = 0;       // Jacobian evaluations (retried steps are not counted)
+  bool valid = false;      // false: validate() failed and nothing was written
+  bool converged = false;  // every residual within the tolerance
+  int iterations = 0;      // Jacobian evaluations (retried steps are not counted)
   int degrees_of_freedom = 0;
   // Distance of each effector from its target after the solve: the effectors given, then the pins.
   std::vector<double> residuals;
@@ -66,17 +66,17 @@ struct IkResult {
 
 // Buffers a solve needs, kept between solves so that a solve of the same shape allocates nothing.
 struct IkWorkspace {
-  struct Active {             // a joint on a chain, from its topmost DOF down to the effectors
+  struct Active {  // a joint on a chain, from its topmost DOF down to the effectors
     int joint = 0;
-    int parent_slot = -1;     // index into `active`, or -1: the parent's transform is fixed
-    int dof = -1;             // first angle column of this joint, or -1
-    int translation_dof = -1; // first root translation column, or -1
+    int parent_slot = -1;      // index into `active`, or -1: the parent's transform is fixed
+    int dof = -1;              // first angle column of this joint, or -1
+    int translation_dof = -1;  // first root translation column, or -1
   };
   std::vector<Active> active;
-  std::vector<int> mark;                    // per joint while the chains are found
-  std::vector<int> slot_of_joint;           // joint -> active slot or -1
-  std::vector<Transform> start_model;       // start pose, every joint
-  std::vector<Transform> world;             // per active slot
+  std::vector<int> mark;               // per joint while the chains are found
+  std::vector<int> slot_of_joint;      // joint -> active slot or -1
+  std::vector<Transform> start_model;  // start pose, every joint
+  std::vector<Transform> world;        // per active slot
   // Per active slot: the three Euler axes as columns (in the world; in the parent's frame for a pose with
   // scale, which also keeps the parent's linear part and its inverse).
   std::vector<Eigen::Matrix3d> axes, parent_linear, parent_inverse;
@@ -84,12 +84,12 @@ struct IkWorkspace {
   std::vector<double> effector_weight;
   std::vector<Eigen::Vector3d> effector_target;
   std::vector<int> influence_begin, influence;  // per effector: the active slots above it that have DOFs
-  std::vector<int> dof_slot;                   // per 3-column DOF group: its active slot
-  std::vector<EulerOrder> order;               // per active slot
+  std::vector<int> dof_slot;                    // per 3-column DOF group: its active slot
+  std::vector<EulerOrder> order;                // per active slot
   Eigen::VectorXd angles, trial, step, lower, upper, error, trial_error, projected, scaled, solved;
   Eigen::Matrix<bool, Eigen::Dynamic, 1> limited;  // per DOF: has a limit
-  Eigen::MatrixXd jacobian, gram, basis;  // basis: the left singular vectors U, columns
-  Eigen::VectorXd singular2;               // the squared singular values S^2
+  Eigen::MatrixXd jacobian, gram, basis;           // basis: the left singular vectors U, columns
+  Eigen::VectorXd singular2;                       // the squared singular values S^2
   // Up to 16 effectors the eigensolver's storage is inline, so an iteration allocates nothing; beyond, the
   // dynamic one allocates a little per iteration.
   static constexpr int kInlineRows = 48;

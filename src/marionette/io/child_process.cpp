@@ -57,7 +57,8 @@ bool write_all(int fd, const std::string& bytes) {
   ::setrlimit(RLIMIT_CORE, &no_core);
 #ifndef MARIONETTE_ASAN
   rlimit as{};
-  if (address_space > 0 && ::getrlimit(RLIMIT_AS, &as) == 0 && (as.rlim_cur == RLIM_INFINITY || as.rlim_cur > address_space)) {
+  if (address_space > 0 && ::getrlimit(RLIMIT_AS, &as) == 0 &&
+      (as.rlim_cur == RLIM_INFINITY || as.rlim_cur > address_space)) {
     as.rlim_cur = address_space;
     ::setrlimit(RLIMIT_AS, &as);
   }
@@ -84,8 +85,7 @@ bool write_all(int fd, const std::string& bytes) {
 std::string ChildOutcome::describe(const ChildLimits& limits) const {
   switch (end) {
     case End::Replied: return "one that it imported";
-    case End::OutOfMemory:
-      return fmt::format("one that needs more than {} MiB of memory", limits.memory_bytes >> 20);
+    case End::OutOfMemory: return fmt::format("one that needs more than {} MiB of memory", limits.memory_bytes >> 20);
     case End::Signaled: {
       const char* name = ::sigabbrev_np(signal);
       return fmt::format("one that crashed it (signal {}, SIG{})", signal, name != nullptr ? name : "?");
@@ -117,8 +117,8 @@ ChildOutcome run_in_child(const std::function<void(std::string& reply)>& work, c
 
   ChildOutcome outcome;
   using Clock = std::chrono::steady_clock;
-  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                           std::chrono::duration<double>(limits.seconds));
+  const auto deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limits.seconds));
   bool stopped = false;  // killed here, for the time limit or the size of the reply
   char buffer[1 << 16];
   for (;;) {

@@ -159,9 +159,12 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   int error = 0;
   for (const char* p = content.data(); error == 0 && p != content.data() + content.size();) {
     const ssize_t n = ::write(fd.get(), p, static_cast<std::size_t>(content.data() + content.size() - p));
-    if (n > 0) p += n;
-    else if (n < 0 && errno != EINTR) error = errno;
-    else if (n == 0) error = EIO;
+    if (n > 0)
+      p += n;
+    else if (n < 0 && errno != EINTR)
+      error = errno;
+    else if (n == 0)
+      error = EIO;
   }
   if (error == 0 && ::fsync(fd.get()) != 0) error = errno;
   if (!fd.close() && error == 0) error = errno;

@@ -44,7 +44,10 @@ std::string all_role_names() {
 class MapReader : public nlohmann::json_sax<json> {
  public:
   MapReader(const Skeleton& skeleton, std::string_view text, std::string_view file)
-      : skeleton_(skeleton), text_(text), cursor_(text, file), tokens_(string_tokens(text)),
+      : skeleton_(skeleton),
+        text_(text),
+        cursor_(text, file),
+        tokens_(string_tokens(text)),
         role_of_joint_(static_cast<std::size_t>(skeleton.joint_count()), -1) {}
 
   HumanoidMap map;
@@ -81,10 +84,14 @@ class MapReader : public nlohmann::json_sax<json> {
     return true;
   }
   bool start_object(std::size_t) override {
-    if (level_ == Level::Other) ++other_depth_;
-    else if (level_ == Level::Document) level_ = Level::Root;
-    else if (level_ == Level::RootKey) level_ = Level::Roles;
-    else fail_at(value_start(), expected_here(), "an object");
+    if (level_ == Level::Other)
+      ++other_depth_;
+    else if (level_ == Level::Document)
+      level_ = Level::Root;
+    else if (level_ == Level::RootKey)
+      level_ = Level::Roles;
+    else
+      fail_at(value_start(), expected_here(), "an object");
     return true;
   }
   bool end_object() override {
@@ -134,7 +141,8 @@ class MapReader : public nlohmann::json_sax<json> {
     if (!joint) fail_at(token.begin, "the name of a joint of the skeleton", quoted(token));
     int& owner = role_of_joint_[static_cast<std::size_t>(*joint)];
     if (owner >= 0)
-      fail_at(token.begin, fmt::format("a joint in no other role (it is {})", humanoid_role_name(static_cast<HumanoidRole>(owner))),
+      fail_at(token.begin,
+              fmt::format("a joint in no other role (it is {})", humanoid_role_name(static_cast<HumanoidRole>(owner))),
               quoted(token));
     owner = static_cast<int>(role_);
     map.roles[static_cast<int>(role_)].push_back(*joint);
@@ -195,8 +203,10 @@ std::string format_humanoid_map(const Skeleton& skeleton, const HumanoidMap& map
     std::vector<std::string> names;
     for (int j : map.roles[r]) names.push_back(escape_bytes(skeleton.joint(j).name));
     const std::string key(humanoid_role_name(role));
-    if (is_chain_role(role)) roles[key] = names;
-    else roles[key] = names.front();
+    if (is_chain_role(role))
+      roles[key] = names;
+    else
+      roles[key] = names.front();
   }
   const nlohmann::ordered_json out = {{"roles", roles}};
   return out.dump(2) + "\n";

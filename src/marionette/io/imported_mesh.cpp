@@ -6,8 +6,8 @@
 
 namespace marionette {
 
-void finish_imported_mesh(SkinnedMesh& mesh, std::span<const std::vector<Influence>> influences,
-                          std::string_view file, std::vector<std::string>& warnings) {
+void finish_imported_mesh(SkinnedMesh& mesh, std::span<const std::vector<Influence>> influences, std::string_view file,
+                          std::vector<std::string>& warnings) {
   std::vector<std::string> own;
   MeshProblem problem = set_influences(mesh, influences, own);
   if (!problem) problem = validate_skinned_mesh(mesh, own);

@@ -12,7 +12,7 @@ namespace marionette {
 
 // set_influences, then validate_skinned_mesh. Their warnings go to `warnings` as "FILE: mesh ...: warning:
 // ..."; their problem is thrown as InputError "FILE: mesh ...".
-void finish_imported_mesh(SkinnedMesh& mesh, std::span<const std::vector<Influence>> influences,
-                          std::string_view file, std::vector<std::string>& warnings);
+void finish_imported_mesh(SkinnedMesh& mesh, std::span<const std::vector<Influence>> influences, std::string_view file,
+                          std::vector<std::string>& warnings);
 
 }  // namespace marionette

@@ -66,7 +66,8 @@ JointLimits parse_joint_limits(const Skeleton& skeleton, std::string_view text, 
       if (!axis.is_object()) r.fail(axis_path, "an object", describe_json(axis));
       AxisLimit& limit = limits.joints[static_cast<std::size_t>(*joint)][k];
       const auto enabled = axis.find("enabled");
-      if (enabled != axis.end() && !enabled->is_boolean()) r.fail(axis_path + ".enabled", "true or false", describe_json(*enabled));
+      if (enabled != axis.end() && !enabled->is_boolean())
+        r.fail(axis_path + ".enabled", "true or false", describe_json(*enabled));
       limit.enabled = enabled == axis.end() || enabled->get<bool>();
       if (const auto min = axis.find("min"); min != axis.end()) limit.min_degrees = bound(r, axis_path + ".min", *min);
       if (const auto max = axis.find("max"); max != axis.end()) limit.max_degrees = bound(r, axis_path + ".max", *max);

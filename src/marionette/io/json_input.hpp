@@ -50,7 +50,8 @@ class JsonReader {
 
   template <int N>
   Eigen::Matrix<double, N, 1> numbers(const nlohmann::json& value, const std::string& path) const {
-    if (!value.is_array() || value.size() != N) fail(path, fmt::format("an array of {} numbers", N), describe_json(value));
+    if (!value.is_array() || value.size() != N)
+      fail(path, fmt::format("an array of {} numbers", N), describe_json(value));
     Eigen::Matrix<double, N, 1> out;
     for (int i = 0; i < N; ++i) out[i] = number(value[static_cast<std::size_t>(i)], fmt::format("{}[{}]", path, i));
     return out;

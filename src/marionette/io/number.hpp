@@ -15,7 +15,7 @@ namespace detail {
 // How many of the 8 bytes at p are ASCII digits, counted from the first.
 inline int leading_digits(std::uint64_t bytes) {
   const std::uint64_t low7 = bytes & 0x7f7f7f7f7f7f7f7fULL;
-  const std::uint64_t above_nine = low7 + 0x4646464646464646ULL;                       // '9' + 0x46 + 1 = 0x80
+  const std::uint64_t above_nine = low7 + 0x4646464646464646ULL;  // '9' + 0x46 + 1 = 0x80
   const std::uint64_t not_below_zero = (low7 | 0x8080808080808080ULL) - 0x3030303030303030ULL;
   const std::uint64_t non_digit = (above_nine | ~not_below_zero | bytes) & 0x8080808080808080ULL;
   return non_digit == 0 ? 8 : std::countr_zero(non_digit) / 8;
@@ -27,7 +27,8 @@ inline std::uint64_t digits_value(std::uint64_t bytes, int count) {
   if (count < 8) v <<= 8 * (8 - count);  // leading zeros in the low bytes
   v = v * 10 + (v >> 8);
   v = (((v & 0x000000FF000000FFULL) * (100 + (1000000ULL << 32))) +
-       (((v >> 16) & 0x000000FF000000FFULL) * (1 + (10000ULL << 32)))) >> 32;
+       (((v >> 16) & 0x000000FF000000FFULL) * (1 + (10000ULL << 32)))) >>
+      32;
   return v;
 }
 

@@ -19,9 +19,7 @@ class TextCursor {
   bool at_line_end() const { return at_end() || text_[pos_] == '\n' || text_[pos_] == '\r'; }
   std::size_t offset() const { return pos_; }
   std::size_t remaining() const { return text_.size() - pos_; }
-  TextLocation location() const {
-    return {line_, static_cast<int>(pos_ - line_start_) + 1};
-  }
+  TextLocation location() const { return {line_, static_cast<int>(pos_ - line_start_) + 1}; }
   std::string_view file() const { return file_; }
 
   // Spaces and tabs (and other blanks) within the line.

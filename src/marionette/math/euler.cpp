@@ -6,10 +6,18 @@
 namespace marionette {
 
 const std::array<EulerOrder, 12> kAllEulerOrders = {{
-    {{Axis::X, Axis::Y, Axis::Z}}, {{Axis::X, Axis::Z, Axis::Y}}, {{Axis::Y, Axis::X, Axis::Z}},
-    {{Axis::Y, Axis::Z, Axis::X}}, {{Axis::Z, Axis::X, Axis::Y}}, {{Axis::Z, Axis::Y, Axis::X}},
-    {{Axis::X, Axis::Y, Axis::X}}, {{Axis::X, Axis::Z, Axis::X}}, {{Axis::Y, Axis::X, Axis::Y}},
-    {{Axis::Y, Axis::Z, Axis::Y}}, {{Axis::Z, Axis::X, Axis::Z}}, {{Axis::Z, Axis::Y, Axis::Z}},
+    {{Axis::X, Axis::Y, Axis::Z}},
+    {{Axis::X, Axis::Z, Axis::Y}},
+    {{Axis::Y, Axis::X, Axis::Z}},
+    {{Axis::Y, Axis::Z, Axis::X}},
+    {{Axis::Z, Axis::X, Axis::Y}},
+    {{Axis::Z, Axis::Y, Axis::X}},
+    {{Axis::X, Axis::Y, Axis::X}},
+    {{Axis::X, Axis::Z, Axis::X}},
+    {{Axis::Y, Axis::X, Axis::Y}},
+    {{Axis::Y, Axis::Z, Axis::Y}},
+    {{Axis::Z, Axis::X, Axis::Z}},
+    {{Axis::Z, Axis::Y, Axis::Z}},
 }};
 
 std::optional<EulerOrder> EulerOrder::parse(std::string_view name) {

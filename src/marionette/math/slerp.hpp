@@ -15,20 +15,20 @@ struct SlerpArc {
 inline Eigen::Array2d sin_quarter_turn(const Eigen::Array2d& x) {
   const Eigen::Array2d x2 = x * x;
   Eigen::Array2d p = Eigen::Array2d::Constant(-1.0 / 121645100408832000.0);  // -1/19!
-  p = p * x2 + 1.0 / 355687428096000.0;                     // 1/17!
-  p = p * x2 - 1.0 / 1307674368000.0;                       // 1/15!
-  p = p * x2 + 1.0 / 6227020800.0;                          // 1/13!
-  p = p * x2 - 1.0 / 39916800.0;                            // 1/11!
-  p = p * x2 + 1.0 / 362880.0;                              // 1/9!
-  p = p * x2 - 1.0 / 5040.0;                                // 1/7!
-  p = p * x2 + 1.0 / 120.0;                                 // 1/5!
-  p = p * x2 - 1.0 / 6.0;                                   // 1/3!
+  p = p * x2 + 1.0 / 355687428096000.0;                                      // 1/17!
+  p = p * x2 - 1.0 / 1307674368000.0;                                        // 1/15!
+  p = p * x2 + 1.0 / 6227020800.0;                                           // 1/13!
+  p = p * x2 - 1.0 / 39916800.0;                                             // 1/11!
+  p = p * x2 + 1.0 / 362880.0;                                               // 1/9!
+  p = p * x2 - 1.0 / 5040.0;                                                 // 1/7!
+  p = p * x2 + 1.0 / 120.0;                                                  // 1/5!
+  p = p * x2 - 1.0 / 6.0;                                                    // 1/3!
   p = p * x2 + 1.0;
   return x * p;
 }
 
-// sin(x) for x in [0, 1/8] by its Taylor series to x^9: the truncation error (below 3e-18) is under rounding. Consecutive mocap frames are
-// this close, so most arcs take this shorter form.
+// sin(x) for x in [0, 1/8] by its Taylor series to x^9: the truncation error (below 3e-18) is under rounding.
+// Consecutive mocap frames are this close, so most arcs take this shorter form.
 inline Eigen::Array2d sin_small(const Eigen::Array2d& x) {
   const Eigen::Array2d x2 = x * x;
   Eigen::Array2d p = Eigen::Array2d::Constant(1.0 / 362880.0);  // 1/9!

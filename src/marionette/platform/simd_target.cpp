@@ -100,8 +100,7 @@ std::span<const SimdTarget> supported_simd_targets() {
 
 std::optional<std::string> simd_environment_error() {
   if (environment_limit()) return std::nullopt;
-  return "MARIONETTE_SIMD: expected one of " + allowed_values() + ", found \"" + std::getenv("MARIONETTE_SIMD") +
-         "\"";
+  return "MARIONETTE_SIMD: expected one of " + allowed_values() + ", found \"" + std::getenv("MARIONETTE_SIMD") + "\"";
 }
 
 SimdTarget simd_target() {

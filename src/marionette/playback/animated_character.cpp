@@ -25,8 +25,7 @@ AnimatedCharacter::AnimatedCharacter(Character character)
   for (const Skin& skin : skins_)
     for (const Eigen::Vector3f& p : skin.positions) bounds.extend(p.cast<double>());
   normalization_ = normalization_transform(bounds);
-  world_bounds_ = bounds.isEmpty() ? Eigen::AlignedBox3d(Eigen::Vector3d::Zero())
-                                   : bounds.transformed(normalization_);
+  world_bounds_ = bounds.isEmpty() ? Eigen::AlignedBox3d(Eigen::Vector3d::Zero()) : bounds.transformed(normalization_);
   first_root_ = world_root();
 }
 

@@ -24,16 +24,16 @@ int load_clip_onto(Character& character, const std::filesystem::path& path) {
     clips.push_back({std::move(moved.clip)});
   }
   if (matched == 0)
-    throw InputError(fmt::format("{}: expected joints named as in {}, found no name in common", file,
-                                 character.source));
+    throw InputError(
+        fmt::format("{}: expected joints named as in {}, found no name in common", file, character.source));
   character.clips.insert(character.clips.end(), std::make_move_iterator(clips.begin()),
                          std::make_move_iterator(clips.end()));
   character.warnings.insert(character.warnings.end(), source.warnings.begin(), source.warnings.end());
   const int unmatched = character.skeleton.joint_count() - matched;
   if (unmatched > 0)
     character.warnings.push_back(fmt::format(
-        "{}: warning: {} of the {} joints of {} have no joint of their name here; they keep their rest transform",
-        file, unmatched, character.skeleton.joint_count(), character.source));
+        "{}: warning: {} of the {} joints of {} have no joint of their name here; they keep their rest transform", file,
+        unmatched, character.skeleton.joint_count(), character.source));
   return static_cast<int>(source.clips.size());
 }
 

@@ -24,10 +24,10 @@ Document open_document(std::string_view spec) {
   refuse_non_regular_file(path);
   if (!is_project_spec(spec)) {
     const std::string ext = lowercase_extension(path);
-    throw InputError(fmt::format(
-        "{}: expected a file ending in .bvh, .gltf, .glb, .fbx, .dae or .json (an animation project), or "
-        "\"builtin:\", found \"{}\"",
-        spec, ext.empty() ? path.filename().string() : ext));
+    throw InputError(
+        fmt::format("{}: expected a file ending in .bvh, .gltf, .glb, .fbx, .dae or .json (an animation project), or "
+                    "\"builtin:\", found \"{}\"",
+                    spec, ext.empty() ? path.filename().string() : ext));
   }
   Project project = read_project(path);
   Document document{std::move(project.character),
@@ -37,8 +37,9 @@ Document open_document(std::string_view spec) {
   // At the project's frame rate, or coarser where a long clip or a large skeleton would make more samples
   // than the limits (kMaxLoadedProjectSamples, and kMaxBakedJointSamples in all).
   const RawPoseKeys& keys = document.project->clip;
-  const double samples = std::max(
-      1.0, std::min(kMaxLoadedProjectSamples, std::floor(kMaxBakedJointSamples / std::max(c.skeleton.joint_count(), 1)) - 1));
+  const double samples =
+      std::max(1.0, std::min(kMaxLoadedProjectSamples,
+                             std::floor(kMaxBakedJointSamples / std::max(c.skeleton.joint_count(), 1)) - 1));
   const double fps = std::min(keys.fps, samples / std::max(keys.duration(), 1.0));
   try {
     c.clips.insert(c.clips.begin(), Clip{keys_to_track_clip(c.skeleton, keys, fps, TrackInterpolation::CubicSpline)});

@@ -68,7 +68,8 @@ PoseKey read_key(const JsonReader& r, const json& value, const std::string& path
     const std::string joint_path = fmt::format("{}.joints.{}", path, name);
     const std::optional<int> j = find_joint(skeleton, name);
     if (!j) r.fail(joint_path, fmt::format("a joint of {}", character_spec), fmt::format("\"{}\"", name));
-    if (!joint_value.is_object()) r.fail(joint_path, "an object with \"rotation\" or \"euler\"", describe_json(joint_value));
+    if (!joint_value.is_object())
+      r.fail(joint_path, "an object with \"rotation\" or \"euler\"", describe_json(joint_value));
     const auto rotation = joint_value.find("rotation"), euler = joint_value.find("euler");
     if (rotation != joint_value.end() && euler != joint_value.end())
       r.fail(joint_path, "\"rotation\" or \"euler\", not both", "both");
@@ -182,12 +183,13 @@ std::string format_project(const fs::path& path, std::string_view character_spec
   std::string out = fmt::format(
       "{{\n  \"format\": {},\n  \"version\": {},\n  \"character\": {},\n  \"name\": {},\n  \"length\": {},\n"
       "  \"fps\": {},\n  \"loop\": {},\n  \"keys\": [",
-      json_string(kProjectFormat), kProjectVersion, json_string(spec), json_string(clip.name), clip.length, clip.fps, clip.loop);
+      json_string(kProjectFormat), kProjectVersion, json_string(spec), json_string(clip.name), clip.length, clip.fps,
+      clip.loop);
   for (std::size_t k = 0; k < clip.keys.size(); ++k) {
     const PoseKey& key = clip.keys[k];
-    out += fmt::format("{}\n    {{\"time\": {}, \"interpolation\": \"{}\", \"ease_in\": {}, \"ease_out\": {}, \"joints\": {{",
-                       k == 0 ? "" : ",", key.time, key_interpolation_name(key.interpolation), key.ease_in,
-                       key.ease_out);
+    out += fmt::format(
+        "{}\n    {{\"time\": {}, \"interpolation\": \"{}\", \"ease_in\": {}, \"ease_out\": {}, \"joints\": {{",
+        k == 0 ? "" : ",", key.time, key_interpolation_name(key.interpolation), key.ease_in, key.ease_out);
     for (int j = 0; j < skeleton.joint_count(); ++j) {
       const Eigen::Quaterniond& q = key.pose.rotations[j];
       const Eigen::Vector3d& t = key.pose.translations[j];

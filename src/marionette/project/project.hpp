@@ -15,7 +15,8 @@
 //
 // Written files list every joint; hand-written ones may leave joints out (they take the rest pose), leave out
 // "translation" (the rest translation) and give "euler" instead of "rotation": degrees
-// in the joint's editing_order (its own channel order for BVH, else X Y Z). "name", "fps" (30), "loop" (false), "interpolation"
+// in the joint's editing_order (its own channel order for BVH, else X Y Z). "name", "fps" (30), "loop" (false),
+// "interpolation"
 // ("spline") and the eases (false) are optional; keys are sorted by time when read.
 #include <cstddef>
 #include <filesystem>
@@ -55,8 +56,8 @@ Project parse_project(std::string_view text, const std::filesystem::path& path);
 
 // The JSON text. `character_spec` is "builtin:" or a path, relative to the working folder or absolute; it is
 // written relative to the project's folder.
-std::string format_project(const std::filesystem::path& path, std::string_view character_spec,
-                           const Skeleton& skeleton, const RawPoseKeys& clip);
+std::string format_project(const std::filesystem::path& path, std::string_view character_spec, const Skeleton& skeleton,
+                           const RawPoseKeys& clip);
 // Writes format_project atomically (a temporary file beside `path`, then a rename).
 void write_project(const std::filesystem::path& path, std::string_view character_spec, const Skeleton& skeleton,
                    const RawPoseKeys& clip);

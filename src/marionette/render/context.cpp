@@ -52,12 +52,11 @@ std::string start_egl(EGLDisplay display, HeadlessContext::State& state) {
     if (!has_extension(extensions, "EGL_KHR_no_config_context")) return "no EGL config for OpenGL";
     config = EGL_NO_CONFIG_KHR;
   }
-  const EGLint context_attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
-                                       EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
-                                       EGL_NONE};
+  const EGLint context_attributes[] = {
+      EGL_CONTEXT_MAJOR_VERSION,           3,       EGL_CONTEXT_MINOR_VERSION, 3, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+      EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
   state.context = eglCreateContext(display, config, EGL_NO_CONTEXT, context_attributes);
-  if (state.context == EGL_NO_CONTEXT)
-    return fmt::format("no OpenGL 3.3 core context (0x{:x})", eglGetError());
+  if (state.context == EGL_NO_CONTEXT) return fmt::format("no OpenGL 3.3 core context (0x{:x})", eglGetError());
   if (eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, state.context) != EGL_TRUE)
     return fmt::format("eglMakeCurrent failed (0x{:x})", eglGetError());
   return {};

@@ -87,7 +87,8 @@ std::vector<LineVertex> grid_lines(float spacing, float radius) {
   for (int i = -n; i <= n; ++i) {
     const float c = static_cast<float>(i) * spacing;
     const bool axis = i == 0;
-    const Eigen::Vector4f along_x = axis ? Eigen::Vector4f(0.85f, 0.30f, 0.30f, 0.9f) : Eigen::Vector4f(0.5f, 0.5f, 0.5f, 0.45f);
+    const Eigen::Vector4f along_x =
+        axis ? Eigen::Vector4f(0.85f, 0.30f, 0.30f, 0.9f) : Eigen::Vector4f(0.5f, 0.5f, 0.5f, 0.45f);
     const Eigen::Vector4f along_z = axis ? Eigen::Vector4f(0.30f, 0.45f, 0.90f, 0.9f) : along_x;
     out.push_back({{-r, 0, c}, along_x});
     out.push_back({{r, 0, c}, along_x});
@@ -106,8 +107,7 @@ Eigen::Matrix4f to_matrix4f(const Transform& t) {
 }  // namespace
 
 std::string_view view_name(View view) {
-  constexpr std::array<std::string_view, kViewCount> names = {"skeleton", "CPU LBS", "GPU LBS", "CPU DQS",
-                                                               "GPU DQS"};
+  constexpr std::array<std::string_view, kViewCount> names = {"skeleton", "CPU LBS", "GPU LBS", "CPU DQS", "GPU DQS"};
   return names[static_cast<int>(view)];
 }
 
@@ -155,8 +155,8 @@ void Renderer::set_character(const AnimatedCharacter& character) {
 
   meshes_.clear();
   for (const SkinnedMesh& source : character.meshes()) {
-    Mesh mesh{gl::make_vertex_array(), gl::make_buffer(), gl::make_buffer(), gl::make_buffer(), gl::make_buffer(),
-              gl::make_buffer(), gl::make_texture()};
+    Mesh mesh{gl::make_vertex_array(), gl::make_buffer(), gl::make_buffer(), gl::make_buffer(),
+              gl::make_buffer(),       gl::make_buffer(), gl::make_texture()};
     mesh.index_count = static_cast<GLsizei>(3 * source.triangles.size());
     mesh.vertex_count = static_cast<GLsizei>(source.vertex_count());
     mesh.influences = std::min(source.influences_per_vertex, kGpuInfluences);
@@ -207,7 +207,8 @@ bool Renderer::upload_palette(const Mesh& mesh, std::span<const Transform> matri
     t[8] = Eigen::Vector4f(colour.x(), colour.y(), colour.z(), 1.0f);
   }
   glBindBuffer(GL_TEXTURE_BUFFER, mesh.palette_buffer.get());
-  glBufferSubData(GL_TEXTURE_BUFFER, 0, static_cast<GLsizeiptr>(texels.size() * sizeof(Eigen::Vector4f)), texels.data());
+  glBufferSubData(GL_TEXTURE_BUFFER, 0, static_cast<GLsizeiptr>(texels.size() * sizeof(Eigen::Vector4f)),
+                  texels.data());
   return stretch;
 }
 
@@ -258,8 +259,8 @@ void Renderer::draw(const AnimatedCharacter& character, const OrbitCamera& camer
   glUseProgram(0);
 }
 
-void Renderer::draw_skin(const AnimatedCharacter& character, const OrbitCamera& camera,
-                         const DrawSettings& settings, const Eigen::Matrix4f& view_projection) {
+void Renderer::draw_skin(const AnimatedCharacter& character, const OrbitCamera& camera, const DrawSettings& settings,
+                         const Eigen::Matrix4f& view_projection) {
   const int skinning = !is_gpu_view(settings.view) ? 0 : view_method(settings.view) == SkinningMethod::Linear ? 1 : 2;
   // Opaque, and without the faces turned away: on llvmpipe blending doubles the cost of the skin's pixels
   // and the back faces double it again.
@@ -363,8 +364,7 @@ std::vector<float> Renderer::capture_gpu_skinning(const AnimatedCharacter& chara
   glDrawArrays(GL_POINTS, 0, mesh.vertex_count);
   glEndTransformFeedback();
   glDisable(GL_RASTERIZER_DISCARD);
-  glGetBufferSubData(GL_TRANSFORM_FEEDBACK_BUFFER, 0, static_cast<GLsizeiptr>(out.size() * sizeof(float)),
-                     out.data());
+  glGetBufferSubData(GL_TRANSFORM_FEEDBACK_BUFFER, 0, static_cast<GLsizeiptr>(out.size() * sizeof(float)), out.data());
   glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, 0);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glBindVertexArray(0);

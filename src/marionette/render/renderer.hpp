@@ -22,7 +22,7 @@ inline bool is_skin_view(View view) { return view != View::Skeleton; }
 inline bool is_gpu_view(View view) { return view == View::GpuLinear || view == View::GpuDualQuaternion; }
 inline SkinningMethod view_method(View view) {
   return view == View::CpuDualQuaternion || view == View::GpuDualQuaternion ? SkinningMethod::DualQuaternion
-                                                                             : SkinningMethod::Linear;
+                                                                            : SkinningMethod::Linear;
 }
 
 enum class Shading : std::uint8_t {
@@ -34,7 +34,7 @@ enum class Shading : std::uint8_t {
 struct DrawSettings {
   View view = View::Skeleton;
   Shading shading = Shading::Lit;
-  bool joint_axes = true;         // each joint's frame as red, green, blue lines
+  bool joint_axes = true;  // each joint's frame as red, green, blue lines
   bool skeleton_over_skin = false;
   bool back_faces = false;  // the inside of open or inconsistently wound meshes (slower)
   bool grid = true;
@@ -61,8 +61,7 @@ class Renderer {
 
   // The GPU's skinning of one mesh by `method` for the character's current pose, read back through
   // transform feedback: per vertex position x y z, then normal x y z, in model space.
-  std::vector<float> capture_gpu_skinning(const AnimatedCharacter& character, std::size_t mesh,
-                                          SkinningMethod method);
+  std::vector<float> capture_gpu_skinning(const AnimatedCharacter& character, std::size_t mesh, SkinningMethod method);
 
  private:
   struct Mesh {

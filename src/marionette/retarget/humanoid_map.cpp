@@ -11,11 +11,26 @@
 namespace marionette {
 namespace {
 
-constexpr std::array<std::string_view, kHumanoidRoleCount> kRoleNames = {
-    "hips",           "spine",          "neck",          "head",           "left_shoulder",  "left_upper_arm",
-    "left_forearm",   "left_hand",      "right_shoulder", "right_upper_arm", "right_forearm", "right_hand",
-    "left_upper_leg", "left_lower_leg", "left_foot",     "left_toes",      "right_upper_leg", "right_lower_leg",
-    "right_foot",     "right_toes"};
+constexpr std::array<std::string_view, kHumanoidRoleCount> kRoleNames = {"hips",
+                                                                         "spine",
+                                                                         "neck",
+                                                                         "head",
+                                                                         "left_shoulder",
+                                                                         "left_upper_arm",
+                                                                         "left_forearm",
+                                                                         "left_hand",
+                                                                         "right_shoulder",
+                                                                         "right_upper_arm",
+                                                                         "right_forearm",
+                                                                         "right_hand",
+                                                                         "left_upper_leg",
+                                                                         "left_lower_leg",
+                                                                         "left_foot",
+                                                                         "left_toes",
+                                                                         "right_upper_leg",
+                                                                         "right_lower_leg",
+                                                                         "right_foot",
+                                                                         "right_toes"};
 
 // A child's branch is long when it reaches this fraction of the joint's longest branch: at the chest the arms,
 // neck and head (CesiumMan's: a fifth of an arm) are; twist and tip joints, at the joint itself, are not.
@@ -49,8 +64,12 @@ struct Body {
   double size = 0.0;
 
   Body(const Skeleton& s, std::span<const Transform> model)
-      : skeleton(s), position(static_cast<std::size_t>(s.joint_count())), tip(position.size()),
-        children(position.size()), reach(position.size(), 0.0), depth(position.size(), 0) {
+      : skeleton(s),
+        position(static_cast<std::size_t>(s.joint_count())),
+        tip(position.size()),
+        children(position.size()),
+        reach(position.size(), 0.0),
+        depth(position.size(), 0) {
     Eigen::AlignedBox3d box;
     for (int j = 0; j < s.joint_count(); ++j) {
       position[j] = model[j].translation();
@@ -81,7 +100,8 @@ struct Body {
       }
       for (int c : children[j]) {
         const int below = shallowest_branch[c];
-        if (below >= 0 && (shallowest_branch[j] < 0 || depth[below] < depth[shallowest_branch[j]])) shallowest_branch[j] = below;
+        if (below >= 0 && (shallowest_branch[j] < 0 || depth[below] < depth[shallowest_branch[j]]))
+          shallowest_branch[j] = below;
       }
     }
   }
@@ -133,7 +153,8 @@ void assign_limb(const Body& body, const std::vector<int>& chain, const LimbRole
   };
   if (chain.size() == 1) return set(roles.end, 0);
   std::vector<double> bones;
-  for (std::size_t i = 0; i + 1 < chain.size(); ++i) bones.push_back((body.position[chain[i + 1]] - body.position[chain[i]]).norm());
+  for (std::size_t i = 0; i + 1 < chain.size(); ++i)
+    bones.push_back((body.position[chain[i + 1]] - body.position[chain[i]]).norm());
   if (body.tip[chain.back()]) bones.push_back((*body.tip[chain.back()] - body.position[chain.back()]).norm());
   // A joint named as a shoulder comes before the upper arm, however long its bone (CMU's clavicles are).
   std::size_t upper = 0;
@@ -205,10 +226,8 @@ bool is_core_role(HumanoidRole role) {
     case HumanoidRole::LeftUpperLeg:
     case HumanoidRole::LeftLowerLeg:
     case HumanoidRole::RightUpperLeg:
-    case HumanoidRole::RightLowerLeg:
-      return true;
-    default:
-      return false;
+    case HumanoidRole::RightLowerLeg: return true;
+    default: return false;
   }
 }
 
@@ -277,9 +296,9 @@ std::optional<BodySide> name_side(std::string_view joint_name) {
     const char first = name.front(), last = name.back();
     // "thigh_l", "Arm.L"; "l_thigh"; "LThumb", "RHipJoint" (a capital after the side letter).
     const bool suffix = separated(name[name.size() - 2]) && (last == 'l' || last == 'r');
-    const bool prefix = (first == 'l' || first == 'r') &&
-                        (separated(name[1]) || (std::isupper(static_cast<unsigned char>(base[0])) &&
-                                                std::isupper(static_cast<unsigned char>(base[1]))));
+    const bool prefix =
+        (first == 'l' || first == 'r') && (separated(name[1]) || (std::isupper(static_cast<unsigned char>(base[0])) &&
+                                                                  std::isupper(static_cast<unsigned char>(base[1]))));
     if (suffix) return last == 'l' ? BodySide::Left : BodySide::Right;
     if (prefix) return first == 'l' ? BodySide::Left : BodySide::Right;
   }
@@ -295,7 +314,9 @@ HumanoidDetection detect_humanoid_map(const Skeleton& skeleton, const Pose& refe
   }
   const Body body(skeleton, model);
   HumanoidMap& map = out.map;
-  const auto set = [&](HumanoidRole role, std::vector<int> joints) { map.roles[static_cast<int>(role)] = std::move(joints); };
+  const auto set = [&](HumanoidRole role, std::vector<int> joints) {
+    map.roles[static_cast<int>(role)] = std::move(joints);
+  };
 
   // Hips candidates: branch points with a branch that holds a second one (the chest), shallowest first.
   struct Candidate {
@@ -366,9 +387,10 @@ HumanoidDetection detect_humanoid_map(const Skeleton& skeleton, const Pose& refe
   std::ranges::reverse(branches);
   if (branches.size() > 2) branches.resize(2);
 
-  const auto head_at = std::ranges::find_if(neck_chain, [&](int j) { return lower(base_name(skeleton.joint(j).name)) == "head"; });
-  const std::size_t head = head_at != neck_chain.end() ? static_cast<std::size_t>(head_at - neck_chain.begin())
-                                                       : neck_chain.size() - 1;
+  const auto head_at =
+      std::ranges::find_if(neck_chain, [&](int j) { return lower(base_name(skeleton.joint(j).name)) == "head"; });
+  const std::size_t head =
+      head_at != neck_chain.end() ? static_cast<std::size_t>(head_at - neck_chain.begin()) : neck_chain.size() - 1;
   set(HumanoidRole::Head, {neck_chain[head]});
   set(HumanoidRole::Neck, std::vector<int>(neck_chain.begin(), neck_chain.begin() + static_cast<std::ptrdiff_t>(head)));
 
@@ -378,8 +400,10 @@ HumanoidDetection detect_humanoid_map(const Skeleton& skeleton, const Pose& refe
   for (std::size_t i = 0; i < legs.size(); ++i) {
     assign_limb(body, legs[i], kLeg, leg_roles[i]);
     const int foot = leg_roles[i].joint(HumanoidRole::LeftFoot), toes = leg_roles[i].joint(HumanoidRole::LeftToes);
-    if (foot >= 0 && toes >= 0) forward += body.position[toes] - body.position[foot];
-    else if (foot >= 0 && body.tip[foot]) forward += *body.tip[foot] - body.position[foot];
+    if (foot >= 0 && toes >= 0)
+      forward += body.position[toes] - body.position[foot];
+    else if (foot >= 0 && body.tip[foot])
+      forward += *body.tip[foot] - body.position[foot];
   }
   forward -= forward.dot(up) * up;
   const bool geometric_sides = forward.norm() > 1e-3 * body.size;
@@ -397,20 +421,22 @@ HumanoidDetection detect_humanoid_map(const Skeleton& skeleton, const Pose& refe
     if (geometric_sides) {
       if (leftness(pair[0]) < leftness(pair[1])) std::swap(pair[0], pair[1]);
       const std::optional<BodySide> named0 = limb_name_side(skeleton, pair[0]);
-      if (named0 == BodySide::Right || limb_name_side(skeleton, pair[1]) == BodySide::Left)
-      {
+      if (named0 == BodySide::Right || limb_name_side(skeleton, pair[1]) == BodySide::Left) {
         const bool first = named0 == BodySide::Right;
-        out.notes.push_back(fmt::format("the {} named \"{}\" is on the body's {} side in the rest pose: the pose decides",
-                                        what, skeleton.joint(pair[first ? 0 : 1].front()).name, first ? "left" : "right"));
+        out.notes.push_back(
+            fmt::format("the {} named \"{}\" is on the body's {} side in the rest pose: the pose decides", what,
+                        skeleton.joint(pair[first ? 0 : 1].front()).name, first ? "left" : "right"));
       }
       return true;
     }
-    const std::optional<BodySide> named0 = limb_name_side(skeleton, pair[0]), named1 = limb_name_side(skeleton, pair[1]);
+    const std::optional<BodySide> named0 = limb_name_side(skeleton, pair[0]),
+                                  named1 = limb_name_side(skeleton, pair[1]);
     if (named0 && named1 && *named0 != *named1) {
       if (*named0 == BodySide::Right) std::swap(pair[0], pair[1]);
       return true;
     }
-    out.notes.push_back(fmt::format("the sides of the {}s: no toes to tell forward from and no Left/Right in the names", what));
+    out.notes.push_back(
+        fmt::format("the sides of the {}s: no toes to tell forward from and no Left/Right in the names", what));
     return false;
   };
   if (order_pair(legs, hips, "leg"))

@@ -33,7 +33,8 @@ std::vector<char> foot_contacts(std::span<const Eigen::Vector3d> positions, cons
     std::size_t end = begin;
     while (end < n && contact[end] == contact[begin]) ++end;
     if (contact[begin] && static_cast<double>(end - begin) / fps < kShortestContact)
-      std::fill(contact.begin() + static_cast<std::ptrdiff_t>(begin), contact.begin() + static_cast<std::ptrdiff_t>(end), 0);
+      std::fill(contact.begin() + static_cast<std::ptrdiff_t>(begin),
+                contact.begin() + static_cast<std::ptrdiff_t>(end), 0);
     begin = end;
   }
   return contact;
@@ -72,7 +73,8 @@ RetargetedFrames retarget_clip(const RetargetRig& rig, const Clip& clip, const R
     RetargetJob{&rig, &source[f], {}, &workspace, &pose}.run();
     for (int side = 0; side < 2; ++side) {
       const bool contact = options.plant_feet && rig.target_feet[side] >= 0 && out.contacts[side][f];
-      if (contact && !plants[side].planted) plants[side].position = workspace.target_model[rig.target_feet[side]].translation();
+      if (contact && !plants[side].planted)
+        plants[side].position = workspace.target_model[rig.target_feet[side]].translation();
       plants[side].planted = contact;
     }
     if (plants[0].planted || plants[1].planted) RetargetJob{&rig, &source[f], plants, &workspace, &pose}.run();

@@ -28,13 +28,13 @@ std::vector<char> foot_contacts(std::span<const Eigen::Vector3d> positions, cons
                                 double leg_length, double fps);
 
 struct RetargetClipOptions {
-  double fps = 30.0;           // frames sampled from the clip, 0, 1/fps, ... up to its duration
-  bool plant_feet = true;      // hold each target foot where a source contact began until it ends
+  double fps = 30.0;       // frames sampled from the clip, 0, 1/fps, ... up to its duration
+  bool plant_feet = true;  // hold each target foot where a source contact began until it ends
 };
 
 struct RetargetedFrames {
-  RawPoseKeys keys;                                // one linear key per frame, poses of rig.target
-  std::array<std::vector<char>, 2> contacts;       // the source's, per foot (left, right) and frame
+  RawPoseKeys keys;                           // one linear key per frame, poses of rig.target
+  std::array<std::vector<char>, 2> contacts;  // the source's, per foot (left, right) and frame
 };
 
 // Throws std::invalid_argument as baked_frame_count (animation/bake.hpp) does for too many frames, or when the

@@ -105,15 +105,18 @@ struct Reference {
       const int upper = map.joint(sided(R::LeftUpperLeg, side)), lower = map.joint(sided(R::LeftLowerLeg, side));
       const int foot = map.joint(sided(R::LeftFoot, side));
       total += (at(lower) - at(upper)).norm();
-      if (foot >= 0) total += (at(foot) - at(lower)).norm();
-      else if (const auto end = tip(lower)) total += (*end - at(lower)).norm();
+      if (foot >= 0)
+        total += (at(foot) - at(lower)).norm();
+      else if (const auto end = tip(lower))
+        total += (*end - at(lower)).norm();
     }
     return total / 2.0;
   }
 };
 
 void check_side(const RetargetSkeleton& side, const char* which) {
-  if (!side.skeleton || !side.map || !side.reference) throw std::invalid_argument(fmt::format("retarget: no {}", which));
+  if (!side.skeleton || !side.map || !side.reference)
+    throw std::invalid_argument(fmt::format("retarget: no {}", which));
   if (const std::string problem = validate_humanoid_map(*side.skeleton, *side.map); !problem.empty())
     throw std::invalid_argument(fmt::format("retarget: the {} map: {}", which, problem));
   std::vector<std::string_view> missing;
@@ -140,7 +143,8 @@ RetargetRig build_retarget_rig(const RetargetSkeleton& source_side, const Retarg
 
   // A = (shortest arc from the G-turned target bone to the source bone) G, stored as A W_t,ref.
   rig.drivers.resize(static_cast<std::size_t>(rig.target->joint_count()));
-  const auto drive = [&](int joint, int first, int second, double blend, const std::optional<Eigen::Vector3d>& target_bone,
+  const auto drive = [&](int joint, int first, int second, double blend,
+                         const std::optional<Eigen::Vector3d>& target_bone,
                          const std::optional<Eigen::Vector3d>& source_bone) {
     Eigen::Quaterniond align = target_to_source;
     if (target_bone && source_bone)
@@ -164,7 +168,8 @@ RetargetRig build_retarget_rig(const RetargetSkeleton& source_side, const Retarg
       const std::size_t k2 = std::min(k + 1, m);
       // The source bone on which the target joint's bone lies: the one starting at or before x.
       const std::optional<Eigen::Vector3d> source_bone =
-          m == 0 ? std::nullopt : source.bone(role, std::min(x > 0.0 ? static_cast<std::size_t>(std::ceil(x)) - 1 : 0, m - 1));
+          m == 0 ? std::nullopt
+                 : source.bone(role, std::min(x > 0.0 ? static_cast<std::size_t>(std::ceil(x)) - 1 : 0, m - 1));
       drive(to[i], element(k), element(k2), x - static_cast<double>(k), target.bone(role, i), source_bone);
     }
   }
@@ -216,8 +221,8 @@ bool RetargetJob::run() const {
     w.target_world[j] = parent_world * output->rotations[j];
     const Transform parent_model = parent < 0 ? Transform::Identity() : w.target_model[parent];
     if (j == rig->target_hips) {
-      const Eigen::Vector3d moved = rig->target_from_source *
-                                    (w.source_model[rig->source_hips].translation() - rig->source_hips_reference);
+      const Eigen::Vector3d moved =
+          rig->target_from_source * (w.source_model[rig->source_hips].translation() - rig->source_hips_reference);
       output->translations[j] = parent_model.inverse() * (rig->target_hips_reference + rig->leg_ratio * moved);
     }
     Transform local = Transform::Identity();

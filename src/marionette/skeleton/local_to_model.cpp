@@ -29,8 +29,7 @@ bool LocalToModelJob::run() const {
   return true;
 }
 
-void end_site_positions(const Skeleton& skeleton, std::span<const Transform> model,
-                        std::span<Eigen::Vector3d> output) {
+void end_site_positions(const Skeleton& skeleton, std::span<const Transform> model, std::span<Eigen::Vector3d> output) {
   const auto sites = skeleton.end_sites();
   if (output.size() != sites.size() || model.size() != static_cast<std::size_t>(skeleton.joint_count()))
     throw std::invalid_argument("end_site_positions: buffer sizes do not match the skeleton");

@@ -21,7 +21,6 @@ struct LocalToModelJob {
 };
 
 // World positions of the skeleton's end sites from the joints' model transforms.
-void end_site_positions(const Skeleton& skeleton, std::span<const Transform> model,
-                        std::span<Eigen::Vector3d> output);
+void end_site_positions(const Skeleton& skeleton, std::span<const Transform> model, std::span<Eigen::Vector3d> output);
 
 }  // namespace marionette

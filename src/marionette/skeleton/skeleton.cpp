@@ -22,11 +22,11 @@ std::optional<Channel> parse_channel(std::string_view name) {
 
 int Skeleton::add_joint(Joint joint) {
   if (joint.parent < -1 || joint.parent >= joint_count())
-    throw std::invalid_argument(fmt::format("joint '{}' has parent {} of {} joints", joint.name, joint.parent,
-                                            joint_count()));
+    throw std::invalid_argument(
+        fmt::format("joint '{}' has parent {} of {} joints", joint.name, joint.parent, joint_count()));
   if (joint.channels.size() > 6)
-    throw std::invalid_argument(fmt::format("joint '{}' has {} channels, at most 6", joint.name,
-                                            joint.channels.size()));
+    throw std::invalid_argument(
+        fmt::format("joint '{}' has {} channels, at most 6", joint.name, joint.channels.size()));
   const int index = joint_count();
   if (!index_by_name_.emplace(joint.name, index).second)
     throw std::invalid_argument(fmt::format("joint name '{}' is used twice", joint.name));

@@ -23,9 +23,9 @@ std::optional<Channel> parse_channel(std::string_view name);
 
 struct Joint {
   std::string name;
-  int parent = -1;                   // -1 for a root
+  int parent = -1;                                   // -1 for a root
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // rest translation relative to the parent
-  std::vector<Channel> channels;     // in the order a motion row lists them (BVH)
+  std::vector<Channel> channels;                     // in the order a motion row lists them (BVH)
   // The rest of the rest transform: identity for BVH; glTF, FBX and COLLADA nodes have their own.
   Eigen::Quaterniond rest_rotation = Eigen::Quaterniond::Identity();
   Eigen::Vector3d rest_scale = Eigen::Vector3d::Ones();

@@ -4,8 +4,7 @@
 
 namespace marionette {
 
-DualQuaternion DualQuaternion::from_rigid(const Eigen::Quaterniond& rotation,
-                                          const Eigen::Vector3d& translation) {
+DualQuaternion DualQuaternion::from_rigid(const Eigen::Quaterniond& rotation, const Eigen::Vector3d& translation) {
   DualQuaternion q;
   q.real = rotation.normalized();
   const Eigen::Quaterniond t(0.0, translation.x(), translation.y(), translation.z());
@@ -39,8 +38,7 @@ RigidAndStretch polar_decompose(const Transform& m) {
 
 bool is_rigid(const Transform& m, double tolerance) {
   const Eigen::Matrix3d a = m.linear();
-  return (a.transpose() * a - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() <= tolerance &&
-         a.determinant() > 0.0;
+  return (a.transpose() * a - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() <= tolerance && a.determinant() > 0.0;
 }
 
 RigidAndStretch rigid_and_stretch(const Transform& m) {

@@ -6,13 +6,11 @@
 namespace marionette {
 
 PackedSkin::PackedSkin(const SkinnedMesh& mesh)
-    : vertex_count_(mesh.vertex_count()),
-      joint_count_(mesh.joint_count()),
-      influences_(mesh.influences_per_vertex) {
+    : vertex_count_(mesh.vertex_count()), joint_count_(mesh.joint_count()), influences_(mesh.influences_per_vertex) {
   const std::size_t k = influences_;
   // The jobs index the joint palette without checks.
-  if (k < 1 || k > kMaxInfluences || mesh.normals.size() != vertex_count_ ||
-      mesh.joints.size() != vertex_count_ * k || mesh.weights.size() != vertex_count_ * k ||
+  if (k < 1 || k > kMaxInfluences || mesh.normals.size() != vertex_count_ || mesh.joints.size() != vertex_count_ * k ||
+      mesh.weights.size() != vertex_count_ * k ||
       std::any_of(mesh.joints.begin(), mesh.joints.end(), [&](std::uint16_t j) { return j >= joint_count_; }))
     throw std::invalid_argument("PackedSkin: the mesh is not as validate_skinned_mesh leaves it");
   attributes_.resize(block_count() * (6 + k));

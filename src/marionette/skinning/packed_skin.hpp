@@ -31,9 +31,7 @@ class PackedSkin {
   // Block b: position x, y, z, normal x, y, z, then the weight of each influence, heaviest first.
   const FloatLanes* attributes(std::size_t block) const { return &attributes_[block * (6 + influences_)]; }
   // Block b: the joint index of each influence.
-  const std::array<std::uint16_t, kBlock>* joints(std::size_t block) const {
-    return &joints_[block * influences_];
-  }
+  const std::array<std::uint16_t, kBlock>* joints(std::size_t block) const { return &joints_[block * influences_]; }
 
  private:
   std::size_t vertex_count_ = 0;

@@ -10,8 +10,8 @@ namespace {
 
 using Matrix34 = Eigen::Matrix<double, 3, 4>;
 
-void linear_blend(const SkinnedMesh& mesh, std::span<const Transform> matrices,
-                  std::span<Eigen::Vector3d> positions, std::span<Eigen::Vector3d> normals) {
+void linear_blend(const SkinnedMesh& mesh, std::span<const Transform> matrices, std::span<Eigen::Vector3d> positions,
+                  std::span<Eigen::Vector3d> normals) {
   for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
     Matrix34 blend = Matrix34::Zero();
     for (int k = 0; k < mesh.influences_per_vertex; ++k)

@@ -51,9 +51,8 @@ struct RepairCount {
   void warn(const SkinnedMesh& mesh, std::string_view what, std::string_view repair,
             std::vector<std::string>& warnings) const {
     if (count > 0)
-      warnings.push_back(fmt::format("{}: warning: {} at {} vert{} (vertex {}: {}); {}", mesh_label(mesh),
-                                     what, count, count == 1 ? "ex" : "ices", first_vertex, first_value,
-                                     repair));
+      warnings.push_back(fmt::format("{}: warning: {} at {} vert{} (vertex {}: {}); {}", mesh_label(mesh), what, count,
+                                     count == 1 ? "ex" : "ices", first_vertex, first_value, repair));
   }
 };
 
@@ -158,8 +157,7 @@ MeshProblem validate_skinned_mesh(SkinnedMesh& mesh, std::vector<std::string>& w
   if (mesh.influences_per_vertex < 1 || mesh.influences_per_vertex > kMaxInfluences)
     return fmt::format("{}: {} influences per vertex, expected 1 to {}", mesh_label(mesh), mesh.influences_per_vertex,
                        kMaxInfluences);
-  if (mesh.joint_count() == 0 ||
-      mesh.joint_count() > std::size_t{std::numeric_limits<std::uint16_t>::max()} + 1)
+  if (mesh.joint_count() == 0 || mesh.joint_count() > std::size_t{std::numeric_limits<std::uint16_t>::max()} + 1)
     return fmt::format("{}: {} inverse bind matrices, expected 1 to 65536", mesh_label(mesh), mesh.joint_count());
   const std::size_t n = mesh.vertex_count();
   const std::size_t slots = n * mesh.influences_per_vertex;

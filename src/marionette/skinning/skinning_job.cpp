@@ -60,8 +60,8 @@ bool SkinningMatricesJob::run() const {
 }
 
 bool SkinningJob::validate() const {
-  return skin != nullptr && matrices.size() == skin->joint_count() &&
-         positions.size() == skin->vertex_count() && normals.size() == skin->vertex_count() && threads >= 1;
+  return skin != nullptr && matrices.size() == skin->joint_count() && positions.size() == skin->vertex_count() &&
+         normals.size() == skin->vertex_count() && threads >= 1;
 }
 
 bool SkinningJob::run() const {

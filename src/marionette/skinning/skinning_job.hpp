@@ -31,9 +31,9 @@ enum class SkinningMethod : std::uint8_t {
 };
 
 // Single precision, SIMD (the best of SSE4, AVX2 or AVX-512 that the SIMD target in force allows, chosen at
-// run time: see marionette/platform/simd_target.hpp; portable code on any other) and, for large meshes, several threads (oneTBB). Agrees with reference_skinning to a few
-// 1e-7 (positions relative to the mesh's size); a normal whose blend nearly collapses (opposed rotations)
-// keeps fewer digits.
+// run time: see marionette/platform/simd_target.hpp; portable code on any other) and, for large meshes, several threads
+// (oneTBB). Agrees with reference_skinning to a few 1e-7 (positions relative to the mesh's size); a normal whose blend
+// nearly collapses (opposed rotations) keeps fewer digits.
 struct SkinningJob {
   SkinningMethod method = SkinningMethod::Linear;
   std::span<const Transform> matrices;  // M_i, from SkinningMatricesJob: skin->joint_count() of them

@@ -59,8 +59,7 @@ HWY_INLINE Vec3 Cross(const Vec3& a, const Vec3& b) {
 }
 // c + a x b
 HWY_INLINE Vec3 CrossAdd(const Vec3& a, const Vec3& b, const Vec3& c) {
-  return {hn::MulAdd(a.y, b.z, hn::NegMulAdd(a.z, b.y, c.x)),
-          hn::MulAdd(a.z, b.x, hn::NegMulAdd(a.x, b.z, c.y)),
+  return {hn::MulAdd(a.y, b.z, hn::NegMulAdd(a.z, b.y, c.x)), hn::MulAdd(a.z, b.x, hn::NegMulAdd(a.x, b.z, c.y)),
           hn::MulAdd(a.x, b.y, hn::NegMulAdd(a.y, b.x, c.z))};
 }
 
@@ -166,8 +165,8 @@ constexpr int kUnrolledInfluences = 8;
 // a joint's matrix, and the transpose after it puts each entry in a vector of its own. K influences, or
 // `influences` when K is 0.
 template <int K>
-HWY_INLINE Matrix34 BlendMatrices(const FloatLanes* palette, const FloatLanes* weights,
-                                  const BlockJoints* joints, std::size_t lane, int influences) {
+HWY_INLINE Matrix34 BlendMatrices(const FloatLanes* palette, const FloatLanes* weights, const BlockJoints* joints,
+                                  std::size_t lane, int influences) {
   const int count = K > 0 ? K : influences;
   const D d;
   V m[16];
@@ -240,8 +239,8 @@ HWY_INLINE void GatherDualQuaternions(const FloatLanes* table, const BlockJoints
 // sides need the quaternions' floats in vectors of their own, so each influence is transposed before the
 // blend. K influences, or `influences` when K is 0.
 template <int K>
-HWY_INLINE DualQuat BlendDualQuaternions(const FloatLanes* table, const FloatLanes* weights,
-                                         const BlockJoints* joints, std::size_t lane, int influences) {
+HWY_INLINE DualQuat BlendDualQuaternions(const FloatLanes* table, const FloatLanes* weights, const BlockJoints* joints,
+                                         std::size_t lane, int influences) {
   const int count = K > 0 ? K : influences;
   const D d;
   V first[8];
@@ -252,8 +251,8 @@ HWY_INLINE DualQuat BlendDualQuaternions(const FloatLanes* table, const FloatLan
   for (int k = 1; k < count; ++k) {
     V q[8];
     GatherDualQuaternions(table, joints[k], lane, q);
-    const V dot = hn::MulAdd(q[0], first[0],
-                             hn::MulAdd(q[1], first[1], hn::MulAdd(q[2], first[2], hn::Mul(q[3], first[3]))));
+    const V dot =
+        hn::MulAdd(q[0], first[0], hn::MulAdd(q[1], first[1], hn::MulAdd(q[2], first[2], hn::Mul(q[3], first[3]))));
     const V w = hn::Xor(hn::Load(d, weights[k].lanes.data() + lane), hn::And(dot, hn::SignBit(d)));
     for (int c = 0; c < 8; ++c) sum[c] = hn::MulAdd(w, q[c], sum[c]);
   }
@@ -320,8 +319,8 @@ HWY_INLINE void SkinGroup(const SkinningKernel& kernel, std::size_t group, const
       n = CofactorTimes(b.matrix, n);
     }
     const DualQuat& q = b.dual;
-    const V r2 = hn::MulAdd(q.rw, q.rw,
-                            hn::MulAdd(q.rv.x, q.rv.x, hn::MulAdd(q.rv.y, q.rv.y, hn::Mul(q.rv.z, q.rv.z))));
+    const V r2 =
+        hn::MulAdd(q.rw, q.rw, hn::MulAdd(q.rv.x, q.rv.x, hn::MulAdd(q.rv.y, q.rv.y, hn::Mul(q.rv.z, q.rv.z))));
     const V s = hn::Mul(hn::Set(d, 2.0f), Reciprocal(r2));
     p = TransformPoint(q, s, p);
     n = RotateVector(q, s, n);
@@ -360,8 +359,7 @@ constexpr std::array<Range, kUnrolledInfluences + 1> RangesByInfluences(std::ind
 void SkinBlocks(const SkinningKernel& kernel, std::size_t begin, std::size_t end) {
   using Indices = std::make_index_sequence<kUnrolledInfluences>;
   static constexpr std::array<std::array<Range, kUnrolledInfluences + 1>, 3> kRanges = {
-      RangesByInfluences<KernelMode::Linear>(Indices{}),
-      RangesByInfluences<KernelMode::DualQuaternion>(Indices{}),
+      RangesByInfluences<KernelMode::Linear>(Indices{}), RangesByInfluences<KernelMode::DualQuaternion>(Indices{}),
       RangesByInfluences<KernelMode::DualQuaternionWithStretch>(Indices{})};
   const int influences = std::min(kernel.skin->influences(), kUnrolledInfluences + 1);
   kRanges[static_cast<std::size_t>(kernel.mode)][static_cast<std::size_t>(influences - 1)](kernel, begin, end);

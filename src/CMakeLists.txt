@@ -11,6 +11,7 @@ endfunction()
 #   platform                                                the SIMD target in force (CPU, MARIONETTE_SIMD)
 #   math -> skeleton -> animation -> skinning, ik           the core: no files, no JSON, no InputError
 #                          animation, ik -> retarget        (retarget: humanoid maps, motion between skeletons)
+#                                       -> motion_matching  (mocap databases, their search, the controller)
 #   -> io                                                   format-independent reading and writing: files,
 #                                                           text and JSON cursors, InputError, the mesh every
 #                                                           importer ends with, joint-limits and humanoid-map
@@ -52,6 +53,9 @@ marionette_library(ik SOURCES marionette/ik/ik_solve_job.cpp marionette/ik/joint
 marionette_library(retarget SOURCES marionette/retarget/humanoid_map.cpp marionette/retarget/retarget_job.cpp
                    marionette/retarget/retarget_clip.cpp
                    DEPS marionette::animation marionette::ik fmt::fmt)
+# Motion matching: databases of mocap frames with features, their search, and the controller that plays them.
+marionette_library(motion_matching SOURCES marionette/motion_matching/motion_tags.cpp
+                   DEPS marionette::retarget marionette::ik fmt::fmt)
 
 find_package(nlohmann_json 3 REQUIRED)
 marionette_library(io SOURCES marionette/io/text_cursor.cpp marionette/io/file.cpp marionette/io/json_input.cpp

@@ -1,0 +1,136 @@
+#pragma once
+// A motion-matching database: every frame of a set of clips on one skeleton, resampled to one rate, with the
+// character's ground frame (the "simulation root"), foot contacts, tags and the feature vectors searched.
+//
+// Frames are stored in the character's space: each root joint's transform is relative to that frame's ground
+// frame (the hips projected onto the ground, facing where the body faces), so that a frame plays anywhere and
+// facing any way. Up is +Y in the database (clips with another up axis are turned at build time).
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "marionette/animation/clip.hpp"
+#include "marionette/retarget/humanoid_map.hpp"
+#include "marionette/skeleton/pose.hpp"
+#include "marionette/skeleton/skeleton.hpp"
+
+namespace marionette {
+
+// How a clip moves, from its file name (walk, run, dash, walk-back, walk-left/right; anything else stands) or,
+// for names that say none of these, from its measured speed.
+enum class Gait : std::uint8_t { Stand, Walk, Run, Dash, Back, SideLeft, SideRight };
+inline constexpr int kGaitCount = 7;
+std::string_view gait_name(Gait gait);  // "stand", "walk", "run", "dash", "back", "side-left", "side-right"
+std::uint32_t gait_bit(Gait gait);
+inline constexpr std::uint32_t kAllGaits = (1u << kGaitCount) - 1;
+
+// The feature vector of a frame, in this order (27 numbers), each group scaled by 1 / (its standard deviation
+// over the database) times its weight:
+//   left foot position, right foot position (3 + 3), left foot velocity, right foot velocity (3 + 3), hips
+//   velocity (3), all in the ground frame; the ground frame's future position (x, z) at 1/3, 2/3 and 1 s and
+//   its future facing (x, z) at the same times, relative to the frame's own ground frame (6 + 6).
+enum class FeatureGroup : int { FootPosition, FootVelocity, HipsVelocity, TrajectoryPosition, TrajectoryDirection };
+inline constexpr int kFeatureGroupCount = 5;
+inline constexpr int kFeatureCount = 27;
+inline constexpr std::array<double, 3> kTrajectorySeconds = {1.0 / 3.0, 2.0 / 3.0, 1.0};
+std::string_view feature_group_name(FeatureGroup group);  // "foot_position", ..., "trajectory_direction"
+// The first feature of a group and its count.
+int feature_group_begin(FeatureGroup group);
+int feature_group_size(FeatureGroup group);
+
+// Holden's defaults.
+struct FeatureWeights {
+  std::array<double, kFeatureGroupCount> weights = {0.75, 1.0, 1.0, 1.0, 1.5};
+  double& operator[](FeatureGroup g) { return weights[static_cast<int>(g)]; }
+  double operator[](FeatureGroup g) const { return weights[static_cast<int>(g)]; }
+};
+
+// One clip (or its mirror image) in the database: frames [begin, end).
+struct MotionRange {
+  std::string name;
+  int begin = 0, end = 0;
+  Gait gait = Gait::Stand;
+  int style = 0;  // index into MotionDatabase::styles
+  bool mirrored = false;
+};
+
+struct MotionDatabase {
+  Skeleton skeleton;
+  HumanoidMap map;
+  double fps = 60.0;
+  double cm_per_unit = 1.0;  // the skeleton's unit in centimetres, estimated from the hips' height
+  double leg_length = 0.0;   // upper leg to ankle, in the skeleton's units
+  std::vector<std::string> styles;  // "normal" first
+  std::vector<MotionRange> ranges;
+
+  // Per frame f and joint j, at f * joint_count + j: the local rotation and translation (roots relative to the
+  // ground frame).
+  std::vector<Eigen::Quaternionf> rotations;
+  std::vector<Eigen::Vector3f> translations;
+  // Per frame: the ground frame in the world (position on the ground, facing: a rotation about +Y).
+  std::vector<Eigen::Vector3f> root_positions;
+  std::vector<Eigen::Quaternionf> root_facings;
+  std::vector<std::uint8_t> contacts;  // bit 0: left foot on the ground, bit 1: right foot
+  std::vector<std::uint32_t> tags;     // gait_bit(gait) | style_bit(style) << kGaitCount
+  // Raw features (before normalisation), kFeatureCount per frame, and per feature the mean and the standard
+  // deviation of its group over the database.
+  std::vector<float> raw_features;
+  std::array<float, kFeatureCount> feature_mean{}, feature_deviation{};
+
+  int frame_count() const { return static_cast<int>(root_positions.size()); }
+  int joint_count() const { return skeleton.joint_count(); }
+  // The range a frame belongs to.
+  const MotionRange& range_of(int frame) const;
+  // The median speed of the ground frame over the frames of a gait in a style (every style where the style
+  // has none), in units per second; 0 where the database has no such frames.
+  double gait_speed(Gait gait, int style) const;
+  int find_style(std::string_view name) const;  // -1 when absent
+};
+
+std::uint32_t style_tag(int style);
+
+// The feature vectors the search reads: (raw - mean) / deviation * weight, kFeatureCount per frame.
+std::vector<float> normalized_features(const MotionDatabase& db, const FeatureWeights& weights);
+// One feature vector normalised the same way (a query).
+void normalize_features(const MotionDatabase& db, const FeatureWeights& weights, std::span<float> features);
+
+// A clip to put into a database, on its own skeleton (which must outlive the build).
+struct DatabaseClip {
+  std::string name;  // the file's stem: tags come from it
+  const Skeleton* skeleton = nullptr;
+  const Clip* clip = nullptr;
+};
+
+struct DatabaseBuildOptions {
+  double fps = 60.0;
+  bool mirror = false;  // add each clip's mirror image (left and right swapped by the humanoid map)
+  // Called after each clip with (clips done, clips in all): long builds show progress.
+  std::function<void(int, int)> progress;
+};
+
+// Every clip resampled at `fps` onto the first clip's skeleton (the database's); a clip on another skeleton
+// is retargeted through both skeletons' humanoid maps. Throws std::invalid_argument when a skeleton is not
+// humanoid enough (the message lists the missing roles), when no clip has frames, or when the database would
+// exceed kMaxDatabaseFrames.
+inline constexpr int kMaxDatabaseFrames = 4'000'000;
+MotionDatabase build_motion_database(std::span<const DatabaseClip> clips, const DatabaseBuildOptions& options);
+
+// Database frame `frame` as a pose in the character's space (roots relative to the ground frame).
+void database_pose(const MotionDatabase& db, int frame, Pose& out);
+
+// Gait and style from a clip's name: "dataset-1_walk-back_old_002" is Back in style "old"; a name without a
+// gait word gives Stand and speed decides at build time.
+struct NameTags {
+  std::optional<Gait> gait;
+  std::string style = "normal";
+};
+NameTags tags_from_name(std::string_view name);
+
+}  // namespace marionette

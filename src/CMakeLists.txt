@@ -55,7 +55,10 @@ marionette_library(retarget SOURCES marionette/retarget/humanoid_map.cpp marione
                    DEPS marionette::animation marionette::ik fmt::fmt)
 # Motion matching: databases of mocap frames with features, their search, and the controller that plays them.
 marionette_library(motion_matching SOURCES marionette/motion_matching/motion_tags.cpp
-                   DEPS marionette::retarget marionette::ik fmt::fmt)
+                   marionette/motion_matching/motion_database.cpp marionette/motion_matching/mirror.cpp
+                   marionette/motion_matching/motion_search.cpp marionette/motion_matching/motion_search_kernels.cpp
+                   marionette/motion_matching/matching_character.cpp marionette/motion_matching/matching_run.cpp
+                   DEPS marionette::retarget marionette::ik marionette::platform fmt::fmt hwy::hwy)
 
 find_package(nlohmann_json 3 REQUIRED)
 marionette_library(io SOURCES marionette/io/text_cursor.cpp marionette/io/file.cpp marionette/io/json_input.cpp

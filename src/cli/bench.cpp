@@ -18,6 +18,8 @@
 #include "marionette/ik/ik_problems.hpp"
 #include "marionette/ik/ik_solve_job.hpp"
 #include "marionette/io/file.hpp"
+#include "marionette/io/motion_database_file.hpp"
+#include "marionette/motion_matching/matching_run.hpp"
 #include "marionette/platform/simd_target.hpp"
 #include "marionette/playback/animated_character.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
@@ -241,6 +243,49 @@ void bench_ik(const std::string& spec, double seconds) {
   print_json(out);
 }
 
+double percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))];
+}
+
+// Motion matching on a database: the searches the controller makes on the tour (matching_run.hpp), each timed
+// alone by both methods, and whole character updates.
+void bench_match(const std::string& file) {
+  const nlohmann::ordered_json machine = measured_on(1);
+  const MotionDatabase db = read_motion_database(file);
+  const MatchingDatabase matching = prepare_matching_database(db, {});
+  const std::vector<MatchingInput> inputs = tour_inputs(60.0, static_cast<int>(db.styles.size()));
+  const auto time = [](auto&& run) {
+    const auto started = std::chrono::steady_clock::now();
+    run();
+    return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - started).count();
+  };
+  MatchingOptions every_frame;
+  every_frame.search_interval = 0.0;
+  MatchingState state = start_matching(matching, Eigen::Vector3d::Zero(), 0.0);
+  MatchingOutput output;
+  std::vector<MotionQuery> queries;
+  for (const MatchingInput& in : inputs) {
+    MatchingUpdateJob{&matching, &every_frame, in, 1.0 / 60.0, &state, &output}.run();
+    queries.push_back(state.last_query);
+  }
+  nlohmann::ordered_json out = {{"file", file}, {"frames", db.frame_count()}, {"searches", queries.size()}};
+  for (const auto& [name, method] : {std::pair{"boxes_us", SearchMethod::Boxes}, std::pair{"brute_us", SearchMethod::BruteForce}}) {
+    std::vector<double> times;
+    MotionSearchResult result;
+    for (const MotionQuery& q : queries) times.push_back(time([&] { MotionSearchJob{&matching.index, q, method, &result}.run(); }));
+    out[name] = {{"median", percentile(times, 0.5)}, {"p99", percentile(times, 0.99)}};
+  }
+  const MatchingOptions options;
+  state = start_matching(matching, Eigen::Vector3d::Zero(), 0.0);
+  std::vector<double> updates;
+  for (const MatchingInput& in : inputs)
+    updates.push_back(time([&] { MatchingUpdateJob{&matching, &options, in, 1.0 / 60.0, &state, &output}.run(); }));
+  out["update_us"] = {{"median", percentile(updates, 0.5)}, {"p99", percentile(updates, 0.99)}};
+  out.update(machine);
+  print_json(out);
+}
+
 }  // namespace
 
 void add_bench_command(CLI::App& app) {
@@ -273,6 +318,10 @@ void add_bench_command(CLI::App& app) {
   ik->add_option("FILE", *ik_file, "a humanoid .bvh file or builtin: (default)");
   ik->add_option("--seconds", *seconds, "time to spend measuring (default 1)");
   ik->callback([ik_file, seconds] { bench_ik(*ik_file, *seconds); });
+  auto* match = bench->add_subcommand(
+      "match", "Motion matching: {boxes_us, brute_us} per search on the tour's queries, {update_us} per character update");
+  match->add_option("DB", *file, "a database from `match build`")->required();
+  match->callback([file] { bench_match(*file); });
 }
 
 }  // namespace marionette::cli

@@ -33,6 +33,7 @@ void add_bench_render_command(CLI::App& app);  // `bench render`, after add_benc
 void add_bake_command(CLI::App& app);
 void add_ik_command(CLI::App& app);
 void add_retarget_command(CLI::App& app);
+void add_match_command(CLI::App& app);
 
 // The window on the built-in character: `marionette` with no subcommand.
 void run_default_view();

@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "Marionette: skeletal character animation. FILE is a .bvh file (with NAME.bvhobj, NAME.weights and "
       "NAME.names beside it, its skinned mesh), a .gltf or .glb file, an .fbx or .dae file, an animation project "
-      "(.json) or \"builtin:\", the built-in character.\n"
+      "(.json) or \"builtin:\", the built-in character. DB is a motion-matching database (.mmdb) from `match build`.\n"
       "Exit codes: 0 done, 1 bad input, 2 bad usage, 3 internal error (out of memory, or a bug: please report "
       "it), 4 a failed write."};
   app.require_subcommand(0, 1);
@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   cli::add_bake_command(app);
   cli::add_ik_command(app);
   cli::add_retarget_command(app);
+  cli::add_match_command(app);
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) cli::run_default_view();

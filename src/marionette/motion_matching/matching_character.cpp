@@ -1,0 +1,329 @@
+#include "marionette/motion_matching/matching_character.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "marionette/ik/two_bone_ik.hpp"
+#include "marionette/skeleton/local_to_model.hpp"
+
+namespace marionette {
+namespace {
+
+using Eigen::Quaterniond;
+using Eigen::Vector3d;
+
+constexpr double kStillStick = 0.01;      // a stick shorter than this stands still
+constexpr double kNeighbourhood = 0.2;    // seconds around the playing frame that a search skips
+
+Vector3d rotation_vector(Quaterniond q) {
+  if (q.w() < 0.0) q.coeffs() = -q.coeffs();
+  const double s = q.vec().norm();
+  if (s < 1e-12) return 2.0 * q.vec();
+  return 2.0 * std::atan2(s, q.w()) / s * q.vec();
+}
+
+Quaterniond from_rotation_vector(const Vector3d& v) {
+  const double angle = v.norm();
+  if (angle < 1e-12) return Quaterniond(1.0, 0.5 * v.x(), 0.5 * v.y(), 0.5 * v.z()).normalized();
+  return Quaterniond(Eigen::AngleAxisd(angle, v / angle));
+}
+
+Quaterniond heading(double angle) { return Quaterniond(Eigen::AngleAxisd(angle, Vector3d::UnitY())); }
+double heading_of(const Quaterniond& facing) {
+  const Vector3d z = facing * Vector3d::UnitZ();
+  return std::atan2(z.x(), z.z());
+}
+
+Quaterniond db_rotation(const MotionDatabase& db, int frame, int joint) {
+  return db.rotations[static_cast<std::size_t>(frame) * db.joint_count() + joint].cast<double>();
+}
+Vector3d db_translation(const MotionDatabase& db, int frame, int joint) {
+  return db.translations[static_cast<std::size_t>(frame) * db.joint_count() + joint].cast<double>();
+}
+
+// The frame after `frame` within its range, or `frame` itself at the range's end; and the one before.
+int next_in_range(const MotionDatabase& db, int frame) { return std::min(frame + 1, db.range_of(frame).end - 1); }
+
+// The database's root motion at a frame: velocity in the frame's own ground frame, and turn rate.
+void root_motion(const MotionDatabase& db, int frame, Vector3d& velocity, double& turn) {
+  const int next = next_in_range(db, frame);
+  const int a = next > frame ? frame : std::max(frame - 1, db.range_of(frame).begin), b = next > frame ? next : frame;
+  if (a == b) {
+    velocity.setZero();
+    turn = 0.0;
+    return;
+  }
+  const Quaterniond facing = db.root_facings[a].cast<double>();
+  velocity = facing.conjugate() * (db.root_positions[b] - db.root_positions[a]).cast<double>() * db.fps;
+  turn = wrapped_angle(heading_of(db.root_facings[b].cast<double>()) - heading_of(facing)) * db.fps;
+}
+
+void joint_velocities(const MotionDatabase& db, int frame, int joint, Vector3d& angular, Vector3d& linear) {
+  const int next = next_in_range(db, frame);
+  const int a = next > frame ? frame : std::max(frame - 1, db.range_of(frame).begin), b = next > frame ? next : frame;
+  if (a == b) {
+    angular.setZero();
+    linear.setZero();
+    return;
+  }
+  angular = rotation_vector(db_rotation(db, b, joint) * db_rotation(db, a, joint).conjugate()) * db.fps;
+  linear = (db_translation(db, b, joint) - db_translation(db, a, joint)) * db.fps;
+}
+
+}  // namespace
+
+double MatchingDatabase::speed(Gait gait, int style) const {
+  if (style < 0 || style >= static_cast<int>(speeds.size())) style = 0;
+  const double own = speeds[style][static_cast<int>(gait)];
+  if (own > 0.0) return own;
+  // A gait the whole database lacks: dash falls back to run, run to walk.
+  if (gait == Gait::Dash) return speed(Gait::Run, style);
+  if (gait == Gait::Run) return speed(Gait::Walk, style);
+  return speeds[style][static_cast<int>(Gait::Walk)];
+}
+
+MatchingDatabase prepare_matching_database(const MotionDatabase& db, const FeatureWeights& weights) {
+  MatchingDatabase out;
+  out.database = &db;
+  out.weights = weights;
+  out.features = normalized_features(db, weights);
+  out.index = build_search_index(db, out.features);
+  out.speeds.resize(db.styles.size());
+  for (std::size_t s = 0; s < db.styles.size(); ++s)
+    for (int g = 0; g < kGaitCount; ++g) out.speeds[s][g] = db.gait_speed(static_cast<Gait>(g), static_cast<int>(s));
+  return out;
+}
+
+MatchingState start_matching(const MatchingDatabase& matching, const Vector3d& position, double facing) {
+  const MotionDatabase& db = *matching.database;
+  MatchingState s;
+  const auto standing = std::find_if(db.ranges.begin(), db.ranges.end(),
+                                     [](const MotionRange& r) { return r.gait == Gait::Stand; });
+  s.frame = standing == db.ranges.end() ? 0.0 : standing->begin;
+  s.root_position = position;
+  s.root_facing = facing;
+  s.simulation.position = position;
+  s.simulation_facing.angle = facing;
+  s.desired_facing = facing;
+  const int joints = db.joint_count();
+  s.rotation_offsets.assign(joints, Vector3d::Zero());
+  s.rotation_offset_velocities.assign(joints, Vector3d::Zero());
+  s.translation_offsets.assign(joints, Vector3d::Zero());
+  s.translation_offset_velocities.assign(joints, Vector3d::Zero());
+  return s;
+}
+
+bool MatchingUpdateJob::validate() const {
+  if (!database || !database->database || !options || !state || !output) return false;
+  const MotionDatabase& db = *database->database;
+  const int joints = db.joint_count();
+  return db.frame_count() > 0 && std::isfinite(dt) && dt >= 0.0 && dt <= 1.0 && input.stick.allFinite() &&
+         (!input.strafe_facing || std::isfinite(*input.strafe_facing)) && state->frame >= 0.0 && state->frame < db.frame_count() &&
+         static_cast<int>(state->rotation_offsets.size()) == joints && database->index.frame_count == db.frame_count();
+}
+
+bool MatchingUpdateJob::run() const {
+  if (!validate()) return false;
+  const MotionDatabase& db = *database->database;
+  const MatchingOptions& o = *options;
+  MatchingState& s = *state;
+  const int joints = db.joint_count();
+  const int style = input.style >= 0 && input.style < static_cast<int>(db.styles.size()) ? input.style : 0;
+
+  // 1. The controller.
+  const double stick_length = std::min(input.stick.norm(), 1.0);
+  const bool moving = stick_length > kStillStick;
+  const Vector3d direction = moving ? Vector3d(input.stick.x(), 0.0, input.stick.y()).normalized() : Vector3d::Zero();
+  const Gait gait = input.dash ? Gait::Dash : input.run ? Gait::Run : Gait::Walk;
+  double speed = database->speed(gait, style);
+  if (input.strafe) {
+    if (input.strafe_facing) s.desired_facing = *input.strafe_facing;
+    // Forward at the gait's speed, backward and sideways at the back and side steps' (an ellipse between).
+    const Vector3d local = heading(s.desired_facing).conjugate() * direction;
+    const double forward = local.z() >= 0.0 ? speed : database->speed(Gait::Back, style);
+    const double side = 0.5 * (database->speed(Gait::SideLeft, style) + database->speed(Gait::SideRight, style));
+    if (moving && forward > 0.0 && side > 0.0)
+      speed = 1.0 / std::sqrt(std::pow(local.z() / forward, 2) + std::pow(local.x() / side, 2));
+  } else if (moving) {
+    s.desired_facing = std::atan2(direction.x(), direction.z());
+  }
+  const Vector3d desired_velocity = direction * speed * stick_length;
+  const double walk_speed = database->speed(Gait::Walk, style);
+  const bool sharp = (desired_velocity - s.desired_velocity).norm() > o.sharp_change * walk_speed ||
+                     input.strafe != s.last_input.strafe || input.run != s.last_input.run ||
+                     input.dash != s.last_input.dash || style != s.last_input.style;
+  s.desired_velocity = desired_velocity;
+  s.last_input = input;
+  s.last_input.style = style;
+  s.simulation = s.simulation.advanced(desired_velocity, o.velocity_halflife, dt);
+  s.simulation_facing = s.simulation_facing.advanced(s.desired_facing, o.facing_halflife, dt);
+  for (std::size_t k = 0; k < kTrajectorySeconds.size(); ++k) {
+    s.predicted_positions[k] = s.simulation.advanced(desired_velocity, o.velocity_halflife, kTrajectorySeconds[k]).position;
+    const double angle = s.simulation_facing.advanced(s.desired_facing, o.facing_halflife, kTrajectorySeconds[k]).angle;
+    s.predicted_directions[k] = Vector3d(std::sin(angle), 0.0, std::cos(angle));
+  }
+
+  // 2. Playback moves on; the root follows the database's root motion.
+  int frame = static_cast<int>(s.frame);
+  {
+    Vector3d velocity;
+    double turn;
+    root_motion(db, frame, velocity, turn);
+    s.root_position += heading(s.root_facing) * (velocity + s.root_velocity_offset) * dt;
+    s.root_facing = wrapped_angle(s.root_facing + (turn + s.root_turn_offset) * dt);
+    const double decay = std::exp2(-dt / o.inertialization_halflife);
+    s.root_velocity_offset *= decay;
+    s.root_turn_offset *= decay;
+  }
+  const MotionRange* range = &db.range_of(frame);
+  s.frame += dt * db.fps;
+  bool at_end = false;
+  if (s.frame >= range->end - 1) {
+    s.frame = range->end - 1;
+    at_end = true;
+  }
+  frame = static_cast<int>(s.frame);
+
+  // 3. The search.
+  s.since_search += dt;
+  s.last_search_transitioned = false;
+  if (s.since_search >= o.search_interval - 1e-9 || sharp || at_end) {
+    s.since_search = 0.0;
+    MotionQuery& query = s.last_query;
+    query = MotionQuery{};
+    std::copy_n(&db.raw_features[static_cast<std::size_t>(frame) * kFeatureCount], kFeatureCount, query.features.begin());
+    const Quaterniond inverse_root = heading(s.root_facing).conjugate();
+    int q = feature_group_begin(FeatureGroup::TrajectoryPosition);
+    for (const Vector3d& p : s.predicted_positions) {
+      const Vector3d local = inverse_root * (p - s.root_position);
+      query.features[q++] = static_cast<float>(local.x());
+      query.features[q++] = static_cast<float>(local.z());
+    }
+    for (const Vector3d& d : s.predicted_directions) {
+      const Vector3d local = inverse_root * d;
+      query.features[q++] = static_cast<float>(local.x());
+      query.features[q++] = static_cast<float>(local.z());
+    }
+    normalize_features(db, database->weights, query.features);
+    query.gaits = input.strafe ? kAllGaits
+                               : gait_bit(Gait::Stand) | gait_bit(Gait::Walk) | gait_bit(Gait::Run) | gait_bit(Gait::Dash);
+    // Moving: the style's frames. Stopping: any style's (standing material may exist in one style only).
+    query.styles = moving ? style_tag(style) : ~0u << kGaitCount;
+    const int neighbourhood = static_cast<int>(std::lround(kNeighbourhood * db.fps));
+    query.exclude_begin = std::max(range->begin, frame - neighbourhood);
+    query.exclude_end = std::min(range->end, frame + neighbourhood + 1);
+    if (!at_end) {
+      // Playing on costs what the playing frame costs: a transition must beat it.
+      float cost = 0.0f;
+      for (int k = 0; k < kFeatureCount; ++k) {
+        const float d = database->features[static_cast<std::size_t>(frame) * kFeatureCount + k] - query.features[k];
+        cost += d * d;
+      }
+      query.cost_to_beat = cost;
+    }
+    const auto started = std::chrono::steady_clock::now();
+    MotionSearchJob{&database->index, query, o.search, &s.last_search}.run();
+    s.last_search_microseconds =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - started).count();
+    ++s.searches;
+    if (s.last_search.frame < 0 && at_end && moving) {
+      // Nothing in this style and gait beats playing on, and playing on has ended: any style will do.
+      query.styles = ~0u << kGaitCount;
+      MotionSearchJob{&database->index, query, o.search, &s.last_search}.run();
+    }
+    if (s.last_search.frame >= 0) {
+      const int to = s.last_search.frame;
+      for (int j = 0; j < joints; ++j) {
+        const Quaterniond offset = from_rotation_vector(s.rotation_offsets[j]) * db_rotation(db, frame, j) *
+                                   db_rotation(db, to, j).conjugate();
+        s.rotation_offsets[j] = rotation_vector(offset);
+        Vector3d from_angular, from_linear, to_angular, to_linear;
+        joint_velocities(db, frame, j, from_angular, from_linear);
+        joint_velocities(db, to, j, to_angular, to_linear);
+        s.rotation_offset_velocities[j] += from_angular - to_angular;
+        s.translation_offsets[j] += db_translation(db, frame, j) - db_translation(db, to, j);
+        s.translation_offset_velocities[j] += from_linear - to_linear;
+      }
+      Vector3d from_velocity, to_velocity;
+      double from_turn, to_turn;
+      root_motion(db, frame, from_velocity, from_turn);
+      root_motion(db, to, to_velocity, to_turn);
+      s.root_velocity_offset += from_velocity - to_velocity;
+      s.root_turn_offset += from_turn - to_turn;
+      s.frame = to;
+      frame = to;
+      range = &db.range_of(frame);
+      ++s.transitions;
+      s.last_search_transitioned = true;
+    }
+  }
+
+  // 4. The pose: the database's (between two frames), offsets decayed and added, roots on the animated root.
+  {
+    const Vector3d apart = Vector3d(s.root_position.x() - s.simulation.position.x(), 0.0,
+                                    s.root_position.z() - s.simulation.position.z());
+    const double radius = o.clamp_radius * db.leg_length;
+    if (apart.norm() > radius) s.root_position = s.simulation.position + apart * (radius / apart.norm());
+    s.root_position.y() = 0.0;
+  }
+  const int next = next_in_range(db, frame);
+  const double alpha = s.frame - frame;
+  Pose& out = output->pose;
+  out.rotations.resize(joints);
+  out.translations.resize(joints);
+  out.scales.clear();
+  const Transform root_frame = Transform(Eigen::Translation3d(s.root_position) * heading(s.root_facing));
+  for (int j = 0; j < joints; ++j) {
+    decay_offset(s.rotation_offsets[j], s.rotation_offset_velocities[j], o.inertialization_halflife, dt);
+    decay_offset(s.translation_offsets[j], s.translation_offset_velocities[j], o.inertialization_halflife, dt);
+    const Quaterniond rotation = db_rotation(db, frame, j).slerp(alpha, db_rotation(db, next, j));
+    const Vector3d translation = (1.0 - alpha) * db_translation(db, frame, j) + alpha * db_translation(db, next, j);
+    out.rotations[j] = (from_rotation_vector(s.rotation_offsets[j]) * rotation).normalized();
+    out.translations[j] = translation + s.translation_offsets[j];
+    if (db.skeleton.joint(j).parent < 0) {
+      out.rotations[j] = heading(s.root_facing) * out.rotations[j];
+      out.translations[j] = root_frame * out.translations[j];
+    }
+  }
+  output->model.resize(joints);
+  LocalToModelJob{&db.skeleton, &out, Transform::Identity(), output->model}.run();
+
+  // 5. Foot locking.
+  const std::array<int, 2> upper = {db.map.joint(HumanoidRole::LeftUpperLeg), db.map.joint(HumanoidRole::RightUpperLeg)};
+  const std::array<int, 2> lower = {db.map.joint(HumanoidRole::LeftLowerLeg), db.map.joint(HumanoidRole::RightLowerLeg)};
+  const std::array<int, 2> feet = {db.map.joint(HumanoidRole::LeftFoot), db.map.joint(HumanoidRole::RightFoot)};
+  for (int side = 0; side < 2; ++side) {
+    MatchingState::Foot& foot = s.feet[side];
+    const Vector3d animated = output->model[feet[side]].translation();
+    output->unlocked_feet[side] = animated;
+    foot.contact = (db.contacts[frame] >> side & 1) != 0;
+    if (!o.foot_locking) continue;
+    decay_offset(foot.release_offset, foot.release_velocity, o.foot_release_halflife, dt);
+    if (foot.contact && !foot.locked) {
+      foot.locked = true;
+      foot.lock_position = animated + foot.release_offset;
+      foot.release_offset.setZero();
+      foot.release_velocity.setZero();
+    }
+    if (foot.locked && (!foot.contact || (animated - foot.lock_position).norm() > o.unlock_distance * db.leg_length)) {
+      foot.locked = false;
+      foot.release_offset = foot.lock_position - animated;
+      foot.release_velocity.setZero();
+    }
+    const Vector3d target = foot.locked ? foot.lock_position : animated + foot.release_offset;
+    if ((target - animated).norm() < 1e-6 * db.leg_length) continue;
+    TwoBoneIkJob ik;
+    ik.skeleton = &db.skeleton;
+    ik.root = upper[side];
+    ik.mid = lower[side];
+    ik.tip = feet[side];
+    ik.target = target;
+    ik.pose = &out;
+    ik.model = output->model;
+    ik.run();  // a leg with joints between its roles is not locked (validate() fails)
+  }
+  return true;
+}
+
+}  // namespace marionette

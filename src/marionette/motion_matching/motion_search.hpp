@@ -1,0 +1,80 @@
+#pragma once
+// Finding the database frame whose features are nearest a query (the sum of squared differences of the
+// normalised features, motion_database.hpp), among the frames whose tags match.
+//
+// Two searches that return the same frame and cost, bit for bit:
+//  - BruteForce: every frame, sixteen at a time by the SIMD kernel (Highway, the target in force);
+//  - Boxes: Holden's bounding boxes. The features' smallest and largest values over boxes of 16 and of 64
+//    frames give a lower bound of the cost of every frame inside; boxes whose bound exceeds the best cost so
+//    far are skipped, and the frames of the others are costed by the same kernel as the brute force.
+// Ties go to the lower frame index, so both agree on equal costs too.
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "marionette/motion_matching/motion_database.hpp"
+
+namespace marionette {
+
+inline constexpr int kSearchBlock = 16;      // frames costed together; a small box
+inline constexpr int kSearchLargeBox = 64;   // frames in a large box
+inline constexpr int kPaddedFeatures = 32;   // a box's features, padded with zeros for whole vectors
+
+struct MotionSearchIndex {
+  int frame_count = 0;
+  // Per block of kSearchBlock frames: kFeatureCount rows of kSearchBlock values (feature-major), the last
+  // block padded with frames that never match.
+  std::vector<float> blocks;
+  // Per frame: its tags, or 0 where it may not be matched (the last frames of each range, whose future runs
+  // past the clip's end; padding).
+  std::vector<std::uint32_t> tags;
+  // Per small and per large box: kPaddedFeatures smallest then kPaddedFeatures largest values, and the union
+  // of the tags of its frames.
+  std::vector<float> small_boxes, large_boxes;
+  std::vector<std::uint32_t> small_tags, large_tags;
+};
+
+// Frames this close to the end of their range are never matched (seconds): playing on from them would run
+// into the clip's end at once.
+inline constexpr double kRangeEndMargin = 0.2;
+
+// `features`: kFeatureCount normalised features per frame (normalized_features).
+MotionSearchIndex build_search_index(const MotionDatabase& db, std::span<const float> features);
+
+struct MotionQuery {
+  std::array<float, kFeatureCount> features{};  // normalised like the database's
+  // A frame matches when its tags share a bit with each mask.
+  std::uint32_t gaits = kAllGaits;
+  std::uint32_t styles = ~0u << kGaitCount;
+  // Frames [exclude_begin, exclude_end) are skipped (the neighbourhood of the frame playing).
+  int exclude_begin = 0, exclude_end = 0;
+  // Only frames that cost less are returned (the cost of playing on, say); infinity for any.
+  float cost_to_beat = INFINITY;
+};
+
+struct MotionSearchResult {
+  int frame = -1;  // -1 when no matching frame costs less than cost_to_beat
+  float cost = INFINITY;
+  int frames_costed = 0;  // work done: frames whose cost was computed
+};
+
+enum class SearchMethod { BruteForce, Boxes };
+
+struct MotionSearchJob {
+  const MotionSearchIndex* index = nullptr;
+  MotionQuery query;
+  SearchMethod method = SearchMethod::Boxes;
+  MotionSearchResult* result = nullptr;
+
+  bool validate() const;
+  // Returns false, writing nothing, when validate() fails.
+  bool run() const;
+};
+
+// The kernel both searches use: the costs of the kSearchBlock frames of `block` (feature-major) against
+// `query` (kFeatureCount values), summed feature by feature in order (no fused multiply-add).
+void block_costs(const float* block, const float* query, float* costs);
+
+}  // namespace marionette

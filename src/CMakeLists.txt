@@ -15,7 +15,7 @@ endfunction()
 #   -> io                                                   format-independent reading and writing: files,
 #                                                           text and JSON cursors, InputError, the mesh every
 #                                                           importer ends with, joint-limits and humanoid-map
-#                                                           files
+#                                                           files, match scripts
 #   -> bvh, course, gltf, assimp                            one folder per file format
 #   -> character                                            load_character: a character from any of them
 #   -> playback                                             a character's per-frame state (sample, FK, skin)
@@ -61,6 +61,7 @@ find_package(nlohmann_json 3 REQUIRED)
 marionette_library(io SOURCES marionette/io/text_cursor.cpp marionette/io/file.cpp marionette/io/json_input.cpp
                    marionette/io/imported_mesh.cpp marionette/io/joint_limits_file.cpp
                    marionette/io/humanoid_map_file.cpp marionette/io/unique_names.cpp marionette/io/child_process.cpp
+                   marionette/io/match_script_file.cpp
                    DEPS marionette::skinning marionette::ik marionette::retarget fmt::fmt nlohmann_json::nlohmann_json)
 marionette_library(bvh SOURCES marionette/bvh/bvh_motion.cpp marionette/bvh/bvh_motion_sse41.cpp
                    marionette/bvh/bvh_motion_avx2.cpp marionette/bvh/bvh_motion_avx512.cpp

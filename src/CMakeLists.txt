@@ -45,9 +45,10 @@ marionette_library(skinning SOURCES marionette/skinning/skinned_mesh.cpp marione
                    marionette/skinning/skinning_job.cpp marionette/skinning/skinning_kernels.cpp
                    marionette/skinning/synthetic_skin.cpp
                    DEPS marionette::math marionette::platform fmt::fmt TBB::tbb hwy::hwy)
-# Inverse kinematics: damped least squares over the chains' Euler angles, within per-joint limits.
+# Inverse kinematics: damped least squares over the chains' Euler angles, within per-joint limits, and the
+# analytic two-bone solve (foot locking).
 marionette_library(ik SOURCES marionette/ik/ik_solve_job.cpp marionette/ik/joint_limits.cpp
-                   marionette/ik/ik_problems.cpp
+                   marionette/ik/ik_problems.cpp marionette/ik/two_bone_ik.cpp
                    DEPS marionette::skeleton)
 # Retargeting between skeletons: humanoid maps found from topology and the rest pose, the per-frame job.
 marionette_library(retarget SOURCES marionette/retarget/humanoid_map.cpp marionette/retarget/retarget_job.cpp

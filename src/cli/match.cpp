@@ -79,10 +79,9 @@ void run_build(const BuildOptions& o) {
   if (clips.empty()) throw InputError(fmt::format("{}: expected clips, found none", fmt::join(o.inputs, ", ")));
   MotionDatabase db;
   try {
-    db = build_motion_database(clips, {.fps = o.fps, .mirror = o.mirror, .progress = [](int done, int all) {
-                                         if (done % 25 == 0 || done == all)
-                                           fmt::print(stderr, "match build: added {}/{} clips\n", done, all);
-                                       }});
+    db = build_motion_database(clips, {.fps = o.fps, .mirror = o.mirror}, [](int done, int all) {
+      if (done % 25 == 0 || done == all) fmt::print(stderr, "match build: added {}/{} clips\n", done, all);
+    });
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());  // a clip that is not humanoid enough, or too many frames
   }
@@ -105,6 +104,14 @@ void run_build(const BuildOptions& o) {
   summary["gait_frames"] = gaits;
   summary["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   print_json(summary);
+}
+
+PoseKey linear_key(double time, const Pose& pose) {
+  PoseKey key;
+  key.time = time;
+  key.pose = pose;
+  key.interpolation = KeyInterpolation::Linear;
+  return key;
 }
 
 // The script as one input per output frame, its style names resolved against the database's.
@@ -168,14 +175,13 @@ void run_match(const RunOptions& o) {
     Pose pose(target->skeleton.joint_count());
     for (std::size_t f = 0; f < run.poses.size(); ++f) {
       RetargetJob{&rig, &run.poses[f], {}, &workspace, &pose}.run();
-      keys.keys.push_back({.time = f / script.fps, .pose = pose, .interpolation = KeyInterpolation::Linear});
+      keys.keys.push_back(linear_key(f / script.fps, pose));
     }
     written = std::move(*target);
   } else {
     written.source = o.database;
     written.skeleton = db.skeleton;
-    for (std::size_t f = 0; f < run.poses.size(); ++f)
-      keys.keys.push_back({.time = f / script.fps, .pose = run.poses[f], .interpolation = KeyInterpolation::Linear});
+    for (std::size_t f = 0; f < run.poses.size(); ++f) keys.keys.push_back(linear_key(f / script.fps, run.poses[f]));
   }
   keys.length = keys.keys.empty() ? 0.0 : keys.keys.back().time;
   write_motion_file(o.out, written, keys, script.fps, TrackInterpolation::Linear);

@@ -48,7 +48,7 @@ TEST(MatchingCharacter, BuiltinWalkIsDeterministicAndSearchesAgree) {
 TEST(MatchingCharacter, InvalidUpdatesChangeNothing) {
   const Character c = builtin_character();
   const DatabaseClip clip{"walk", &c.skeleton, &c.clips.front()};
-  const MotionDatabase db = build_motion_database(std::span(&clip, 1), {.fps = 30.0});
+  const MotionDatabase db = build_motion_database(std::span(&clip, 1), {.fps = 30.0, .mirror = false});
   const MatchingDatabase matching = prepare_matching_database(db, {});
   const MatchingOptions options;
   MatchingState state = start_matching(matching, Eigen::Vector3d::Zero(), 0.0);

@@ -23,8 +23,9 @@ void expect_mirrored(const Skeleton& skeleton, const Clip& clip, double toleranc
   const MirrorRig rig = build_mirror_rig(skeleton, map, std::span(&all, 1));
   for (int r = 0; r < kHumanoidRoleCount; ++r) {
     const auto role = static_cast<HumanoidRole>(r);
-    if (sided(role, BodySide::Left) == role && sided(role, BodySide::Right) != role && map.has(role))
+    if (humanoid_role_name(role).starts_with("left_") && map.has(role)) {
       EXPECT_EQ(rig.partner[map.joint(role)], map.joint(sided(role, BodySide::Right))) << humanoid_role_name(role);
+    }
   }
   const int n = skeleton.joint_count();
   std::vector<Transform> model(n), mirrored_model(n);

@@ -28,7 +28,7 @@ TEST(MotionTags, FromClipNames) {
 TEST(MotionDatabase, BuiltinWalkWithoutSharedData) {
   const Character c = builtin_character();
   const DatabaseClip clip{"walk", &c.skeleton, &c.clips.front()};
-  const MotionDatabase db = build_motion_database(std::span(&clip, 1), {.fps = 30.0});
+  const MotionDatabase db = build_motion_database(std::span(&clip, 1), {.fps = 30.0, .mirror = false});
   ASSERT_EQ(db.ranges.size(), 1u);
   EXPECT_EQ(db.frame_count(), baked_frame_count(c.clips.front().duration(), 30.0));
   EXPECT_EQ(db.ranges[0].gait, Gait::Walk);
@@ -42,8 +42,8 @@ class BandaiDatabase : public ::testing::Test {
     if (!clips) {
       clips = new testing::BandaiClips(testing::load_bandai(testing::kBandaiSample));
       int reported = 0;
-      db = new MotionDatabase(build_motion_database(
-          clips->clips, {.fps = 60.0, .mirror = true, .progress = [&](int done, int) { reported = done; }}));
+      db = new MotionDatabase(build_motion_database(clips->clips, {.fps = 60.0, .mirror = true},
+                                                    [&](int done, int) { reported = done; }));
       progress_reported = reported;
     }
   }
@@ -114,7 +114,7 @@ TEST_F(BandaiDatabase, FramesInTheGroundFrameReproduceTheClip) {
     }
     LocalToModelJob{&c.skeleton, &clip_pose, Transform::Identity(), expected}.run();
     LocalToModelJob{&c.skeleton, &frame_pose, Transform::Identity(), actual}.run();
-    for (int j = 0; j < 22; ++j)
+    for (int j = 1; j < 22; ++j)  // joint 0, joint_Root above the hips, stays at rest in the database
       EXPECT_LT((expected[j].translation() - actual[j].translation()).norm(), 1e-3) << "frame " << f << " joint " << j;
     EXPECT_NEAR(db->root_positions[f].y(), 0.0f, 1e-6f);
   }
@@ -156,13 +156,18 @@ TEST_F(BandaiDatabase, TurnLeftMirrorsToTurnRight) {
 
 TEST(MotionDatabase, RefusesSkeletonsThatAreNotHumanoid) {
   Skeleton s;
-  s.add_joint({.name = "a"});
-  s.add_joint({.name = "b", .parent = 0, .offset = {0, 1, 0}});
+  Joint a, b;
+  a.name = "a";
+  b.name = "b";
+  b.parent = 0;
+  b.offset = {0, 1, 0};
+  s.add_joint(a);
+  s.add_joint(b);
   ChannelClip motion;
   const Clip clip{motion};
   const DatabaseClip c{"x", &s, &clip};
   try {
-    build_motion_database(std::span(&c, 1), {});
+    build_motion_database(std::span(&c, 1), {.fps = 60.0, .mirror = false});
     FAIL() << "built a database on a two-joint skeleton";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("expected a humanoid skeleton"), std::string::npos) << e.what();

@@ -24,7 +24,7 @@ MotionDatabase synthetic_database(int frames, unsigned seed) {
   for (int begin = 0; begin < frames;) {
     const int end = std::min(frames, begin + 50 + static_cast<int>(random() % 200));
     MotionRange r{.name = "r", .begin = begin, .end = end, .gait = static_cast<Gait>(random() % kGaitCount),
-                  .style = static_cast<int>(random() % 2)};
+                  .style = static_cast<int>(random() % 2), .mirrored = false};
     for (int f = begin; f < end; ++f) {
       for (float& v : x) v += step(random);
       db.raw_features.insert(db.raw_features.end(), x.begin(), x.end());
@@ -110,7 +110,7 @@ TEST(MotionSearch, ClipEndsAreNeverMatched) {
   const MotionSearchIndex index = build_search_index(db, db.raw_features);
   const int margin = static_cast<int>(std::lround(kRangeEndMargin * db.fps));
   for (const MotionRange& r : db.ranges) {
-    EXPECT_NE(index.tags[r.end - 1], 0u);
+    EXPECT_NE(index.tags[r.end - margin - 1], 0u);
     for (int f = r.end - margin; f < r.end; ++f) EXPECT_EQ(index.tags[f], 0u);
   }
   // Asking for the features of a clip's last frame finds another.
@@ -124,7 +124,8 @@ TEST(MotionSearch, ClipEndsAreNeverMatched) {
 TEST(MotionSearch, InvalidJobsWriteNothing) {
   const MotionDatabase db = synthetic_database(100, 1);
   const MotionSearchIndex index = build_search_index(db, db.raw_features);
-  MotionSearchResult result{.frame = 42};
+  MotionSearchResult result;
+  result.frame = 42;
   MotionQuery q;
   q.cost_to_beat = NAN;
   EXPECT_FALSE((MotionSearchJob{&index, q, SearchMethod::Boxes, &result}.run()));

@@ -89,6 +89,7 @@ MatchingDatabase prepare_matching_database(const MotionDatabase& db, const Featu
   out.weights = weights;
   out.features = normalized_features(db, weights);
   out.index = build_search_index(db, out.features);
+  out.has_standing = std::any_of(db.ranges.begin(), db.ranges.end(), [](const MotionRange& r) { return r.gait == Gait::Stand; });
   out.speeds.resize(db.styles.size());
   for (std::size_t s = 0; s < db.styles.size(); ++s)
     for (int g = 0; g < kGaitCount; ++g) out.speeds[s][g] = db.gait_speed(static_cast<Gait>(g), static_cast<int>(s));
@@ -158,23 +159,16 @@ bool MatchingUpdateJob::run() const {
   s.last_input.style = style;
   s.simulation = s.simulation.advanced(desired_velocity, o.velocity_halflife, dt);
   s.simulation_facing = s.simulation_facing.advanced(s.desired_facing, o.facing_halflife, dt);
-  for (std::size_t k = 0; k < kTrajectorySeconds.size(); ++k) {
-    s.predicted_positions[k] = s.simulation.advanced(desired_velocity, o.velocity_halflife, kTrajectorySeconds[k]).position;
-    const double angle = s.simulation_facing.advanced(s.desired_facing, o.facing_halflife, kTrajectorySeconds[k]).angle;
-    s.predicted_directions[k] = Vector3d(std::sin(angle), 0.0, std::cos(angle));
-  }
-
   // 2. Playback moves on; the root follows the database's root motion.
   int frame = static_cast<int>(s.frame);
   {
     Vector3d velocity;
     double turn;
     root_motion(db, frame, velocity, turn);
-    s.root_position += heading(s.root_facing) * (velocity + s.root_velocity_offset) * dt;
-    s.root_facing = wrapped_angle(s.root_facing + (turn + s.root_turn_offset) * dt);
-    const double decay = std::exp2(-dt / o.inertialization_halflife);
-    s.root_velocity_offset *= decay;
-    s.root_turn_offset *= decay;
+    // The root moves exactly as the playing frame's does, so that its feet stay where it puts them; only the
+    // joints below are inertialized.
+    s.root_position += heading(s.root_facing) * velocity * dt;
+    s.root_facing = wrapped_angle(s.root_facing + turn * dt);
   }
   const MotionRange* range = &db.range_of(frame);
   s.frame += dt * db.fps;
@@ -185,6 +179,21 @@ bool MatchingUpdateJob::run() const {
   }
   frame = static_cast<int>(s.frame);
 
+  // The simulated root is drawn to the animated one (synchronization): the animation, whose feet are on the
+  // ground, leads, and the trajectory asked for starts where the character is.
+  {
+    const double pull = 1.0 - std::exp2(-dt / o.synchronization_halflife);
+    s.simulation.position.x() += (s.root_position.x() - s.simulation.position.x()) * pull;
+    s.simulation.position.z() += (s.root_position.z() - s.simulation.position.z()) * pull;
+    s.simulation_facing.angle += wrapped_angle(s.root_facing - s.simulation_facing.angle) * pull;
+  }
+  for (std::size_t k = 0; k < kTrajectorySeconds.size(); ++k) {
+    s.predicted_positions[k] = s.simulation.advanced(desired_velocity, o.velocity_halflife, kTrajectorySeconds[k]).position;
+    const double angle = s.simulation_facing.advanced(s.desired_facing, o.facing_halflife, kTrajectorySeconds[k]).angle;
+    s.predicted_directions[k] = Vector3d(std::sin(angle), 0.0, std::cos(angle));
+  }
+
+
   // 3. The search.
   s.since_search += dt;
   s.last_search_transitioned = false;
@@ -193,10 +202,11 @@ bool MatchingUpdateJob::run() const {
     MotionQuery& query = s.last_query;
     query = MotionQuery{};
     std::copy_n(&db.raw_features[static_cast<std::size_t>(frame) * kFeatureCount], kFeatureCount, query.features.begin());
-    const Quaterniond inverse_root = heading(s.root_facing).conjugate();
+    // The trajectory as the simulated root sees it: the database's is relative to each frame's own root.
+    const Quaterniond inverse_root = heading(s.simulation_facing.angle).conjugate();
     int q = feature_group_begin(FeatureGroup::TrajectoryPosition);
     for (const Vector3d& p : s.predicted_positions) {
-      const Vector3d local = inverse_root * (p - s.root_position);
+      const Vector3d local = inverse_root * (p - s.simulation.position);
       query.features[q++] = static_cast<float>(local.x());
       query.features[q++] = static_cast<float>(local.z());
     }
@@ -206,21 +216,27 @@ bool MatchingUpdateJob::run() const {
       query.features[q++] = static_cast<float>(local.z());
     }
     normalize_features(db, database->weights, query.features);
-    query.gaits = input.strafe ? kAllGaits
-                               : gait_bit(Gait::Stand) | gait_bit(Gait::Walk) | gait_bit(Gait::Run) | gait_bit(Gait::Dash);
+    // Released, the stick stands the character still: the database's standing frames (its locomotion may
+    // have no stops). Moving, the gaits that face the way they go, or every gait while strafing.
+    if (!moving && database->has_standing)
+      query.gaits = gait_bit(Gait::Stand);
+    else if (input.strafe)
+      query.gaits = kAllGaits;
+    else
+      query.gaits = gait_bit(Gait::Stand) | gait_bit(Gait::Walk) | gait_bit(Gait::Run) | gait_bit(Gait::Dash);
     // Moving: the style's frames. Stopping: any style's (standing material may exist in one style only).
     query.styles = moving ? style_tag(style) : ~0u << kGaitCount;
     const int neighbourhood = static_cast<int>(std::lround(kNeighbourhood * db.fps));
     query.exclude_begin = std::max(range->begin, frame - neighbourhood);
     query.exclude_end = std::min(range->end, frame + neighbourhood + 1);
     if (!at_end) {
-      // Playing on costs what the playing frame costs: a transition must beat it.
+      // Playing on costs what the playing frame costs: a transition must beat it by the bias.
       float cost = 0.0f;
       for (int k = 0; k < kFeatureCount; ++k) {
         const float d = database->features[static_cast<std::size_t>(frame) * kFeatureCount + k] - query.features[k];
         cost += d * d;
       }
-      query.cost_to_beat = cost;
+      query.cost_to_beat = cost - static_cast<float>(o.transition_bias);
     }
     const auto started = std::chrono::steady_clock::now();
     MotionSearchJob{&database->index, query, o.search, &s.last_search}.run();
@@ -245,12 +261,6 @@ bool MatchingUpdateJob::run() const {
         s.translation_offsets[j] += db_translation(db, frame, j) - db_translation(db, to, j);
         s.translation_offset_velocities[j] += from_linear - to_linear;
       }
-      Vector3d from_velocity, to_velocity;
-      double from_turn, to_turn;
-      root_motion(db, frame, from_velocity, from_turn);
-      root_motion(db, to, to_velocity, to_turn);
-      s.root_velocity_offset += from_velocity - to_velocity;
-      s.root_turn_offset += from_turn - to_turn;
       s.frame = to;
       frame = to;
       range = &db.range_of(frame);
@@ -300,7 +310,9 @@ bool MatchingUpdateJob::run() const {
     foot.contact = (db.contacts[frame] >> side & 1) != 0;
     if (!o.foot_locking) continue;
     decay_offset(foot.release_offset, foot.release_velocity, o.foot_release_halflife, dt);
-    if (foot.contact && !foot.locked) {
+    const bool contact_began = foot.contact && !foot.had_contact;
+    foot.had_contact = foot.contact;
+    if (contact_began) {
       foot.locked = true;
       foot.lock_position = animated + foot.release_offset;
       foot.release_offset.setZero();

@@ -4,11 +4,12 @@
 //     critically damped springs move the simulated root and predict its trajectory at 1/3, 2/3 and 1 s;
 //  2. the search, every `search_interval` and when the input changes sharply or the clip ends: the frame whose
 //     features (the playing frame's feet and hips, the predicted trajectory) cost least, if it beats playing on;
-//  3. inertialization: at a transition each joint's offset from the old pose to the new (rotation and, for the
-//     roots, translation, with their velocities) is kept and decays by a spring, so nothing pops;
-//  4. the animated root follows the database's root motion, kept within `clamp_radius` of the simulated root;
+//  3. inertialization: at a transition each joint's offset from the old pose to the new (rotation and
+//     translation, with their velocities) is kept and decays by a spring, so nothing pops;
+//  4. the animated root follows the database's root motion; the simulated root is drawn to it (so the feet
+//     need not slide to follow the controller), and it is kept within `clamp_radius` of the simulated root;
 //  5. foot locking: a foot stays where its contact began (two-bone IK on the leg) and is released smoothly
-//     when the contact ends or the foot strays too far.
+//     when the contact ends or the animated foot strays too far; it locks again at the next contact.
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -39,12 +40,16 @@ struct MatchingOptions {
   FeatureWeights weights;
   SearchMethod search = SearchMethod::Boxes;
   double search_interval = 0.1;          // seconds between searches
+  // How much less than playing on (in normalised squared feature units) a frame must cost to be jumped to:
+  // transitions that gain little only blend one gait cycle into a similar one.
+  double transition_bias = 0.1;
   double velocity_halflife = 0.27;       // the simulated root's velocity spring
   double facing_halflife = 0.27;         // and its facing's
   double inertialization_halflife = 0.1;
+  double synchronization_halflife = 0.05;  // the simulated root drawn to the animated one
   double clamp_radius = 0.25;            // leg lengths the animated root may be from the simulated one
   bool foot_locking = true;
-  double unlock_distance = 0.2;          // leg lengths a locked foot may lag its animated position
+  double unlock_distance = 0.35;         // leg lengths a locked foot may lag its animated position
   double foot_release_halflife = 0.1;
   // A sharp change of input searches at once: the desired velocity turning by more than this (m/s-like
   // units: a fraction of the walk speed) or a toggle of strafe, gait or style.
@@ -65,8 +70,6 @@ struct MatchingState {
   double frame = 0.0;
   Eigen::Vector3d root_position = Eigen::Vector3d::Zero();
   double root_facing = 0.0;
-  Eigen::Vector3d root_velocity_offset = Eigen::Vector3d::Zero();  // in the root's frame, decaying
-  double root_turn_offset = 0.0;
 
   // Inertialization offsets per joint: rotation (scaled angle axis) and translation, with velocities.
   std::vector<Eigen::Vector3d> rotation_offsets, rotation_offset_velocities;
@@ -87,6 +90,7 @@ struct MatchingState {
     Eigen::Vector3d lock_position = Eigen::Vector3d::Zero();
     Eigen::Vector3d release_offset = Eigen::Vector3d::Zero(), release_velocity = Eigen::Vector3d::Zero();
     bool contact = false;  // the playing frame's
+    bool had_contact = false;  // at the update before: a foot locks only where a contact begins
   };
   std::array<Foot, 2> feet;
 
@@ -100,6 +104,7 @@ struct MatchingDatabase {
   FeatureWeights weights;
   // Per style and gait: the database's median speed (units/s), the style's own where it has that gait.
   std::vector<std::array<double, kGaitCount>> speeds;
+  bool has_standing = false;  // frames tagged Stand
 
   double speed(Gait gait, int style) const;
 };

@@ -40,8 +40,8 @@ MirrorRig build_mirror_rig(const Skeleton& skeleton, const HumanoidMap& map,
   std::vector<std::pair<int, int>> pending;
   for (int r = 0; r < kHumanoidRoleCount; ++r) {
     const auto role = static_cast<HumanoidRole>(r);
+    if (!humanoid_role_name(role).starts_with("left_")) continue;
     const HumanoidRole right = sided(role, BodySide::Right);
-    if (right == role || sided(role, BodySide::Left) != role) continue;
     const std::span<const int> a = map.chain(role), b = map.chain(right);
     if (a.size() != b.size()) continue;
     for (std::size_t i = 0; i < a.size(); ++i) pending.emplace_back(a[i], b[i]);

@@ -84,6 +84,8 @@ struct Builder {
   std::vector<int> roots;
   std::vector<Transform> model;
   std::optional<MirrorRig> mirror;
+  std::vector<char> is_above_hips;              // the hips' ancestors
+  Transform above_hips = Transform::Identity();  // their rest transforms, root to the hips' parent
 
   // The poses of `clip` at the database's rate, on the database's skeleton, up turned to +Y.
   WorldFrames sample(const DatabaseClip& clip, std::map<const Skeleton*, RetargetRig>& rigs,
@@ -141,9 +143,11 @@ struct Builder {
     const int arms[2] = {map.joint(HumanoidRole::LeftUpperArm), map.joint(HumanoidRole::RightUpperArm)};
 
     std::vector<Vector3d> hips_world(n), left(n);
+    std::vector<Transform> hips_model(n);
     std::array<std::vector<Vector3d>, 2> feet_world{std::vector<Vector3d>(n), std::vector<Vector3d>(n)};
     for (int f = 0; f < n; ++f) {
       LocalToModelJob{&skeleton, &frames.poses[f], Transform::Identity(), model}.run();
+      hips_model[f] = model[hips];
       hips_world[f] = model[hips].translation();
       Vector3d l = model[legs[0]].translation() - model[legs[1]].translation();
       if (arms[0] >= 0 && arms[1] >= 0) l += model[arms[0]].translation() - model[arms[1]].translation();
@@ -191,10 +195,19 @@ struct Builder {
       const Transform ground_frame = Transform(Eigen::Translation3d(ground[f]) * facing);
       const Transform to_ground = ground_frame.inverse();
       const Pose& pose = frames.poses[f];
+      // The hips carry the whole body relative to the ground frame, their ancestors stay at rest: so frames of
+      // clips that split the heading between a root and the hips in other ways blend joint by joint.
+      const Transform hips_local = above_hips.inverse() * to_ground * hips_model[f];
       for (int j = 0; j < joints; ++j) {
         Quaterniond rotation = pose.rotations[j];
         Vector3d translation = pose.translations[j];
-        if (skeleton.joint(j).parent < 0) {
+        if (is_above_hips[j]) {
+          rotation = skeleton.joint(j).rest_rotation;
+          translation = skeleton.joint(j).offset;
+        } else if (j == hips) {
+          rotation = Quaterniond(hips_local.linear());
+          translation = hips_local.translation();
+        } else if (skeleton.joint(j).parent < 0) {
           rotation = facing.conjugate() * rotation;
           translation = to_ground * translation;
         }
@@ -250,7 +263,8 @@ struct Builder {
 
 }  // namespace
 
-MotionDatabase build_motion_database(std::span<const DatabaseClip> clips, const DatabaseBuildOptions& options) {
+MotionDatabase build_motion_database(std::span<const DatabaseClip> clips, const DatabaseBuildOptions& options,
+                                     const BuildProgress& progress) {
   if (clips.empty()) throw std::invalid_argument("expected at least one clip for the database, found none");
   if (!(std::isfinite(options.fps) && options.fps > 0.0 && options.fps <= 1000.0))
     throw std::invalid_argument(fmt::format("expected a database rate in (0, 1000] fps, found {}", options.fps));
@@ -258,7 +272,8 @@ MotionDatabase build_motion_database(std::span<const DatabaseClip> clips, const 
   db.fps = options.fps;
   db.skeleton = *clips.front().skeleton;
   db.styles = {"normal"};
-  Builder builder{options, db, find_humanoid_reference(db.skeleton, clips.front().clip, std::nullopt)};
+  Builder builder{options, db, find_humanoid_reference(db.skeleton, clips.front().clip, std::nullopt), {}, {}, {}, {},
+                  {}, Transform::Identity()};
   db.map = builder.reference.detection.map;
   const std::vector<HumanoidRole> missing = db.map.missing_core_roles();
   if (!missing.empty() || !db.map.has(HumanoidRole::LeftFoot) || !db.map.has(HumanoidRole::RightFoot)) {
@@ -269,6 +284,15 @@ MotionDatabase build_motion_database(std::span<const DatabaseClip> clips, const 
                                             clips.front().name, Builder::role_list(roles)));
   }
   builder.roots = db.skeleton.roots();
+  builder.is_above_hips.assign(db.skeleton.joint_count(), 0);
+  std::vector<int> ancestors;
+  for (int a = db.skeleton.joint(db.map.joint(HumanoidRole::Hips)).parent; a >= 0; a = db.skeleton.joint(a).parent)
+    ancestors.insert(ancestors.begin(), a);
+  for (int a : ancestors) {
+    builder.is_above_hips[a] = 1;
+    builder.above_hips = builder.above_hips * Eigen::Translation3d(db.skeleton.joint(a).offset) *
+                         db.skeleton.joint(a).rest_rotation;
+  }
   builder.model.resize(static_cast<std::size_t>(db.skeleton.joint_count()));
 
   // Up: from between the upper legs to the head in the reference pose, snapped to the nearest axis.
@@ -321,7 +345,7 @@ MotionDatabase build_motion_database(std::span<const DatabaseClip> clips, const 
         mirror_pose(*builder.mirror, sampled[c].poses[f], mirrored.poses[f]);
       builder.add_range(clips[c].name + " (mirrored)", mirrored, tags, true);
     }
-    if (options.progress) options.progress(static_cast<int>(c) + 1, static_cast<int>(clips.size()));
+    if (progress) progress(static_cast<int>(c) + 1, static_cast<int>(clips.size()));
   }
 
   // Means per feature; one deviation per group (the mean of its features' deviations), so that a group's

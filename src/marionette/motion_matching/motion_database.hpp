@@ -2,9 +2,10 @@
 // A motion-matching database: every frame of a set of clips on one skeleton, resampled to one rate, with the
 // character's ground frame (the "simulation root"), foot contacts, tags and the feature vectors searched.
 //
-// Frames are stored in the character's space: each root joint's transform is relative to that frame's ground
-// frame (the hips projected onto the ground, facing where the body faces), so that a frame plays anywhere and
-// facing any way. Up is +Y in the database (clips with another up axis are turned at build time).
+// Frames are stored in the character's space: the hips' transform is relative to that frame's ground frame
+// (the hips projected onto the ground, facing where the body faces) and the hips' ancestors (a BVH's
+// "joint_Root") are at rest, so that a frame plays anywhere, facing any way, and frames of different clips
+// blend joint by joint. Up is +Y in the database (clips with another up axis are turned at build time).
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -70,8 +71,8 @@ struct MotionDatabase {
   std::vector<std::string> styles;  // "normal" first
   std::vector<MotionRange> ranges;
 
-  // Per frame f and joint j, at f * joint_count + j: the local rotation and translation (roots relative to the
-  // ground frame).
+  // Per frame f and joint j, at f * joint_count + j: the local rotation and translation (roots in the ground
+  // frame, which places them in the world).
   std::vector<Eigen::Quaternionf> rotations;
   std::vector<Eigen::Vector3f> translations;
   // Per frame: the ground frame in the world (position on the ground, facing: a rotation about +Y).
@@ -111,16 +112,17 @@ struct DatabaseClip {
 struct DatabaseBuildOptions {
   double fps = 60.0;
   bool mirror = false;  // add each clip's mirror image (left and right swapped by the humanoid map)
-  // Called after each clip with (clips done, clips in all): long builds show progress.
-  std::function<void(int, int)> progress;
 };
+// Called after each clip with (clips done, clips in all): long builds show progress.
+using BuildProgress = std::function<void(int, int)>;
 
 // Every clip resampled at `fps` onto the first clip's skeleton (the database's); a clip on another skeleton
 // is retargeted through both skeletons' humanoid maps. Throws std::invalid_argument when a skeleton is not
 // humanoid enough (the message lists the missing roles), when no clip has frames, or when the database would
 // exceed kMaxDatabaseFrames.
 inline constexpr int kMaxDatabaseFrames = 4'000'000;
-MotionDatabase build_motion_database(std::span<const DatabaseClip> clips, const DatabaseBuildOptions& options);
+MotionDatabase build_motion_database(std::span<const DatabaseClip> clips, const DatabaseBuildOptions& options,
+                                     const BuildProgress& progress = {});
 
 // Database frame `frame` as a pose in the character's space (roots relative to the ground frame).
 void database_pose(const MotionDatabase& db, int frame, Pose& out);

@@ -27,7 +27,7 @@ bool matches(std::uint32_t tag, const MotionQuery& q) { return (tag & q.gaits) !
 
 struct Best {
   int frame = -1;
-  float cost;
+  float cost = INFINITY;
   int costed = 0;
   // Pruning allows for a bound a rounding above its box's true least cost.
   float prune_limit() const { return cost * (1.0f + 1e-6f); }
@@ -98,7 +98,8 @@ bool MotionSearchJob::validate() const {
 bool MotionSearchJob::run() const {
   if (!validate()) return false;
   const MotionSearchIndex& x = *index;
-  Best best{.cost = query.cost_to_beat};
+  Best best;
+  best.cost = query.cost_to_beat;
   const int blocks = (x.frame_count + kSearchBlock - 1) / kSearchBlock;
   if (method == SearchMethod::BruteForce) {
     for (int b = 0; b < blocks; ++b) cost_block(x, query, b, best);

@@ -15,3 +15,4 @@ marionette_fuzzer(project marionette::project)   # animation projects (keys on a
 marionette_fuzzer(limits marionette::io marionette::character)  # joint limits (FILE.limits.json)
 marionette_fuzzer(humanoid_map marionette::io marionette::character marionette::retarget)  # humanoid maps (--map)
 marionette_fuzzer(match_script marionette::io)   # headless motion-matching input (match run --input)
+marionette_fuzzer(motion_database marionette::io)  # motion-matching databases (.mmdb)

@@ -11,6 +11,8 @@ packages=(
   libtinygltf-dev libdraco-dev
   # skinning: Highway (SIMD with run-time dispatch) and oneTBB (threads)
   libhwy-dev libtbb-dev
+  # motion-matching databases (.mmdb): FlatBuffers' headers and flatc, which generates the payload's code
+  libflatbuffers-dev flatbuffers-compiler
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # the window and rendering: GLFW, OpenGL through libepoxy, EGL, Dear ImGui (with its GLFW and OpenGL 3

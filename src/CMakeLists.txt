@@ -15,7 +15,7 @@ endfunction()
 #   -> io                                                   format-independent reading and writing: files,
 #                                                           text and JSON cursors, InputError, the mesh every
 #                                                           importer ends with, joint-limits and humanoid-map
-#                                                           files, match scripts
+#                                                           files, match scripts, motion databases (.mmdb)
 #   -> bvh, course, gltf, assimp                            one folder per file format
 #   -> character                                            load_character: a character from any of them
 #   -> playback                                             a character's per-frame state (sample, FK, skin)
@@ -59,11 +59,25 @@ marionette_library(motion_matching SOURCES marionette/motion_matching/motion_tag
                    DEPS marionette::retarget marionette::ik fmt::fmt)
 
 find_package(nlohmann_json 3 REQUIRED)
+# The .mmdb payload's FlatBuffers code, generated into the build folder as
+# "marionette/io/motion_database_generated.h", with the object API (tests build payloads that break one rule
+# with it). A SYSTEM include: generated code is not held to our warnings.
+find_package(FlatBuffers REQUIRED)
+set(MARIONETTE_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set(mmdb_schema ${CMAKE_CURRENT_SOURCE_DIR}/marionette/io/motion_database.fbs)
+set(mmdb_header ${MARIONETTE_GENERATED_DIR}/marionette/io/motion_database_generated.h)
+add_custom_command(OUTPUT ${mmdb_header}
+                   COMMAND flatbuffers::flatc --cpp --gen-object-api -o ${MARIONETTE_GENERATED_DIR}/marionette/io
+                           ${mmdb_schema}
+                   DEPENDS ${mmdb_schema} flatbuffers::flatc
+                   COMMENT "flatc: motion_database.fbs")
 marionette_library(io SOURCES marionette/io/text_cursor.cpp marionette/io/file.cpp marionette/io/json_input.cpp
                    marionette/io/imported_mesh.cpp marionette/io/joint_limits_file.cpp
                    marionette/io/humanoid_map_file.cpp marionette/io/unique_names.cpp marionette/io/child_process.cpp
-                   marionette/io/match_script_file.cpp
-                   DEPS marionette::skinning marionette::ik marionette::retarget fmt::fmt nlohmann_json::nlohmann_json)
+                   marionette/io/match_script_file.cpp marionette/io/motion_database_file.cpp ${mmdb_header}
+                   DEPS marionette::skinning marionette::ik marionette::retarget marionette::motion_matching fmt::fmt
+                        nlohmann_json::nlohmann_json flatbuffers::flatbuffers)
+target_include_directories(marionette_io SYSTEM PUBLIC ${MARIONETTE_GENERATED_DIR})
 marionette_library(bvh SOURCES marionette/bvh/bvh_motion.cpp marionette/bvh/bvh_motion_sse41.cpp
                    marionette/bvh/bvh_motion_avx2.cpp marionette/bvh/bvh_motion_avx512.cpp
                    marionette/bvh/bvh_reader.cpp marionette/bvh/bvh_writer.cpp marionette/bvh/bvh_export.cpp

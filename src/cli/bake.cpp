@@ -8,10 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "marionette/animation/bake.hpp"
 #include "marionette/animation/limits.hpp"
-#include "marionette/bvh/bvh.hpp"
-#include "marionette/gltf/gltf_writer.hpp"
 #include "marionette/project/project.hpp"
 
 namespace marionette::cli {
@@ -45,21 +42,11 @@ void run_bake(const BakeOptions& o) {
   summary["keys"] = project.clip.keys.size();
   summary["duration"] = project.clip.duration();
   summary["fps"] = fps;
-  if (out.extension() == ".bvh") {
-    const Skeleton skeleton = bvh_export_skeleton(character.skeleton, project.clip);
-    const ChannelClip motion = keys_to_channel_clip(character.skeleton, project.clip, skeleton, fps);
-    std::vector<std::string> warnings;
-    write_bvh(out, skeleton, motion, &warnings);
-    for (const std::string& w : warnings) fmt::print(stderr, "{}: {}\n", o.out, w);
-    summary["frames"] = motion.frame_count;
-  } else {
-    const TrackInterpolation interpolation =
-        o.interpolation == "linear" ? TrackInterpolation::Linear : TrackInterpolation::CubicSpline;
-    const Clip clip{keys_to_track_clip(character.skeleton, project.clip, fps, interpolation)};
-    write_glb(out, character.skeleton, character.meshes, std::span<const Clip>(&clip, 1));
-    summary["frames"] = clip.tracks()->joints.empty() ? 0 : clip.tracks()->joints[0].rotation.times.size();
-    summary["interpolation"] = o.interpolation;
-  }
+  const bool bvh = out.extension() == ".bvh";
+  const TrackInterpolation interpolation =
+      o.interpolation == "linear" ? TrackInterpolation::Linear : TrackInterpolation::CubicSpline;
+  summary["frames"] = write_motion_file(out, character, project.clip, fps, interpolation);
+  if (!bvh) summary["interpolation"] = o.interpolation;
   print_json(summary);
 }
 

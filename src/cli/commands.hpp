@@ -1,6 +1,7 @@
 #pragma once
 // The subcommands of `marionette`. Each registers itself on the app; main maps errors to the exit codes of
 // marionette/io/errors.hpp.
+#include <filesystem>
 #include <initializer_list>
 #include <optional>
 #include <stdexcept>
@@ -12,6 +13,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json_fwd.hpp>
 
+#include "marionette/animation/keys.hpp"
+#include "marionette/animation/raw_track_clip.hpp"
 #include "marionette/project/document.hpp"
 
 namespace marionette::cli {
@@ -58,6 +61,12 @@ inline constexpr double kKeyframedClipFps = 30.0;
 // --out: expected a file ending in .bvh or .glb, found "x.txt".
 void require_extension(std::string_view what, const std::string& path,
                        std::initializer_list<std::string_view> extensions);
+
+// Keys on `character` sampled every 1/fps seconds into `out`, written atomically: .bvh (the character's skeleton,
+// each joint in its own channel order where it has one; the writer's warnings on stderr as "OUT: warning"), else
+// .glb (the character, its skin and one clip of `interpolation` tracks). Returns the number of frames written.
+int write_motion_file(const std::filesystem::path& out, const Character& character, const RawPoseKeys& keys, double fps,
+                      TrackInterpolation interpolation);
 
 // The median of timing samples (the upper one of an even count; 0 for none).
 double median(std::vector<double> samples);

@@ -1,4 +1,5 @@
-// What the subcommands share: loading, the --clip and --clip-file options, output names, medians, JSON.
+// What the subcommands share: loading, the --clip and --clip-file options, output names, motion files, medians,
+// JSON.
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
@@ -9,6 +10,9 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "marionette/animation/bake.hpp"
+#include "marionette/bvh/bvh.hpp"
+#include "marionette/gltf/gltf_writer.hpp"
 #include "marionette/project/clip_file.hpp"
 
 namespace marionette::cli {
@@ -59,6 +63,21 @@ void require_extension(std::string_view what, const std::string& path,
   listed.pop_back();
   const std::string choices = listed.empty() ? last : fmt::format("{} or {}", fmt::join(listed, ", "), last);
   throw UsageError(fmt::format("{}: expected a file ending in {}, found \"{}\"", what, choices, path));
+}
+
+int write_motion_file(const std::filesystem::path& out, const Character& character, const RawPoseKeys& keys, double fps,
+                      TrackInterpolation interpolation) {
+  if (out.extension() == ".bvh") {
+    const Skeleton skeleton = bvh_export_skeleton(character.skeleton, keys);
+    const ChannelClip motion = keys_to_channel_clip(character.skeleton, keys, skeleton, fps);
+    std::vector<std::string> warnings;
+    write_bvh(out, skeleton, motion, &warnings);
+    for (const std::string& w : warnings) fmt::print(stderr, "{}: {}\n", out.string(), w);
+    return motion.frame_count;
+  }
+  const Clip clip{keys_to_track_clip(character.skeleton, keys, fps, interpolation)};
+  write_glb(out, character.skeleton, character.meshes, std::span<const Clip>(&clip, 1));
+  return clip.tracks()->joints.empty() ? 0 : static_cast<int>(clip.tracks()->joints[0].rotation.times.size());
 }
 
 double median(std::vector<double> samples) {

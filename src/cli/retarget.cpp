@@ -1,6 +1,5 @@
 // `marionette retarget SOURCE --to TARGET --out OUT.bvh|OUT.glb`: a clip of one humanoid on another, through
 // their humanoid maps (found, or read from --map / --target-map).
-#include <filesystem>
 #include <optional>
 #include <string>
 
@@ -11,8 +10,6 @@
 #include "commands.hpp"
 #include "marionette/animation/bake.hpp"
 #include "marionette/animation/limits.hpp"
-#include "marionette/bvh/bvh.hpp"
-#include "marionette/gltf/gltf_writer.hpp"
 #include "marionette/io/humanoid_map_file.hpp"
 #include "marionette/io/input_error.hpp"
 #include "marionette/retarget/retarget_clip.hpp"
@@ -75,17 +72,7 @@ void run_retarget(const RetargetOptions& o) {
                                              {&target.skeleton, &to.map, &to.reference.pose});
   const RetargetedFrames frames = retarget_clip(rig, clip, {.fps = fps, .plant_feet = !o.no_contacts});
 
-  const std::filesystem::path out(o.out);
-  if (out.extension() == ".bvh") {
-    const Skeleton skeleton = bvh_export_skeleton(target.skeleton, frames.keys);
-    const ChannelClip motion = keys_to_channel_clip(target.skeleton, frames.keys, skeleton, fps);
-    std::vector<std::string> warnings;
-    write_bvh(out, skeleton, motion, &warnings);
-    for (const std::string& w : warnings) fmt::print(stderr, "{}: {}\n", o.out, w);
-  } else {
-    const Clip retargeted{keys_to_track_clip(target.skeleton, frames.keys, fps, TrackInterpolation::Linear)};
-    write_glb(out, target.skeleton, target.meshes, std::span<const Clip>(&retargeted, 1));
-  }
+  write_motion_file(o.out, target, frames.keys, fps, TrackInterpolation::Linear);
   const auto count = [](const std::vector<char>& contact) { return std::count(contact.begin(), contact.end(), 1); };
   nlohmann::ordered_json summary;
   summary["out"] = o.out;

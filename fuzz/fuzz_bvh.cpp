@@ -43,11 +43,11 @@ std::vector<EndSite> end_sites_by_parent(const Skeleton& s) {
 // with a warning, since the reader could not read them back).
 void check_equal(const BvhFile& a, const BvhFile& b, bool names_exact) {
   if (a.skeleton.joint_count() != b.skeleton.joint_count()) bug("joint count changed on the round trip");
+  if (a.motion.layout != b.motion.layout) bug("channels changed on the round trip");
   for (int j = 0; j < a.skeleton.joint_count(); ++j) {
     const Joint& x = a.skeleton.joint(j);
     const Joint& y = b.skeleton.joint(j);
-    if ((names_exact && x.name != y.name) || x.parent != y.parent || x.channels != y.channels ||
-        !same(x.offset, y.offset))
+    if ((names_exact && x.name != y.name) || x.parent != y.parent || !same(x.offset, y.offset))
       bug("joint changed on the round trip:", x.name);
   }
   const std::vector<EndSite> ea = end_sites_by_parent(a.skeleton), eb = end_sites_by_parent(b.skeleton);
@@ -56,7 +56,7 @@ void check_equal(const BvhFile& a, const BvhFile& b, bool names_exact) {
     if (ea[i].parent != eb[i].parent || !same(ea[i].offset, eb[i].offset)) bug("end site changed on the round trip");
   const ChannelClip& m = a.motion;
   const ChannelClip& n = b.motion;
-  if (m.frame_count != n.frame_count || m.channel_count != n.channel_count || !same(m.frame_time, n.frame_time) ||
+  if (m.frame_count != n.frame_count || m.channel_count() != n.channel_count() || !same(m.frame_time, n.frame_time) ||
       m.values.size() != n.values.size())
     bug("motion header changed on the round trip");
   for (std::size_t i = 0; i < m.values.size(); ++i)
@@ -74,9 +74,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   const Skeleton& s = first.skeleton;
-  if (first.motion.channel_count != s.channel_count() ||
-      first.motion.values.size() != static_cast<std::size_t>(first.motion.frame_count) * s.channel_count())
-    bug("the motion does not match the skeleton");
+  if (!first.motion.fits(s)) bug("the motion does not match the skeleton");
 
   std::vector<std::string> write_warnings;
   const std::string written = format_bvh(s, first.motion, &write_warnings);

@@ -9,7 +9,9 @@ endfunction()
 
 # The layers, bottom up; nothing below knows what is above it:
 #   platform                                                the SIMD target in force (CPU, MARIONETTE_SIMD)
-#   math -> skeleton -> animation -> skinning, ik           the core: no files, no JSON, no InputError
+#   math -> skeleton -> animation -> skinning, ik           the core: no files, no JSON, no InputError (skeleton
+#                                                           holds ChannelLayout, BVH's channels per joint, apart
+#                                                           from Skeleton: ik needs the joints' editing orders)
 #                          animation, ik -> retarget        (retarget: humanoid maps, motion between skeletons)
 #   -> io                                                   format-independent reading and writing: files,
 #                                                           text and JSON cursors, InputError, the mesh every
@@ -27,7 +29,8 @@ find_package(hwy REQUIRED)
 marionette_library(platform SOURCES marionette/platform/simd_target.cpp DEPS hwy::hwy)
 marionette_library(math SOURCES marionette/math/euler.cpp marionette/math/slerp.cpp marionette/math/decompose.cpp
                    DEPS Eigen3::Eigen)
-marionette_library(skeleton SOURCES marionette/skeleton/skeleton.cpp marionette/skeleton/pose.cpp
+marionette_library(skeleton SOURCES marionette/skeleton/skeleton.cpp marionette/skeleton/channel_layout.cpp
+                   marionette/skeleton/pose.cpp
                    marionette/skeleton/local_to_model.cpp marionette/skeleton/normalization.cpp
                    marionette/skeleton/bind_pose.cpp
                    DEPS marionette::math fmt::fmt)

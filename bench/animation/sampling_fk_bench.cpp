@@ -27,7 +27,7 @@ void Run(benchmark::State& state, const std::string& spec, Work work) {
   const ChannelClip& clip = *c.clips[0].channels();
   const ChannelAnimation animation = ChannelAnimationBuilder{}(c.skeleton, clip);
   Pose pose(c.skeleton.joint_count());
-  std::vector<double> row(static_cast<std::size_t>(clip.channel_count));
+  std::vector<double> row(static_cast<std::size_t>(clip.channel_count()));
   std::vector<Transform> model(c.skeleton.joint_count());
   const double step = animation.frame_time() * 1.37;  // lands between frames
   double time = 0.0;
@@ -36,7 +36,7 @@ void Run(benchmark::State& state, const std::string& spec, Work work) {
     if (time > animation.duration()) time -= animation.duration();
     if (work == Work::EulerSamplingAndFk) {
       channel_row_at(c.skeleton, clip, time, WrapMode::Clamp, row);
-      pose_from_channels(c.skeleton, row, pose);
+      pose_from_channels(c.skeleton, clip.layout, row, pose);
     } else {
       ChannelSamplingJob{&animation, time, WrapMode::Clamp, &pose}.run();
     }

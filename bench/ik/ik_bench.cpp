@@ -28,13 +28,14 @@ void Run(benchmark::State& state, const std::string& spec, Problem kind) {
   std::vector<Transform> model(static_cast<std::size_t>(s.joint_count()));
   LocalToModelJob{&s, &rest, Transform::Identity(), model}.run();
   const double height = skeleton_bounds(s, model).sizes().maxCoeff();
-  const IkProblem problem = kind == Problem::Arm ? arm_chain_problem(s, start, 7, 1) : full_body_problem(s, start, 2);
+  const IkProblem problem =
+      kind == Problem::Arm ? arm_chain_problem(s, c.layout(), start, 7, 1) : full_body_problem(s, c.layout(), start, 2);
   IkWorkspace workspace;
   Pose out = start;
   // The arm to a tight tolerance, so a solve is many iterations; the body to 1 mm (centimetres for the
   // built-in character, else taken as 1.75 m tall).
   const double tolerance = kind == Problem::Arm ? 1e-9 * height : (spec == "builtin:" ? 0.1 : height / 1750.0);
-  const IkSolveJob job = ik_problem_job(s, problem, tolerance, workspace, out);
+  const IkSolveJob job = ik_problem_job(s, c.layout(), problem, tolerance, workspace, out);
   IkResult result;
   for (auto _ : state) {
     result = job.run();

@@ -22,8 +22,8 @@ void Run(benchmark::State& state, const std::string& source_spec, bool planted_f
   const Clip& clip = source.clips.front();
   const HumanoidReference from = find_humanoid_reference(source.skeleton, &clip, std::nullopt);
   const HumanoidReference to = find_humanoid_reference(target.skeleton, &target.clips.front(), std::nullopt);
-  const RetargetRig rig = build_retarget_rig({&source.skeleton, &from.detection.map, &from.pose},
-                                             {&target.skeleton, &to.detection.map, &to.pose});
+  const RetargetRig rig = build_retarget_rig({&source.skeleton, &from.detection.map, &from.pose, source.layout()},
+                                             {&target.skeleton, &to.detection.map, &to.pose, target.layout()});
   const double fps = 1.0 / clip.channels()->frame_time;
   const RetargetedFrames retargeted = retarget_clip(rig, clip, {.fps = fps});
 

@@ -130,7 +130,7 @@ void joint_section(AppState& state) {
     }
     ImGui::EndCombo();
   }
-  const EulerOrder order = editing_order(s, selected);
+  const EulerOrder order = editing_order(state.character->character().layout(), selected);
   Eigen::Vector3d angles = joint_angles(state);
   bool changed = false;
   for (int a = 0; a < 3; ++a) {
@@ -214,8 +214,9 @@ void status_bar(const AppState& state) {
   const Eigen::Vector3d a = joint_angles(state);
   const Eigen::Vector3d p = state.character->model()[j].translation();
   ImGui::Text("%s   %s (%.1f, %.1f, %.1f) deg   position (%.4g, %.4g, %.4g)%s   %s", s.joint(j).name.c_str(),
-              axis_names(editing_order(s, j)).c_str(), a.x(), a.y(), a.z(), p.x(), p.y(), p.z(),
-              state.overrides.contains(j) ? "   edited" : "", std::string(view_name(state.draw.view)).c_str());
+              axis_names(editing_order(state.character->character().layout(), j)).c_str(), a.x(), a.y(), a.z(), p.x(),
+              p.y(), p.z(), state.overrides.contains(j) ? "   edited" : "",
+              std::string(view_name(state.draw.view)).c_str());
   ImGui::End();
 }
 

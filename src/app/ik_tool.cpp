@@ -185,6 +185,7 @@ void ik_solve_drag(AppState& state) {
   Pose solved;
   IkSolveJob job;
   job.skeleton = &s;
+  job.layout = c.character().layout();
   job.start = &c.pose();
   job.effectors = effectors;
   job.chain_length = ik.chain_length;
@@ -235,7 +236,7 @@ void ik_on_character_changed(AppState& state) {
   std::error_code error;
   if (!std::filesystem::exists(path, error)) return;
   try {
-    ik.limits = read_joint_limits(c.skeleton, path);
+    ik.limits = read_joint_limits(c.skeleton, c.layout(), path);
     ik.limits_message = fmt::format("limits from {}", path.string());
   } catch (const std::exception& e) {
     ik.limits_message = e.what();
@@ -249,7 +250,7 @@ void ik_save_limits(AppState& state) {
   try {
     std::error_code error;
     if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), error);
-    write_joint_limits(path, c.skeleton, state.ik.limits);
+    write_joint_limits(path, c.skeleton, c.layout(), state.ik.limits);
     state.ik.limits_message = fmt::format("saved {}", path.string());
   } catch (const std::exception& e) {
     state.ik.limits_message = e.what();
@@ -287,7 +288,7 @@ void ik_section(AppState& state) {
                        ik.last.iterations, ik.last.degrees_of_freedom, ik.last_solve_ms, ik.last.residuals[0]);
   // Limits of the selected joint, per Euler axis in its editing order.
   if (selected < 0 || selected >= s.joint_count()) return;
-  const EulerOrder order = editing_order(s, selected);
+  const EulerOrder order = editing_order(state.character->character().layout(), selected);
   ImGui::TextUnformatted(fmt::format("Limits of {} (degrees)", s.joint(selected).name).c_str());
   for (int k = 0; k < 3; ++k) {
     AxisLimit& limit = ik.limits.joints[static_cast<std::size_t>(selected)][static_cast<std::size_t>(k)];

@@ -193,10 +193,11 @@ struct IkTiming {
   double seconds = 0.0;
   IkResult result;
 };
-IkTiming time_ik(const Skeleton& s, const IkProblem& problem, double tolerance, double seconds) {
+IkTiming time_ik(const Skeleton& s, const ChannelLayout* layout, const IkProblem& problem, double tolerance,
+                 double seconds) {
   IkWorkspace workspace;
   Pose out = problem.start;
-  const IkSolveJob job = ik_problem_job(s, problem, tolerance, workspace, out);
+  const IkSolveJob job = ik_problem_job(s, layout, problem, tolerance, workspace, out);
   IkTiming t;
   t.result = job.run();
   if (!t.result.valid) throw UsageError("bench ik: the problem does not validate");
@@ -218,14 +219,14 @@ void bench_ik(const std::string& spec, double seconds) {
   const double millimetre = spec == "builtin:" ? 0.1 : height / 1750.0;
   IkProblem chain, body;
   try {
-    chain = arm_chain_problem(s, start, 7, 1);
-    body = full_body_problem(s, start, 2);
+    chain = arm_chain_problem(s, c.layout(), start, 7, 1);
+    body = full_body_problem(s, c.layout(), start, 2);
   } catch (const std::invalid_argument& e) {
     throw UsageError(fmt::format("bench ik: {}: {}", spec, e.what()));
   }
   // The chain runs to a tight tolerance so that one solve is many iterations: their mean is the figure.
-  const IkTiming chain_time = time_ik(s, chain, 1e-9 * height, seconds);
-  const IkTiming body_time = time_ik(s, body, millimetre, seconds);
+  const IkTiming chain_time = time_ik(s, c.layout(), chain, 1e-9 * height, seconds);
+  const IkTiming body_time = time_ik(s, c.layout(), body, millimetre, seconds);
   nlohmann::ordered_json out = {
       {"file", spec},
       {"chain_dofs", chain_time.result.degrees_of_freedom},

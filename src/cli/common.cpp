@@ -68,8 +68,9 @@ void require_extension(std::string_view what, const std::string& path,
 int write_motion_file(const std::filesystem::path& out, const Character& character, const RawPoseKeys& keys, double fps,
                       TrackInterpolation interpolation) {
   if (out.extension() == ".bvh") {
-    const Skeleton skeleton = bvh_export_skeleton(character.skeleton, keys);
-    const ChannelClip motion = keys_to_channel_clip(character.skeleton, keys, skeleton, fps);
+    const Skeleton skeleton = bvh_export_skeleton(character.skeleton);
+    const ChannelLayout layout = bvh_export_layout(character.skeleton, character.layout(), keys);
+    const ChannelClip motion = keys_to_channel_clip(character.skeleton, keys, layout, fps);
     std::vector<std::string> warnings;
     write_bvh(out, skeleton, motion, &warnings);
     for (const std::string& w : warnings) fmt::print(stderr, "{}: {}\n", out.string(), w);

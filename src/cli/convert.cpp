@@ -22,8 +22,10 @@ void run_convert(const ConvertOptions& o) {
   const std::filesystem::path out(o.out);
   const Character c = load_for_command(o.in, o.clip_file);
   if (out.extension() == ".glb") return write_glb(out, c.skeleton, c.meshes, c.clips);
+  // No clip: no frames, on the character's own channels, or on none (glTF, FBX, COLLADA).
   ChannelClip empty;
-  empty.channel_count = c.skeleton.channel_count();
+  empty.layout = c.channel_layout.value_or(
+      ChannelLayout(std::vector<std::vector<Channel>>(static_cast<std::size_t>(c.skeleton.joint_count()))));
   const std::optional<int> clip = select_clip(c, o.clip);
   const ChannelClip* motion = clip ? c.clips[static_cast<std::size_t>(*clip)].channels() : &empty;
   if (motion == nullptr)

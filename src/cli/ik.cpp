@@ -66,30 +66,31 @@ IkEffector parse_target(const Skeleton& s, const std::string& text) {
   return e;
 }
 
-// The skeleton's motion row for `pose`: the start row, with the solved joints' rotation channels (in their own
-// order) and the root's position channels replaced.
-void write_solved_channels(const Skeleton& s, const Pose& pose, std::span<const Eigen::Vector3d> degrees,
-                           std::span<const int> moved, bool root_translation, std::span<double> row) {
+// The motion row for `pose`: the start row, with the solved joints' rotation channels (in their own order) and
+// the root's position channels replaced.
+void write_solved_channels(const Skeleton& s, const ChannelLayout& layout, const Pose& pose,
+                           std::span<const Eigen::Vector3d> degrees, std::span<const int> moved, bool root_translation,
+                           std::span<double> row) {
   for (int j : moved) {
-    const Joint& joint = s.joint(j);
+    const std::span<const Channel> channels = layout.channels(j);
     int k = 0;
-    for (std::size_t c = 0; c < joint.channels.size(); ++c)
-      if (is_rotation(joint.channels[c]))
-        row[static_cast<std::size_t>(s.channel_offset(j)) + c] = degrees[static_cast<std::size_t>(j)](k++);
+    for (std::size_t c = 0; c < channels.size(); ++c)
+      if (is_rotation(channels[c]))
+        row[static_cast<std::size_t>(layout.offset(j)) + c] = degrees[static_cast<std::size_t>(j)](k++);
   }
   if (!root_translation) return;
   for (int r : s.roots()) {
-    const Joint& joint = s.joint(r);
-    for (std::size_t c = 0; c < joint.channels.size(); ++c)
-      if (!is_rotation(joint.channels[c]))
-        row[static_cast<std::size_t>(s.channel_offset(r)) + c] =
-            pose.translations[static_cast<std::size_t>(r)](static_cast<int>(channel_axis(joint.channels[c])));
+    const std::span<const Channel> channels = layout.channels(r);
+    for (std::size_t c = 0; c < channels.size(); ++c)
+      if (!is_rotation(channels[c]))
+        row[static_cast<std::size_t>(layout.offset(r)) + c] =
+            pose.translations[static_cast<std::size_t>(r)](static_cast<int>(channel_axis(channels[c])));
   }
 }
 
-bool has_all_position_channels(const Joint& joint) {
+bool has_all_position_channels(std::span<const Channel> channels) {
   int found = 0;
-  for (Channel c : joint.channels)
+  for (Channel c : channels)
     if (!is_rotation(c)) found |= 1 << static_cast<int>(channel_axis(c));
   return found == 7;
 }
@@ -100,7 +101,9 @@ void run_ik(const IkCommandOptions& o) {
   require_extension("--out", o.out, {".bvh"});
   const Character c = load_for_command(o.spec);
   const Skeleton& s = c.skeleton;
-  if (s.channel_count() == 0) throw UsageError(fmt::format("ik: {} has no BVH channels, and --out writes BVH", o.spec));
+  if (c.layout() == nullptr || c.layout()->channel_count() == 0)
+    throw UsageError(fmt::format("ik: {} has no BVH channels, and --out writes BVH", o.spec));
+  const ChannelLayout& layout = *c.layout();
   const ChannelClip* clip = c.clips.empty() ? nullptr : c.clips[0].channels();
   if (!c.clips.empty() && clip == nullptr)
     throw UsageError(fmt::format("ik: the first clip of {} is keyframed; BVH output takes channel motion", o.spec));
@@ -115,18 +118,18 @@ void run_ik(const IkCommandOptions& o) {
   for (const std::string& name : o.pins) pins.push_back(find_joint(s, name, "--pin"));
   if (o.root_translation)
     for (int r : s.roots())
-      if (!has_all_position_channels(s.joint(r)))
+      if (!has_all_position_channels(layout.channels(r)))
         throw UsageError(fmt::format("--root-translation: root \"{}\" has no X, Y and Z position channels to write",
                                      s.joint(r).name));
 
   // The start: that frame's row exactly, so that unsolved channels are written back as they were.
-  std::vector<double> row(static_cast<std::size_t>(s.channel_count()), 0.0);
+  std::vector<double> row(static_cast<std::size_t>(layout.channel_count()), 0.0);
   Pose start = rest_pose(s);
   if (clip != nullptr) {
     const std::span<const double> values = clip->frame(o.frame);
     row.assign(values.begin(), values.end());
   }
-  pose_from_channels(s, row, start);
+  pose_from_channels(s, layout, row, start);
 
   std::vector<Transform> model(static_cast<std::size_t>(s.joint_count()));
   LocalToModelJob{&s, &start, Transform::Identity(), model}.run();
@@ -138,7 +141,7 @@ void run_ik(const IkCommandOptions& o) {
   if (!o.no_limits) {
     limits_file = o.limits.empty() ? joint_limits_path(o.spec).string() : o.limits;
     if (!o.limits.empty() || std::filesystem::exists(limits_file))
-      limits = read_joint_limits(s, limits_file);
+      limits = read_joint_limits(s, &layout, limits_file);
     else
       limits_file.clear();
   }
@@ -147,6 +150,7 @@ void run_ik(const IkCommandOptions& o) {
   std::vector<Eigen::Vector3d> degrees(static_cast<std::size_t>(s.joint_count()), Eigen::Vector3d::Zero());
   IkSolveJob job;
   job.skeleton = &s;
+  job.layout = &layout;
   job.start = &start;
   job.effectors = effectors;
   job.pins = pins;
@@ -160,12 +164,12 @@ void run_ik(const IkCommandOptions& o) {
   if (!job.validate()) throw UsageError("ik: the options do not make a solvable problem");
   const IkResult result = job.run();
 
-  write_solved_channels(s, solved, degrees, result.moved_joints, o.root_translation, row);
+  write_solved_channels(s, layout, solved, degrees, result.moved_joints, o.root_translation, row);
   ChannelClip pose_clip;
   pose_clip.name = "ik";
   pose_clip.frame_time = clip != nullptr ? clip->frame_time : 1.0 / 30.0;
   pose_clip.frame_count = 1;
-  pose_clip.channel_count = s.channel_count();
+  pose_clip.layout = layout;
   pose_clip.values = row;
   std::vector<std::string> warnings;
   write_bvh(o.out, s, pose_clip, &warnings);
@@ -173,7 +177,7 @@ void run_ik(const IkCommandOptions& o) {
 
   // Residuals of the pose as written (the channels read back), not of the solver's own numbers.
   Pose written = rest_pose(s);
-  pose_from_channels(s, row, written);
+  pose_from_channels(s, layout, row, written);
   LocalToModelJob{&s, &written, Transform::Identity(), model}.run();
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   std::vector<std::pair<int, Eigen::Vector3d>> all;

@@ -29,16 +29,19 @@ nlohmann::ordered_json box_json(const Eigen::AlignedBox3d& b) {
   return {{"min", {b.min().x(), b.min().y(), b.min().z()}}, {"max", {b.max().x(), b.max().y(), b.max().z()}}};
 }
 
-std::string channel_list(const Joint& j) {
+// The joint's BVH channels ("" without a layout: glTF, FBX, COLLADA).
+std::string channel_list(const ChannelLayout* layout, int joint) {
   std::vector<std::string_view> names;
-  for (Channel c : j.channels) names.push_back(channel_name(c));
+  if (layout != nullptr)
+    for (Channel c : layout->channels(joint)) names.push_back(channel_name(c));
   return fmt::format("{}", fmt::join(names, " "));
 }
 
-std::string order_name(const Skeleton& s, int joint) {
-  if (auto order = s.euler_order(joint)) return order->name();
+std::string order_name(const ChannelLayout* layout, int joint) {
+  if (layout == nullptr) return "none";
+  if (auto order = layout->euler_order(joint)) return order->name();
   std::string axes;
-  for (Axis a : s.rotation_axes(joint)) axes += static_cast<char>('X' + static_cast<int>(a));
+  for (Axis a : layout->rotation_axes(joint)) axes += static_cast<char>('X' + static_cast<int>(a));
   return axes.empty() ? "none" : axes;
 }
 
@@ -78,17 +81,19 @@ void run_info(const std::string& spec, const std::string& clip_file, bool json) 
   out["roots"] = roots;
   out["joints"] = s.joint_count();
   out["end_sites"] = s.end_sites().size();
-  out["channels"] = s.channel_count();
+  const ChannelLayout* layout = c.layout();
+  const int channel_count = layout != nullptr ? layout->channel_count() : 0;
+  out["channels"] = channel_count;
   std::map<std::string, int> orders;
   nlohmann::ordered_json joints = nlohmann::ordered_json::array();
   for (int j = 0; j < s.joint_count(); ++j) {
     const Joint& joint = s.joint(j);
-    ++orders[order_name(s, j)];
+    ++orders[order_name(layout, j)];
     joints.push_back(
         {{"name", joint.name},
          {"parent", joint.parent < 0 ? nlohmann::ordered_json() : nlohmann::ordered_json(s.joint(joint.parent).name)},
-         {"channels", channel_list(joint)},
-         {"order", order_name(s, j)}});
+         {"channels", channel_list(layout, j)},
+         {"order", order_name(layout, j)}});
   }
   out["euler_orders"] = orders;
   out["height"] = rest.isEmpty() ? 0.0 : rest.sizes().y();
@@ -150,7 +155,7 @@ void run_info(const std::string& spec, const std::string& clip_file, bool json) 
   }
   fmt::print("source:     {}\n", c.source);
   fmt::print("roots:      {}\n", fmt::join(roots, ", "));
-  fmt::print("joints:     {} ({} end sites, {} channels)\n", s.joint_count(), s.end_sites().size(), s.channel_count());
+  fmt::print("joints:     {} ({} end sites, {} channels)\n", s.joint_count(), s.end_sites().size(), channel_count);
   std::vector<std::string> order_counts;
   for (const auto& [name, count] : orders) order_counts.push_back(fmt::format("{} x{}", name, count));
   fmt::print("orders:     {}\n", fmt::join(order_counts, ", "));
@@ -177,7 +182,7 @@ void run_info(const std::string& spec, const std::string& clip_file, bool json) 
   for (int j = 0; j < s.joint_count(); ++j) {
     const Joint& joint = s.joint(j);
     fmt::print("  {:<28} parent {:<24} {} [{}]\n", joint.name, joint.parent < 0 ? "-" : s.joint(joint.parent).name,
-               order_name(s, j), channel_list(joint));
+               order_name(layout, j), channel_list(layout, j));
   }
   if (!c.meshes.empty()) fmt::print("mesh list:\n");
   for (const SkinnedMesh& m : c.meshes)

@@ -68,8 +68,8 @@ void run_retarget(const RetargetOptions& o) {
   const MappedCharacter from = map_character(source, &clip, reference_time, o.map);
   const MappedCharacter to =
       map_character(target, target.clips.empty() ? nullptr : &target.clips.front(), std::nullopt, o.target_map);
-  const RetargetRig rig = build_retarget_rig({&source.skeleton, &from.map, &from.reference.pose},
-                                             {&target.skeleton, &to.map, &to.reference.pose});
+  const RetargetRig rig = build_retarget_rig({&source.skeleton, &from.map, &from.reference.pose, source.layout()},
+                                             {&target.skeleton, &to.map, &to.reference.pose, target.layout()});
   const RetargetedFrames frames = retarget_clip(rig, clip, {.fps = fps, .plant_feet = !o.no_contacts});
 
   write_motion_file(o.out, target, frames.keys, fps, TrackInterpolation::Linear);

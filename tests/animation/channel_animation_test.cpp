@@ -16,12 +16,9 @@ struct Fixture {
   Skeleton skeleton;
   ChannelClip clip;
   Fixture(const std::vector<std::vector<double>>& rows, double frame_time = 0.1) {
-    skeleton.add_joint({"root",
-                        -1,
-                        Eigen::Vector3d::Zero(),
-                        {C::Xposition, C::Yposition, C::Zposition, C::Zrotation, C::Yrotation, C::Xrotation}});
+    skeleton.add_joint({"root", -1, Eigen::Vector3d::Zero()});
+    clip.layout = ChannelLayout({{C::Xposition, C::Yposition, C::Zposition, C::Zrotation, C::Yrotation, C::Xrotation}});
     clip.frame_time = frame_time;
-    clip.channel_count = 6;
     clip.frame_count = static_cast<int>(rows.size());
     for (const auto& r : rows) clip.values.insert(clip.values.end(), r.begin(), r.end());
   }
@@ -33,10 +30,10 @@ struct Fixture {
   }
   // The course reference's in-between pose: the Euler values interpolated, then turned into a rotation.
   Pose sample_euler(double time, WrapMode wrap = WrapMode::Clamp) const {
-    std::vector<double> row(static_cast<std::size_t>(clip.channel_count));
+    std::vector<double> row(static_cast<std::size_t>(clip.channel_count()));
     EXPECT_TRUE(channel_row_at(skeleton, clip, time, wrap, row));
     Pose pose(1);
-    pose_from_channels(skeleton, row, pose);
+    pose_from_channels(skeleton, clip.layout, row, pose);
     return pose;
   }
 };
@@ -125,7 +122,7 @@ TEST(ChannelSampling, ValidateRejectsMismatches) {
   EXPECT_FALSE((ChannelSamplingJob{&animation, 0.0, WrapMode::Clamp, &wrong}.run()));
   EXPECT_FALSE((ChannelSamplingJob{nullptr, 0.0, WrapMode::Clamp, &wrong}.validate()));
   ChannelClip bad = f.clip;
-  bad.channel_count = 5;
+  bad.layout = ChannelLayout({{C::Xposition, C::Yposition, C::Zposition, C::Zrotation, C::Yrotation}});
   EXPECT_THROW(ChannelAnimationBuilder{}(f.skeleton, bad), std::invalid_argument);
   std::vector<double> row(6);
   EXPECT_FALSE(channel_row_at(f.skeleton, bad, 0.0, WrapMode::Clamp, row));

@@ -17,8 +17,8 @@ using Eigen::Vector4d;
 
 Skeleton two_joints() {
   Skeleton s;
-  s.add_joint({"root", -1, {0, 1, 0}, {}});
-  s.add_joint({"arm", 0, {1, 0, 0}, {}});
+  s.add_joint({"root", -1, {0, 1, 0}});
+  s.add_joint({"arm", 0, {1, 0, 0}});
   return s;
 }
 

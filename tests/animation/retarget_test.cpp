@@ -15,23 +15,25 @@ namespace {
 
 using testing::joint;
 
-// Root (6 channels) -> Arm (Z rotation) -> Hand (no channels).
+// Root -> Arm -> Hand.
 Skeleton bvh_arm() {
   Skeleton s;
-  s.add_joint(joint("Root", -1, {0, 0, 0},
-                    {Channel::Xposition, Channel::Yposition, Channel::Zposition, Channel::Zrotation, Channel::Xrotation,
-                     Channel::Yrotation}));
-  s.add_joint(joint("Arm", 0, {10, 0, 0}, {Channel::Zrotation}));
+  s.add_joint(joint("Root", -1, {0, 0, 0}));
+  s.add_joint(joint("Arm", 0, {10, 0, 0}));
   s.add_joint(joint("Hand", 1, {5, 0, 0}));
   return s;
 }
 
+// On bvh_arm: Root has 6 channels, Arm a Z rotation, Hand none.
 ChannelClip two_frames() {
   ChannelClip c;
   c.name = "wave";
+  c.layout = ChannelLayout({{Channel::Xposition, Channel::Yposition, Channel::Zposition, Channel::Zrotation,
+                             Channel::Xrotation, Channel::Yrotation},
+                            {Channel::Zrotation},
+                            {}});
   c.frame_time = 0.5;
   c.frame_count = 2;
-  c.channel_count = 7;
   c.values = {0, 0, 0, 0,  0, 0, 0,  //
               1, 2, 3, 90, 0, 0, 45};
   return c;

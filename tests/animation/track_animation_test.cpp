@@ -15,10 +15,10 @@ namespace {
 
 Skeleton two_joints() {
   Skeleton s;
-  Joint root{"root", -1, {0, 1, 0}, {}};
+  Joint root{"root", -1, {0, 1, 0}};
   root.rest_rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitY()));
   s.add_joint(root);
-  s.add_joint({"child", 0, {0, 2, 0}, {}});
+  s.add_joint({"child", 0, {0, 2, 0}});
   return s;
 }
 
@@ -211,12 +211,12 @@ TEST(ClipPlayer, PlaysBothKinds) {
   EXPECT_NEAR(p.translations[0].x(), 1.0, 1e-12);
 
   Skeleton bvh;
-  bvh.add_joint({"r", -1, Eigen::Vector3d::Zero(), {Channel::Xposition}});
+  bvh.add_joint({"r", -1, Eigen::Vector3d::Zero()});
   ChannelClip channels;
   channels.name = "walk";
   channels.frame_time = 0.5;
   channels.frame_count = 2;
-  channels.channel_count = 1;
+  channels.layout = ChannelLayout({{Channel::Xposition}});
   channels.values = {0.0, 4.0};
   const Clip sampled{channels};
   Pose q(1);

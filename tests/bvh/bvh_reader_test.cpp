@@ -12,6 +12,7 @@
 #include "bvh_test_support.hpp"
 #include "marionette/bvh/bvh.hpp"
 #include "marionette/io/input_error.hpp"
+#include "support/joints.hpp"
 #include "support/shared_data.hpp"
 #include "support/input_error.hpp"
 
@@ -22,6 +23,7 @@ using testing::parse_error;
 using testing::same_bits;
 using testing::same_bvh;
 using C = Channel;
+using testing::channels_of;
 
 // Two joints below a 6-channel root, each with an End Site, and 2 frames.
 constexpr std::string_view kSample =
@@ -63,6 +65,7 @@ std::string one_root(std::string_view body, std::string_view motion = "MOTION\nF
 TEST(BvhReader, ReadsTheSampleExactly) {
   const BvhFile f = parse_bvh(kSample, "t.bvh");
   const Skeleton& s = f.skeleton;
+  const ChannelLayout& l = f.motion.layout;
   ASSERT_EQ(s.joint_count(), 3);
   EXPECT_EQ(s.joint(0).name, "Hips");
   EXPECT_EQ(s.joint(1).name, "Chest");
@@ -71,17 +74,17 @@ TEST(BvhReader, ReadsTheSampleExactly) {
   EXPECT_EQ(s.joint(0).offset, Eigen::Vector3d(1, 2, 3));
   EXPECT_EQ(s.joint(1).offset, Eigen::Vector3d(0, 5.5, -0.25));
   EXPECT_EQ(s.joint(2).offset, Eigen::Vector3d(-1, -2, 0));
-  EXPECT_EQ(s.joint(0).channels,
+  EXPECT_EQ(channels_of(l, 0),
             (std::vector<C>{C::Xposition, C::Yposition, C::Zposition, C::Zrotation, C::Xrotation, C::Yrotation}));
-  EXPECT_EQ(s.joint(1).channels, (std::vector<C>{C::Zrotation, C::Yrotation, C::Xrotation}));
-  EXPECT_EQ(s.joint(2).channels, (std::vector<C>{C::Xrotation, C::Yrotation, C::Zrotation}));
-  EXPECT_EQ(s.euler_order(0)->name(), "ZXY");
-  EXPECT_EQ(s.euler_order(1)->name(), "ZYX");
-  EXPECT_EQ(s.euler_order(2)->name(), "XYZ");
-  EXPECT_EQ(s.channel_count(), 12);
-  EXPECT_EQ(s.channel_offset(0), 0);
-  EXPECT_EQ(s.channel_offset(1), 6);
-  EXPECT_EQ(s.channel_offset(2), 9);
+  EXPECT_EQ(channels_of(l, 1), (std::vector<C>{C::Zrotation, C::Yrotation, C::Xrotation}));
+  EXPECT_EQ(channels_of(l, 2), (std::vector<C>{C::Xrotation, C::Yrotation, C::Zrotation}));
+  EXPECT_EQ(l.euler_order(0)->name(), "ZXY");
+  EXPECT_EQ(l.euler_order(1)->name(), "ZYX");
+  EXPECT_EQ(l.euler_order(2)->name(), "XYZ");
+  EXPECT_EQ(l.channel_count(), 12);
+  EXPECT_EQ(l.offset(0), 0);
+  EXPECT_EQ(l.offset(1), 6);
+  EXPECT_EQ(l.offset(2), 9);
   EXPECT_EQ(s.roots(), std::vector<int>{0});
   ASSERT_EQ(s.end_sites().size(), 2u);
   EXPECT_EQ(s.end_sites()[0].parent, 1);
@@ -91,7 +94,7 @@ TEST(BvhReader, ReadsTheSampleExactly) {
 
   const ChannelClip& m = f.motion;
   EXPECT_EQ(m.frame_count, 2);
-  EXPECT_EQ(m.channel_count, 12);
+  EXPECT_EQ(m.channel_count(), 12);
   EXPECT_EQ(m.frame_time, 0.0333333);
   std::vector<double> expected;
   for (int i = 1; i <= 12; ++i) expected.push_back(i);
@@ -110,6 +113,7 @@ TEST(BvhReader, SeveralRootsAndATopLevelJoint) {
       "MOTION\nFrames: 1\nFrame Time: 0.5\n1 2 3 4 5\n",
       "t.bvh");
   const Skeleton& s = f.skeleton;
+  const ChannelLayout& l = f.motion.layout;
   ASSERT_EQ(s.joint_count(), 4);
   EXPECT_EQ(s.joint(0).name, "A");
   EXPECT_EQ(s.joint(1).name, "A1");
@@ -118,11 +122,11 @@ TEST(BvhReader, SeveralRootsAndATopLevelJoint) {
   EXPECT_EQ(std::vector<int>(s.parents().begin(), s.parents().end()), (std::vector<int>{-1, 0, -1, -1}));
   EXPECT_EQ(s.roots(), (std::vector<int>{0, 2, 3}));
   EXPECT_EQ(s.joint(2).offset, Eigen::Vector3d(5, 0, 0));
-  EXPECT_TRUE(s.joint(3).channels.empty());
+  EXPECT_TRUE(channels_of(l, 3).empty());
   ASSERT_EQ(s.end_sites().size(), 2u);
   EXPECT_EQ(s.end_sites()[0].parent, 1);
   EXPECT_EQ(s.end_sites()[1].parent, 2);
-  EXPECT_EQ(s.channel_offset(2), 4);
+  EXPECT_EQ(l.offset(2), 4);
   EXPECT_EQ(f.motion.values, (std::vector<double>{1, 2, 3, 4, 5}));
 }
 
@@ -138,18 +142,19 @@ TEST(BvhReader, JointSiteWithoutChannelsOrChildrenIsAnEndSite) {
       "MOTION\nFrames: 1\nFrame Time: 1\n10 20 30\n",
       "t.bvh");
   const Skeleton& s = f.skeleton;
+  const ChannelLayout& l = f.motion.layout;
   ASSERT_EQ(s.joint_count(), 3);
   EXPECT_EQ(s.joint(0).name, "R");
   EXPECT_EQ(s.joint(1).name, "Arm");
   EXPECT_EQ(s.joint(2).name, "Site");
   EXPECT_EQ(s.joint(2).parent, 0);
-  EXPECT_EQ(s.joint(2).channels, std::vector<C>{C::Yrotation});
+  EXPECT_EQ(channels_of(l, 2), std::vector<C>{C::Yrotation});
   ASSERT_EQ(s.end_sites().size(), 2u);
   EXPECT_EQ(s.end_sites()[0].parent, 0);
   EXPECT_EQ(s.end_sites()[0].offset, Eigen::Vector3d(1, 2, 3));
   EXPECT_EQ(s.end_sites()[1].parent, 1);
   EXPECT_EQ(s.end_sites()[1].offset, Eigen::Vector3d(4, 5, 6));
-  EXPECT_EQ(s.channel_count(), 3);
+  EXPECT_EQ(l.channel_count(), 3);
   EXPECT_EQ(f.motion.values, (std::vector<double>{10, 20, 30}));
   EXPECT_TRUE(f.warnings.empty());
 }
@@ -197,31 +202,31 @@ TEST(BvhReader, ChannelCountsZeroToSixInAnyOrder) {
       "1  2 3  4 5 6  7 8 9 10  11 12 13 14 15  16 17 18 19 20 21\n",
       "t.bvh");
   const Skeleton& s = f.skeleton;
+  const ChannelLayout& l = f.motion.layout;
   ASSERT_EQ(s.joint_count(), 7);
-  EXPECT_EQ(s.joint(0).channels, std::vector<C>{});
-  EXPECT_EQ(s.joint(1).channels, std::vector<C>{C::Yrotation});
-  EXPECT_EQ(s.joint(2).channels, (std::vector<C>{C::Zposition, C::Xrotation}));
-  EXPECT_EQ(s.joint(3).channels, (std::vector<C>{C::Yrotation, C::Xposition, C::Zrotation}));
-  EXPECT_EQ(s.joint(4).channels, (std::vector<C>{C::Zrotation, C::Yposition, C::Xrotation, C::Xposition}));
-  EXPECT_EQ(s.joint(5).channels,
-            (std::vector<C>{C::Xrotation, C::Zposition, C::Yrotation, C::Yposition, C::Zrotation}));
-  EXPECT_EQ(s.joint(6).channels,
+  EXPECT_EQ(channels_of(l, 0), std::vector<C>{});
+  EXPECT_EQ(channels_of(l, 1), std::vector<C>{C::Yrotation});
+  EXPECT_EQ(channels_of(l, 2), (std::vector<C>{C::Zposition, C::Xrotation}));
+  EXPECT_EQ(channels_of(l, 3), (std::vector<C>{C::Yrotation, C::Xposition, C::Zrotation}));
+  EXPECT_EQ(channels_of(l, 4), (std::vector<C>{C::Zrotation, C::Yposition, C::Xrotation, C::Xposition}));
+  EXPECT_EQ(channels_of(l, 5), (std::vector<C>{C::Xrotation, C::Zposition, C::Yrotation, C::Yposition, C::Zrotation}));
+  EXPECT_EQ(channels_of(l, 6),
             (std::vector<C>{C::Zrotation, C::Xposition, C::Yrotation, C::Yposition, C::Xrotation, C::Zposition}));
-  for (int j = 0; j < 7; ++j) EXPECT_EQ(s.channel_offset(j), j * (j - 1) / 2) << j;
-  EXPECT_EQ(s.channel_count(), 21);
-  EXPECT_FALSE(s.euler_order(0));
-  EXPECT_FALSE(s.euler_order(1));
-  EXPECT_FALSE(s.euler_order(4));
-  EXPECT_EQ(s.euler_order(5)->name(), "XYZ");
-  EXPECT_EQ(s.euler_order(6)->name(), "ZYX");
+  for (int j = 0; j < 7; ++j) EXPECT_EQ(l.offset(j), j * (j - 1) / 2) << j;
+  EXPECT_EQ(l.channel_count(), 21);
+  EXPECT_FALSE(l.euler_order(0));
+  EXPECT_FALSE(l.euler_order(1));
+  EXPECT_FALSE(l.euler_order(4));
+  EXPECT_EQ(l.euler_order(5)->name(), "XYZ");
+  EXPECT_EQ(l.euler_order(6)->name(), "ZYX");
   ASSERT_EQ(f.motion.values.size(), 21u);
   for (int i = 0; i < 21; ++i) EXPECT_EQ(f.motion.values[i], i + 1);
 }
 
 TEST(BvhReader, RepeatedRotationChannelsAreAllowed) {
   const BvhFile f = parse_bvh(one_root("OFFSET 0 0 0\nCHANNELS 3 Zrotation Xrotation Zrotation"), "t.bvh");
-  EXPECT_EQ(f.skeleton.joint(0).channels, (std::vector<C>{C::Zrotation, C::Xrotation, C::Zrotation}));
-  EXPECT_EQ(f.skeleton.euler_order(0)->name(), "ZXZ");
+  EXPECT_EQ(channels_of(f.motion.layout, 0), (std::vector<C>{C::Zrotation, C::Xrotation, C::Zrotation}));
+  EXPECT_EQ(f.motion.layout.euler_order(0)->name(), "ZXZ");
 }
 
 TEST(BvhReader, FramesAndFrameTimeWithTabsAndSpaces) {
@@ -442,7 +447,7 @@ TEST(BvhReader, BlankLinesBetweenMotionRowsAreSkipped) {
 TEST(BvhReader, SkeletonWithoutChannels) {
   const BvhFile f =
       parse_bvh(one_root("OFFSET 1 2 3\nCHANNELS 0", "MOTION\nFrames: 2\nFrame Time: 0.5\n\n\n"), "t.bvh");
-  EXPECT_EQ(f.motion.channel_count, 0);
+  EXPECT_EQ(f.motion.channel_count(), 0);
   EXPECT_EQ(f.motion.frame_count, 2);
   EXPECT_TRUE(f.motion.values.empty());
 }

@@ -12,6 +12,7 @@
 
 #include "marionette/bvh/bvh.hpp"
 #include "marionette/io/file.hpp"
+#include "support/joints.hpp"
 #include "support/shared_data.hpp"
 
 namespace marionette {
@@ -21,12 +22,13 @@ namespace fs = std::filesystem;
 using testing::shared_data;
 using testing::shared_data_dir;
 using C = Channel;
+using testing::channels_of;
 
 const std::vector<Channel> kPositions = {C::Xposition, C::Yposition, C::Zposition};
 
-std::map<std::string, int> order_counts(const Skeleton& s) {
+std::map<std::string, int> order_counts(const ChannelLayout& l) {
   std::map<std::string, int> counts;
-  for (int j = 0; j < s.joint_count(); ++j) ++counts[s.euler_order(j) ? s.euler_order(j)->name() : "none"];
+  for (int j = 0; j < l.joint_count(); ++j) ++counts[l.euler_order(j) ? l.euler_order(j)->name() : "none"];
   return counts;
 }
 
@@ -79,8 +81,8 @@ TEST(BvhSharedData, EveryFileLoads) {
     }
     EXPECT_GT(f.skeleton.joint_count(), 0) << path;
     EXPECT_EQ(f.motion.frame_count, declared_frames(read_file(path))) << path;
-    EXPECT_EQ(f.motion.values.size(),
-              static_cast<std::size_t>(f.motion.frame_count) * static_cast<std::size_t>(f.skeleton.channel_count()))
+    EXPECT_EQ(f.motion.values.size(), static_cast<std::size_t>(f.motion.frame_count) *
+                                          static_cast<std::size_t>(f.motion.layout.channel_count()))
         << path;
   }
   std::printf("read %zu files\n", files.size());
@@ -90,16 +92,17 @@ TEST(BvhSharedData, Cmu0101) {
   MARIONETTE_REQUIRE_SHARED_DATA();
   const BvhFile f = read_bvh(shared_data("bvh/cmu/01_01.bvh"));
   const Skeleton& s = f.skeleton;
+  const ChannelLayout& l = f.motion.layout;
   EXPECT_EQ(s.joint_count(), 31);
   EXPECT_EQ(s.end_sites().size(), 7u);
   EXPECT_EQ(f.motion.frame_count, 2752);
   EXPECT_EQ(f.motion.frame_time, 0.0083333);  // written ".0083333"
-  EXPECT_EQ(order_counts(s), (std::map<std::string, int>{{"ZYX", 31}}));
+  EXPECT_EQ(order_counts(l), (std::map<std::string, int>{{"ZYX", 31}}));
   EXPECT_EQ(s.joint(0).name, "Hips");
-  EXPECT_EQ(s.joint(0).channels,
+  EXPECT_EQ(channels_of(l, 0),
             (std::vector<C>{C::Xposition, C::Yposition, C::Zposition, C::Zrotation, C::Yrotation, C::Xrotation}));
-  for (int j = 1; j < s.joint_count(); ++j) EXPECT_EQ(s.joint(j).channels.size(), 3u) << s.joint(j).name;
-  EXPECT_EQ(s.channel_count(), 96);
+  for (int j = 1; j < s.joint_count(); ++j) EXPECT_EQ(channels_of(l, j).size(), 3u) << s.joint(j).name;
+  EXPECT_EQ(l.channel_count(), 96);
   EXPECT_EQ(s.joint(1).name, "LHipJoint");
   EXPECT_EQ(s.joint(1).parent, 0);
   EXPECT_EQ(first_values(f, 0, 4), (std::vector<double>{9.3722, 17.8693, -17.3198, 0}));
@@ -115,7 +118,7 @@ TEST(BvhSharedData, BoxingToesHasOneRowMoreThanDeclared) {
   EXPECT_EQ(f.skeleton.end_sites().size(), 5u);
   EXPECT_EQ(f.motion.frame_count, 3069);
   EXPECT_EQ(f.motion.frame_time, 0.01);
-  EXPECT_EQ(order_counts(f.skeleton), (std::map<std::string, int>{{"ZXY", 21}}));
+  EXPECT_EQ(order_counts(f.motion.layout), (std::map<std::string, int>{{"ZXY", 21}}));
   // The 3070th row, on line 3199, is the one ignored; the last one read is line 3198.
   EXPECT_EQ(f.warnings, std::vector<std::string>{path.string() + ":3199:1: warning: 1 motion row after the 3069 "
                                                                  "declared by \"Frames:\" ignored"});
@@ -129,15 +132,16 @@ TEST(BvhSharedData, GenoBindAndStance) {
     SCOPED_TRACE(name);
     const BvhFile f = read_bvh(shared_data(name));
     const Skeleton& s = f.skeleton;
+    const ChannelLayout& l = f.motion.layout;
     EXPECT_EQ(s.joint_count(), 75);
     EXPECT_EQ(s.end_sites().size(), 21u);
     EXPECT_EQ(f.motion.frame_count, 2);
     EXPECT_EQ(f.motion.frame_time, 0.016667);
     for (int j = 0; j < s.joint_count(); ++j) {
-      ASSERT_EQ(s.joint(j).channels.size(), 6u) << s.joint(j).name;
-      EXPECT_EQ(std::vector<C>(s.joint(j).channels.begin(), s.joint(j).channels.begin() + 3), kPositions);
+      ASSERT_EQ(channels_of(l, j).size(), 6u) << s.joint(j).name;
+      EXPECT_EQ(std::vector<C>(l.channels(j).begin(), l.channels(j).begin() + 3), kPositions);
     }
-    EXPECT_EQ(order_counts(s), (std::map<std::string, int>{{"ZYX", 75}}));
+    EXPECT_EQ(order_counts(l), (std::map<std::string, int>{{"ZYX", 75}}));
     EXPECT_TRUE(f.warnings.empty());
   }
   const BvhFile bind = read_bvh(shared_data("bvh/lafan1/Geno_bind.bvh"));
@@ -155,16 +159,17 @@ TEST(BvhSharedData, BandaiAllJointsSixChannelZxy) {
     SCOPED_TRACE(name);
     const BvhFile f = read_bvh(shared_data(name));
     const Skeleton& s = f.skeleton;
+    const ChannelLayout& l = f.motion.layout;
     EXPECT_EQ(s.joint_count(), 22);
     EXPECT_EQ(s.end_sites().size(), 5u);
     EXPECT_EQ(f.motion.frame_count, frames);
     EXPECT_EQ(f.motion.frame_time, 0.0333333);
     EXPECT_EQ(s.joint(0).name, "joint_Root");
     for (int j = 0; j < s.joint_count(); ++j)
-      EXPECT_EQ(s.joint(j).channels,
+      EXPECT_EQ(channels_of(l, j),
                 (std::vector<C>{C::Xposition, C::Yposition, C::Zposition, C::Zrotation, C::Xrotation, C::Yrotation}))
           << s.joint(j).name;
-    EXPECT_EQ(order_counts(s), (std::map<std::string, int>{{"ZXY", 22}}));
+    EXPECT_EQ(order_counts(l), (std::map<std::string, int>{{"ZXY", 22}}));
   }
 }
 
@@ -173,16 +178,17 @@ TEST(BvhSharedData, SambaMixedOrdersPerJoint) {
   const fs::path path = shared_data("bvh/misc/samba_dancing_mixed_orders.bvh");
   const BvhFile f = read_bvh(path);
   const Skeleton& s = f.skeleton;
+  const ChannelLayout& l = f.motion.layout;
   EXPECT_EQ(s.joint_count(), 53);
   EXPECT_EQ(s.end_sites().size(), 13u);
   EXPECT_EQ(f.motion.frame_count, 717);
   EXPECT_EQ(f.motion.frame_time, 0.0333333);
-  EXPECT_EQ(order_counts(s),
+  EXPECT_EQ(order_counts(l),
             (std::map<std::string, int>{{"XYZ", 14}, {"XZY", 2}, {"YXZ", 1}, {"ZXY", 34}, {"ZYX", 2}}));
-  const auto order_of = [&](const char* joint) { return s.euler_order(*s.find(joint))->name(); };
+  const auto order_of = [&](const char* joint) { return l.euler_order(*s.find(joint))->name(); };
   EXPECT_EQ(s.joint(0).name, "Beta:Hips");
   EXPECT_EQ(order_of("Beta:Hips"), "YXZ");
-  EXPECT_EQ(s.joint(0).channels,
+  EXPECT_EQ(channels_of(l, 0),
             (std::vector<C>{C::Xposition, C::Yposition, C::Zposition, C::Yrotation, C::Xrotation, C::Zrotation}));
   EXPECT_EQ(order_of("Beta:Spine"), "XYZ");
   EXPECT_EQ(order_of("Beta:Head"), "XYZ");
@@ -196,7 +202,7 @@ TEST(BvhSharedData, SambaMixedOrdersPerJoint) {
   // Every joint, in file order, has the order its CHANNELS line lists.
   const std::vector<std::string> in_text = channel_orders_in_text(read_file(path));
   ASSERT_EQ(in_text.size(), 53u);
-  for (int j = 0; j < s.joint_count(); ++j) EXPECT_EQ(s.euler_order(j)->name(), in_text[j]) << s.joint(j).name;
+  for (int j = 0; j < s.joint_count(); ++j) EXPECT_EQ(l.euler_order(j)->name(), in_text[j]) << s.joint(j).name;
   EXPECT_EQ(first_values(f, 0, 4), (std::vector<double>{-1.4564, 90.7459, 25.6309, 83.9250}));
 }
 
@@ -204,13 +210,14 @@ TEST(BvhSharedData, TposeJointSitesBecomeEndSites) {
   MARIONETTE_REQUIRE_SHARED_DATA();
   const BvhFile f = read_bvh(shared_data("bvh/misc/tpose_channels0_sites.bvh"));
   const Skeleton& s = f.skeleton;
+  const ChannelLayout& l = f.motion.layout;
   EXPECT_EQ(s.joint_count(), 53);  // 66 JOINTs, of which 13 are "JOINT Site" with CHANNELS 0
   EXPECT_EQ(s.end_sites().size(), 13u);
   EXPECT_FALSE(s.find("Site"));
   EXPECT_EQ(s.joint(0).name, "Beta:Hips");  // a top-level JOINT as the root
   EXPECT_EQ(s.roots(), std::vector<int>{0});
   EXPECT_EQ(f.motion.frame_count, 1);
-  EXPECT_EQ(s.channel_count(), 6 + 52 * 3);
+  EXPECT_EQ(l.channel_count(), 6 + 52 * 3);
   // The head's tip: "JOINT Site" below Beta:Head with OFFSET 0.0000 23.0297 0.1231.
   const int head = *s.find("Beta:Head");
   const auto tip =
@@ -224,7 +231,7 @@ TEST(BvhSharedData, TposeJointSitesBecomeEndSites) {
   for (int j = 0; j < s.joint_count(); ++j) {
     EXPECT_EQ(samba.skeleton.joint(j).name, s.joint(j).name);
     EXPECT_EQ(samba.skeleton.joint(j).parent, s.joint(j).parent);
-    EXPECT_EQ(samba.skeleton.joint(j).channels, s.joint(j).channels);
+    EXPECT_EQ(channels_of(samba.motion.layout, j), channels_of(l, j));
   }
 }
 
@@ -232,13 +239,14 @@ TEST(BvhSharedData, MixamoNamesWithColons) {
   MARIONETTE_REQUIRE_SHARED_DATA();
   const BvhFile f = read_bvh(shared_data("bvh/misc/mixamo_test_freebvh.bvh"));
   const Skeleton& s = f.skeleton;
+  const ChannelLayout& l = f.motion.layout;
   EXPECT_EQ(s.joint_count(), 55);
   EXPECT_EQ(s.end_sites().size(), 15u);
   EXPECT_EQ(f.motion.frame_count, 69);
   EXPECT_EQ(s.joint(0).name, "mixamorig:Hips");
   EXPECT_EQ(s.joint(1).name, "mixamorig:Spine");
   for (int j = 0; j < s.joint_count(); ++j) EXPECT_EQ(s.joint(j).name.rfind("mixamorig:", 0), 0u) << s.joint(j).name;
-  EXPECT_EQ(order_counts(s), (std::map<std::string, int>{{"ZYX", 55}}));
+  EXPECT_EQ(order_counts(l), (std::map<std::string, int>{{"ZYX", 55}}));
   EXPECT_EQ(first_values(f, 68, 3), (std::vector<double>{0.2396, 98.2948, 0.5226}));
 }
 
@@ -251,7 +259,7 @@ TEST(BvhSharedData, MocapBankCrlf) {
   EXPECT_EQ(f.skeleton.end_sites().size(), 5u);
   EXPECT_EQ(f.motion.frame_count, 455);
   EXPECT_EQ(f.motion.frame_time, 0.033333);  // "Frame Time:\t0.033333"
-  EXPECT_EQ(order_counts(f.skeleton), (std::map<std::string, int>{{"ZXY", 19}}));
+  EXPECT_EQ(order_counts(f.motion.layout), (std::map<std::string, int>{{"ZXY", 19}}));
   EXPECT_EQ(first_values(f, 0, 4), (std::vector<double>{-44.0003, 93.5663, 229.0256, -7.98}));
   EXPECT_EQ(first_values(f, 454, 4), (std::vector<double>{-47.3922, 94.1088, 230.5628, -3.80}));
 }
@@ -262,7 +270,7 @@ TEST(BvhSharedData, BvhioExample) {
   EXPECT_EQ(f.skeleton.joint_count(), 18);
   EXPECT_EQ(f.skeleton.end_sites().size(), 5u);
   EXPECT_EQ(f.motion.frame_count, 2);  // a blank line between MOTION and "Frames:"
-  EXPECT_EQ(order_counts(f.skeleton), (std::map<std::string, int>{{"ZXY", 18}}));
+  EXPECT_EQ(order_counts(f.motion.layout), (std::map<std::string, int>{{"ZXY", 18}}));
   EXPECT_EQ(first_values(f, 1, 3), (std::vector<double>{7.81, 35.10, 86.47}));
 }
 
@@ -273,7 +281,7 @@ TEST(BvhSharedData, Av8WalkXyz) {
   EXPECT_EQ(f.skeleton.end_sites().size(), 7u);
   EXPECT_EQ(f.motion.frame_count, 1064);
   EXPECT_EQ(f.motion.frame_time, 0.008333);
-  EXPECT_EQ(order_counts(f.skeleton), (std::map<std::string, int>{{"XYZ", 23}}));
+  EXPECT_EQ(order_counts(f.motion.layout), (std::map<std::string, int>{{"XYZ", 23}}));
   EXPECT_EQ(first_values(f, 1063, 3), (std::vector<double>{-17.5970, 32.5155, -155.1930}));
 }
 
@@ -284,7 +292,7 @@ TEST(BvhSharedData, BandaiLocomotionSet) {
   for (const auto& entry : fs::directory_iterator(shared_data("bvh/bandai-locomotion"))) {
     const BvhFile f = read_bvh(entry.path());
     EXPECT_EQ(f.skeleton.joint_count(), 22) << entry.path();
-    EXPECT_EQ(f.skeleton.channel_count(), 132) << entry.path();
+    EXPECT_EQ(f.motion.layout.channel_count(), 132) << entry.path();
     frames += f.motion.frame_count;
     ++files;
   }

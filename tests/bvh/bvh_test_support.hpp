@@ -1,8 +1,10 @@
 #pragma once
 // Helpers shared by the BVH tests: parsing inline text, catching the reader's message, and comparing two
 // parses exactly.
+#include <algorithm>
 #include <bit>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -44,10 +46,13 @@ inline ::testing::AssertionResult same_bvh(const BvhFile& a, const BvhFile& b) {
   const Skeleton& sb = b.skeleton;
   if (sa.joint_count() != sb.joint_count())
     return ::testing::AssertionFailure() << "joint count " << sa.joint_count() << " vs " << sb.joint_count();
+  if (a.motion.layout.joint_count() != sa.joint_count() || b.motion.layout.joint_count() != sb.joint_count())
+    return ::testing::AssertionFailure() << "a channel layout does not fit its skeleton";
   for (int j = 0; j < sa.joint_count(); ++j) {
     const Joint& ja = sa.joint(j);
     const Joint& jb = sb.joint(j);
-    if (ja.name != jb.name || ja.parent != jb.parent || ja.channels != jb.channels)
+    const std::span<const Channel> ca = a.motion.layout.channels(j), cb = b.motion.layout.channels(j);
+    if (ja.name != jb.name || ja.parent != jb.parent || !std::ranges::equal(ca, cb))
       return ::testing::AssertionFailure()
              << "joint " << j << " \"" << ja.name << "\" differs from \"" << jb.name << "\"";
     for (int i = 0; i < 3; ++i)
@@ -65,10 +70,10 @@ inline ::testing::AssertionResult same_bvh(const BvhFile& a, const BvhFile& b) {
   }
   const ChannelClip& ma = a.motion;
   const ChannelClip& mb = b.motion;
-  if (ma.frame_count != mb.frame_count || ma.channel_count != mb.channel_count ||
+  if (ma.frame_count != mb.frame_count || ma.channel_count() != mb.channel_count() ||
       !same_bits(ma.frame_time, mb.frame_time) || ma.values.size() != mb.values.size())
     return ::testing::AssertionFailure() << "motion header: frames " << ma.frame_count << " vs " << mb.frame_count
-                                         << ", channels " << ma.channel_count << " vs " << mb.channel_count
+                                         << ", channels " << ma.channel_count() << " vs " << mb.channel_count()
                                          << ", frame time " << ma.frame_time << " vs " << mb.frame_time;
   for (std::size_t i = 0; i < ma.values.size(); ++i)
     if (!same_bits(ma.values[i], mb.values[i]))

@@ -29,19 +29,20 @@ using C = Channel;
 
 BvhFile round_trip(const BvhFile& f) { return parse_bvh(format_bvh(f.skeleton, f.motion), "round-trip.bvh"); }
 
-using testing::joint;
+using testing::BvhSkeleton;
 
 TEST(BvhWriter, ExactText) {
-  Skeleton s;
-  s.add_joint(joint("Hips", -1, {0, 90.5, -0.0}, {C::Xposition, C::Yposition, C::Zposition, C::Zrotation}));
-  s.add_joint(joint("Leg", 0, {1e-05, -40, 0.1}, {C::Xrotation, C::Yrotation}));
+  BvhSkeleton bvh;
+  Skeleton& s = bvh.skeleton;
+  bvh.add("Hips", -1, {0, 90.5, -0.0}, {C::Xposition, C::Yposition, C::Zposition, C::Zrotation});
+  bvh.add("Leg", 0, {1e-05, -40, 0.1}, {C::Xrotation, C::Yrotation});
   s.add_end_site({1, {0, -3, 0}});
   s.add_end_site({0, {0, 10, 0}});
-  s.add_joint(joint("Prop", -1, {5, 0, 0}, {}));
+  bvh.add("Prop", -1, {5, 0, 0}, {});
   ChannelClip m;
   m.frame_time = 1.0 / 30.0;
   m.frame_count = 2;
-  m.channel_count = 6;
+  m.layout = bvh.layout;
   m.values = {0, 90.25, -0.0, 1.0 / 3.0, 1e-300, 5e-324, 1, 2, 3, 4, 5, 123456789.125};
   EXPECT_EQ(format_bvh(s, m),
             "HIERARCHY\n"
@@ -76,13 +77,14 @@ TEST(BvhWriter, ExactText) {
 }
 
 TEST(BvhWriter, RoundTripIsExactForHardValues) {
-  Skeleton s;
-  s.add_joint(joint("R", -1, {std::numeric_limits<double>::max(), -std::numeric_limits<double>::denorm_min(), 0.1},
-                    {C::Xposition, C::Yposition, C::Zposition, C::Xrotation, C::Yrotation, C::Zrotation}));
+  BvhSkeleton bvh;
+  Skeleton& s = bvh.skeleton;
+  bvh.add("R", -1, {std::numeric_limits<double>::max(), -std::numeric_limits<double>::denorm_min(), 0.1},
+          {C::Xposition, C::Yposition, C::Zposition, C::Xrotation, C::Yrotation, C::Zrotation});
   ChannelClip m;
   m.frame_time = 0.0083333;
   m.frame_count = 3;
-  m.channel_count = 6;
+  m.layout = bvh.layout;
   m.values = {-0.0,
               0.1,
               1.0 / 3.0,
@@ -140,13 +142,14 @@ TEST(BvhWriter, RoundTripOfInlineSamples) {
 
 TEST(BvhWriter, NamesEndingInABraceRoundTrip) {
   // The reader takes a trailing "{" as the joint's brace, so the writer must keep such names readable.
-  Skeleton s;
-  s.add_joint(joint("a{", -1, {0, 0, 0}, {C::Xrotation}));
-  s.add_joint(joint("{", 0, {0, 1, 0}, {}));
-  s.add_joint(joint("b {{", 1, {0, 1, 0}, {}));
+  BvhSkeleton bvh;
+  Skeleton& s = bvh.skeleton;
+  bvh.add("a{", -1, {0, 0, 0}, {C::Xrotation});
+  bvh.add("{", 0, {0, 1, 0}, {});
+  bvh.add("b {{", 1, {0, 1, 0}, {});
   ChannelClip m;
   m.frame_count = 1;
-  m.channel_count = 1;
+  m.layout = bvh.layout;
   m.values = {5};
   BvhFile f{s, m, {}};
   BvhFile back;
@@ -156,16 +159,17 @@ TEST(BvhWriter, NamesEndingInABraceRoundTrip) {
 
 TEST(BvhWriter, NamesTheReaderCannotReadBackAreWrittenWithUnderscores) {
   // glTF and FBX names may hold line breaks and other control characters, or blanks at their ends.
-  Skeleton s;
-  s.add_joint(joint("a\nb", -1, {0, 0, 0}, {C::Xrotation}));
-  s.add_joint(joint("a_b", 0, {0, 1, 0}, {}));  // what the first would become: it stays, the first moves on
-  s.add_joint(joint(" tab\t", 1, {0, 1, 0}, {}));
-  s.add_joint(joint("", 2, {0, 1, 0}, {}));
-  s.add_joint(joint("x\r\x7f", 3, {0, 1, 0}, {}));
-  s.add_joint(joint("Left Arm", 4, {0, 1, 0}, {}));  // inner blanks read back as they are
+  BvhSkeleton bvh;
+  Skeleton& s = bvh.skeleton;
+  bvh.add("a\nb", -1, {0, 0, 0}, {C::Xrotation});
+  bvh.add("a_b", 0, {0, 1, 0}, {});  // what the first would become: it stays, the first moves on
+  bvh.add(" tab\t", 1, {0, 1, 0}, {});
+  bvh.add("", 2, {0, 1, 0}, {});
+  bvh.add("x\r\x7f", 3, {0, 1, 0}, {});
+  bvh.add("Left Arm", 4, {0, 1, 0}, {});  // inner blanks read back as they are
   ChannelClip m;
   m.frame_count = 1;
-  m.channel_count = 1;
+  m.layout = bvh.layout;
   m.values = {5};
   std::vector<std::string> warnings;
   const BvhFile back = parse_bvh(format_bvh(s, m, &warnings), "names.bvh");
@@ -191,15 +195,15 @@ TEST(BvhWriter, RoundTripOfTheValidSamples) {
 }
 
 TEST(BvhWriter, RejectsMotionThatDoesNotMatchTheSkeleton) {
-  Skeleton s;
-  s.add_joint(joint("R", -1, {0, 0, 0}, {C::Xrotation, C::Yrotation}));
+  BvhSkeleton bvh;
+  bvh.add("R", -1, {0, 0, 0}, {C::Xrotation, C::Yrotation});
   ChannelClip m;
   m.frame_count = 1;
-  m.channel_count = 3;
+  m.layout = ChannelLayout({{C::Xrotation, C::Yrotation}, {C::Zrotation}});
   m.values = {1, 2, 3};
-  EXPECT_THROW(format_bvh(s, m), std::invalid_argument);
-  m.channel_count = 2;
-  EXPECT_THROW(format_bvh(s, m), std::invalid_argument);  // 3 values for 1 x 2
+  EXPECT_THROW(format_bvh(bvh.skeleton, m), std::invalid_argument);  // a layout of two joints for one
+  m.layout = bvh.layout;
+  EXPECT_THROW(format_bvh(bvh.skeleton, m), std::invalid_argument);  // 3 values for 1 x 2
 }
 
 // A fresh folder under the system temp folder, removed afterwards.

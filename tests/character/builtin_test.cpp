@@ -58,7 +58,7 @@ TEST(Builtin, WalkLoopsSeamlesslyAndMovesTheFeet) {
   EXPECT_GE(walk.duration(), 2.0);
   EXPECT_LE(walk.duration(), 5.0);
   const auto first = walk.frame(0), last = walk.frame(walk.frame_count - 1);
-  for (int i = 0; i < walk.channel_count; ++i) EXPECT_NEAR(first[i], last[i], 1e-9);
+  for (int i = 0; i < walk.channel_count(); ++i) EXPECT_NEAR(first[i], last[i], 1e-9);
 
   const ChannelAnimation a = ChannelAnimationBuilder{}(c.skeleton, walk);
   const int left_foot = *c.skeleton.find("LeftFoot");

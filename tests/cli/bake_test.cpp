@@ -58,13 +58,13 @@ TEST(Bake, BvhReadsBackToTheSampledPoses) {
   const Project p = read_project(kExample);
   const BvhFile bvh = read_bvh(dir / "wave.bvh");
   ASSERT_EQ(bvh.skeleton.joint_count(), p.character.skeleton.joint_count());
-  for (int j = 0; j < bvh.skeleton.joint_count(); ++j)  // every joint keeps its channel order
-    EXPECT_EQ(bvh.skeleton.joint(j).channels, p.character.skeleton.joint(j).channels) << j;
+  ASSERT_TRUE(p.character.channel_layout.has_value());
+  EXPECT_EQ(bvh.motion.layout, *p.character.channel_layout);  // every joint keeps its channel order
   EXPECT_DOUBLE_EQ(bvh.motion.frame_time, 1.0 / 30.0);
   ASSERT_EQ(bvh.motion.frame_count, 211);
   Pose pose(bvh.skeleton.joint_count());
   for (int f = 0; f < bvh.motion.frame_count; ++f) {
-    pose_from_channels(bvh.skeleton, bvh.motion.frame(f), pose);
+    pose_from_channels(bvh.skeleton, bvh.motion.layout, bvh.motion.frame(f), pose);
     EXPECT_LT(largest_gap(world_positions(bvh.skeleton, pose), keyed_positions(p, f / 30.0)), 1e-6 * kHeight) << f;
   }
 }

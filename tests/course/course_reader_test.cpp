@@ -134,13 +134,13 @@ TEST(CourseMesh, FollowsTheMotion) {
   const Skeleton& s = arm.bvh.skeleton;
   Pose pose(s.joint_count());
   // Frame 1: the elbow bent 90 degrees about z, so the forearm points up +y.
-  pose_from_channels(s, arm.bvh.motion.frame(1), pose);
+  pose_from_channels(s, arm.bvh.motion.layout, arm.bvh.motion.frame(1), pose);
   std::vector<Eigen::Vector3d> p = testing::posed_skin(s, pose, arm.mesh);
   expect_near(p[0], {0, 1, 1});
   expect_near(p[16], {9, 10, 1});    // (20, 1, 1): 10 along the forearm from the elbow, 1 to its side
   expect_near(p[8], {9.5, 0.5, 1});  // the elbow ring: half of (10, 1, 1), half of (9, 0, 1)
   // Frame 2: the root moved to x = 5 and turned 90 degrees about z, the elbow back by 90.
-  pose_from_channels(s, arm.bvh.motion.frame(2), pose);
+  pose_from_channels(s, arm.bvh.motion.layout, arm.bvh.motion.frame(2), pose);
   p = testing::posed_skin(s, pose, arm.mesh);
   expect_near(p[0], {4, 0, 1});
   expect_near(p[16], {15, 11, 1});

@@ -28,7 +28,7 @@ Result run(const std::vector<std::string>& args) { return testing::run_marionett
 
 std::vector<Transform> model_of(const BvhFile& bvh, int frame) {
   Pose pose(bvh.skeleton.joint_count());
-  pose_from_channels(bvh.skeleton, bvh.motion.frame(frame), pose);
+  pose_from_channels(bvh.skeleton, bvh.motion.layout, bvh.motion.frame(frame), pose);
   std::vector<Transform> model(static_cast<std::size_t>(bvh.skeleton.joint_count()));
   LocalToModelJob{&bvh.skeleton, &pose, Transform::Identity(), model}.run();
   return model;
@@ -73,7 +73,7 @@ void expect_solve_reaches(const std::string& spec, const std::string& hand, cons
 
   const BvhFile after = read_bvh(out);
   ASSERT_EQ(after.motion.frame_count, 1);
-  ASSERT_EQ(after.skeleton.channel_count(), s.channel_count());
+  ASSERT_EQ(after.motion.layout, before.motion.layout);
   const std::vector<Transform> solved = model_of(after, 0);
   EXPECT_LE((solved[static_cast<std::size_t>(h)].translation() - target).norm(), 1e-4 * height);
   EXPECT_LE(
@@ -89,8 +89,8 @@ void expect_solve_reaches(const std::string& spec, const std::string& hand, cons
   const std::span<const double> a = before.motion.frame(frame), b = after.motion.frame(0);
   for (int joint = 0; joint < s.joint_count(); ++joint) {
     if (may_move[static_cast<std::size_t>(joint)]) continue;
-    for (std::size_t c = 0; c < s.joint(joint).channels.size(); ++c) {
-      const auto i = static_cast<std::size_t>(s.channel_offset(joint)) + c;
+    for (std::size_t c = 0; c < before.motion.layout.channels(joint).size(); ++c) {
+      const auto i = static_cast<std::size_t>(before.motion.layout.offset(joint)) + c;
       EXPECT_EQ(a[i], b[i]) << s.joint(joint).name << " channel " << c;
     }
   }

@@ -43,10 +43,11 @@ Pose frame_pose(const Character& c, double time) {
 
 // A solve of `effectors` on `s` from `start` into `out` (every ancestor, unless chain_length says otherwise);
 // tests set pins, limits and options on it as they need.
-IkSolveJob solve_job(const Skeleton& s, const Pose& start, std::span<const IkEffector> effectors, Pose& out,
-                     int chain_length = 0) {
+IkSolveJob solve_job(const Skeleton& s, const ChannelLayout* layout, const Pose& start,
+                     std::span<const IkEffector> effectors, Pose& out, int chain_length = 0) {
   IkSolveJob job;
   job.skeleton = &s;
+  job.layout = layout;
   job.start = &start;
   job.effectors = effectors;
   job.chain_length = chain_length;
@@ -62,12 +63,13 @@ int joint(const Skeleton& s, const std::string& name) {
 
 // Turns each of the first `chain` rotatable ancestors of `effector` by random angles up to `degrees`: a pose
 // whose effector position the solver can reach for sure.
-void perturb_chain(const Skeleton& s, int effector, int chain, double degrees, std::mt19937& rng, Pose& pose) {
+void perturb_chain(const Skeleton& s, const ChannelLayout* layout, int effector, int chain, double degrees,
+                   std::mt19937& rng, Pose& pose) {
   std::uniform_real_distribution<double> angle(-degrees, degrees);
   int j = s.joint(effector).parent;
   for (int count = 0; j >= 0 && (chain <= 0 || count < chain); ++count, j = s.joint(j).parent) {
-    if (!ik_can_rotate(s, j)) continue;
-    const EulerOrder order = editing_order(s, j);
+    if (!ik_can_rotate(layout, j)) continue;
+    const EulerOrder order = editing_order(layout, j);
     const Eigen::Vector3d e = quaternion_to_euler(pose.rotations[static_cast<std::size_t>(j)], order) +
                               Eigen::Vector3d(angle(rng), angle(rng), angle(rng)) * kDegreesToRadians;
     pose.rotations[static_cast<std::size_t>(j)] = euler_to_quaternion(e, order);
@@ -92,7 +94,7 @@ void expect_jacobian_matches_central_differences(const IkSolveJob& job) {
     Pose plus = *job.start, minus = *job.start;
     const auto j = static_cast<std::size_t>(dof.joint);
     if (dof.channel < 3) {
-      const EulerOrder order = editing_order(s, dof.joint);
+      const EulerOrder order = editing_order(job.layout, dof.joint);
       const Eigen::Vector3d e = quaternion_to_euler(job.start->rotations[j], order);
       Eigen::Vector3d d = Eigen::Vector3d::Zero();
       d(dof.channel) = h;
@@ -125,7 +127,7 @@ TEST(IkJacobian, MatchesCentralDifferencesOnTheBuiltinWalk) {
   const std::vector<IkEffector> effectors = {{joint(s, "LeftHand"), Eigen::Vector3d(10, 120, 20), 1.0},
                                              {joint(s, "RightFoot"), Eigen::Vector3d(-9, 5, 10), 0.5}};
   const std::vector<int> pins = {joint(s, "Head")};
-  IkSolveJob job = solve_job(s, start, effectors, out);
+  IkSolveJob job = solve_job(s, c.layout(), start, effectors, out);
   job.pins = pins;
   job.options.solve_root_translation = true;
   expect_jacobian_matches_central_differences(job);
@@ -152,14 +154,14 @@ TEST(IkJacobian, MatchesCentralDifferencesWithRestRotationsAndScale) {
   ASSERT_FALSE(start.scales.empty());
   Pose out;
   const std::vector<IkEffector> effectors = {{5, Eigen::Vector3d(1, 2, 3), 1.0}, {3, Eigen::Vector3d(0, 1, 0), 2.0}};
-  IkSolveJob job = solve_job(s, start, effectors, out);
+  IkSolveJob job = solve_job(s, nullptr, start, effectors, out);
   job.options.solve_root_translation = true;
   expect_jacobian_matches_central_differences(job);
 
   // And the solve converges through the scaled frames.
   Pose goal = start;
   std::mt19937 rng(3);
-  perturb_chain(s, 5, 0, 25.0, rng, goal);
+  perturb_chain(s, nullptr, 5, 0, 25.0, rng, goal);
   const std::vector<IkEffector> reachable = {{5, position(s, goal, 5), 1.0}};
   job.effectors = reachable;
   job.options.tolerance = 1e-7;
@@ -186,11 +188,11 @@ void expect_reachable_targets_converge(const ReachCase& rc, std::uint32_t seed) 
   std::mt19937 rng(seed);
   std::vector<IkEffector> effectors;
   for (const std::string& name : rc.effectors) effectors.push_back({joint(s, name), Eigen::Vector3d::Zero(), 1.0});
-  for (const IkEffector& e : effectors) perturb_chain(s, e.joint, rc.chain, 20.0, rng, goal);
+  for (const IkEffector& e : effectors) perturb_chain(s, c.layout(), e.joint, rc.chain, 20.0, rng, goal);
   for (IkEffector& e : effectors) e.target = position(s, goal, e.joint);
 
   Pose out;
-  IkSolveJob job = solve_job(s, start, effectors, out, rc.chain);
+  IkSolveJob job = solve_job(s, c.layout(), start, effectors, out, rc.chain);
   job.options.tolerance = 1e-5 * height;
   job.options.max_iterations = 200;
   const IkResult r = job.run();
@@ -237,11 +239,11 @@ TEST(IkSolve, PinsHoldWhileAnotherJointIsDragged) {
   const int hand = joint(s, "LeftHand");
   Pose goal = start;
   std::mt19937 rng(11);
-  perturb_chain(s, hand, 3, 25.0, rng, goal);  // arm only: the pins below stay satisfiable
+  perturb_chain(s, c.layout(), hand, 3, 25.0, rng, goal);  // arm only: the pins below stay satisfiable
   const std::vector<IkEffector> effectors = {{hand, position(s, goal, hand), 1.0}};
   const std::vector<int> pins = {joint(s, "RightHand"), joint(s, "Head"), joint(s, "LeftFoot")};
   Pose out;
-  IkSolveJob job = solve_job(s, start, effectors, out);
+  IkSolveJob job = solve_job(s, c.layout(), start, effectors, out);
   job.pins = pins;
   job.options.tolerance = 1e-5 * height;
   job.options.solve_root_translation = true;
@@ -270,7 +272,7 @@ TEST(IkSolve, UnreachableTargetsSettleMonotonicallyAndStayFinite) {
       std::vector<double> history;
       const std::vector<IkEffector> effectors = {{hand, target, 1.0}};
       // Chain 3: LeftForeArm, LeftArm, LeftShoulder; the shoulder joint stays put.
-      IkSolveJob job = solve_job(s, start, effectors, out, 3);
+      IkSolveJob job = solve_job(s, c.layout(), start, effectors, out, 3);
       job.error_history = &history;
       job.options.max_iterations = 300;
       const IkResult r = job.run();
@@ -310,7 +312,7 @@ TEST(IkSolve, StraightArmIsStable) {
     Pose out;
     std::vector<double> history;
     const std::vector<IkEffector> effectors = {{hand, target, 1.0}};
-    IkSolveJob job = solve_job(s, start, effectors, out, 3);
+    IkSolveJob job = solve_job(s, c.layout(), start, effectors, out, 3);
     job.error_history = &history;
     const IkResult r = job.run();
     ASSERT_TRUE(r.valid);
@@ -335,7 +337,7 @@ TEST(IkSolve, JointLimitsHold) {
   Pose out;
   std::vector<Eigen::Vector3d> degrees(static_cast<std::size_t>(s.joint_count()), Eigen::Vector3d::Zero());
   std::vector<double> history;
-  IkSolveJob job = solve_job(s, start, effectors, out, 2);
+  IkSolveJob job = solve_job(s, c.layout(), start, effectors, out, 2);
   job.limits = &limits;
   job.output_degrees = degrees;
   job.error_history = &history;
@@ -351,8 +353,9 @@ TEST(IkSolve, JointLimitsHold) {
   EXPECT_LT(history.back(), history.front());
   // The degrees describe the rotations written.
   for (int j : r.moved_joints)
-    EXPECT_TRUE(euler_to_quaternion(degrees[static_cast<std::size_t>(j)] * kDegreesToRadians, editing_order(s, j))
-                    .isApprox(out.rotations[static_cast<std::size_t>(j)], 1e-12));
+    EXPECT_TRUE(
+        euler_to_quaternion(degrees[static_cast<std::size_t>(j)] * kDegreesToRadians, editing_order(c.layout(), j))
+            .isApprox(out.rotations[static_cast<std::size_t>(j)], 1e-12));
 }
 
 TEST(IkSolve, BadInputIsRefusedWithoutWork) {
@@ -362,6 +365,7 @@ TEST(IkSolve, BadInputIsRefusedWithoutWork) {
   Pose out;
   IkSolveJob job;
   job.skeleton = &s;
+  job.layout = c.layout();
   job.start = &start;
   job.output = &out;
   EXPECT_TRUE(job.validate());  // nothing to reach: a no-op
@@ -398,7 +402,7 @@ TEST(IkSolve, AWorkspaceMakesRepeatedSolvesMatch) {
   const std::vector<IkEffector> effectors = {{joint(s, "RightHand"), Eigen::Vector3d(-40, 150, 30), 1.0}};
   IkWorkspace workspace;
   Pose a, b;
-  IkSolveJob job = solve_job(s, start, effectors, a);
+  IkSolveJob job = solve_job(s, c.layout(), start, effectors, a);
   const IkResult ra = job.run();
   job.workspace = &workspace;
   job.output = &b;
@@ -420,7 +424,7 @@ TEST(IkSolve, IterationsAllocateNothing) {
   const std::vector<int> pins = {joint(s, "Head")};
   IkWorkspace workspace;
   Pose out = start;
-  IkSolveJob job = solve_job(s, start, effectors, out);
+  IkSolveJob job = solve_job(s, c.layout(), start, effectors, out);
   job.pins = pins;
   job.workspace = &workspace;
   job.options.solve_root_translation = true;

@@ -26,8 +26,8 @@ TEST(JointLimitsFile, RoundTripThroughAFile) {
   const fs::path dir = fs::temp_directory_path() / ("ik-limits-test-" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path path = dir / "builtin.limits.json";
-  write_joint_limits(path, s, limits);
-  const JointLimits back = read_joint_limits(s, path);
+  write_joint_limits(path, s, c.layout(), limits);
+  const JointLimits back = read_joint_limits(s, c.layout(), path);
   fs::remove_all(dir);
   ASSERT_EQ(back.joints.size(), limits.joints.size());
   for (std::size_t j = 0; j < back.joints.size(); ++j)
@@ -45,7 +45,8 @@ TEST(JointLimitsFile, RoundTripThroughAFile) {
 
 void expect_error(const std::string& text, const std::string& part) {
   const Character c = load_character("builtin:");
-  const std::string message = testing::input_error_of([&] { parse_joint_limits(c.skeleton, text, "x.limits.json"); });
+  const std::string message =
+      testing::input_error_of([&] { parse_joint_limits(c.skeleton, c.layout(), text, "x.limits.json"); });
   EXPECT_NE(message.find(part), std::string::npos) << message;
 }
 

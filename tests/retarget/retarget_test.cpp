@@ -57,8 +57,8 @@ struct RetargetRun {
 
   RetargetRun(const Character& source_character, const Character& target_character, const std::string& target_map)
       : from(mapped(source_character, "")), to(mapped(target_character, target_map)) {
-    rig = build_retarget_rig({&source_character.skeleton, &from.map, &from.reference.pose},
-                             {&target_character.skeleton, &to.map, &to.reference.pose});
+    rig = build_retarget_rig({&source_character.skeleton, &from.map, &from.reference.pose, source_character.layout()},
+                             {&target_character.skeleton, &to.map, &to.reference.pose, target_character.layout()});
     const Clip& clip = source_character.clips.front();
     fps = clip.channels() ? 1.0 / clip.channels()->frame_time : 30.0;
     frames = retarget_clip(rig, clip, {.fps = fps});
@@ -202,7 +202,8 @@ TEST(Retarget, TheBuiltInWalkOntoItselfIsTheWalk) {
   const Character c = builtin_character();
   const Pose rest = rest_pose(c.skeleton);
   const HumanoidMap map = detect_humanoid_map(c.skeleton, rest).map;
-  const RetargetRig rig = build_retarget_rig({&c.skeleton, &map, &rest}, {&c.skeleton, &map, &rest});
+  const RetargetRig rig =
+      build_retarget_rig({&c.skeleton, &map, &rest, c.layout()}, {&c.skeleton, &map, &rest, c.layout()});
   EXPECT_DOUBLE_EQ(rig.leg_ratio, 1.0);
   const RetargetedFrames frames = retarget_clip(rig, c.clips.front(), {.fps = 30.0, .plant_feet = false});
   const ClipPlayer player(c.skeleton, c.clips.front());
@@ -357,7 +358,8 @@ TEST(Retarget, TheJobRefusesBuffersThatDoNotFit) {
   const Character c = builtin_character();
   const Pose rest = rest_pose(c.skeleton);
   const HumanoidMap map = detect_humanoid_map(c.skeleton, rest).map;
-  const RetargetRig rig = build_retarget_rig({&c.skeleton, &map, &rest}, {&c.skeleton, &map, &rest});
+  const RetargetRig rig =
+      build_retarget_rig({&c.skeleton, &map, &rest, c.layout()}, {&c.skeleton, &map, &rest, c.layout()});
   RetargetWorkspace workspace;
   Pose out;
   const Pose too_small(2);

@@ -13,15 +13,22 @@ using C = Channel;
 // A planar arm along +y: shoulder at (0,10,0), elbow 5 above, tip 4 above.
 Skeleton arm() {
   Skeleton s;
-  s.add_joint({"root", -1, {0, 10, 0}, {C::Xposition, C::Yposition, C::Zposition, C::Zrotation}});
-  s.add_joint({"elbow", 0, {0, 5, 0}, {C::Zrotation}});
+  s.add_joint({"root", -1, {0, 10, 0}});
+  s.add_joint({"elbow", 0, {0, 5, 0}});
   s.add_end_site({1, {0, 4, 0}});
   return s;
 }
 
+// The arm's channels, and none for the joints added after it.
+ChannelLayout arm_layout(const Skeleton& s) {
+  ChannelLayout layout({{C::Xposition, C::Yposition, C::Zposition, C::Zrotation}, {C::Zrotation}});
+  while (layout.joint_count() < s.joint_count()) layout.add_joint({});
+  return layout;
+}
+
 std::vector<Transform> fk(const Skeleton& s, const std::vector<double>& row, Transform root = Transform::Identity()) {
   Pose pose(s.joint_count());
-  pose_from_channels(s, row, pose);
+  pose_from_channels(s, arm_layout(s), row, pose);
   std::vector<Transform> model(s.joint_count());
   EXPECT_TRUE((LocalToModelJob{&s, &pose, root, model}.run()));
   return model;
@@ -44,7 +51,7 @@ TEST(LocalToModel, IsTheProductOfLocalFramesFromTheRoot) {
   const Skeleton s = arm();
   const std::vector<double> row = {0.5, -2, 7, 33, -71};
   Pose pose(s.joint_count());
-  pose_from_channels(s, row, pose);
+  pose_from_channels(s, arm_layout(s), row, pose);
   const auto model = fk(s, row);
   auto local = [&](int j) {
     Transform t = Transform::Identity();
@@ -57,7 +64,7 @@ TEST(LocalToModel, IsTheProductOfLocalFramesFromTheRoot) {
 
 TEST(LocalToModel, RootTransformAppliesAboveEveryRoot) {
   Skeleton s = arm();
-  s.add_joint({"second_root", -1, {5, 0, 0}, {}});
+  s.add_joint({"second_root", -1, {5, 0, 0}});
   Transform scale = Transform::Identity();
   scale.linear() *= 0.01;
   scale.translation() = Eigen::Vector3d(1, 0, 0);
@@ -78,7 +85,7 @@ TEST(LocalToModel, ValidateRejectsMismatchedBuffers) {
 TEST(LocalToModel, DeepChainIsIterative) {
   Skeleton s;
   constexpr int kDepth = 100000;
-  for (int i = 0; i < kDepth; ++i) s.add_joint({"j" + std::to_string(i), i - 1, {0, 1, 0}, {}});
+  for (int i = 0; i < kDepth; ++i) s.add_joint({"j" + std::to_string(i), i - 1, {0, 1, 0}});
   const Pose pose = rest_pose(s);
   std::vector<Transform> model(kDepth);
   ASSERT_TRUE((LocalToModelJob{&s, &pose, Transform::Identity(), model}.run()));

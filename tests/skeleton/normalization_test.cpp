@@ -40,7 +40,7 @@ TEST(Normalization, DegenerateBoxesStayFinite) {
 
 TEST(Normalization, BoundsIncludeEndSites) {
   Skeleton s;
-  s.add_joint({"root", -1, {0, 0, 0}, {}});
+  s.add_joint({"root", -1, {0, 0, 0}});
   s.add_end_site({0, {0, 50, 0}});
   const Pose pose = rest_pose(s);
   std::vector<Transform> model(1);

@@ -5,21 +5,28 @@
 #include "marionette/animation/keys.hpp"
 #include "marionette/animation/pose_keys_animation.hpp"
 #include "marionette/math/transform.hpp"
+#include "marionette/skeleton/channel_layout.hpp"
 #include "marionette/skeleton/skeleton.hpp"
 
 namespace marionette::testing {
 
-// A root with six channels (ZXY rotations), a child in YXZ order and a grandchild without channels (as a glTF
-// node would be).
+// A root, a child and a grandchild.
 inline Skeleton three_joints() {
-  using C = Channel;
   Skeleton s;
-  s.add_joint(
-      {"root", -1, {0, 1, 0}, {C::Xposition, C::Yposition, C::Zposition, C::Zrotation, C::Xrotation, C::Yrotation}});
-  s.add_joint({"arm", 0, {1, 0, 0}, {C::Yrotation, C::Xrotation, C::Zrotation}});
-  s.add_joint({"hand", 1, {1, 0, 0}, {}});
+  s.add_joint({"root", -1, {0, 1, 0}});
+  s.add_joint({"arm", 0, {1, 0, 0}});
+  s.add_joint({"hand", 1, {1, 0, 0}});
   s.add_end_site({2, {0.5, 0, 0}});
   return s;
+}
+
+// three_joints' BVH channels: the root has six (ZXY rotations), the child is in YXZ order and the grandchild has
+// none (as a glTF node would be).
+inline ChannelLayout three_joints_layout() {
+  using C = Channel;
+  return ChannelLayout({{C::Xposition, C::Yposition, C::Zposition, C::Zrotation, C::Xrotation, C::Yrotation},
+                        {C::Yrotation, C::Xrotation, C::Zrotation},
+                        {}});
 }
 
 inline Eigen::Quaterniond turn(double degrees, const Eigen::Vector3d& axis) {

@@ -5,8 +5,7 @@
 namespace marionette {
 
 ChannelAnimation ChannelAnimationBuilder::operator()(const Skeleton& skeleton, const ChannelClip& clip) const {
-  if (clip.channel_count != skeleton.channel_count() ||
-      clip.values.size() != static_cast<std::size_t>(clip.frame_count) * clip.channel_count)
+  if (!clip.fits(skeleton))
     throw std::invalid_argument("ChannelAnimationBuilder: the clip's channels do not match the skeleton");
   ChannelAnimation out;
   out.joint_count_ = skeleton.joint_count();
@@ -16,7 +15,7 @@ ChannelAnimation ChannelAnimationBuilder::operator()(const Skeleton& skeleton, c
   out.translation_track_.assign(n, -1);
   for (int j = 0; j < n; ++j) {
     out.rest_translations_.push_back(skeleton.joint(j).offset);
-    for (Channel c : skeleton.joint(j).channels)
+    for (Channel c : clip.layout.channels(j))
       if (!is_rotation(c)) out.translation_track_[j] = out.translation_track_count_;
     if (out.translation_track_[j] >= 0) ++out.translation_track_count_;
   }
@@ -26,7 +25,7 @@ ChannelAnimation ChannelAnimationBuilder::operator()(const Skeleton& skeleton, c
   out.arcs_.resize(samples);
   Pose pose(n);
   for (int f = 0; f < out.frame_count_; ++f) {
-    pose_from_channels(skeleton, clip.frame(f), pose);
+    pose_from_channels(skeleton, clip.layout, clip.frame(f), pose);
     for (int j = 0; j < n; ++j) {
       Eigen::Quaterniond q = pose.rotations[j].normalized();
       if (f > 0 && q.dot(out.rotations_[out.index(f - 1, j)]) < 0.0) q.coeffs() = -q.coeffs();

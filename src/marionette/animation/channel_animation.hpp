@@ -50,8 +50,8 @@ class ChannelAnimation {
   std::vector<SlerpArc> arcs_;
 };
 
-// Builds the runtime form of `clip` on `skeleton`. Throws std::invalid_argument when the clip's channel count
-// differs from the skeleton's.
+// Builds the runtime form of `clip` on `skeleton`. Throws std::invalid_argument when the clip does not fit the
+// skeleton (ChannelClip::fits).
 struct ChannelAnimationBuilder {
   ChannelAnimation operator()(const Skeleton& skeleton, const ChannelClip& clip) const;
 };

@@ -8,9 +8,7 @@ namespace marionette {
 
 bool channel_row_at(const Skeleton& skeleton, const ChannelClip& clip, double time, WrapMode wrap,
                     std::span<double> row) {
-  if (clip.frame_count <= 0 || clip.channel_count != skeleton.channel_count() ||
-      clip.values.size() != static_cast<std::size_t>(clip.frame_count) * clip.channel_count ||
-      row.size() != static_cast<std::size_t>(clip.channel_count))
+  if (clip.frame_count <= 0 || !clip.fits(skeleton) || row.size() != static_cast<std::size_t>(clip.channel_count()))
     return false;
   const FramePosition at = frame_position(time, clip.frame_time, clip.frame_count, wrap);
   const auto a = clip.frame(at.frame);
@@ -18,11 +16,11 @@ bool channel_row_at(const Skeleton& skeleton, const ChannelClip& clip, double ti
   if (at.alpha == 0.0) return true;
   const auto b = clip.frame(at.frame + 1);
   for (int i = 0; i < skeleton.joint_count(); ++i) {
-    const Joint& joint = skeleton.joint(i);
-    const int first = skeleton.channel_offset(i);
-    for (std::size_t c = 0; c < joint.channels.size(); ++c) {
+    const std::span<const Channel> channels = clip.layout.channels(i);
+    const int first = clip.layout.offset(i);
+    for (std::size_t c = 0; c < channels.size(); ++c) {
       const std::size_t k = first + c;
-      const double target = is_rotation(joint.channels[c]) ? unwrap_angle(b[k], a[k], 360.0) : b[k];
+      const double target = is_rotation(channels[c]) ? unwrap_angle(b[k], a[k], 360.0) : b[k];
       row[k] = (1.0 - at.alpha) * a[k] + at.alpha * target;
     }
   }

@@ -8,16 +8,18 @@ namespace marionette {
 
 RawTrackClip tracks_from_channels(const Skeleton& skeleton, const ChannelClip& clip) {
   const int n = skeleton.joint_count();
+  if (clip.layout.joint_count() != n)
+    throw std::invalid_argument("tracks_from_channels: the clip's channel layout does not fit the skeleton");
   RawTrackClip out;
   out.name = clip.name;
   out.duration = clip.duration();
   out.joints.resize(n);
   std::vector<bool> rotates(n), translates(n);
   for (int j = 0; j < n; ++j)
-    for (Channel c : skeleton.joint(j).channels) (is_rotation(c) ? rotates : translates)[j] = true;
+    for (Channel c : clip.layout.channels(j)) (is_rotation(c) ? rotates : translates)[j] = true;
   Pose pose(n);
   for (int f = 0; f < clip.frame_count; ++f) {
-    pose_from_channels(skeleton, clip.frame(f), pose);
+    pose_from_channels(skeleton, clip.layout, clip.frame(f), pose);
     const double time = f * clip.frame_time;
     for (int j = 0; j < n; ++j) {
       RawJointTracks& tracks = out.joints[j];

@@ -9,7 +9,8 @@ namespace marionette {
 
 // A channel clip as keyframe tracks on its skeleton, one key per frame, LINEAR (shortest-path slerp between
 // frames, as ClipPlayer plays channel clips): rotation tracks for the joints with rotation channels,
-// translation tracks for those with position channels (the others keep their OFFSET).
+// translation tracks for those with position channels in the clip's layout (the others keep their OFFSET).
+// Throws std::invalid_argument when the layout does not fit the skeleton.
 RawTrackClip tracks_from_channels(const Skeleton& skeleton, const ChannelClip& clip);
 
 struct RetargetedClip {

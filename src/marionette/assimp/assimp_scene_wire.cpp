@@ -129,7 +129,6 @@ std::string encode_assimp_scene(const AssimpScene& scene) {
     w.string(joint.name);
     w.pod(static_cast<std::int32_t>(joint.parent));
     w.pod(joint.offset);
-    w.array(joint.channels);
     w.pod(joint.rest_rotation);
     w.pod(joint.rest_scale);
   }
@@ -180,9 +179,6 @@ AssimpScene decode_assimp_scene(std::string_view bytes, std::string_view file) {
       joint.name = r.string();
       joint.parent = r.pod<std::int32_t>();
       joint.offset = r.pod<Eigen::Vector3d>();
-      joint.channels = r.array<Channel>();
-      for (Channel c : joint.channels)
-        if (static_cast<int>(c) > static_cast<int>(Channel::Zrotation)) throw Malformed("a channel out of range");
       joint.rest_rotation = r.pod<Eigen::Quaterniond>();
       joint.rest_scale = r.pod<Eigen::Vector3d>();
       scene.skeleton.add_joint(std::move(joint));

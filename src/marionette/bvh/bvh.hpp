@@ -8,6 +8,7 @@
 
 #include "marionette/animation/channel_clip.hpp"
 #include "marionette/animation/keys.hpp"
+#include "marionette/skeleton/channel_layout.hpp"
 #include "marionette/skeleton/pose.hpp"
 #include "marionette/skeleton/skeleton.hpp"
 
@@ -15,7 +16,7 @@ namespace marionette {
 
 struct BvhFile {
   Skeleton skeleton;
-  ChannelClip motion;
+  ChannelClip motion;                 // with the file's channel layout (motion.layout)
   std::vector<std::string> warnings;  // "FILE:LINE:COL: warning: ..."
 };
 
@@ -37,23 +38,26 @@ void write_bvh(const std::filesystem::path& path, const Skeleton& skeleton, cons
                std::vector<std::string>* warnings = nullptr);
 
 // Pose keys as BVH (bvh_export.cpp).
-// The motion-row values (degrees and file units) for `pose` on `skeleton`'s channels, each Euler angle
+// The motion-row values (degrees and file units) for `pose` on `layout`'s channels, each Euler angle
 // triple in the joint's own channel order and, given the previous row, the solution and turn nearest to it,
 // so that a sampled turn stays continuous. Joints whose rotation channels form no Euler order get the
 // angles of their nearest rotation about the axes they have (exact when the pose only uses those axes).
-std::vector<double> channels_from_pose(const Skeleton& skeleton, const Pose& pose,
+std::vector<double> channels_from_pose(const ChannelLayout& layout, const Pose& pose,
                                        std::span<const double> previous_row = {});
 
-// The skeleton to write the keys to as BVH: each joint keeps its channels when its rotation channels form an
-// Euler order, else gets rotations in its editing_order (X, Y, Z); a joint whose translation the keys move
-// (every root) gets Xposition Yposition Zposition in front unless it has all three. Rest rotations are folded
-// into the channels (BVH has none) and rest scales are dropped.
-Skeleton bvh_export_skeleton(const Skeleton& skeleton, const RawPoseKeys& keys);
+// The skeleton to write keys to as BVH: rest rotations are folded into the channels (BVH has none; the keys'
+// poses hold the whole rotation) and rest scales are dropped.
+Skeleton bvh_export_skeleton(const Skeleton& skeleton);
+// The channels to write the keys to as BVH, given the skeleton's own layout where it has one (BVH; none for
+// glTF, FBX, COLLADA): each joint keeps its channels when its rotation channels form an Euler order, else gets
+// rotations in its editing_order (X, Y, Z); a joint whose translation the keys move (every root) gets Xposition
+// Yposition Zposition in front unless it has all three.
+ChannelLayout bvh_export_layout(const Skeleton& skeleton, const ChannelLayout* layout, const RawPoseKeys& keys);
 
 // Sampled every 1/fps seconds from 0 to the last whole frame at or before keys.duration() (BVH frames are
-// evenly spaced), on `export_skeleton`'s channels (see bvh_export_skeleton), angles continuous from frame to
-// frame. Throws as baked_frame_count (animation/bake.hpp) does.
-ChannelClip keys_to_channel_clip(const Skeleton& skeleton, const RawPoseKeys& keys, const Skeleton& export_skeleton,
+// evenly spaced), on `export_layout` (see bvh_export_layout), angles continuous from frame to frame. Throws as
+// baked_frame_count (animation/bake.hpp) does.
+ChannelClip keys_to_channel_clip(const Skeleton& skeleton, const RawPoseKeys& keys, const ChannelLayout& export_layout,
                                  double fps);
 
 }  // namespace marionette

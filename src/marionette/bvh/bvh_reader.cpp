@@ -26,6 +26,7 @@ class BvhParser {
   BvhFile parse() {
     expect_word("HIERARCHY");
     parse_hierarchy();
+    build_skeleton();
     parse_motion();
     return std::move(out_);
   }
@@ -37,6 +38,12 @@ class BvhParser {
     int index;
     int children = 0;
     int end_sites = 0;
+  };
+  // A joint as the hierarchy lists it, before it is known whether it is one: a childless "JOINT Site" without
+  // channels turns out to be a bone tip when it closes.
+  struct ParsedJoint {
+    Joint joint;
+    std::vector<Channel> channels;
   };
 
   void expect_word(std::string_view expected) {
@@ -94,8 +101,9 @@ class BvhParser {
     joint.parent = parent;
     if (!brace) expect_word("{");
     joint.offset = offset();
-    joint.channels = channels();
-    stack_.push_back({out_.skeleton.add_joint(std::move(joint))});
+    std::vector<Channel> listed = channels();
+    stack_.push_back({static_cast<int>(joints_.size())});
+    joints_.push_back({std::move(joint), std::move(listed)});
   }
 
   void end_site(int parent) {
@@ -109,20 +117,21 @@ class BvhParser {
       in_.integer("no channels (\"CHANNELS 0\") in an End Site", 0, 0);
     }
     expect_word("}");
-    out_.skeleton.add_end_site(site);
+    end_sites_.push_back(site);
   }
 
   void close_joint() {
     const OpenJoint done = stack_.back();
     stack_.pop_back();
-    const Joint& joint = out_.skeleton.joint(done.index);
-    // A root named Site stays a joint: an End Site needs a parent.
-    if (joint.name == "Site" && joint.parent >= 0 && joint.channels.empty() && done.children == 0 &&
+    const ParsedJoint& parsed = joints_[static_cast<std::size_t>(done.index)];
+    const Joint& joint = parsed.joint;
+    // A root named Site stays a joint: an End Site needs a parent. Being childless, it is the last joint.
+    if (joint.name == "Site" && joint.parent >= 0 && parsed.channels.empty() && done.children == 0 &&
         done.end_sites == 0) {
       const EndSite site{joint.parent, joint.offset};
       names_.release(joint.name);
-      out_.skeleton.pop_joint();
-      out_.skeleton.add_end_site(site);
+      joints_.pop_back();
+      end_sites_.push_back(site);
       if (!stack_.empty()) {
         --stack_.back().children;
         ++stack_.back().end_sites;
@@ -137,13 +146,24 @@ class BvhParser {
         in_.word();
         open_joint(-1);
         parse_joint_body();
-      } else if (w == "MOTION" && out_.skeleton.joint_count() > 0) {
+      } else if (w == "MOTION" && !joints_.empty()) {
         in_.word();
         return;
       } else {
-        in_.fail_expected(out_.skeleton.joint_count() > 0 ? "\"ROOT\" or \"MOTION\"" : "\"ROOT\"");
+        in_.fail_expected(!joints_.empty() ? "\"ROOT\" or \"MOTION\"" : "\"ROOT\"");
       }
     }
+  }
+
+  // The skeleton and the motion's channel layout from the joints and end sites parsed.
+  void build_skeleton() {
+    for (ParsedJoint& parsed : joints_) {
+      out_.skeleton.add_joint(std::move(parsed.joint));
+      out_.motion.layout.add_joint(std::move(parsed.channels));
+    }
+    for (const EndSite& site : end_sites_) out_.skeleton.add_end_site(site);
+    joints_.clear();
+    end_sites_.clear();
   }
 
   void parse_joint_body() {
@@ -196,8 +216,7 @@ class BvhParser {
     ChannelClip& clip = out_.motion;
     clip.frame_time = frame_time;
     clip.frame_count = static_cast<int>(frames);
-    clip.channel_count = out_.skeleton.channel_count();
-    const auto width = static_cast<std::size_t>(clip.channel_count);
+    const auto width = static_cast<std::size_t>(clip.channel_count());
     if (width == 0) {
       // Rows without channels are empty lines (as the writer writes them), so only the lines that follow can
       // back the count: a header must not declare billions of frames that later code allocates for.
@@ -296,6 +315,8 @@ class BvhParser {
   BvhFile out_;
   UniqueNames names_;
   std::vector<OpenJoint> stack_;
+  std::vector<ParsedJoint> joints_;  // until build_skeleton
+  std::vector<EndSite> end_sites_;
 };
 
 }  // namespace

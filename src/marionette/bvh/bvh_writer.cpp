@@ -60,9 +60,8 @@ std::vector<std::string> written_names(const Skeleton& skeleton, std::vector<std
 }  // namespace
 
 std::string format_bvh(const Skeleton& skeleton, const ChannelClip& motion, std::vector<std::string>* warnings) {
-  if (motion.channel_count != skeleton.channel_count() ||
-      motion.values.size() != static_cast<std::size_t>(motion.frame_count) * motion.channel_count)
-    throw std::invalid_argument("format_bvh: the motion does not match the skeleton's channels");
+  if (!motion.fits(skeleton))
+    throw std::invalid_argument("format_bvh: the motion's channel layout does not match the skeleton");
   const int n = skeleton.joint_count();
   std::vector<std::vector<int>> sites_of(n);
   for (int s = 0; s < static_cast<int>(skeleton.end_sites().size()); ++s)
@@ -99,8 +98,9 @@ std::string format_bvh(const Skeleton& skeleton, const ChannelClip& motion, std:
       fmt::format_to(std::back_inserter(out), "{:\t>{}}{} {}\n{:\t>{}}{{\n", "", tabs(depth), keyword, name, "",
                      tabs(depth));
     append_offset(out, depth + 1, joint.offset);
-    fmt::format_to(std::back_inserter(out), "{:\t>{}}CHANNELS {}", "", tabs(depth + 1), joint.channels.size());
-    for (Channel c : joint.channels) fmt::format_to(std::back_inserter(out), " {}", channel_name(c));
+    const std::span<const Channel> channels = motion.layout.channels(j);
+    fmt::format_to(std::back_inserter(out), "{:\t>{}}CHANNELS {}", "", tabs(depth + 1), channels.size());
+    for (Channel c : channels) fmt::format_to(std::back_inserter(out), " {}", channel_name(c));
     out += '\n';
     open.push_back(j);
   }

@@ -55,12 +55,21 @@ Skeleton humanoid() {
     j.name = spec.name;
     j.parent = spec.parent ? *s.find(spec.parent) : -1;
     j.offset = spec.offset;
-    j.channels = kRotation;
-    if (!spec.parent) j.channels.insert(j.channels.begin(), {C::Xposition, C::Yposition, C::Zposition});
     s.add_joint(std::move(j));
   }
   for (const auto& [parent, offset] : kEndSites) s.add_end_site({*s.find(parent), offset});
   return s;
+}
+
+// As a BVH file would lay it out: every joint rotates in ZXY, the root also moves.
+ChannelLayout humanoid_layout(const Skeleton& s) {
+  ChannelLayout layout;
+  for (const Joint& joint : s.joints()) {
+    std::vector<Channel> channels = kRotation;
+    if (joint.parent < 0) channels.insert(channels.begin(), {C::Xposition, C::Yposition, C::Zposition});
+    layout.add_joint(std::move(channels));
+  }
+  return layout;
 }
 
 // One leg's angles (degrees) at stride phase p: hip flexion forward, knee and ankle.
@@ -72,9 +81,10 @@ Leg leg_at(double p) {
   return {25.0 * std::sin(p), 5.0 + 55.0 * swing * swing, 12.0 * swing - 8.0 * std::sin(p)};
 }
 
-void set_rotation(const Skeleton& s, std::span<double> row, const char* joint, double z, double x, double y) {
+void set_rotation(const Skeleton& s, const ChannelLayout& layout, std::span<double> row, const char* joint, double z,
+                  double x, double y) {
   const int j = *s.find(joint);
-  const int first = s.channel_offset(j) + (s.joint(j).parent < 0 ? 3 : 0);
+  const int first = layout.offset(j) + (s.joint(j).parent < 0 ? 3 : 0);
   row[first] = z;
   row[first + 1] = x;
   row[first + 2] = y;
@@ -86,6 +96,7 @@ Character builtin_character() {
   Character c;
   c.source = std::string(kBuiltinSpec);
   c.skeleton = humanoid();
+  c.channel_layout = humanoid_layout(c.skeleton);
   const Skeleton& s = c.skeleton;
 
   constexpr double kStride = 1.1;  // seconds per full gait cycle
@@ -94,42 +105,42 @@ Character builtin_character() {
   ChannelClip walk;
   walk.name = "walk";
   walk.frame_time = 1.0 / kFps;
-  walk.channel_count = s.channel_count();
+  walk.layout = *c.channel_layout;
   walk.frame_count = static_cast<int>(std::lround(kCycles * kStride * kFps)) + 1;  // last frame = first
-  walk.values.assign(static_cast<std::size_t>(walk.frame_count) * walk.channel_count, 0.0);
+  walk.values.assign(static_cast<std::size_t>(walk.frame_count) * walk.channel_count(), 0.0);
   for (int f = 0; f < walk.frame_count; ++f) {
     const double p = 2.0 * kPi * kCycles * f / (walk.frame_count - 1);
     const auto row = walk.frame(f);
     row[0] = 1.5 * std::sin(p);             // sway over the stance foot
     row[1] = 95.0 + 1.8 * std::cos(2 * p);  // bob: highest at mid-stance
     row[2] = 0.0;
-    set_rotation(s, row, "Hips", 2.0 * std::sin(p), 3.0, -6.0 * std::sin(p));
-    set_rotation(s, row, "Spine", 0, 1.0, 2.0 * std::sin(p));
-    set_rotation(s, row, "Spine1", 0, 1.0, 2.5 * std::sin(p));
-    set_rotation(s, row, "Spine2", -1.0 * std::sin(p), 1.0, 3.0 * std::sin(p));
-    set_rotation(s, row, "Neck", 0, -2.0, -2.0 * std::sin(p));
-    set_rotation(s, row, "Head", 0.8 * std::sin(p), -3.0, -2.0 * std::sin(p));
+    set_rotation(s, walk.layout, row, "Hips", 2.0 * std::sin(p), 3.0, -6.0 * std::sin(p));
+    set_rotation(s, walk.layout, row, "Spine", 0, 1.0, 2.0 * std::sin(p));
+    set_rotation(s, walk.layout, row, "Spine1", 0, 1.0, 2.5 * std::sin(p));
+    set_rotation(s, walk.layout, row, "Spine2", -1.0 * std::sin(p), 1.0, 3.0 * std::sin(p));
+    set_rotation(s, walk.layout, row, "Neck", 0, -2.0, -2.0 * std::sin(p));
+    set_rotation(s, walk.layout, row, "Head", 0.8 * std::sin(p), -3.0, -2.0 * std::sin(p));
     // Arms hang at -+72 degrees about z, swing against the legs about their own y, elbows bent forward.
     const double arm_swing = 18.0 * std::sin(p);
     const double elbow = 18.0 + 10.0 * std::max(0.0, std::sin(p));
     const double elbow_r = 18.0 + 10.0 * std::max(0.0, -std::sin(p));
-    set_rotation(s, row, "LeftShoulder", -4.0, 0, 0);
-    set_rotation(s, row, "RightShoulder", 4.0, 0, 0);
-    set_rotation(s, row, "LeftArm", -72.0, 0, arm_swing);
-    set_rotation(s, row, "RightArm", 72.0, 0, arm_swing);
-    set_rotation(s, row, "LeftForeArm", 0, 0, -elbow);
-    set_rotation(s, row, "RightForeArm", 0, 0, elbow_r);
-    set_rotation(s, row, "LeftHand", -5.0, 0, 0);
-    set_rotation(s, row, "RightHand", 5.0, 0, 0);
+    set_rotation(s, walk.layout, row, "LeftShoulder", -4.0, 0, 0);
+    set_rotation(s, walk.layout, row, "RightShoulder", 4.0, 0, 0);
+    set_rotation(s, walk.layout, row, "LeftArm", -72.0, 0, arm_swing);
+    set_rotation(s, walk.layout, row, "RightArm", 72.0, 0, arm_swing);
+    set_rotation(s, walk.layout, row, "LeftForeArm", 0, 0, -elbow);
+    set_rotation(s, walk.layout, row, "RightForeArm", 0, 0, elbow_r);
+    set_rotation(s, walk.layout, row, "LeftHand", -5.0, 0, 0);
+    set_rotation(s, walk.layout, row, "RightHand", 5.0, 0, 0);
     // Negative x rotation swings a leg forward.
     const Leg left = leg_at(p);
     const Leg right = leg_at(p + kPi);
-    set_rotation(s, row, "LeftUpLeg", 0, -left.hip, 0);
-    set_rotation(s, row, "LeftLeg", 0, left.knee, 0);
-    set_rotation(s, row, "LeftFoot", 0, -left.ankle, 0);
-    set_rotation(s, row, "RightUpLeg", 0, -right.hip, 0);
-    set_rotation(s, row, "RightLeg", 0, right.knee, 0);
-    set_rotation(s, row, "RightFoot", 0, -right.ankle, 0);
+    set_rotation(s, walk.layout, row, "LeftUpLeg", 0, -left.hip, 0);
+    set_rotation(s, walk.layout, row, "LeftLeg", 0, left.knee, 0);
+    set_rotation(s, walk.layout, row, "LeftFoot", 0, -left.ankle, 0);
+    set_rotation(s, walk.layout, row, "RightUpLeg", 0, -right.hip, 0);
+    set_rotation(s, walk.layout, row, "RightLeg", 0, right.knee, 0);
+    set_rotation(s, walk.layout, row, "RightFoot", 0, -right.ankle, 0);
   }
   c.clips.push_back({std::move(walk)});
   // The skin depends on nothing but code: build it once per process (about 0.1 s).

@@ -49,6 +49,7 @@ Character load_character(std::string_view spec) {
     Character c;
     c.source = std::string(spec);
     c.skeleton = std::move(bvh.skeleton);
+    c.channel_layout = bvh.motion.layout;
     bvh.motion.name = path.stem().string();
     c.clips.push_back({std::move(bvh.motion)});
     c.warnings = std::move(bvh.warnings);

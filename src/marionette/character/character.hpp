@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "marionette/animation/clip.hpp"
+#include "marionette/skeleton/channel_layout.hpp"
 #include "marionette/skeleton/skeleton.hpp"
 #include "marionette/skinning/skinned_mesh.hpp"
 
@@ -14,12 +15,17 @@ namespace marionette {
 struct Character {
   std::string source;  // the path it came from, or "builtin:"
   Skeleton skeleton;
+  // BVH (and the built-in character): how the file lays out its joints' channels, which also gives each joint's
+  // editing_order. None for glTF, FBX and COLLADA.
+  std::optional<ChannelLayout> channel_layout;
   std::vector<SkinnedMesh> meshes;  // bound to `skeleton` (inverse_bind has one matrix per joint)
   std::vector<Clip> clips;
   std::vector<std::string> warnings;
   // FBX: the file's unit in centimetres (GlobalSettings UnitScaleFactor), where it says; positions stay in
   // file units.
   std::optional<double> unit_scale_factor;
+
+  const ChannelLayout* layout() const { return channel_layout ? &*channel_layout : nullptr; }
 };
 
 // "builtin:" or a path (.bvh, .gltf, .glb, .fbx, .dae; a .bvh with NAME.bvhobj, NAME.names and NAME.weights

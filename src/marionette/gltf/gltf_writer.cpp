@@ -277,22 +277,23 @@ void add_track_clip(Document& d, const RawTrackClip& clip) {
   a.finish(clip.name);
 }
 
-bool has_channel(const Joint& joint, bool rotation) {
-  return std::any_of(joint.channels.begin(), joint.channels.end(),
-                     [&](Channel c) { return is_rotation(c) == rotation; });
+bool has_channel(std::span<const Channel> channels, bool rotation) {
+  return std::any_of(channels.begin(), channels.end(), [&](Channel c) { return is_rotation(c) == rotation; });
 }
 
 // The channel clip's pose at every frame, as LINEAR tracks: glTF's LINEAR rotation is the shortest-path slerp
 // that ChannelClip playback does between frames.
 void add_channel_clip(Document& d, const Skeleton& skeleton, const ChannelClip& clip) {
   const int n = skeleton.joint_count();
+  if (clip.layout.joint_count() != n)
+    throw std::invalid_argument("write_glb: a channel clip's layout does not fit the skeleton");
   std::vector<double> times(clip.frame_count);
   for (int f = 0; f < clip.frame_count; ++f) times[f] = f * clip.frame_time;
   std::vector<RawTrack<Eigen::Quaterniond>> rotations(n, {TrackInterpolation::Linear, times, {}});
   std::vector<RawTrack<Eigen::Vector3d>> translations(n, {TrackInterpolation::Linear, times, {}});
   Pose pose(n);
   for (int f = 0; f < clip.frame_count; ++f) {
-    pose_from_channels(skeleton, clip.frame(f), pose);
+    pose_from_channels(skeleton, clip.layout, clip.frame(f), pose);
     for (int j = 0; j < n; ++j) {
       std::vector<Eigen::Quaterniond>& keys = rotations[j].values;
       Eigen::Quaterniond q = pose.rotations[j];
@@ -304,8 +305,8 @@ void add_channel_clip(Document& d, const Skeleton& skeleton, const ChannelClip& 
   }
   AnimationBuilder a(d);
   for (int j = 0; j < n; ++j) {
-    if (has_channel(skeleton.joint(j), false)) add_track(a, j, "translation", translations[j]);
-    if (has_channel(skeleton.joint(j), true)) add_track(a, j, "rotation", rotations[j]);
+    if (has_channel(clip.layout.channels(j), false)) add_track(a, j, "translation", translations[j]);
+    if (has_channel(clip.layout.channels(j), true)) add_track(a, j, "rotation", rotations[j]);
   }
   a.finish(clip.name);
 }

@@ -24,12 +24,13 @@ bool on_side(const std::string& name, bool left) {
 }
 
 // Turns the first `chain` rotatable ancestors of `effector` (0: all) by up to `degrees` about each axis.
-void perturb(const Skeleton& s, int effector, int chain, double degrees, std::mt19937& rng, Pose& pose) {
+void perturb(const Skeleton& s, const ChannelLayout* layout, int effector, int chain, double degrees, std::mt19937& rng,
+             Pose& pose) {
   std::uniform_real_distribution<double> angle(-degrees * kDegreesToRadians, degrees * kDegreesToRadians);
   int j = s.joint(effector).parent;
   for (int count = 0; j >= 0 && (chain <= 0 || count < chain); ++count, j = s.joint(j).parent) {
-    if (!ik_can_rotate(s, j)) continue;
-    const EulerOrder order = editing_order(s, j);
+    if (!ik_can_rotate(layout, j)) continue;
+    const EulerOrder order = editing_order(layout, j);
     const auto i = static_cast<std::size_t>(j);
     pose.rotations[i] = euler_to_quaternion(
         quaternion_to_euler(pose.rotations[i], order) + Eigen::Vector3d(angle(rng), angle(rng), angle(rng)), order);
@@ -64,19 +65,21 @@ int find_limb(const Skeleton& skeleton, std::string_view part, bool left) {
   return -1;
 }
 
-IkProblem arm_chain_problem(const Skeleton& skeleton, const Pose& start, int ancestors, std::uint32_t seed) {
+IkProblem arm_chain_problem(const Skeleton& skeleton, const ChannelLayout* layout, const Pose& start, int ancestors,
+                            std::uint32_t seed) {
   IkProblem p;
   p.start = start;
   p.chain_length = ancestors;
   p.effectors = {{require_limb(skeleton, "hand", true), Eigen::Vector3d::Zero(), 1.0}};
   Pose goal = start;
   std::mt19937 rng(seed);
-  perturb(skeleton, p.effectors[0].joint, ancestors, 20.0, rng, goal);
+  perturb(skeleton, layout, p.effectors[0].joint, ancestors, 20.0, rng, goal);
   targets_from(skeleton, goal, p.effectors);
   return p;
 }
 
-IkProblem full_body_problem(const Skeleton& skeleton, const Pose& start, std::uint32_t seed) {
+IkProblem full_body_problem(const Skeleton& skeleton, const ChannelLayout* layout, const Pose& start,
+                            std::uint32_t seed) {
   IkProblem p;
   p.start = start;
   p.chain_length = 0;
@@ -86,15 +89,16 @@ IkProblem full_body_problem(const Skeleton& skeleton, const Pose& start, std::ui
       p.effectors.push_back({require_limb(skeleton, part, left), Eigen::Vector3d::Zero(), 1.0});
   Pose goal = start;
   std::mt19937 rng(seed);
-  for (const IkEffector& e : p.effectors) perturb(skeleton, e.joint, 0, 10.0, rng, goal);
+  for (const IkEffector& e : p.effectors) perturb(skeleton, layout, e.joint, 0, 10.0, rng, goal);
   targets_from(skeleton, goal, p.effectors);
   return p;
 }
 
-IkSolveJob ik_problem_job(const Skeleton& skeleton, const IkProblem& problem, double tolerance, IkWorkspace& workspace,
-                          Pose& out) {
+IkSolveJob ik_problem_job(const Skeleton& skeleton, const ChannelLayout* layout, const IkProblem& problem,
+                          double tolerance, IkWorkspace& workspace, Pose& out) {
   IkSolveJob job;
   job.skeleton = &skeleton;
+  job.layout = layout;
   job.start = &problem.start;
   job.effectors = problem.effectors;
   job.chain_length = problem.chain_length;

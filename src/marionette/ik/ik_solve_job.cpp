@@ -124,6 +124,7 @@ void project_onto_limits(const IkWorkspace& w, Eigen::VectorXd& angles) {
 // Effectors, chains, DOF columns, start angles and limits, and buffers sized; returns the chains' reach.
 double prepare(const IkSolveJob& job, IkWorkspace& w, IkResult& result) {
   const Skeleton& s = *job.skeleton;
+  const ChannelLayout* layout = job.layout;
   const Pose* start = job.start;
   const IkOptions& options = job.options;
   const int chain_length = job.chain_length;
@@ -157,7 +158,8 @@ double prepare(const IkSolveJob& job, IkWorkspace& w, IkResult& result) {
     w.mark[static_cast<std::size_t>(effector)] = std::max(w.mark[static_cast<std::size_t>(effector)], 1);
     int j = s.joint(effector).parent;
     for (int count = 0; j >= 0 && (chain_length <= 0 || count < chain_length); ++count, j = s.joint(j).parent)
-      w.mark[static_cast<std::size_t>(j)] = std::max(w.mark[static_cast<std::size_t>(j)], ik_can_rotate(s, j) ? 2 : 1);
+      w.mark[static_cast<std::size_t>(j)] =
+          std::max(w.mark[static_cast<std::size_t>(j)], ik_can_rotate(layout, j) ? 2 : 1);
     // A moving root carries everything below it down to the effector.
     if (options.solve_root_translation)
       for (; j >= 0; j = s.joint(j).parent)
@@ -184,7 +186,7 @@ double prepare(const IkSolveJob& job, IkWorkspace& w, IkResult& result) {
     }
     w.slot_of_joint[static_cast<std::size_t>(j)] = static_cast<int>(w.active.size());
     w.active.push_back(a);
-    w.order.push_back(editing_order(s, j));
+    w.order.push_back(editing_order(layout, j));
   }
   result.degrees_of_freedom = columns;
 
@@ -231,9 +233,9 @@ double prepare(const IkSolveJob& job, IkWorkspace& w, IkResult& result) {
   for (const IkWorkspace::Active& a : w.active) {
     const auto j = static_cast<std::size_t>(a.joint);
     if (a.dof >= 0) {
-      const Eigen::Vector3d start_angles = job.start_degrees.empty()
-                                               ? quaternion_to_euler(start->rotations[j], editing_order(s, a.joint))
-                                               : Eigen::Vector3d(job.start_degrees[j] * kDegreesToRadians);
+      const Eigen::Vector3d start_angles =
+          job.start_degrees.empty() ? quaternion_to_euler(start->rotations[j], editing_order(layout, a.joint))
+                                    : Eigen::Vector3d(job.start_degrees[j] * kDegreesToRadians);
       w.angles.segment<3>(a.dof) = start_angles;
       if (limits != nullptr)
         for (int k = 0; k < 3; ++k) {
@@ -269,15 +271,15 @@ double prepare(const IkSolveJob& job, IkWorkspace& w, IkResult& result) {
 
 }  // namespace
 
-bool ik_can_rotate(const Skeleton& skeleton, int joint) {
-  if (skeleton.euler_order(joint)) return true;
-  return skeleton.channel_count() == 0;
+bool ik_can_rotate(const ChannelLayout* layout, int joint) {
+  return layout == nullptr || layout->channel_count() == 0 || layout->euler_order(joint).has_value();
 }
 
 bool IkSolveJob::validate() const {
   if (skeleton == nullptr || start == nullptr || output == nullptr) return false;
   const int n = skeleton->joint_count();
   const auto size = static_cast<std::size_t>(n);
+  if (layout != nullptr && layout->joint_count() != n) return false;
   if (start->rotations.size() != size || start->translations.size() != size ||
       (!start->scales.empty() && start->scales.size() != size))
     return false;

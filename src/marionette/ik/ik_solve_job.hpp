@@ -3,7 +3,7 @@
 // translation) so that each effector joint reaches its target in model space, by damped least squares.
 //
 //  - Effectors: the targets given plus every pinned joint, which is held where the start pose puts it.
-//  - Degrees of freedom: the three Euler angles, in editing_order (skeleton.hpp), of up to `chain_length`
+//  - Degrees of freedom: the three Euler angles, in editing_order (channel_layout.hpp), of up to `chain_length`
 //    ancestors of each effector; a BVH joint whose rotation channels are not three of an Euler order cannot
 //    be written back and stays as it is.
 //  - Jacobian: analytic, column = axis x (p_effector - p_joint), each Euler channel's axis taken in the frame
@@ -23,6 +23,7 @@
 
 #include "marionette/ik/joint_limits.hpp"
 #include "marionette/math/transform.hpp"
+#include "marionette/skeleton/channel_layout.hpp"
 #include "marionette/skeleton/pose.hpp"
 #include "marionette/skeleton/skeleton.hpp"
 
@@ -100,6 +101,9 @@ struct IkWorkspace {
 
 struct IkSolveJob {
   const Skeleton* skeleton = nullptr;
+  // The skeleton's BVH channels, one entry per joint: each joint's editing order and whether it can turn (see
+  // ik_can_rotate). Null for a skeleton without them (glTF, FBX, COLLADA): X Y Z, every joint turns.
+  const ChannelLayout* layout = nullptr;
   const Pose* start = nullptr;
   std::span<const IkEffector> effectors;
   std::span<const int> pins;  // joints held at their start position (a pin that is also an effector is ignored)
@@ -126,8 +130,9 @@ struct IkSolveJob {
   bool jacobian(Eigen::MatrixXd& jacobian, std::vector<IkDof>* dofs = nullptr) const;
 };
 
-// Whether inverse kinematics can turn the joint: any joint of a skeleton without BVH channels, and a BVH
-// joint whose rotation channels form an Euler order (so the result can be written back).
-bool ik_can_rotate(const Skeleton& skeleton, int joint);
+// Whether inverse kinematics can turn the joint: any joint of a skeleton without BVH channels (no layout, or one
+// with no channels at all), and a BVH joint whose rotation channels form an Euler order (so the result can be
+// written back).
+bool ik_can_rotate(const ChannelLayout* layout, int joint);
 
 }  // namespace marionette

@@ -1,6 +1,6 @@
 #pragma once
 // Per-joint limits on the Euler angles inverse kinematics may give a joint, in the joint's editing_order
-// (skeleton.hpp). Off by default; io/joint_limits_file.hpp stores them as JSON.
+// (channel_layout.hpp). Off by default; io/joint_limits_file.hpp stores them as JSON.
 #include <array>
 #include <vector>
 

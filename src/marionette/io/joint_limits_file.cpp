@@ -23,7 +23,7 @@ double bound(const JsonReader& r, const std::string& path, const json& value) {
 
 }  // namespace
 
-std::string format_joint_limits(const Skeleton& skeleton, const JointLimits& limits) {
+std::string format_joint_limits(const Skeleton& skeleton, const ChannelLayout* layout, const JointLimits& limits) {
   nlohmann::ordered_json by_name = nlohmann::ordered_json::object();
   const std::size_t n = std::min(limits.joints.size(), static_cast<std::size_t>(skeleton.joint_count()));
   for (std::size_t j = 0; j < n; ++j) {
@@ -33,13 +33,14 @@ std::string format_joint_limits(const Skeleton& skeleton, const JointLimits& lim
     for (const AxisLimit& axis : joint)
       axes.push_back({{"enabled", axis.enabled}, {"min", axis.min_degrees}, {"max", axis.max_degrees}});
     const int index = static_cast<int>(j);
-    by_name[skeleton.joint(index).name] = {{"order", editing_order(skeleton, index).name()}, {"axes", axes}};
+    by_name[skeleton.joint(index).name] = {{"order", editing_order(layout, index).name()}, {"axes", axes}};
   }
   const nlohmann::ordered_json out = {{"joints", by_name}};
   return out.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
-JointLimits parse_joint_limits(const Skeleton& skeleton, std::string_view text, std::string_view file) {
+JointLimits parse_joint_limits(const Skeleton& skeleton, const ChannelLayout* layout, std::string_view text,
+                               std::string_view file) {
   const JsonReader r{std::string(file)};
   const json root = parse_json_text(text, r.file());
   if (!root.is_object()) r.fail("$", "an object", describe_json(root));
@@ -53,7 +54,7 @@ JointLimits parse_joint_limits(const Skeleton& skeleton, std::string_view text, 
     if (!joint) r.fail(path, "a joint of the skeleton", describe_json(json(name)));
     if (!entry.is_object()) r.fail(path, "an object", describe_json(entry));
     if (const auto order = entry.find("order"); order != entry.end()) {
-      const std::string expected = editing_order(skeleton, *joint).name();
+      const std::string expected = editing_order(layout, *joint).name();
       if (!order->is_string() || order->get<std::string>() != expected)
         r.fail(path + ".order", fmt::format("\"{}\", the joint's Euler order", expected), describe_json(*order));
     }
@@ -78,12 +79,14 @@ JointLimits parse_joint_limits(const Skeleton& skeleton, std::string_view text, 
   return limits;
 }
 
-JointLimits read_joint_limits(const Skeleton& skeleton, const std::filesystem::path& path) {
-  return parse_joint_limits(skeleton, read_file(path, std::size_t{64} << 20), path.string());
+JointLimits read_joint_limits(const Skeleton& skeleton, const ChannelLayout* layout,
+                              const std::filesystem::path& path) {
+  return parse_joint_limits(skeleton, layout, read_file(path, std::size_t{64} << 20), path.string());
 }
 
-void write_joint_limits(const std::filesystem::path& path, const Skeleton& skeleton, const JointLimits& limits) {
-  write_file_atomically(path, format_joint_limits(skeleton, limits));
+void write_joint_limits(const std::filesystem::path& path, const Skeleton& skeleton, const ChannelLayout* layout,
+                        const JointLimits& limits) {
+  write_file_atomically(path, format_joint_limits(skeleton, layout, limits));
 }
 
 std::filesystem::path joint_limits_path(std::string_view character_source) {

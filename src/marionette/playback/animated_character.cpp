@@ -63,7 +63,8 @@ void AnimatedCharacter::update(const PoseRequest& request) {
       players_[request.clip].sample(request.time, request.wrap, pose_);
     if (request.overrides != nullptr)
       for (const auto& [joint, degrees] : *request.overrides)
-        pose_.rotations[joint] = euler_to_quaternion(degrees * kDegreesToRadians, editing_order(s, joint));
+        pose_.rotations[joint] =
+            euler_to_quaternion(degrees * kDegreesToRadians, editing_order(character_.layout(), joint));
     LocalToModelJob{&s, &pose_, Transform::Identity(), model_}.run();
   }
   end_site_positions(s, model_, end_sites_);
@@ -84,7 +85,7 @@ Eigen::Vector3d AnimatedCharacter::world_root() const {
 }
 
 Eigen::Vector3d AnimatedCharacter::local_euler_degrees(int joint) const {
-  return quaternion_to_euler(pose_.rotations[joint], editing_order(skeleton(), joint)) / kDegreesToRadians;
+  return quaternion_to_euler(pose_.rotations[joint], editing_order(character_.layout(), joint)) / kDegreesToRadians;
 }
 
 }  // namespace marionette

@@ -20,7 +20,7 @@
 namespace marionette {
 
 // Edited joints: each replaces its sampled local rotation with these Euler angles (degrees, in the joint's
-// editing_order, declared in skeleton.hpp), while the other joints play the clip.
+// editing_order, declared in channel_layout.hpp), while the other joints play the clip.
 using JointOverrides = std::map<int, Eigen::Vector3d>;
 
 struct PoseRequest {

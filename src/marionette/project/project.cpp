@@ -84,7 +84,7 @@ PoseKey read_key(const JsonReader& r, const json& value, const std::string& path
       key.pose.rotations[*j] = Eigen::Quaterniond(std::abs(norm - 1.0) < 1e-12 ? xyzw : Eigen::Vector4d(xyzw / norm));
     } else if (euler != joint_value.end()) {
       const Eigen::Vector3d degrees = r.numbers<3>(*euler, joint_path + ".euler");
-      key.pose.rotations[*j] = euler_to_quaternion(degrees * kDegreesToRadians, editing_order(skeleton, *j));
+      key.pose.rotations[*j] = euler_to_quaternion(degrees * kDegreesToRadians, editing_order(character.layout(), *j));
     }
     if (const auto t = joint_value.find("translation"); t != joint_value.end()) {
       const Eigen::Vector3d translation = r.numbers<3>(*t, joint_path + ".translation");

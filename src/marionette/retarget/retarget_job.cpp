@@ -134,6 +134,7 @@ RetargetRig build_retarget_rig(const RetargetSkeleton& source_side, const Retarg
   RetargetRig rig;
   rig.source = source_side.skeleton;
   rig.target = target_side.skeleton;
+  rig.target_layout = target_side.layout;
   rig.target_rest = rest_pose(*rig.target);
 
   const Eigen::Quaterniond target_to_source(Eigen::Matrix3d(source.body_frame() * target.body_frame().transpose()));
@@ -238,6 +239,7 @@ bool RetargetJob::run() const {
   if (w.effectors.empty()) return true;
   IkSolveJob ik;
   ik.skeleton = &target;
+  ik.layout = rig->target_layout;
   ik.start = output;
   ik.effectors = w.effectors;
   ik.chain_length = 2;  // the lower and upper leg

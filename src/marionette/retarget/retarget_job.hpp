@@ -30,6 +30,7 @@
 #include "marionette/ik/ik_solve_job.hpp"
 #include "marionette/math/transform.hpp"
 #include "marionette/retarget/humanoid_map.hpp"
+#include "marionette/skeleton/channel_layout.hpp"
 #include "marionette/skeleton/pose.hpp"
 #include "marionette/skeleton/skeleton.hpp"
 
@@ -40,6 +41,9 @@ struct RetargetSkeleton {
   const Skeleton* skeleton = nullptr;
   const HumanoidMap* map = nullptr;
   const Pose* reference = nullptr;  // the pose the map was found on (rest pose or a chosen frame)
+  // Its BVH channels, or null (glTF, FBX, COLLADA): the target's give the editing orders of the feet's inverse
+  // kinematics. Must outlive the rig too.
+  const ChannelLayout* layout = nullptr;
 };
 
 struct RetargetRig {
@@ -55,7 +59,8 @@ struct RetargetRig {
 
   const Skeleton* source = nullptr;
   const Skeleton* target = nullptr;
-  std::vector<Driver> drivers;  // one per target joint
+  const ChannelLayout* target_layout = nullptr;  // RetargetSkeleton::layout of the target
+  std::vector<Driver> drivers;                   // one per target joint
   // Per source joint: the inverse of its world rotation in the source reference.
   std::vector<Eigen::Quaterniond> source_reference_inverse;
   Eigen::Quaterniond target_from_source = Eigen::Quaterniond::Identity();  // G^-1

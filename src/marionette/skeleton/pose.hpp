@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 
+#include "marionette/skeleton/channel_layout.hpp"
 #include "marionette/skeleton/skeleton.hpp"
 
 namespace marionette {
@@ -25,11 +26,12 @@ struct Pose {
 // pose. Scales are filled only when some joint's rest scale is not one.
 Pose rest_pose(const Skeleton& skeleton);
 
-// The pose a motion row describes (degrees and file units): R = R(a1) R(a2) R(a3) over the joint's rotation
-// channels in their order, and each position channel replaces that component of the OFFSET.
-void pose_from_channels(const Skeleton& skeleton, std::span<const double> row, Pose& out);
+// The pose a motion row laid out by `layout` describes (degrees and file units): R = R(a1) R(a2) R(a3) over the
+// joint's rotation channels in their order, and each position channel replaces that component of the OFFSET.
+// Throws std::invalid_argument when the layout, row or pose does not fit the skeleton.
+void pose_from_channels(const Skeleton& skeleton, const ChannelLayout& layout, std::span<const double> row, Pose& out);
 
-// The rotation one joint's channels describe, for editing a single joint.
-Eigen::Quaterniond joint_rotation_from_channels(const Joint& joint, std::span<const double> values);
+// The rotation one joint's channels describe (`values`, one per channel), for editing a single joint.
+Eigen::Quaterniond joint_rotation_from_channels(std::span<const Channel> channels, std::span<const double> values);
 
 }  // namespace marionette

@@ -169,8 +169,9 @@ void run_match(const RunOptions& o) {
       throw InputError(fmt::format("{}: expected a humanoid character, found one without a full humanoid map",
                                    target->source));
     const Pose db_reference = find_humanoid_reference(db.skeleton, nullptr, std::nullopt).pose;
-    const RetargetRig rig = build_retarget_rig({&db.skeleton, &db.map, &db_reference},
-                                               {&target->skeleton, &reference.detection.map, &reference.pose});
+    const RetargetRig rig =
+        build_retarget_rig({&db.skeleton, &db.map, &db_reference, nullptr},
+                           {&target->skeleton, &reference.detection.map, &reference.pose, target->layout()});
     RetargetWorkspace workspace;
     Pose pose(target->skeleton.joint_count());
     for (std::size_t f = 0; f < run.poses.size(); ++f) {

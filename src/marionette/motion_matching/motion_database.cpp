@@ -109,8 +109,8 @@ struct Builder {
           throw std::invalid_argument(fmt::format("{}: expected a humanoid skeleton, found no {}", clip.name,
                                                   role_list(missing)));
         auto& kept = maps[clip.skeleton] = {source.detection.map, source.pose};
-        rig = rigs.emplace(clip.skeleton, build_retarget_rig({clip.skeleton, &kept.first, &kept.second},
-                                                             {&skeleton, &db.map, &reference.pose}))
+        rig = rigs.emplace(clip.skeleton, build_retarget_rig({clip.skeleton, &kept.first, &kept.second, nullptr},
+                                                             {&skeleton, &db.map, &reference.pose, nullptr}))
                   .first;
       }
       RetargetedFrames frames = retarget_clip(rig->second, *clip.clip, {.fps = options.fps, .plant_feet = false});

@@ -271,10 +271,12 @@ void bench_match(const std::string& file) {
     queries.push_back(state.last_query);
   }
   nlohmann::ordered_json out = {{"file", file}, {"frames", db.frame_count()}, {"searches", queries.size()}};
-  for (const auto& [name, method] : {std::pair{"boxes_us", SearchMethod::Boxes}, std::pair{"brute_us", SearchMethod::BruteForce}}) {
+  for (const auto& [name, method] :
+       {std::pair{"boxes_us", SearchMethod::Boxes}, std::pair{"brute_us", SearchMethod::BruteForce}}) {
     std::vector<double> times;
     MotionSearchResult result;
-    for (const MotionQuery& q : queries) times.push_back(time([&] { MotionSearchJob{&matching.index, q, method, &result}.run(); }));
+    for (const MotionQuery& q : queries)
+      times.push_back(time([&] { MotionSearchJob{&matching.index, q, method, &result}.run(); }));
     out[name] = {{"median", percentile(times, 0.5)}, {"p99", percentile(times, 0.99)}};
   }
   const MatchingOptions options;
@@ -320,7 +322,8 @@ void add_bench_command(CLI::App& app) {
   ik->add_option("--seconds", *seconds, "time to spend measuring (default 1)");
   ik->callback([ik_file, seconds] { bench_ik(*ik_file, *seconds); });
   auto* match = bench->add_subcommand(
-      "match", "Motion matching: {boxes_us, brute_us} per search on the tour's queries, {update_us} per character update");
+      "match",
+      "Motion matching: {boxes_us, brute_us} per search on the tour's queries, {update_us} per character update");
   match->add_option("DB", *file, "a database from `match build`")->required();
   match->callback([file] { bench_match(*file); });
 }

@@ -45,7 +45,8 @@ std::vector<std::filesystem::path> clip_files(const std::vector<std::string>& in
         if (entry.is_regular_file(error) && is_character_spec(entry.path().string())) found.push_back(entry.path());
       if (error) throw InputError(fmt::format("{}: cannot list the folder: {}", input, error.message()));
       std::sort(found.begin(), found.end());
-      if (found.empty()) throw InputError(fmt::format("{}: expected a folder with clip files (.bvh, .glb, ...), found none", input));
+      if (found.empty())
+        throw InputError(fmt::format("{}: expected a folder with clip files (.bvh, .glb, ...), found none", input));
       files.insert(files.end(), found.begin(), found.end());
     } else {
       files.emplace_back(input);
@@ -121,8 +122,8 @@ std::vector<MatchingInput> frame_inputs(const MatchScript& script, const MotionD
   for (std::size_t k = 0; k < script.keys.size(); ++k) {
     const int style = db.find_style(script.keys[k].style);
     if (style < 0)
-      throw InputError(fmt::format("{}: keys[{}].style: expected one of the database's styles ({}), found \"{}\"",
-                                   file, k, fmt::join(db.styles, ", "), script.keys[k].style));
+      throw InputError(fmt::format("{}: keys[{}].style: expected one of the database's styles ({}), found \"{}\"", file,
+                                   k, fmt::join(db.styles, ", "), script.keys[k].style));
     styles.push_back(style);
   }
   std::vector<MatchingInput> inputs(frames);
@@ -163,11 +164,11 @@ void run_match(const RunOptions& o) {
   keys.fps = script.fps;
   if (target) {
     // The database's skeleton's motion onto the character, frame by frame.
-    const HumanoidReference reference =
-        find_humanoid_reference(target->skeleton, target->clips.empty() ? nullptr : &target->clips.front(), std::nullopt);
+    const HumanoidReference reference = find_humanoid_reference(
+        target->skeleton, target->clips.empty() ? nullptr : &target->clips.front(), std::nullopt);
     if (!reference.detection.map.missing_core_roles().empty())
-      throw InputError(fmt::format("{}: expected a humanoid character, found one without a full humanoid map",
-                                   target->source));
+      throw InputError(
+          fmt::format("{}: expected a humanoid character, found one without a full humanoid map", target->source));
     const Pose db_reference = find_humanoid_reference(db.skeleton, nullptr, std::nullopt).pose;
     const RetargetRig rig =
         build_retarget_rig({&db.skeleton, &db.map, &db_reference, nullptr},
@@ -205,9 +206,8 @@ void run_match(const RunOptions& o) {
                       {"ratio", s.expected > 0.0 ? s.reached / s.expected : 0.0}});
   summary["speeds"] = speeds;
   summary["stop_s"] = r.stop_seconds;
-  summary["joint_change_deg"] = {{"largest", r.largest_joint_change_degrees},
-                                 {"database_p999", r.database_p999_degrees},
-                                 {"pops", r.pops}};
+  summary["joint_change_deg"] = {
+      {"largest", r.largest_joint_change_degrees}, {"database_p999", r.database_p999_degrees}, {"pops", r.pops}};
   print_json(summary);
 }
 

@@ -30,8 +30,8 @@ inline BandaiClips load_bandai(const std::vector<std::string>& relative) {
 }
 
 inline const std::vector<std::string> kBandaiSample = {
-    "bandai-locomotion/dataset-2_walk_normal_001.bvh", "bandai-locomotion/dataset-2_run_normal_001.bvh",
+    "bandai-locomotion/dataset-2_walk_normal_001.bvh",           "bandai-locomotion/dataset-2_run_normal_001.bvh",
     "bandai-locomotion/dataset-2_walk-turn-left_normal_001.bvh", "bandai-styles/dataset-1_walk-left_old_001.bvh",
-    "bandai-styles/dataset-1_walk-back_normal_001.bvh", "bandai-standing/dataset-1_bow_normal_001.bvh"};
+    "bandai-styles/dataset-1_walk-back_normal_001.bvh",          "bandai-standing/dataset-1_bow_normal_001.bvh"};
 
 }  // namespace marionette::testing

@@ -78,8 +78,8 @@ TEST(MatchingCharacter, TourOnTheBandaiDatabase) {
   const std::vector<MatchingInput> inputs = tour_inputs(60.0, static_cast<int>(db.styles.size()));
   const MatchingRun run = run_matching(matching, {}, inputs, 60.0);
   const MatchingReport& r = run.report;
-  std::printf("tour: %d frames, %d searches, %d transitions, search median %.1f us p99 %.1f us\n", r.frames,
-              r.searches, r.transitions, r.search_median_microseconds, r.search_p99_microseconds);
+  std::printf("tour: %d frames, %d searches, %d transitions, search median %.1f us p99 %.1f us\n", r.frames, r.searches,
+              r.transitions, r.search_median_microseconds, r.search_p99_microseconds);
   std::printf("foot sliding %.2f cm/s locked, %.2f unlocked; heading error median %.1f deg over %zu changes\n",
               r.foot_sliding_cm_per_s, r.foot_sliding_unlocked_cm_per_s, r.heading_error_median_degrees,
               r.heading_errors_degrees.size());

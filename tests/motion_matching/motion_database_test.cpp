@@ -42,8 +42,8 @@ class BandaiDatabase : public ::testing::Test {
     if (!clips) {
       clips = new testing::BandaiClips(testing::load_bandai(testing::kBandaiSample));
       int reported = 0;
-      db = new MotionDatabase(build_motion_database(clips->clips, {.fps = 60.0, .mirror = true},
-                                                    [&](int done, int) { reported = done; }));
+      db = new MotionDatabase(
+          build_motion_database(clips->clips, {.fps = 60.0, .mirror = true}, [&](int done, int) { reported = done; }));
       progress_reported = reported;
     }
   }
@@ -125,13 +125,14 @@ TEST_F(BandaiDatabase, TrajectoryFeaturesPointWhereTheClipGoes) {
   const MotionRange& walk = db->ranges[0];
   const int f = walk.begin + 30;
   const float* x = &db->raw_features[static_cast<std::size_t>(f) * kFeatureCount];
-  const int p = feature_group_begin(FeatureGroup::TrajectoryPosition), d = feature_group_begin(FeatureGroup::TrajectoryDirection);
+  const int p = feature_group_begin(FeatureGroup::TrajectoryPosition),
+            d = feature_group_begin(FeatureGroup::TrajectoryDirection);
   const double speed = db->gait_speed(Gait::Walk, 0);
-  EXPECT_GT(speed, 80.0);   // cm/s
+  EXPECT_GT(speed, 80.0);  // cm/s
   EXPECT_LT(speed, 200.0);
-  EXPECT_GT(x[p + 5], 0.6 * speed);  // forward (z) at 1 s
+  EXPECT_GT(x[p + 5], 0.6 * speed);             // forward (z) at 1 s
   EXPECT_LT(std::abs(x[p + 4]), 0.25 * speed);  // little sideways
-  EXPECT_GT(x[d + 5], 0.9f);  // still facing forward
+  EXPECT_GT(x[d + 5], 0.9f);                    // still facing forward
   // Stepping back: the future lies behind.
   const MotionRange& back = db->ranges[8];
   EXPECT_LT(db->raw_features[static_cast<std::size_t>(back.begin + 40) * kFeatureCount + p + 5], 0.0f);

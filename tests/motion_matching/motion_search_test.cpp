@@ -23,8 +23,12 @@ MotionDatabase synthetic_database(int frames, unsigned seed) {
   std::array<float, kFeatureCount> x{};
   for (int begin = 0; begin < frames;) {
     const int end = std::min(frames, begin + 50 + static_cast<int>(random() % 200));
-    MotionRange r{.name = "r", .begin = begin, .end = end, .gait = static_cast<Gait>(random() % kGaitCount),
-                  .style = static_cast<int>(random() % 2), .mirrored = false};
+    MotionRange r{.name = "r",
+                  .begin = begin,
+                  .end = end,
+                  .gait = static_cast<Gait>(random() % kGaitCount),
+                  .style = static_cast<int>(random() % 2),
+                  .mirrored = false};
     for (int f = begin; f < end; ++f) {
       for (float& v : x) v += step(random);
       db.raw_features.insert(db.raw_features.end(), x.begin(), x.end());
@@ -69,7 +73,8 @@ void expect_searches_agree(const MotionDatabase& db, std::span<const float> feat
   for (int i = 0; i < queries; ++i) {
     const int near = static_cast<int>(random() % db.frame_count());
     MotionQuery q;
-    for (int k = 0; k < kFeatureCount; ++k) q.features[k] = features[static_cast<std::size_t>(near) * kFeatureCount + k] + noise(random);
+    for (int k = 0; k < kFeatureCount; ++k)
+      q.features[k] = features[static_cast<std::size_t>(near) * kFeatureCount + k] + noise(random);
     if (i % 3 == 1) q.gaits = gait_bit(static_cast<Gait>(random() % kGaitCount)) | gait_bit(Gait::Walk);
     if (i % 4 == 2) q.styles = style_tag(1);
     if (i % 2 == 0) q.exclude_begin = near - 12, q.exclude_end = near + 13;

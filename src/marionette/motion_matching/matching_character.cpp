@@ -13,8 +13,8 @@ namespace {
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
 
-constexpr double kStillStick = 0.01;      // a stick shorter than this stands still
-constexpr double kNeighbourhood = 0.2;    // seconds around the playing frame that a search skips
+constexpr double kStillStick = 0.01;    // a stick shorter than this stands still
+constexpr double kNeighbourhood = 0.2;  // seconds around the playing frame that a search skips
 
 Vector3d rotation_vector(Quaterniond q) {
   if (q.w() < 0.0) q.coeffs() = -q.coeffs();
@@ -89,7 +89,8 @@ MatchingDatabase prepare_matching_database(const MotionDatabase& db, const Featu
   out.weights = weights;
   out.features = normalized_features(db, weights);
   out.index = build_search_index(db, out.features);
-  out.has_standing = std::any_of(db.ranges.begin(), db.ranges.end(), [](const MotionRange& r) { return r.gait == Gait::Stand; });
+  out.has_standing =
+      std::any_of(db.ranges.begin(), db.ranges.end(), [](const MotionRange& r) { return r.gait == Gait::Stand; });
   out.speeds.resize(db.styles.size());
   for (std::size_t s = 0; s < db.styles.size(); ++s)
     for (int g = 0; g < kGaitCount; ++g) out.speeds[s][g] = db.gait_speed(static_cast<Gait>(g), static_cast<int>(s));
@@ -99,8 +100,8 @@ MatchingDatabase prepare_matching_database(const MotionDatabase& db, const Featu
 MatchingState start_matching(const MatchingDatabase& matching, const Vector3d& position, double facing) {
   const MotionDatabase& db = *matching.database;
   MatchingState s;
-  const auto standing = std::find_if(db.ranges.begin(), db.ranges.end(),
-                                     [](const MotionRange& r) { return r.gait == Gait::Stand; });
+  const auto standing =
+      std::find_if(db.ranges.begin(), db.ranges.end(), [](const MotionRange& r) { return r.gait == Gait::Stand; });
   s.frame = standing == db.ranges.end() ? 0.0 : standing->begin;
   s.root_position = position;
   s.root_facing = facing;
@@ -120,8 +121,9 @@ bool MatchingUpdateJob::validate() const {
   const MotionDatabase& db = *database->database;
   const int joints = db.joint_count();
   return db.frame_count() > 0 && std::isfinite(dt) && dt >= 0.0 && dt <= 1.0 && input.stick.allFinite() &&
-         (!input.strafe_facing || std::isfinite(*input.strafe_facing)) && state->frame >= 0.0 && state->frame < db.frame_count() &&
-         static_cast<int>(state->rotation_offsets.size()) == joints && database->index.frame_count == db.frame_count();
+         (!input.strafe_facing || std::isfinite(*input.strafe_facing)) && state->frame >= 0.0 &&
+         state->frame < db.frame_count() && static_cast<int>(state->rotation_offsets.size()) == joints &&
+         database->index.frame_count == db.frame_count();
 }
 
 bool MatchingUpdateJob::run() const {
@@ -188,11 +190,11 @@ bool MatchingUpdateJob::run() const {
     s.simulation_facing.angle += wrapped_angle(s.root_facing - s.simulation_facing.angle) * pull;
   }
   for (std::size_t k = 0; k < kTrajectorySeconds.size(); ++k) {
-    s.predicted_positions[k] = s.simulation.advanced(desired_velocity, o.velocity_halflife, kTrajectorySeconds[k]).position;
+    s.predicted_positions[k] =
+        s.simulation.advanced(desired_velocity, o.velocity_halflife, kTrajectorySeconds[k]).position;
     const double angle = s.simulation_facing.advanced(s.desired_facing, o.facing_halflife, kTrajectorySeconds[k]).angle;
     s.predicted_directions[k] = Vector3d(std::sin(angle), 0.0, std::cos(angle));
   }
-
 
   // 3. The search.
   s.since_search += dt;
@@ -201,7 +203,8 @@ bool MatchingUpdateJob::run() const {
     s.since_search = 0.0;
     MotionQuery& query = s.last_query;
     query = MotionQuery{};
-    std::copy_n(&db.raw_features[static_cast<std::size_t>(frame) * kFeatureCount], kFeatureCount, query.features.begin());
+    std::copy_n(&db.raw_features[static_cast<std::size_t>(frame) * kFeatureCount], kFeatureCount,
+                query.features.begin());
     // The trajectory as the simulated root sees it: the database's is relative to each frame's own root.
     const Quaterniond inverse_root = heading(s.simulation_facing.angle).conjugate();
     int q = feature_group_begin(FeatureGroup::TrajectoryPosition);
@@ -271,8 +274,8 @@ bool MatchingUpdateJob::run() const {
 
   // 4. The pose: the database's (between two frames), offsets decayed and added, roots on the animated root.
   {
-    const Vector3d apart = Vector3d(s.root_position.x() - s.simulation.position.x(), 0.0,
-                                    s.root_position.z() - s.simulation.position.z());
+    const Vector3d apart =
+        Vector3d(s.root_position.x() - s.simulation.position.x(), 0.0, s.root_position.z() - s.simulation.position.z());
     const double radius = o.clamp_radius * db.leg_length;
     if (apart.norm() > radius) s.root_position = s.simulation.position + apart * (radius / apart.norm());
     s.root_position.y() = 0.0;
@@ -300,8 +303,10 @@ bool MatchingUpdateJob::run() const {
   LocalToModelJob{&db.skeleton, &out, Transform::Identity(), output->model}.run();
 
   // 5. Foot locking.
-  const std::array<int, 2> upper = {db.map.joint(HumanoidRole::LeftUpperLeg), db.map.joint(HumanoidRole::RightUpperLeg)};
-  const std::array<int, 2> lower = {db.map.joint(HumanoidRole::LeftLowerLeg), db.map.joint(HumanoidRole::RightLowerLeg)};
+  const std::array<int, 2> upper = {db.map.joint(HumanoidRole::LeftUpperLeg),
+                                    db.map.joint(HumanoidRole::RightUpperLeg)};
+  const std::array<int, 2> lower = {db.map.joint(HumanoidRole::LeftLowerLeg),
+                                    db.map.joint(HumanoidRole::RightLowerLeg)};
   const std::array<int, 2> feet = {db.map.joint(HumanoidRole::LeftFoot), db.map.joint(HumanoidRole::RightFoot)};
   for (int side = 0; side < 2; ++side) {
     MatchingState::Foot& foot = s.feet[side];

@@ -33,23 +33,23 @@ struct MatchingInput {
   // While strafing: the facing to hold (radians about +Y from +Z; the camera's heading in the app), or none
   // to hold the one the character wanted when the strafe began.
   std::optional<double> strafe_facing;
-  int style = 0;               // a MotionDatabase::styles index
+  int style = 0;  // a MotionDatabase::styles index
 };
 
 struct MatchingOptions {
   FeatureWeights weights;
   SearchMethod search = SearchMethod::Boxes;
-  double search_interval = 0.1;          // seconds between searches
+  double search_interval = 0.1;  // seconds between searches
   // How much less than playing on (in normalised squared feature units) a frame must cost to be jumped to:
   // transitions that gain little only blend one gait cycle into a similar one.
   double transition_bias = 0.1;
-  double velocity_halflife = 0.27;       // the simulated root's velocity spring
-  double facing_halflife = 0.27;         // and its facing's
+  double velocity_halflife = 0.27;  // the simulated root's velocity spring
+  double facing_halflife = 0.27;    // and its facing's
   double inertialization_halflife = 0.1;
   double synchronization_halflife = 0.05;  // the simulated root drawn to the animated one
-  double clamp_radius = 0.25;            // leg lengths the animated root may be from the simulated one
+  double clamp_radius = 0.25;              // leg lengths the animated root may be from the simulated one
   bool foot_locking = true;
-  double unlock_distance = 0.35;         // leg lengths a locked foot may lag its animated position
+  double unlock_distance = 0.35;  // leg lengths a locked foot may lag its animated position
   double foot_release_halflife = 0.1;
   // A sharp change of input searches at once: the desired velocity turning by more than this (m/s-like
   // units: a fraction of the walk speed) or a toggle of strafe, gait or style.
@@ -89,11 +89,10 @@ struct MatchingState {
     bool locked = false;
     Eigen::Vector3d lock_position = Eigen::Vector3d::Zero();
     Eigen::Vector3d release_offset = Eigen::Vector3d::Zero(), release_velocity = Eigen::Vector3d::Zero();
-    bool contact = false;  // the playing frame's
+    bool contact = false;      // the playing frame's
     bool had_contact = false;  // at the update before: a foot locks only where a contact begins
   };
   std::array<Foot, 2> feet;
-
 };
 
 // The search data and the speeds the controller asks for, built once per database and set of weights.
@@ -115,8 +114,8 @@ MatchingDatabase prepare_matching_database(const MotionDatabase& db, const Featu
 MatchingState start_matching(const MatchingDatabase& db, const Eigen::Vector3d& position, double facing);
 
 struct MatchingOutput {
-  Pose pose;                      // local, roots in the world
-  std::vector<Transform> model;   // world transforms of every joint
+  Pose pose;                                       // local, roots in the world
+  std::vector<Transform> model;                    // world transforms of every joint
   std::array<Eigen::Vector3d, 2> unlocked_feet{};  // where the feet were before locking (world)
 };
 

@@ -15,9 +15,7 @@ double percentile(std::vector<double> values, double p) {
   return values[k];
 }
 
-Gait gait_of(const MatchingInput& input) {
-  return input.dash ? Gait::Dash : input.run ? Gait::Run : Gait::Walk;
-}
+Gait gait_of(const MatchingInput& input) { return input.dash ? Gait::Dash : input.run ? Gait::Run : Gait::Walk; }
 
 }  // namespace
 
@@ -155,7 +153,6 @@ MatchingRun run_matching(const MatchingDatabase& database, const MatchingOptions
   }
   return run;
 }
-
 
 std::vector<MatchingInput> tour_inputs(double fps, int style_count) {
   struct Leg {

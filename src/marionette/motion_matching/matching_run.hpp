@@ -48,7 +48,6 @@ MatchingRun run_matching(const MatchingDatabase& database, const MatchingOptions
 // (radians per frame at the database's rate).
 double database_rotation_change_p999(const MotionDatabase& db);
 
-
 // A 41.5 s tour of what a player does, one input per frame at `fps`: stand, walk ahead, turn 90 then 180
 // degrees, stop, walk a circle, run, dash, stop, strafe a square (facing held), and walk in the database's
 // second and third styles (where it has them), then stop. Tests, benchmarks and `bench match` run it.

@@ -84,8 +84,7 @@ MirrorRig build_mirror_rig(const Skeleton& skeleton, const HumanoidMap& map,
       if (end_sites[j].size() == end_sites[m].size())
         for (std::size_t i = 0; i < end_sites[j].size(); ++i)
           compare(skeleton.end_sites()[end_sites[j][i]].offset, skeleton.end_sites()[end_sites[m][i]].offset);
-      const double data_error =
-          frames > 0.0 ? (sum[j] - parent_frame * sum[m] * n).norm() / frames : 0.0;
+      const double data_error = frames > 0.0 ? (sum[j] - parent_frame * sum[m] * n).norm() / frames : 0.0;
       // Offsets first (they are exact where they say anything), then the motion.
       const double score = 10.0 * offset_error / offset_length + data_error;
       if (score < best_score) best_score = score, rig.frames[j] = n;

@@ -21,9 +21,9 @@
 namespace marionette {
 
 struct MirrorRig {
-  std::vector<int> parents;              // the skeleton's
-  std::vector<int> partner;              // per joint: the joint on the other side (itself on the centre line)
-  std::vector<Eigen::Matrix3d> frames;   // N_j per joint
+  std::vector<int> parents;             // the skeleton's
+  std::vector<int> partner;             // per joint: the joint on the other side (itself on the centre line)
+  std::vector<Eigen::Matrix3d> frames;  // N_j per joint
   Eigen::Matrix3d world = Eigen::Vector3d(-1.0, 1.0, 1.0).asDiagonal();  // M
 };
 

@@ -84,7 +84,7 @@ struct Builder {
   std::vector<int> roots;
   std::vector<Transform> model;
   std::optional<MirrorRig> mirror;
-  std::vector<char> is_above_hips;              // the hips' ancestors
+  std::vector<char> is_above_hips;               // the hips' ancestors
   Transform above_hips = Transform::Identity();  // their rest transforms, root to the hips' parent
 
   // The poses of `clip` at the database's rate, on the database's skeleton, up turned to +Y.
@@ -106,8 +106,8 @@ struct Builder {
         HumanoidReference source = find_humanoid_reference(*clip.skeleton, clip.clip, std::nullopt);
         const std::vector<HumanoidRole> missing = source.detection.map.missing_core_roles();
         if (!missing.empty())
-          throw std::invalid_argument(fmt::format("{}: expected a humanoid skeleton, found no {}", clip.name,
-                                                  role_list(missing)));
+          throw std::invalid_argument(
+              fmt::format("{}: expected a humanoid skeleton, found no {}", clip.name, role_list(missing)));
         auto& kept = maps[clip.skeleton] = {source.detection.map, source.pose};
         rig = rigs.emplace(clip.skeleton, build_retarget_rig({clip.skeleton, &kept.first, &kept.second, nullptr},
                                                              {&skeleton, &db.map, &reference.pose, nullptr}))
@@ -164,8 +164,10 @@ struct Builder {
     range.begin = db.frame_count();
     range.end = range.begin + n;
     range.gait = tags.gait.value_or(Gait::Stand);
-    if (mirrored && range.gait == Gait::SideLeft) range.gait = Gait::SideRight;
-    else if (mirrored && range.gait == Gait::SideRight) range.gait = Gait::SideLeft;
+    if (mirrored && range.gait == Gait::SideLeft)
+      range.gait = Gait::SideRight;
+    else if (mirrored && range.gait == Gait::SideRight)
+      range.gait = Gait::SideLeft;
     if (!tags.gait) {  // no gait word in the name: the clip's median ground speed decides
       std::vector<double> speeds;
       for (int f = 1; f < n; ++f) speeds.push_back((ground[f] - ground[f - 1]).norm() * options.fps);
@@ -180,8 +182,8 @@ struct Builder {
     }
     range.mirrored = mirrored;
     if (range.style >= 32 - kGaitCount)
-      throw std::invalid_argument(fmt::format("{}: expected at most {} styles in one database, found more", name,
-                                              32 - kGaitCount));
+      throw std::invalid_argument(
+          fmt::format("{}: expected at most {} styles in one database, found more", name, 32 - kGaitCount));
     const std::uint32_t tag = gait_bit(range.gait) | style_tag(range.style);
 
     std::array<std::vector<char>, 2> contacts;
@@ -189,8 +191,8 @@ struct Builder {
       contacts[side] = foot_contacts(feet_world[side], Vector3d::UnitY(), db.leg_length, options.fps);
 
     for (int f = 0; f < n; ++f) {
-      const Vector3d forward = Vector3d::UnitY().cross(left[f]).norm() > 1e-9 ? left[f].cross(Vector3d::UnitY())
-                                                                              : Vector3d::UnitZ();
+      const Vector3d forward =
+          Vector3d::UnitY().cross(left[f]).norm() > 1e-9 ? left[f].cross(Vector3d::UnitY()) : Vector3d::UnitZ();
       const Quaterniond facing = facing_rotation(forward);
       const Transform ground_frame = Transform(Eigen::Translation3d(ground[f]) * facing);
       const Transform to_ground = ground_frame.inverse();
@@ -272,8 +274,9 @@ MotionDatabase build_motion_database(std::span<const DatabaseClip> clips, const 
   db.fps = options.fps;
   db.skeleton = *clips.front().skeleton;
   db.styles = {"normal"};
-  Builder builder{options, db, find_humanoid_reference(db.skeleton, clips.front().clip, std::nullopt), {}, {}, {}, {},
-                  {}, Transform::Identity()};
+  Builder builder{options, db, find_humanoid_reference(db.skeleton, clips.front().clip, std::nullopt),
+                  {},      {}, {},
+                  {},      {}, Transform::Identity()};
   db.map = builder.reference.detection.map;
   const std::vector<HumanoidRole> missing = db.map.missing_core_roles();
   if (!missing.empty() || !db.map.has(HumanoidRole::LeftFoot) || !db.map.has(HumanoidRole::RightFoot)) {
@@ -290,15 +293,16 @@ MotionDatabase build_motion_database(std::span<const DatabaseClip> clips, const 
     ancestors.insert(ancestors.begin(), a);
   for (int a : ancestors) {
     builder.is_above_hips[a] = 1;
-    builder.above_hips = builder.above_hips * Eigen::Translation3d(db.skeleton.joint(a).offset) *
-                         db.skeleton.joint(a).rest_rotation;
+    builder.above_hips =
+        builder.above_hips * Eigen::Translation3d(db.skeleton.joint(a).offset) * db.skeleton.joint(a).rest_rotation;
   }
   builder.model.resize(static_cast<std::size_t>(db.skeleton.joint_count()));
 
   // Up: from between the upper legs to the head in the reference pose, snapped to the nearest axis.
   LocalToModelJob{&db.skeleton, &builder.reference.pose, Transform::Identity(), builder.model}.run();
   const auto at = [&](HumanoidRole role) { return builder.model[db.map.joint(role)].translation(); };
-  const Vector3d body_up = at(HumanoidRole::Head) - (at(HumanoidRole::LeftUpperLeg) + at(HumanoidRole::RightUpperLeg)) / 2.0;
+  const Vector3d body_up =
+      at(HumanoidRole::Head) - (at(HumanoidRole::LeftUpperLeg) + at(HumanoidRole::RightUpperLeg)) / 2.0;
   Eigen::Index axis = 0;
   body_up.cwiseAbs().maxCoeff(&axis);
   const Vector3d up = Vector3d::Unit(axis) * (body_up[axis] < 0.0 ? -1.0 : 1.0);
@@ -385,7 +389,8 @@ void normalize_features(const MotionDatabase& db, const FeatureWeights& weights,
 std::vector<float> normalized_features(const MotionDatabase& db, const FeatureWeights& weights) {
   std::vector<float> out = db.raw_features;
   for (int f = 0; f < db.frame_count(); ++f)
-    normalize_features(db, weights, std::span<float>(out).subspan(static_cast<std::size_t>(f) * kFeatureCount, kFeatureCount));
+    normalize_features(db, weights,
+                       std::span<float>(out).subspan(static_cast<std::size_t>(f) * kFeatureCount, kFeatureCount));
   return out;
 }
 

@@ -66,8 +66,8 @@ struct MotionDatabase {
   Skeleton skeleton;
   HumanoidMap map;
   double fps = 60.0;
-  double cm_per_unit = 1.0;  // the skeleton's unit in centimetres, estimated from the hips' height
-  double leg_length = 0.0;   // upper leg to ankle, in the skeleton's units
+  double cm_per_unit = 1.0;         // the skeleton's unit in centimetres, estimated from the hips' height
+  double leg_length = 0.0;          // upper leg to ankle, in the skeleton's units
   std::vector<std::string> styles;  // "normal" first
   std::vector<MotionRange> ranges;
 

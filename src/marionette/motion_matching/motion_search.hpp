@@ -18,9 +18,9 @@
 
 namespace marionette {
 
-inline constexpr int kSearchBlock = 16;      // frames costed together; a small box
-inline constexpr int kSearchLargeBox = 64;   // frames in a large box
-inline constexpr int kPaddedFeatures = 32;   // a box's features, padded with zeros for whole vectors
+inline constexpr int kSearchBlock = 16;     // frames costed together; a small box
+inline constexpr int kSearchLargeBox = 64;  // frames in a large box
+inline constexpr int kPaddedFeatures = 32;  // a box's features, padded with zeros for whole vectors
 
 struct MotionSearchIndex {
   int frame_count = 0;

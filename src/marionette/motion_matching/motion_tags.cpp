@@ -46,8 +46,8 @@ int feature_group_begin(FeatureGroup group) {
 }
 
 const MotionRange& MotionDatabase::range_of(int frame) const {
-  const auto it = std::upper_bound(ranges.begin(), ranges.end(), frame,
-                                   [](int f, const MotionRange& r) { return f < r.end; });
+  const auto it =
+      std::upper_bound(ranges.begin(), ranges.end(), frame, [](int f, const MotionRange& r) { return f < r.end; });
   if (it == ranges.end() || frame < it->begin) throw std::out_of_range("range_of: frame outside the database");
   return *it;
 }
@@ -74,18 +74,25 @@ NameTags tags_from_name(std::string_view name) {
   for (std::size_t i = 0; i < words.size(); ++i) {
     const std::string& w = words[i];
     std::optional<Gait> gait;
-    if (w == "walk-back" || w == "back" || w == "walk-backward") gait = Gait::Back;
-    else if (w == "walk-left" || w == "side-left" || w == "strafe-left") gait = Gait::SideLeft;
-    else if (w == "walk-right" || w == "side-right" || w == "strafe-right") gait = Gait::SideRight;
-    else if (w == "dash" || w == "sprint") gait = Gait::Dash;
-    else if (w == "run" || w == "jog") gait = Gait::Run;
-    else if (w == "walk" || w.starts_with("walk-turn")) gait = Gait::Walk;
-    else if (w == "idle" || w == "stand") gait = Gait::Stand;
+    if (w == "walk-back" || w == "back" || w == "walk-backward")
+      gait = Gait::Back;
+    else if (w == "walk-left" || w == "side-left" || w == "strafe-left")
+      gait = Gait::SideLeft;
+    else if (w == "walk-right" || w == "side-right" || w == "strafe-right")
+      gait = Gait::SideRight;
+    else if (w == "dash" || w == "sprint")
+      gait = Gait::Dash;
+    else if (w == "run" || w == "jog")
+      gait = Gait::Run;
+    else if (w == "walk" || w.starts_with("walk-turn"))
+      gait = Gait::Walk;
+    else if (w == "idle" || w == "stand")
+      gait = Gait::Stand;
     if (!gait) continue;
     tags.gait = gait;
     // The word after the gait names the style unless it is a take number.
-    if (i + 1 < words.size() &&
-        !std::all_of(words[i + 1].begin(), words[i + 1].end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); }))
+    if (i + 1 < words.size() && !std::all_of(words[i + 1].begin(), words[i + 1].end(),
+                                             [](char c) { return std::isdigit(static_cast<unsigned char>(c)); }))
       tags.style = words[i + 1];
     break;
   }

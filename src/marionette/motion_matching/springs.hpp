@@ -22,7 +22,8 @@ struct VelocitySpring {
     const Eigen::Vector3d j1 = acceleration + j0 * y;
     const double eydt = std::exp(-y * dt);
     VelocitySpring out;
-    out.position = eydt * ((-j1) / (y * y) + (-j0 - j1 * dt) / y) + j1 / (y * y) + j0 / y + goal_velocity * dt + position;
+    out.position =
+        eydt * ((-j1) / (y * y) + (-j0 - j1 * dt) / y) + j1 / (y * y) + j0 / y + goal_velocity * dt + position;
     out.velocity = eydt * (j0 + j1 * dt) + goal_velocity;
     out.acceleration = eydt * (acceleration - j1 * y * dt);
     return out;

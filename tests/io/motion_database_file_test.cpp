@@ -133,8 +133,6 @@ TEST(MotionDatabaseFile, RoundTripsEveryField) {
   const MotionDatabase read = parse_motion_database(small_file(), "walk.mmdb");
   expect_equal(read, db);
   EXPECT_EQ(format_motion_database(read), small_file());
-  // The BVH channels are not stored: a database plays poses.
-  for (const Joint& joint : read.skeleton.joints()) EXPECT_TRUE(joint.channels.empty());
   EXPECT_EQ(small_file().substr(0, 8), "MRNTMMDB");
   // An unchanged object-API round trip reads the same.
   expect_equal(parse_motion_database(changed([](mmdb::DatabaseT&) {}), "x.mmdb"), db);

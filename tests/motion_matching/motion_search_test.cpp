@@ -33,6 +33,7 @@ MotionDatabase synthetic_database(int frames, unsigned seed) {
       for (float& v : x) v += step(random);
       db.raw_features.insert(db.raw_features.end(), x.begin(), x.end());
       db.tags.push_back(gait_bit(r.gait) | style_tag(r.style));
+      db.contacts.push_back(static_cast<std::uint8_t>(random() % 4));
       db.root_positions.emplace_back(0.0f, 0.0f, 0.0f);
     }
     db.ranges.push_back(r);
@@ -53,7 +54,8 @@ int plain_search(const MotionSearchIndex& index, std::span<const float> features
   int best = -1;
   float best_cost = q.cost_to_beat;
   for (int f = 0; f < index.frame_count; ++f) {
-    if (!(index.tags[f] & q.gaits) || !(index.tags[f] & q.styles) || (f >= q.exclude_begin && f < q.exclude_end))
+    if (!(index.tags[f] & q.gaits) || !(index.tags[f] & q.styles) ||
+        !(index.tags[f] >> kContactTagShift & q.contact_states) || (f >= q.exclude_begin && f < q.exclude_end))
       continue;
     float cost = 0.0f;
     for (int k = 0; k < kFeatureCount; ++k) {
@@ -79,6 +81,7 @@ void expect_searches_agree(const MotionDatabase& db, std::span<const float> feat
     if (i % 4 == 2) q.styles = style_tag(1);
     if (i % 2 == 0) q.exclude_begin = near - 12, q.exclude_end = near + 13;
     if (i % 5 == 3) q.cost_to_beat = 0.5f;
+    if (i % 7 == 4) q.contact_states = static_cast<std::uint8_t>(1u << (random() % 4));
     const MotionSearchResult brute = search(index, q, SearchMethod::BruteForce);
     const MotionSearchResult boxes = search(index, q, SearchMethod::Boxes);
     ASSERT_EQ(boxes.frame, brute.frame) << "query " << i;
@@ -87,6 +90,7 @@ void expect_searches_agree(const MotionDatabase& db, std::span<const float> feat
     if (brute.frame >= 0) {
       EXPECT_TRUE(index.tags[brute.frame] & q.gaits);
       EXPECT_TRUE(index.tags[brute.frame] & q.styles);
+      EXPECT_TRUE(q.contact_states >> db.contacts[brute.frame] & 1);
       EXPECT_TRUE(brute.frame < q.exclude_begin || brute.frame >= q.exclude_end);
       EXPECT_LT(brute.cost, q.cost_to_beat);
     }
@@ -117,6 +121,7 @@ TEST(MotionSearch, ClipEndsAreNeverMatched) {
   for (const MotionRange& r : db.ranges) {
     EXPECT_NE(index.tags[r.end - margin - 1], 0u);
     for (int f = r.end - margin; f < r.end; ++f) EXPECT_EQ(index.tags[f], 0u);
+    EXPECT_EQ(index.tags[r.begin] >> kContactTagShift, 1u << db.contacts[r.begin]);
   }
   // Asking for the features of a clip's last frame finds another.
   const MotionRange& r = db.ranges[1];

@@ -71,6 +71,13 @@ void joint_velocities(const MotionDatabase& db, int frame, int joint, Vector3d& 
   linear = (db_translation(db, b, joint) - db_translation(db, a, joint)) * db.fps;
 }
 
+// Strafing along `local` (the stick in the facing's frame: +z ahead, +x left): the gait that steps that way.
+std::uint32_t strafe_gaits(const Vector3d& local, Gait forward) {
+  if (std::abs(local.z()) >= std::abs(local.x()))
+    return local.z() >= 0.0 ? gait_bit(forward) | gait_bit(Gait::Walk) : gait_bit(Gait::Back);
+  return gait_bit(local.x() > 0.0 ? Gait::SideLeft : Gait::SideRight);
+}
+
 }  // namespace
 
 double MatchingDatabase::speed(Gait gait, int style) const {
@@ -220,11 +227,12 @@ bool MatchingUpdateJob::run() const {
     }
     normalize_features(db, database->weights, query.features);
     // Released, the stick stands the character still: the database's standing frames (its locomotion may
-    // have no stops). Moving, the gaits that face the way they go, or every gait while strafing.
+    // have no stops). Moving, the gaits that face the way they go; strafing, the one that steps the way the
+    // stick points relative to the facing held.
     if (!moving && database->has_standing)
       query.gaits = gait_bit(Gait::Stand);
     else if (input.strafe)
-      query.gaits = kAllGaits;
+      query.gaits = strafe_gaits(heading(s.desired_facing).conjugate() * direction, gait);
     else
       query.gaits = gait_bit(Gait::Stand) | gait_bit(Gait::Walk) | gait_bit(Gait::Run) | gait_bit(Gait::Dash);
     // Moving: the style's frames. Stopping: any style's (standing material may exist in one style only).
@@ -241,16 +249,25 @@ bool MatchingUpdateJob::run() const {
       }
       query.cost_to_beat = cost - static_cast<float>(o.transition_bias);
     }
+    // The feet that are down stay down: only frames with the playing frame's contacts.
+    query.contact_states = static_cast<std::uint8_t>(1u << (db.contacts[frame] & 3));
     const auto started = std::chrono::steady_clock::now();
     MotionSearchJob{&database->index, query, o.search, &s.last_search}.run();
-    s.last_search_microseconds =
-        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - started).count();
-    ++s.searches;
-    if (s.last_search.frame < 0 && at_end && moving) {
-      // Nothing in this style and gait beats playing on, and playing on has ended: any style will do.
+    // Where playing on is no choice (the clip ended, its gait or style is not asked for, or it stands while the
+    // stick moves), widen the search until it finds a frame: any contacts, then (moving) any style.
+    const bool must_leave = at_end || (gait_bit(range->gait) & query.gaits) == 0 ||
+                            (moving && ((style_tag(range->style) & query.styles) == 0 || range->gait == Gait::Stand));
+    if (s.last_search.frame < 0 && must_leave) {
+      query.contact_states = 0xF;
+      MotionSearchJob{&database->index, query, o.search, &s.last_search}.run();
+    }
+    if (s.last_search.frame < 0 && must_leave && moving) {
       query.styles = ~0u << kGaitCount;
       MotionSearchJob{&database->index, query, o.search, &s.last_search}.run();
     }
+    s.last_search_microseconds =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - started).count();
+    ++s.searches;
     if (s.last_search.frame >= 0) {
       const int to = s.last_search.frame;
       for (int j = 0; j < joints; ++j) {
@@ -323,11 +340,15 @@ bool MatchingUpdateJob::run() const {
       foot.release_offset.setZero();
       foot.release_velocity.setZero();
     }
-    if (foot.locked && (!foot.contact || (animated - foot.lock_position).norm() > o.unlock_distance * db.leg_length)) {
+    if (foot.locked && !foot.contact) {
       foot.locked = false;
       foot.release_offset = foot.lock_position - animated;
       foot.release_velocity.setZero();
     }
+    // A lock the animated foot has left too far behind is dragged along at that distance: the foot slides only
+    // by what the body's motion forces.
+    const double reach = o.unlock_distance * db.leg_length, lag = (animated - foot.lock_position).norm();
+    if (foot.locked && lag > reach) foot.lock_position = animated + (foot.lock_position - animated) * (reach / lag);
     const Vector3d target = foot.locked ? foot.lock_position : animated + foot.release_offset;
     if ((target - animated).norm() < 1e-6 * db.leg_length) continue;
     TwoBoneIkJob ik;

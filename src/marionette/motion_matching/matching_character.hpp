@@ -8,8 +8,8 @@
 //     translation, with their velocities) is kept and decays by a spring, so nothing pops;
 //  4. the animated root follows the database's root motion; the simulated root is drawn to it (so the feet
 //     need not slide to follow the controller), and it is kept within `clamp_radius` of the simulated root;
-//  5. foot locking: a foot stays where its contact began (two-bone IK on the leg) and is released smoothly
-//     when the contact ends or the animated foot strays too far; it locks again at the next contact.
+//  5. foot locking: a foot stays where its contact began (two-bone IK on the leg), dragged only when the
+//     animated foot gets too far from it, and is released smoothly when the contact ends.
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -49,7 +49,7 @@ struct MatchingOptions {
   double synchronization_halflife = 0.05;  // the simulated root drawn to the animated one
   double clamp_radius = 0.25;              // leg lengths the animated root may be from the simulated one
   bool foot_locking = true;
-  double unlock_distance = 0.35;  // leg lengths a locked foot may lag its animated position
+  double unlock_distance = 0.5;  // leg lengths a locked foot may lag its animated position
   double foot_release_halflife = 0.1;
   // A sharp change of input searches at once: the desired velocity turning by more than this (m/s-like
   // units: a fraction of the walk speed) or a toggle of strafe, gait or style.

@@ -46,12 +46,15 @@ MatchingRun run_matching(const MatchingDatabase& database, const MatchingOptions
   std::vector<Eigen::Vector3d> roots(n);
   std::array<std::vector<Eigen::Vector3d>, 2> shown, animated;
   std::vector<std::array<bool, 2>> contacts(n);
+  std::vector<double> desired_speeds(n), state_facings(n);
   run.poses.reserve(n);
   for (int f = 0; f < n; ++f) {
     MatchingUpdateJob{&database, &options, inputs[f], 1.0 / fps, &state, &output}.run();
     if (state.since_search == 0.0) search_times.push_back(state.last_search_microseconds);
     run.poses.push_back(output.pose);
     roots[f] = state.root_position;
+    desired_speeds[f] = state.desired_velocity.norm();
+    state_facings[f] = state.desired_facing;
     const std::array<int, 2> feet = {db.map.joint(HumanoidRole::LeftFoot), db.map.joint(HumanoidRole::RightFoot)};
     for (int side = 0; side < 2; ++side) {
       shown[side].push_back(output.model[feet[side]].translation());
@@ -115,13 +118,24 @@ MatchingRun run_matching(const MatchingDatabase& database, const MatchingOptions
       report.heading_errors_degrees.push_back(std::abs(wrapped_angle(moving - wanted)) / kDegreesToRadians);
     }
     if (length >= 0.5 && end - begin >= 2 * second) {
-      double sum = 0.0;
+      double sum = 0.0, desired = 0.0;
       for (int f = begin + second; f < end; ++f) {
         const Eigen::Vector3d v = root_velocity(f);
         sum += std::hypot(v.x(), v.z());
+        desired += desired_speeds[f];
       }
-      const Gait gait = gait_of(in);
-      report.speeds.push_back({gait, sum / (end - begin - second), database.speed(gait, in.style) * length});
+      // Strafing, the gait is the one the stick asks for relative to the facing held.
+      Gait gait = gait_of(in);
+      if (in.strafe) {
+        const double facing = state_facings[begin + second];
+        const Eigen::Vector2d forward(std::sin(facing), std::cos(facing));
+        const Eigen::Vector2d stick = in.stick.normalized();
+        const double ahead = stick.dot(forward), side = stick.x() * forward.y() - stick.y() * forward.x();  // + left
+        gait = ahead < -0.7 ? Gait::Back : side > 0.7 ? Gait::SideLeft : side < -0.7 ? Gait::SideRight : gait;
+      }
+      // The speed the controller asked for: the database's for the gait (and, strafing, the direction), times
+      // the stick's length.
+      report.speeds.push_back({gait, sum / (end - begin - second), desired / (end - begin - second)});
     }
     if (length < 0.01 && s > 0 && inputs[spans[s - 1].first].stick.norm() >= 0.1) {
       double stopped = -1.0;
@@ -178,7 +192,7 @@ std::vector<MatchingInput> tour_inputs(double fps, int style_count) {
       {2.0, left, false, false, true},
       {2.0, back, false, false, true},
       {2.0, right, false, false, true},
-      {1.0, still},
+      {1.5, still},
       {3.0, ahead, false, false, false, second_style},
       {3.0, ahead, false, false, false, third_style},
       {1.5, still},

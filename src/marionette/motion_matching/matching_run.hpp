@@ -19,8 +19,8 @@ struct MatchingReport {
   // direction of motion 1 s after the change (degrees); their median.
   std::vector<double> heading_errors_degrees;
   double heading_error_median_degrees = 0.0;
-  // Per gait held for at least 2 s: the root's mean speed over the hold after its first second, and the
-  // database's speed for it (times the stick's length).
+  // Per input held for at least 2 s: the root's mean speed over the hold after its first second, and the
+  // speed the controller asked for (the database's for the gait, times the stick's length).
   struct GaitSpeed {
     Gait gait = Gait::Walk;
     double reached = 0.0, expected = 0.0;  // units per second
@@ -48,7 +48,7 @@ MatchingRun run_matching(const MatchingDatabase& database, const MatchingOptions
 // (radians per frame at the database's rate).
 double database_rotation_change_p999(const MotionDatabase& db);
 
-// A 41.5 s tour of what a player does, one input per frame at `fps`: stand, walk ahead, turn 90 then 180
+// A 42 s tour of what a player does, one input per frame at `fps`: stand, walk ahead, turn 90 then 180
 // degrees, stop, walk a circle, run, dash, stop, strafe a square (facing held), and walk in the database's
 // second and third styles (where it has them), then stop. Tests, benchmarks and `bench match` run it.
 std::vector<MatchingInput> tour_inputs(double fps, int style_count);

@@ -23,7 +23,9 @@ float box_bound(const float* box, const float* query, float limit) {
   return bound;
 }
 
-bool matches(std::uint32_t tag, const MotionQuery& q) { return (tag & q.gaits) != 0 && (tag & q.styles) != 0; }
+bool matches(std::uint64_t tag, const MotionQuery& q) {
+  return (tag & q.gaits) != 0 && (tag & q.styles) != 0 && (tag >> kContactTagShift & q.contact_states) != 0;
+}
 
 struct Best {
   int frame = -1;
@@ -46,8 +48,8 @@ void cost_block(const MotionSearchIndex& index, const MotionQuery& q, int block,
   }
 }
 
-void boxes_of(std::span<const float> features, const std::vector<std::uint32_t>& tags, int frame_count, int size,
-              std::vector<float>& boxes, std::vector<std::uint32_t>& box_tags) {
+void boxes_of(std::span<const float> features, const std::vector<std::uint64_t>& tags, int frame_count, int size,
+              std::vector<float>& boxes, std::vector<std::uint64_t>& box_tags) {
   const int count = (frame_count + size - 1) / size;
   boxes.assign(static_cast<std::size_t>(count) * 2 * kPaddedFeatures, 0.0f);
   box_tags.assign(count, 0);
@@ -82,7 +84,8 @@ MotionSearchIndex build_search_index(const MotionDatabase& db, std::span<const f
   index.tags.assign(static_cast<std::size_t>(blocks) * kSearchBlock, 0);
   const int margin = static_cast<int>(std::lround(kRangeEndMargin * db.fps));
   for (const MotionRange& r : db.ranges)
-    for (int f = r.begin; f < std::max(r.begin + 1, r.end - margin); ++f) index.tags[f] = db.tags[f];
+    for (int f = r.begin; f < std::max(r.begin + 1, r.end - margin); ++f)
+      index.tags[f] = db.tags[f] | std::uint64_t{1} << (kContactTagShift + (db.contacts[f] & 3));
   boxes_of(features, index.tags, n, kSearchBlock, index.small_boxes, index.small_tags);
   boxes_of(features, index.tags, n, kSearchLargeBox, index.large_boxes, index.large_tags);
   return index;

@@ -27,14 +27,16 @@ struct MotionSearchIndex {
   // Per block of kSearchBlock frames: kFeatureCount rows of kSearchBlock values (feature-major), the last
   // block padded with frames that never match.
   std::vector<float> blocks;
-  // Per frame: its tags, or 0 where it may not be matched (the last frames of each range, whose future runs
-  // past the clip's end; padding).
-  std::vector<std::uint32_t> tags;
+  // Per frame: its tags (MotionDatabase::tags) and, at bit kContactTagShift + its contact bits, its contact
+  // state; or 0 where it may not be matched (the last frames of each range, whose future runs past the clip's
+  // end; padding).
+  std::vector<std::uint64_t> tags;
   // Per small and per large box: kPaddedFeatures smallest then kPaddedFeatures largest values, and the union
   // of the tags of its frames.
   std::vector<float> small_boxes, large_boxes;
-  std::vector<std::uint32_t> small_tags, large_tags;
+  std::vector<std::uint64_t> small_tags, large_tags;
 };
+inline constexpr int kContactTagShift = 32;
 
 // Frames this close to the end of their range are never matched (seconds): playing on from them would run
 // into the clip's end at once.
@@ -48,6 +50,9 @@ struct MotionQuery {
   // A frame matches when its tags share a bit with each mask.
   std::uint32_t gaits = kAllGaits;
   std::uint32_t styles = ~0u << kGaitCount;
+  // Bit s: frames whose contact bits (MotionDatabase::contacts) are s match. The playing frame's state alone
+  // keeps the feet that are down down across a transition.
+  std::uint8_t contact_states = 0xF;
   // Frames [exclude_begin, exclude_end) are skipped (the neighbourhood of the frame playing).
   int exclude_begin = 0, exclude_end = 0;
   // Only frames that cost less are returned (the cost of playing on, say); infinity for any.

@@ -1,7 +1,10 @@
 #include "marionette/motion_matching/motion_search.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "marionette/platform/simd_target.hpp"
 
@@ -87,7 +90,15 @@ MotionSearchIndex build_search_index(const MotionDatabase& db, std::span<const f
     for (int f = r.begin; f < std::max(r.begin + 1, r.end - margin); ++f)
       index.tags[f] = db.tags[f] | std::uint64_t{1} << (kContactTagShift + (db.contacts[f] & 3));
   boxes_of(features, index.tags, n, kSearchBlock, index.small_boxes, index.small_tags);
-  boxes_of(features, index.tags, n, kSearchLargeBox, index.large_boxes, index.large_tags);
+  std::vector<float> large;
+  boxes_of(features, index.tags, n, kSearchLargeBox, large, index.large_tags);
+  const std::size_t groups = (index.large_tags.size() + kSearchBlock - 1) / kSearchBlock;
+  index.large_blocks.assign(groups * 2 * kFeatureCount * kSearchBlock, INFINITY);  // padding: never near
+  for (std::size_t b = 0; b < index.large_tags.size(); ++b)
+    for (int k = 0; k < kFeatureCount; ++k)
+      for (int side = 0; side < 2; ++side)
+        index.large_blocks[((b / kSearchBlock * 2 + side) * kFeatureCount + k) * kSearchBlock + b % kSearchBlock] =
+            large[b * 2 * kPaddedFeatures + side * kPaddedFeatures + k];
   return index;
 }
 
@@ -108,12 +119,20 @@ bool MotionSearchJob::run() const {
     for (int b = 0; b < blocks; ++b) cost_block(x, query, b, best);
   } else {
     const float* q = query.features.data();
-    const int large_count = static_cast<int>(x.large_tags.size());
-    for (int large = 0; large < large_count; ++large) {
-      if (!matches(x.large_tags[large], query)) continue;
-      if (box_bound(&x.large_boxes[static_cast<std::size_t>(large) * 2 * kPaddedFeatures], q, best.prune_limit()) >
-          best.prune_limit())
-        continue;
+    // Every large box's bound, then the boxes that can hold a better frame, nearest first.
+    const std::size_t large_count = x.large_tags.size();
+    thread_local std::vector<float> bounds;
+    thread_local std::vector<std::pair<float, int>> order;
+    bounds.resize((large_count + kSearchBlock - 1) / kSearchBlock * kSearchBlock);
+    for (std::size_t group = 0; group * kSearchBlock < large_count; ++group)
+      box_block_bounds(&x.large_blocks[group * 2 * kFeatureCount * kSearchBlock], q, &bounds[group * kSearchBlock]);
+    order.clear();
+    for (std::size_t large = 0; large < large_count; ++large)
+      if (matches(x.large_tags[large], query) && bounds[large] <= best.prune_limit())
+        order.emplace_back(bounds[large], static_cast<int>(large));
+    std::sort(order.begin(), order.end());
+    for (const auto& [bound, large] : order) {
+      if (bound > best.prune_limit()) break;  // and so are all after it
       for (int small = large * kSmallPerLarge; small < std::min((large + 1) * kSmallPerLarge, blocks); ++small) {
         if (!matches(x.small_tags[small], query)) continue;
         if (box_bound(&x.small_boxes[static_cast<std::size_t>(small) * 2 * kPaddedFeatures], q, best.prune_limit()) >

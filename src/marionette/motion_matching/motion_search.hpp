@@ -5,8 +5,9 @@
 // Two searches that return the same frame and cost, bit for bit:
 //  - BruteForce: every frame, sixteen at a time by the SIMD kernel (Highway, the target in force);
 //  - Boxes: Holden's bounding boxes. The features' smallest and largest values over boxes of 16 and of 64
-//    frames give a lower bound of the cost of every frame inside; boxes whose bound exceeds the best cost so
-//    far are skipped, and the frames of the others are costed by the same kernel as the brute force.
+//    frames give a lower bound of the cost of every frame inside. The large boxes' bounds are computed at once
+//    (SIMD) and the boxes visited nearest first, so that the best cost falls fast; a box whose bound exceeds
+//    the best cost so far is skipped, and the frames of the others are costed by the brute force's kernel.
 // Ties go to the lower frame index, so both agree on equal costs too.
 #include <array>
 #include <cmath>
@@ -20,7 +21,7 @@ namespace marionette {
 
 inline constexpr int kSearchBlock = 16;     // frames costed together; a small box
 inline constexpr int kSearchLargeBox = 64;  // frames in a large box
-inline constexpr int kPaddedFeatures = 32;  // a box's features, padded with zeros for whole vectors
+inline constexpr int kPaddedFeatures = 32;  // a small box holds its smallest values, then its largest, this far apart
 
 struct MotionSearchIndex {
   int frame_count = 0;
@@ -31,9 +32,10 @@ struct MotionSearchIndex {
   // state; or 0 where it may not be matched (the last frames of each range, whose future runs past the clip's
   // end; padding).
   std::vector<std::uint64_t> tags;
-  // Per small and per large box: kPaddedFeatures smallest then kPaddedFeatures largest values, and the union
-  // of the tags of its frames.
-  std::vector<float> small_boxes, large_boxes;
+  // Per small box: kPaddedFeatures smallest then kPaddedFeatures largest values. The large boxes in groups of
+  // kSearchBlock, laid out like a block of frames: kFeatureCount rows of the group's smallest values, then
+  // of its largest. And per box, the union of the tags of its frames.
+  std::vector<float> small_boxes, large_blocks;
   std::vector<std::uint64_t> small_tags, large_tags;
 };
 inline constexpr int kContactTagShift = 32;
@@ -81,5 +83,7 @@ struct MotionSearchJob {
 // The kernel both searches use: the costs of the kSearchBlock frames of `block` (feature-major) against
 // `query` (kFeatureCount values), summed feature by feature in order (no fused multiply-add).
 void block_costs(const float* block, const float* query, float* costs);
+// The lower bounds of the kSearchBlock boxes of a group (MotionSearchIndex::large_blocks' layout).
+void box_block_bounds(const float* boxes, const float* query, float* bounds);
 
 }  // namespace marionette

@@ -169,7 +169,7 @@ void run_match(const RunOptions& o) {
     if (!reference.detection.map.missing_core_roles().empty())
       throw InputError(
           fmt::format("{}: expected a humanoid character, found one without a full humanoid map", target->source));
-    const Pose db_reference = find_humanoid_reference(db.skeleton, nullptr, std::nullopt).pose;
+    const Pose db_reference = database_reference_pose(db);
     const RetargetRig rig =
         build_retarget_rig({&db.skeleton, &db.map, &db_reference, nullptr},
                            {&target->skeleton, &reference.detection.map, &reference.pose, target->layout()});
@@ -177,13 +177,14 @@ void run_match(const RunOptions& o) {
     Pose pose(target->skeleton.joint_count());
     for (std::size_t f = 0; f < run.poses.size(); ++f) {
       RetargetJob{&rig, &run.poses[f], {}, &workspace, &pose}.run();
-      keys.keys.push_back(linear_key(f / script.fps, pose));
+      keys.keys.push_back(linear_key(static_cast<double>(f) / script.fps, pose));
     }
     written = std::move(*target);
   } else {
     written.source = o.database;
     written.skeleton = db.skeleton;
-    for (std::size_t f = 0; f < run.poses.size(); ++f) keys.keys.push_back(linear_key(f / script.fps, run.poses[f]));
+    for (std::size_t f = 0; f < run.poses.size(); ++f)
+      keys.keys.push_back(linear_key(static_cast<double>(f) / script.fps, run.poses[f]));
   }
   keys.length = keys.keys.empty() ? 0.0 : keys.keys.back().time;
   write_motion_file(o.out, written, keys, script.fps, TrackInterpolation::Linear);

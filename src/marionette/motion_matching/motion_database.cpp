@@ -406,6 +406,16 @@ void database_pose(const MotionDatabase& db, int frame, Pose& out) {
   }
 }
 
+Pose database_reference_pose(const MotionDatabase& db) {
+  Pose pose = rest_pose(db.skeleton);
+  if (detect_humanoid_map(db.skeleton, pose).map.missing_core_roles().empty() || db.frame_count() == 0) return pose;
+  // Upright: the first frame of a standing clip where there is one (a run's first frame leans).
+  const auto standing =
+      std::find_if(db.ranges.begin(), db.ranges.end(), [](const MotionRange& r) { return r.gait == Gait::Stand; });
+  database_pose(db, standing == db.ranges.end() ? 0 : standing->begin, pose);
+  return pose;
+}
+
 double MotionDatabase::gait_speed(Gait gait, int style) const {
   std::vector<double> speeds;
   for (int pass = 0; pass < 2 && speeds.empty(); ++pass)

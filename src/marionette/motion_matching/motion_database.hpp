@@ -126,6 +126,10 @@ MotionDatabase build_motion_database(std::span<const DatabaseClip> clips, const 
 
 // Database frame `frame` as a pose in the character's space (roots relative to the ground frame).
 void database_pose(const MotionDatabase& db, int frame, Pose& out);
+// The pose to retarget the database's skeleton from (retarget_job.hpp), as find_humanoid_reference chooses
+// one: the rest pose where it shows a whole humanoid, else the first frame of the first standing clip (or of
+// the database): Bandai's rest pose lays every bone along x.
+Pose database_reference_pose(const MotionDatabase& db);
 
 // Gait and style from a clip's name: "dataset-1_walk-back_old_002" is Back in style "old"; a name without a
 // gait word gives Stand and speed decides at build time.

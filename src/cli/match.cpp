@@ -177,13 +177,14 @@ void run_match(const RunOptions& o) {
     Pose pose(target->skeleton.joint_count());
     for (std::size_t f = 0; f < run.poses.size(); ++f) {
       RetargetJob{&rig, &run.poses[f], {}, &workspace, &pose}.run();
-      keys.keys.push_back(linear_key(f / script.fps, pose));
+      keys.keys.push_back(linear_key(static_cast<double>(f) / script.fps, pose));
     }
     written = std::move(*target);
   } else {
     written.source = o.database;
     written.skeleton = db.skeleton;
-    for (std::size_t f = 0; f < run.poses.size(); ++f) keys.keys.push_back(linear_key(f / script.fps, run.poses[f]));
+    for (std::size_t f = 0; f < run.poses.size(); ++f)
+      keys.keys.push_back(linear_key(static_cast<double>(f) / script.fps, run.poses[f]));
   }
   keys.length = keys.keys.empty() ? 0.0 : keys.keys.back().time;
   write_motion_file(o.out, written, keys, script.fps, TrackInterpolation::Linear);

@@ -9,7 +9,7 @@
 
 namespace marionette {
 
-AnimatedCharacter::AnimatedCharacter(Character character)
+AnimatedCharacter::AnimatedCharacter(Character character, const Pose* framing)
     : character_(std::move(character)),
       pose_(character_.skeleton.joint_count()),
       model_(character_.skeleton.joint_count()),
@@ -19,7 +19,9 @@ AnimatedCharacter::AnimatedCharacter(Character character)
     skins_.push_back({PackedSkin(mesh), std::vector<Transform>(mesh.joint_count()),
                       std::vector<Eigen::Vector3f>(mesh.vertex_count()),
                       std::vector<Eigen::Vector3f>(mesh.vertex_count())});
-  update({});
+  PoseRequest first;
+  first.pose = framing;
+  update(first);
   skin_on_cpu(SkinningMethod::Linear);
   Eigen::AlignedBox3d bounds = skeleton_bounds(skeleton(), model_);
   for (const Skin& skin : skins_)
@@ -53,7 +55,9 @@ void AnimatedCharacter::update(const PoseRequest& request) {
     for (int j = 0; j < s.joint_count(); ++j) model_[j] = inverse_bind[j].inverse();
   } else {
     pose_ = rest_pose(s);
-    if (request.keys != nullptr && !request.keys->keys.empty()) {
+    if (request.pose != nullptr && request.pose->joint_count() == s.joint_count()) {
+      pose_ = *request.pose;
+    } else if (request.keys != nullptr && !request.keys->keys.empty()) {
       if (!same_motion(*request.keys, built_keys_)) {
         keys_animation_ = PoseKeysBuilder{}(s, *request.keys);
         built_keys_ = *request.keys;

@@ -34,12 +34,16 @@ struct PoseRequest {
   // Keys laid on the character: while there are any they drive the pose instead of the clip (the overrides
   // still apply on top).
   const RawPoseKeys* keys = nullptr;
+  // A whole pose given by the caller (local, roots in model space: a motion-matching character's, say): it
+  // replaces the clip and the keys while set (the overrides still apply on top).
+  const Pose* pose = nullptr;
 };
 
 class AnimatedCharacter {
  public:
-  // Poses the first frame of the first clip (the rest pose without clips) for the bounds.
-  explicit AnimatedCharacter(Character character);
+  // Poses the first frame of the first clip (the rest pose without clips), or `framing` where given, for the
+  // bounds and the normalisation.
+  explicit AnimatedCharacter(Character character, const Pose* framing = nullptr);
   // The clip players point into the character: it stays where it is.
   AnimatedCharacter(const AnimatedCharacter&) = delete;
   AnimatedCharacter& operator=(const AnimatedCharacter&) = delete;

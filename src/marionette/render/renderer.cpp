@@ -79,21 +79,22 @@ std::vector<SkinVertex> skin_vertices(const SkinnedMesh& mesh) {
   return out;
 }
 
-// Lines on y = 0 every `spacing`, out to `radius`; the x and z axes in red and blue, as Blender draws them.
-std::vector<LineVertex> grid_lines(float spacing, float radius) {
+// Lines on y = 0 every `spacing`, out to `radius` around the grid point (x, z) = `cell` * spacing; the x and z
+// axes in red and blue, as Blender draws them.
+std::vector<LineVertex> grid_lines(float spacing, float radius, const Eigen::Vector2i& cell) {
   std::vector<LineVertex> out;
   const int n = static_cast<int>(std::ceil(radius / spacing));
   const float r = static_cast<float>(n) * spacing;
+  const float cx = static_cast<float>(cell.x()) * spacing, cz = static_cast<float>(cell.y()) * spacing;
+  const Eigen::Vector4f plain(0.5f, 0.5f, 0.5f, 0.45f);
   for (int i = -n; i <= n; ++i) {
     const float c = static_cast<float>(i) * spacing;
-    const bool axis = i == 0;
-    const Eigen::Vector4f along_x =
-        axis ? Eigen::Vector4f(0.85f, 0.30f, 0.30f, 0.9f) : Eigen::Vector4f(0.5f, 0.5f, 0.5f, 0.45f);
-    const Eigen::Vector4f along_z = axis ? Eigen::Vector4f(0.30f, 0.45f, 0.90f, 0.9f) : along_x;
-    out.push_back({{-r, 0, c}, along_x});
-    out.push_back({{r, 0, c}, along_x});
-    out.push_back({{c, 0, -r}, along_z});
-    out.push_back({{c, 0, r}, along_z});
+    const Eigen::Vector4f along_x = i + cell.y() == 0 ? Eigen::Vector4f(0.85f, 0.30f, 0.30f, 0.9f) : plain;
+    const Eigen::Vector4f along_z = i + cell.x() == 0 ? Eigen::Vector4f(0.30f, 0.45f, 0.90f, 0.9f) : plain;
+    out.push_back({{cx - r, 0, cz + c}, along_x});
+    out.push_back({{cx + r, 0, cz + c}, along_x});
+    out.push_back({{cx + c, 0, cz - r}, along_z});
+    out.push_back({{cx + c, 0, cz + r}, along_z});
   }
   return out;
 }
@@ -147,11 +148,9 @@ void Renderer::set_character(const AnimatedCharacter& character) {
   model_size_ = world_size / character.normalization().linear()(0, 0);
   difference_range_ = 0.02 * model_size_;
   // A grid cell of half the decade of the character's size: 0.5 for a person of 1.8 after normalisation.
-  const float spacing = static_cast<float>(std::pow(10.0, std::floor(std::log10(world_size)))) / 2;
+  grid_spacing_ = static_cast<float>(std::pow(10.0, std::floor(std::log10(world_size)))) / 2;
   grid_radius_ = static_cast<float>(3 * world_size);
-  const std::vector<LineVertex> grid = grid_lines(spacing, grid_radius_);
-  buffer_data(GL_ARRAY_BUFFER, grid_buffer_, grid, GL_STATIC_DRAW);
-  grid_vertex_count_ = static_cast<GLsizei>(grid.size());
+  grid_vertex_count_ = 0;  // built at the next draw, around the camera's target
 
   meshes_.clear();
   for (const SkinnedMesh& source : character.meshes()) {
@@ -250,11 +249,12 @@ void Renderer::draw(const AnimatedCharacter& character, const OrbitCamera& camer
   const Eigen::Matrix4f view_projection = camera.view_projection(viewport.aspect());
   const bool skin = is_skin_view(settings.view) && !meshes_.empty();
   if (skin) draw_skin(character, camera, settings, view_projection);
-  if (settings.grid) draw_grid(view_projection);
+  if (settings.grid) draw_grid(view_projection, camera.target);
   if (!skin || settings.skeleton_over_skin) {
     if (skin) glDisable(GL_DEPTH_TEST);
     draw_skeleton(character, settings, view_projection);
   }
+  if (settings.overlay != nullptr) draw_overlay(character, *settings.overlay, view_projection);
   glBindVertexArray(0);
   glUseProgram(0);
 }
@@ -281,8 +281,19 @@ void Renderer::draw_skin(const AnimatedCharacter& character, const OrbitCamera& 
   glEnable(GL_BLEND);
 }
 
-void Renderer::draw_grid(const Eigen::Matrix4f& view_projection) {
+void Renderer::draw_grid(const Eigen::Matrix4f& view_projection, const Eigen::Vector3f& centre) {
+  // The grid goes where the camera looks (a character walking off it, say), a whole cell at a time.
+  const Eigen::Vector2i cell(static_cast<int>(std::lround(centre.x() / grid_spacing_)),
+                             static_cast<int>(std::lround(centre.z() / grid_spacing_)));
+  if (grid_vertex_count_ == 0 || cell != grid_cell_) {
+    const std::vector<LineVertex> grid = grid_lines(grid_spacing_, grid_radius_, cell);
+    buffer_data(GL_ARRAY_BUFFER, grid_buffer_, grid, GL_STATIC_DRAW);
+    grid_vertex_count_ = static_cast<GLsizei>(grid.size());
+    grid_cell_ = cell;
+  }
   glUseProgram(lines_.get());
+  const Eigen::Vector2f fade_centre = cell.cast<float>() * grid_spacing_;
+  glUniform2f(gl::uniform(lines_, "u_fade_centre"), fade_centre.x(), fade_centre.y());
   glUniformMatrix4fv(gl::uniform(lines_, "u_model"), 1, GL_FALSE, Eigen::Matrix4f::Identity().eval().data());
   glUniformMatrix4fv(gl::uniform(lines_, "u_view_projection"), 1, GL_FALSE, view_projection.data());
   glUniform1i(gl::uniform(lines_, "u_round_points"), 0);
@@ -341,6 +352,29 @@ void Renderer::draw_skeleton(const AnimatedCharacter& character, const DrawSetti
   glUniform1i(gl::uniform(lines_, "u_round_points"), 1);
   glDrawArrays(GL_POINTS, line_count, s.joint_count());
   glLineWidth(1.0f);
+}
+
+void Renderer::draw_overlay(const AnimatedCharacter& character, const Overlay& overlay,
+                            const Eigen::Matrix4f& view_projection) {
+  if (overlay.lines.empty() && overlay.points.empty()) return;
+  std::vector<LineVertex> vertices;
+  vertices.reserve(overlay.lines.size() + overlay.points.size());
+  for (const OverlayVertex& v : overlay.lines) vertices.push_back({v.position, v.colour, v.pixels});
+  for (const OverlayVertex& v : overlay.points) vertices.push_back({v.position, v.colour, v.pixels});
+  glDisable(GL_DEPTH_TEST);
+  glUseProgram(lines_.get());
+  glUniformMatrix4fv(gl::uniform(lines_, "u_model"), 1, GL_FALSE, to_matrix4f(character.normalization()).data());
+  glUniformMatrix4fv(gl::uniform(lines_, "u_view_projection"), 1, GL_FALSE, view_projection.data());
+  glUniform1f(gl::uniform(lines_, "u_fade_radius"), 0.0f);
+  buffer_data(GL_ARRAY_BUFFER, lines_buffer_, vertices, GL_STREAM_DRAW);
+  glBindVertexArray(lines_array_.get());
+  glLineWidth(line_width_);
+  glUniform1i(gl::uniform(lines_, "u_round_points"), 0);
+  glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(overlay.lines.size()));
+  glUniform1i(gl::uniform(lines_, "u_round_points"), 1);
+  glDrawArrays(GL_POINTS, static_cast<GLsizei>(overlay.lines.size()), static_cast<GLsizei>(overlay.points.size()));
+  glLineWidth(1.0f);
+  glEnable(GL_DEPTH_TEST);
 }
 
 std::vector<float> Renderer::capture_gpu_skinning(const AnimatedCharacter& character, std::size_t mesh_index,

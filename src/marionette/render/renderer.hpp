@@ -31,6 +31,30 @@ enum class Shading : std::uint8_t {
   Difference,  // |LBS - DQS| per vertex, blue 0 to red at difference_range(), skinned on the GPU
 };
 
+// Extra lines and points a tool draws over the scene (trajectories, markers), in the character's model space
+// like its joints (the renderer takes them to the world by the character's normalization()), and over
+// everything else: they are not hidden by the skin.
+struct OverlayVertex {
+  Eigen::Vector3f position = Eigen::Vector3f::Zero();
+  Eigen::Vector4f colour = Eigen::Vector4f::Ones();  // RGBA
+  float pixels = 1.0f;                               // a point's diameter; ignored by lines
+};
+struct Overlay {
+  std::vector<OverlayVertex> lines;   // pairs of ends
+  std::vector<OverlayVertex> points;  // round dots
+  void clear() {
+    lines.clear();
+    points.clear();
+  }
+  void line(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector4f& colour) {
+    lines.push_back({a, colour, 1.0f});
+    lines.push_back({b, colour, 1.0f});
+  }
+  void point(const Eigen::Vector3f& p, const Eigen::Vector4f& colour, float pixels) {
+    points.push_back({p, colour, pixels});
+  }
+};
+
 struct DrawSettings {
   View view = View::Skeleton;
   Shading shading = Shading::Lit;
@@ -39,6 +63,7 @@ struct DrawSettings {
   bool back_faces = false;  // the inside of open or inconsistently wound meshes (slower)
   bool grid = true;
   int selected_joint = -1;
+  const Overlay* overlay = nullptr;  // drawn last when set
 };
 
 // Distinct colours for neighbouring indices: hues a golden angle apart.
@@ -79,15 +104,17 @@ class Renderer {
                         Shading shading, const Eigen::Matrix4f& view_projection, const OrbitCamera& camera);
   void draw_skin(const AnimatedCharacter& character, const OrbitCamera& camera, const DrawSettings& settings,
                  const Eigen::Matrix4f& view_projection);
-  void draw_grid(const Eigen::Matrix4f& view_projection);
+  void draw_grid(const Eigen::Matrix4f& view_projection, const Eigen::Vector3f& centre);
   void draw_skeleton(const AnimatedCharacter& character, const DrawSettings& settings,
                      const Eigen::Matrix4f& view_projection);
+  void draw_overlay(const AnimatedCharacter& character, const Overlay& overlay, const Eigen::Matrix4f& view_projection);
 
   gl::Program lines_, skin_;
   gl::VertexArray lines_array_, grid_array_;
   gl::Buffer lines_buffer_, grid_buffer_;
   GLsizei grid_vertex_count_ = 0;
-  float grid_radius_ = 1.0f;
+  float grid_radius_ = 1.0f, grid_spacing_ = 1.0f;
+  Eigen::Vector2i grid_cell_ = Eigen::Vector2i::Zero();  // the grid's centre, in cells
   float line_width_ = 1.0f;
   std::vector<Mesh> meshes_;
   double model_size_ = 1.0;  // the character's longest side in model units

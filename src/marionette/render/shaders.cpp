@@ -23,7 +23,8 @@ const char* const kLinesFragment = R"(#version 330 core
 in vec4 v_colour;
 in vec3 v_world;
 uniform bool u_round_points;
-uniform float u_fade_radius;  // > 0: fades out towards this distance from the vertical axis (the grid)
+uniform float u_fade_radius;  // > 0: fades out towards this distance from u_fade_centre (x, z: the grid)
+uniform vec2 u_fade_centre;
 out vec4 o_colour;
 void main() {
   vec4 c = v_colour;
@@ -33,7 +34,7 @@ void main() {
     if (r > 1.0) discard;
     c.rgb *= 1.0 - 0.3 * r;  // a darker rim sets a joint apart from the bone behind it
   }
-  if (u_fade_radius > 0.0) c.a *= 1.0 - smoothstep(0.4 * u_fade_radius, u_fade_radius, length(v_world.xz));
+  if (u_fade_radius > 0.0) c.a *= 1.0 - smoothstep(0.4 * u_fade_radius, u_fade_radius, length(v_world.xz - u_fade_centre));
   o_colour = c;
 }
 )";

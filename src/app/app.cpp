@@ -18,6 +18,7 @@
 #include "app/controls.hpp"
 #include "app/files.hpp"
 #include "app/gui.hpp"
+#include "app/play_mode.hpp"
 #include "app/state.hpp"
 #include "app/timeline.hpp"
 #include "marionette/character/builtin.hpp"
@@ -104,7 +105,9 @@ void install_callbacks(GLFWwindow* window) {
     glfwGetCursorPos(w, &x, &y);
     if (action == GLFW_PRESS && !ImGui::GetIO().WantCaptureMouse) {
       // The right button on a joint drags it (IK); elsewhere it dollies as before.
-      if (button != GLFW_MOUSE_BUTTON_RIGHT || !ik_begin_drag(s.state, x, y)) on_mouse_press(s.pointer, button, x, y);
+      // (Not in play mode, where the character shown may not be the file's.)
+      if (button != GLFW_MOUSE_BUTTON_RIGHT || s.state.play.active || !ik_begin_drag(s.state, x, y))
+        on_mouse_press(s.pointer, button, x, y);
     } else if (action == GLFW_RELEASE && s.pointer.button == button) {
       on_mouse_release(s.state, s.pointer);
     }
@@ -124,13 +127,16 @@ void install_callbacks(GLFWwindow* window) {
   });
 }
 
-void open_file(AppState& state, Renderer& renderer, const std::string& spec) {
+void open_file(AppState& state, const std::string& spec) {
   try {
     Document document = open_document(spec);
     auto character = std::make_unique<AnimatedCharacter>(std::move(document.character));
     for (const std::string& w : character->character().warnings) fmt::print(stderr, "{}\n", w);
-    renderer.set_character(*character);
     state.character = std::move(character);
+    ++state.character_generation;
+    // Play mode retargets onto the file open: onto the new one now.
+    if (state.play.database && state.play.shown == PlayCharacter::Loaded)
+      show_play_character(state, PlayCharacter::Loaded);
     state.overrides.clear();
     ik_on_character_changed(state);
     state.selected_joint = 0;
@@ -165,9 +171,12 @@ void advance(AppState& state, double seconds) {
 
 // The CPU stages of the frame; returns the milliseconds of CPU skinning (0 in the GPU and skeleton views).
 double pose_character(AppState& state) {
-  AnimatedCharacter& c = *state.character;
-  c.update({state.playback.clip, state.playback.time, state.playback.loop ? WrapMode::Loop : WrapMode::Clamp,
-            state.bind_pose, &state.overrides, &state.timeline.clip});
+  AnimatedCharacter& c = *shown_character(state);
+  if (state.play.active)
+    c.update(play_pose_request(state));
+  else
+    c.update({state.playback.clip, state.playback.time, state.playback.loop ? WrapMode::Loop : WrapMode::Clamp,
+              state.bind_pose, &state.overrides, &state.timeline.clip, nullptr});
   const View view = state.draw.view;
   if (!is_skin_view(view) || is_gpu_view(view) || c.meshes().empty()) return 0.0;
   return 1e3 * c.skin_on_cpu(view_method(view));
@@ -188,17 +197,18 @@ Viewport framebuffer_viewport(GLFWwindow* window, const Viewport& scene) {
 std::string window_title(const AppState& state) {
   if (!state.character) return "Marionette";
   const std::string& source = state.character->character().source;
-  return fmt::format("Marionette - {} - {}", std::filesystem::path(source).filename().string(),
-                     view_name(state.draw.view));
+  return fmt::format("Marionette - {} - {}{}", std::filesystem::path(source).filename().string(),
+                     view_name(state.draw.view), state.play.active ? " - play" : "");
 }
 
 void smooth(double& average, double sample) { average = average == 0.0 ? sample : 0.9 * average + 0.1 * sample; }
 
 void place_camera(AppState& state) {
   OrbitCamera& camera = state.camera;
-  const Eigen::Vector3f root = state.character->world_root().cast<float>();
+  const AnimatedCharacter& character = *shown_character(state);
+  const Eigen::Vector3f root = character.world_root().cast<float>();
   if (state.frame_camera) {
-    camera.frame(state.character->framing_bounds().cast<float>(), state.scene.aspect());
+    camera.frame(character.framing_bounds().cast<float>(), state.scene.aspect());
     state.follow_offset = camera.target - root;
     state.frame_camera = false;
   }
@@ -208,25 +218,35 @@ void place_camera(AppState& state) {
   }
 }
 
+// The renderer holds one character's meshes: the one shown, uploaded again when it changes.
+struct Uploaded {
+  const AnimatedCharacter* character = nullptr;
+  int generation = -1;
+};
+
 // The scene's part of a frame, drawn through a multisampled target when anti-aliasing.
 class SceneView {
  public:
   void draw(AppState& state, Renderer& renderer, const Viewport& viewport) {
+    const AnimatedCharacter& character = *shown_character(state);
     smooth(state.timings.cpu_skinning, pose_character(state));
-    state.draw.selected_joint = state.selected_joint;
+    state.draw.selected_joint = state.play.active ? -1 : state.selected_joint;
+    state.draw.overlay = state.play.active ? &state.play.overlay : nullptr;
     if (state.antialias && (!target_ || target_->width() != viewport.width || target_->height() != viewport.height))
       target_.emplace(viewport.width, viewport.height, 4);
     timer_.begin();
     if (state.antialias) {
       target_->bind();
-      renderer.draw(*state.character, state.camera, state.draw, {0, 0, viewport.width, viewport.height});
+      renderer.draw(character, state.camera, state.draw, {0, 0, viewport.width, viewport.height});
       target_->resolve_to_window(viewport);
     } else {
-      renderer.draw(*state.character, state.camera, state.draw, viewport);
+      renderer.draw(character, state.camera, state.draw, viewport);
     }
     timer_.end();
     smooth(state.timings.gpu, timer_.milliseconds());
   }
+
+  Uploaded uploaded;
 
  private:
   std::optional<OffscreenTarget> target_;
@@ -244,6 +264,13 @@ void clear(const Viewport& area, const ImVec4& colour) {
   glDisable(GL_SCISSOR_TEST);
 }
 
+void upload_shown_character(AppState& state, Renderer& renderer, Uploaded& uploaded) {
+  const AnimatedCharacter* shown = shown_character(state);
+  if (shown == nullptr || (shown == uploaded.character && state.character_generation == uploaded.generation)) return;
+  renderer.set_character(*shown);
+  uploaded = {shown, state.character_generation};
+}
+
 void draw_frame(AppState& state, Renderer& renderer, SceneView& scene, GLFWwindow* window, GuiContext& context,
                 double seconds) {
   glfwGetWindowSize(window, &context.width, &context.height);
@@ -256,7 +283,11 @@ void draw_frame(AppState& state, Renderer& renderer, SceneView& scene, GLFWwindo
   clear(framebuffer_viewport(window, {0, 0, panel, context.height}), ImGui::GetStyle().Colors[ImGuiCol_WindowBg]);
   clear(framebuffer_viewport(window, {panel, state.scene.height, state.scene.width, strip}), kSceneBackground);
   if (state.character && state.scene.width > 0 && state.scene.height > 0) {
-    advance(state, seconds);
+    if (state.play.active)
+      update_play_mode(state, read_play_controls(window, !ImGui::GetIO().WantCaptureKeyboard), seconds);
+    else
+      advance(state, seconds);
+    upload_shown_character(state, renderer, scene.uploaded);
     place_camera(state);
     ik_solve_drag(state);
     context.difference_range = renderer.difference_range();
@@ -289,7 +320,9 @@ void run_app(const AppOptions& options) {
   SceneView scene;
   GuiContext context{0, 0, reinterpret_cast<const char*>(glGetString(GL_RENDERER)), 0.0};
   state.antialias = !gl::software_renderer();
-  open_file(state, renderer, options.file);
+  open_file(state, options.file);
+  if (!options.match.empty()) load_play_database(state, options.match);
+  if (options.play) toggle_play_mode(state);
 
   std::string title;
   double last = glfwGetTime();
@@ -300,7 +333,7 @@ void run_app(const AppOptions& options) {
     if (state.open_request) {
       const std::string spec = std::move(*state.open_request);
       state.open_request.reset();
-      open_file(state, renderer, spec);
+      open_file(state, spec);
     }
     const double now = glfwGetTime();
     smooth(state.timings.frame, 1e3 * (now - last));
@@ -313,7 +346,7 @@ void run_app(const AppOptions& options) {
   }
   if (options.quit_after > 0.0) {
     const double seconds = glfwGetTime() - start;
-    const nlohmann::ordered_json out = {
+    nlohmann::ordered_json out = {
         {"view", view_name(state.draw.view)},
         {"frames", frames},
         {"seconds", seconds},
@@ -321,6 +354,16 @@ void run_app(const AppOptions& options) {
         {"process_cpu_ms_per_frame", 1e3 * (process_cpu_seconds() - cpu_start) / static_cast<double>(frames)},
         {"renderer", context.renderer},
         {"vertices", state.character ? state.character->vertex_count() : 0}};
+    if (state.play.database) {
+      const PlayMode& p = state.play;
+      out["play"] = {{"active", p.active},
+                     {"travelled", p.travelled},
+                     {"leg_length", p.database->leg_length},
+                     {"searches", p.state.searches},
+                     {"transitions", p.state.transitions},
+                     {"character", play_character_name(p.shown)},
+                     {"style", p.database->styles.empty() ? "" : p.database->styles[p.style]}};
+    }
     fmt::print("{}\n", out.dump());
   }
 }

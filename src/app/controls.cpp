@@ -14,6 +14,12 @@ namespace {
 
 const auto kControlList = std::to_array<Control>({
     {"1 2 3 4 5", "views: skeleton, CPU LBS, GPU LBS, CPU DQS, GPU DQS"},
+    {"6", "play mode on / off (a motion database loaded: --match, the Play panel)"},
+    {"Play: W A S D", "move, relative to the camera (gamepad: left stick)"},
+    {"Play: Shift / Space", "run / dash, while held (gamepad: right trigger / B)"},
+    {"Play: E", "strafe, facing the camera's way, while held (gamepad: left trigger)"},
+    {"Play: T", "next style (gamepad: Y)"},
+    {"Play: arrow keys", "orbit the camera (gamepad: right stick)"},
     {"Q / W, click", "select the previous / next joint, or the joint clicked"},
     {"Left / Right", "turn the selected joint about its first Euler axis"},
     {"Up / Down", "... about its second Euler axis"},
@@ -103,6 +109,12 @@ bool on_key(AppState& state, int key, int mods) {
       return false;
     return true;
   }
+  if (key == GLFW_KEY_6) {
+    toggle_play_mode(state);
+    return true;
+  }
+  // Play mode polls its keys every frame: they do nothing else meanwhile.
+  if (state.play.active && is_play_key(key)) return true;
   if (key >= GLFW_KEY_1 && key < GLFW_KEY_1 + kViewCount) {
     state.draw.view = static_cast<View>(key - GLFW_KEY_1);
     return true;

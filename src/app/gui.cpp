@@ -8,6 +8,7 @@
 
 #include "app/controls.hpp"
 #include "app/files.hpp"
+#include "app/play_mode.hpp"
 
 namespace marionette::app {
 namespace {
@@ -167,6 +168,8 @@ void main_panel(AppState& state, const GuiContext& context) {
                ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoBackground |
                    ImGuiWindowFlags_NoSavedSettings);
   if (ImGui::CollapsingHeader("File", ImGuiTreeNodeFlags_DefaultOpen)) file_section(state);
+  if (ImGui::CollapsingHeader("Play (6)", state.play.database ? ImGuiTreeNodeFlags_DefaultOpen : 0))
+    play_section(state);
   if (state.character) {
     if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) view_section(state, context);
     if (ImGui::CollapsingHeader("Playback", ImGuiTreeNodeFlags_DefaultOpen)) playback_section(state);
@@ -204,7 +207,7 @@ void stats_overlay(const AppState& state, const GuiContext& context) {
 }
 
 void status_bar(const AppState& state) {
-  if (!state.character || state.character->skeleton().joint_count() == 0) return;
+  if (!state.character || state.character->skeleton().joint_count() == 0 || state.play.active) return;
   overlay(
       "##status",
       ImVec2(static_cast<float>(state.scene.x) + 8.0f, static_cast<float>(state.scene.y + state.scene.height) - 8.0f),

@@ -10,6 +10,7 @@
 #include "app/files.hpp"
 #include "app/timeline.hpp"
 #include "app/ik_tool.hpp"
+#include "app/play_mode.hpp"
 #include "marionette/playback/animated_character.hpp"
 #include "marionette/render/camera.hpp"
 #include "marionette/render/renderer.hpp"
@@ -35,6 +36,10 @@ struct AppState {
   JointOverrides overrides;
   Timeline timeline;  // keys laid on the character: while there are any, they drive the pose
   IkTool ik;          // right-drag inverse kinematics, pins and joint limits
+  PlayMode play;      // key 6: a motion-matching character steered by the keyboard or a gamepad
+  // Bumped whenever the character drawn may have changed (a file opened, play mode's character): the
+  // renderer uploads the one shown again.
+  int character_generation = 0;
   int selected_joint = 0;
   Playback playback;
   bool bind_pose = false;

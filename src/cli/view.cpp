@@ -20,12 +20,15 @@ struct ViewOptions {
   std::string size = "1280x800";
   std::string view = "skeleton";
   double quit_after = 0.0;
+  std::string match;
+  bool play = false;
 };
 
 void run_view(const ViewOptions& o) {
   const auto [width, height] = parse_size(o.size);
   try {
-    app::run_app({o.file, width, height, kViewNames.at(o.view), o.quit_after});
+    if (o.play && o.match.empty()) throw UsageError("--play needs a motion database: --match DB.mmdb");
+    app::run_app({o.file, width, height, kViewNames.at(o.view), o.quit_after, o.match, o.play});
   } catch (const app::WindowError& e) {
     throw UsageError(e.what());
   }
@@ -42,6 +45,9 @@ void add_view_command(CLI::App& app) {
       ->check(CLI::IsMember(kViewNames));
   cmd->add_option("--quit-after", o->quit_after,
                   "run S seconds with vsync off, then quit and print {frames, seconds, fps} as JSON");
+  cmd->add_option("--match", o->match,
+                  "a motion database (.mmdb, from `marionette match build`) for play mode (key 6)");
+  cmd->add_flag("--play", o->play, "start in play mode (with --match)");
   cmd->callback([o] { run_view(*o); });
 }
 

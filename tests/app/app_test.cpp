@@ -22,6 +22,7 @@
 #include "marionette/math/transform.hpp"
 #include "marionette/project/project.hpp"
 #include "render_test_support.hpp"
+#include "support/shared_data.hpp"
 
 namespace marionette {
 namespace {
@@ -380,6 +381,41 @@ TEST_F(App, ThePathFieldOpensAFile) {
   hold("Return");
   wait_for_title("names_and_braces.bvh");
   EXPECT_TRUE(app_running());
+}
+
+// Play mode as a player meets it: a small database of Bandai clips (built here), key 6, W held for two seconds
+// walks the character away from the camera; Ctrl+Q then ends the run and its JSON says how far the root went.
+TEST_F(App, PlayModeWalksTheCharacterWhileWIsHeld) {
+  MARIONETTE_REQUIRE_SHARED_DATA();
+  const fs::path db = dir_ / "walks.mmdb";
+  const testing::Result built = testing::run_marionette(
+      {"match", "build", testing::shared_data("bvh/bandai-locomotion/dataset-2_walk_normal_001.bvh").string(),
+       testing::shared_data("bvh/bandai-locomotion/dataset-2_walk_normal_002.bvh").string(),
+       testing::shared_data("bvh/bandai-standing/dataset-1_bow_normal_001.bvh").string(), "--out", db.string()});
+  ASSERT_EQ(built.code, 0) << built.err;
+  start({"builtin:", "--match", db.string(), "--quit-after", "600"});
+  keys({"6"});
+  wait_for_title("- play");
+  xdotool({"keydown", "w"});
+  std::this_thread::sleep_for(2500ms);
+  xdotool({"keyup", "w"});
+  std::this_thread::sleep_for(300ms);
+  keys({"ctrl+q"});
+  int status = -1;
+  for (auto deadline = std::chrono::steady_clock::now() + 30s;
+       ::waitpid(app_, &status, WNOHANG) == 0 && std::chrono::steady_clock::now() < deadline;)
+    std::this_thread::sleep_for(100ms);
+  app_ = -1;
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << app_err();
+  const nlohmann::json j = nlohmann::json::parse(read_file(dir_ / "app.out"));
+  ASSERT_TRUE(j.contains("play")) << j.dump();
+  const nlohmann::json& play = j["play"];
+  EXPECT_TRUE(play["active"].get<bool>());
+  EXPECT_EQ(play["character"], "file open");  // the built-in character, retargeted
+  // Walking for two seconds (a second and more after the start): more than a leg's length.
+  EXPECT_GT(play["travelled"].get<double>(), play["leg_length"].get<double>()) << play.dump();
+  EXPECT_GT(play["searches"].get<int>(), 0);
+  std::printf("play mode: %s\n", play.dump().c_str());
 }
 
 TEST_F(App, ReportsItsFrameRate) {

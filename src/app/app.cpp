@@ -206,9 +206,18 @@ void smooth(double& average, double sample) { average = average == 0.0 ? sample 
 void place_camera(AppState& state) {
   OrbitCamera& camera = state.camera;
   const AnimatedCharacter& character = *shown_character(state);
-  const Eigen::Vector3f root = character.world_root().cast<float>();
+  Eigen::AlignedBox3d framing = character.framing_bounds();
+  Eigen::Vector3f root = character.world_root().cast<float>();
+  if (state.play.active) {
+    // The character's ground point: a glTF's first joint may be a node above the hips that never moves.
+    const Eigen::Vector3d ground = play_world_root(state);
+    Eigen::Vector3d shift = ground - character.world_bounds().center();
+    shift.y() = 0.0;
+    framing = character.world_bounds().translated(shift);
+    root = ground.cast<float>();
+  }
   if (state.frame_camera) {
-    camera.frame(character.framing_bounds().cast<float>(), state.scene.aspect());
+    camera.frame(framing.cast<float>(), state.scene.aspect());
     state.follow_offset = camera.target - root;
     state.frame_camera = false;
   }

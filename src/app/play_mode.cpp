@@ -301,8 +301,17 @@ void update_play_mode(AppState& state, const PlayControls& controls, double seco
   if (dt <= 0.0) return;
   state.camera.orbit(static_cast<float>(-controls.orbit.x() * kOrbitYawSpeed * dt),
                      static_cast<float>(controls.orbit.y() * kOrbitPitchSpeed * dt));
-  const Eigen::Vector2d forward = camera_forward(state.camera);
-  const Eigen::Vector2d right(-forward.y(), forward.x());
+  // The camera's directions on the ground, in the world shown, taken back to the database's: a retargeted
+  // character may face another way in its model space (to_model turns and scales the database's world).
+  const Eigen::Matrix3d to_database = p.to_model.linear().inverse();
+  const auto in_database = [&](const Eigen::Vector2d& shown) {
+    const Eigen::Vector3d d = to_database * Eigen::Vector3d(shown.x(), 0.0, shown.y());
+    const Eigen::Vector2d ground(d.x(), d.z());
+    return ground.norm() > 1e-9 ? Eigen::Vector2d(ground.normalized()) : Eigen::Vector2d::Zero();
+  };
+  const Eigen::Vector2d shown_forward = camera_forward(state.camera);
+  const Eigen::Vector2d forward = in_database(shown_forward);
+  const Eigen::Vector2d right = in_database({-shown_forward.y(), shown_forward.x()});
   const bool cycle = controls.cycle_style && !p.style_key_down;
   p.style_key_down = controls.cycle_style;
   const int styles = std::max<int>(1, static_cast<int>(p.database->styles.size()));
@@ -323,6 +332,13 @@ void update_play_mode(AppState& state, const PlayControls& controls, double seco
   p.travelled += std::hypot(step.x(), step.z());
   pose_shown_character(p);
   build_overlay(p);
+}
+
+Eigen::Vector3d play_world_root(AppState& state) {
+  const AnimatedCharacter* shown = shown_character(state);
+  const PlayMode& p = state.play;
+  if (shown == nullptr || !p.database) return Eigen::Vector3d::Zero();
+  return shown->normalization() * (p.to_model * p.state.root_position);
 }
 
 PoseRequest play_pose_request(const AppState& state) {

@@ -84,6 +84,8 @@ bool is_play_key(int key);
 // One update of `seconds` (clamped to 1/20 s): the controls made camera-relative, the camera orbited, the
 // matching updated, the shown character posed, the overlay rebuilt.
 void update_play_mode(AppState& state, const PlayControls& controls, double seconds);
+// Where the character stands (the animated root), in the world of the character shown.
+Eigen::Vector3d play_world_root(AppState& state);
 // The pose request that shows play mode's pose.
 PoseRequest play_pose_request(const AppState& state);
 

@@ -10,3 +10,5 @@ add_dependencies(app_test marionette xdnd_drop)
 # The IK tool and the timeline, driven without a window.
 marionette_test(ik_tool_test SOURCES ik_tool_test.cpp DEPS marionette::app)
 marionette_test(timeline_test SOURCES timeline_test.cpp DEPS marionette::app)
+# Play mode driven without a window: the stick follows the camera for every character shown.
+marionette_test(play_mode_test SOURCES play_mode_test.cpp DEPS marionette::app)

@@ -56,13 +56,6 @@ void reset_character(PlayMode& p) {
   p.to_model = Transform::Identity();
 }
 
-// The first frame of the first standing range, else frame 0.
-int reference_frame(const MotionDatabase& db) {
-  for (const MotionRange& range : db.ranges)
-    if (range.gait == Gait::Stand && range.end > range.begin) return range.begin;
-  return 0;
-}
-
 // Builds the rig from the database's skeleton to `target`; throws std::invalid_argument when it is not humanoid.
 void build_rig(PlayMode& p, const Character& target) {
   const MotionDatabase& db = *p.database;
@@ -71,10 +64,7 @@ void build_rig(PlayMode& p, const Character& target) {
   if (!reference.detection.map.missing_core_roles().empty())
     throw std::invalid_argument(
         fmt::format("{}: not humanoid (no full humanoid map): the built-in character plays", target.source));
-  // The database's reference: a standing frame. Its skeleton's rest pose will not do: Bandai's lays every bone
-  // along x, which turns the body frame (and the retargeted character) on its side.
-  Pose db_reference(db.joint_count());
-  database_pose(db, reference_frame(db), db_reference);
+  const Pose db_reference = database_reference_pose(db);
   p.rig = build_retarget_rig({&db.skeleton, &db.map, &db_reference, nullptr},
                              {&target.skeleton, &reference.detection.map, &reference.pose, target.layout()});
   const RetargetRig& rig = *p.rig;

@@ -73,8 +73,9 @@ TEST_F(MatchCli, RunsAScriptTheSameWayTwiceAndReportsItsQuality) {
   EXPECT_EQ(written.motion.frame_count, 661);
   // The brute force finds the same frames.
   const std::string brute = (dir / "brute.bvh").string();
-  ASSERT_EQ(run({"match", "run", db, "--input", example("walk_turn_stop.json"), "--search", "brute", "--out", brute}).code,
-            exit_code::kDone);
+  ASSERT_EQ(
+      run({"match", "run", db, "--input", example("walk_turn_stop.json"), "--search", "brute", "--out", brute}).code,
+      exit_code::kDone);
   EXPECT_EQ(read_file(out), read_file(brute));
 }
 
@@ -116,7 +117,8 @@ TEST_F(MatchCli, BadInputIsRefusedWithItsPlace) {
   EXPECT_EQ(run({"match", "build", bvh("bandai-locomotion/dataset-2_walk_normal_001.bvh"), "--out", "x.bvh"}).code,
             exit_code::kBadUsage);
   // A skeleton that is not humanoid enough.
-  r = run({"match", "build", testing::test_data("bvh_valid/multi_root.bvh").string(), "--out", (dir / "y.mmdb").string()});
+  r = run(
+      {"match", "build", testing::test_data("bvh_valid/multi_root.bvh").string(), "--out", (dir / "y.mmdb").string()});
   EXPECT_EQ(r.code, exit_code::kBadInput) << r.err;
 }
 

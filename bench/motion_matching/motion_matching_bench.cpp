@@ -41,11 +41,6 @@ const MatchingDatabase* matching() {
   return &prepared;
 }
 
-double percentile(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))];
-}
-
 void report(benchmark::State& state, const std::vector<double>& microseconds) {
   state.counters["median_us"] = percentile(microseconds, 0.5);
   state.counters["p99_us"] = percentile(microseconds, 0.99);
@@ -60,25 +55,12 @@ void BM_BuildDatabase(benchmark::State& state) {
 }
 BENCHMARK(BM_BuildDatabase)->Iterations(1)->Unit(benchmark::kSecond);
 
-// The queries of the tour, searched every frame so that there are many.
-std::vector<MotionQuery> tour_queries(const MatchingDatabase& db) {
-  MatchingOptions options;
-  options.search_interval = 0.0;
-  const std::vector<MatchingInput> inputs = tour_inputs(60.0, static_cast<int>(db.database->styles.size()));
-  MatchingState state = start_matching(db, Eigen::Vector3d::Zero(), 0.0);
-  MatchingOutput output;
-  std::vector<MotionQuery> queries;
-  for (const MatchingInput& in : inputs) {
-    MatchingUpdateJob{&db, &options, in, 1.0 / 60.0, &state, &output}.run();
-    queries.push_back(state.last_query);
-  }
-  return queries;
-}
-
 void BM_Search(benchmark::State& state, SearchMethod method) {
   if (!std::filesystem::is_directory(kBvh)) return state.SkipWithError("shared data not found");
   const MatchingDatabase& db = *matching();
-  static const std::vector<MotionQuery> queries = tour_queries(db);
+  // The tour's queries, searched at every frame so that there are many.
+  static const std::vector<MotionQuery> queries =
+      recorded_queries(db, tour_inputs(60.0, static_cast<int>(db.database->styles.size())), 60.0);
   std::vector<double> times;
   std::size_t next = 0;
   MotionSearchResult result;

@@ -244,11 +244,6 @@ void bench_ik(const std::string& spec, double seconds) {
   print_json(out);
 }
 
-double percentile(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))];
-}
-
 // Motion matching on a database: the searches the controller makes on the tour (matching_run.hpp), each timed
 // alone by both methods, and whole character updates.
 void bench_match(const std::string& file) {
@@ -261,15 +256,7 @@ void bench_match(const std::string& file) {
     run();
     return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - started).count();
   };
-  MatchingOptions every_frame;
-  every_frame.search_interval = 0.0;
-  MatchingState state = start_matching(matching, Eigen::Vector3d::Zero(), 0.0);
-  MatchingOutput output;
-  std::vector<MotionQuery> queries;
-  for (const MatchingInput& in : inputs) {
-    MatchingUpdateJob{&matching, &every_frame, in, 1.0 / 60.0, &state, &output}.run();
-    queries.push_back(state.last_query);
-  }
+  const std::vector<MotionQuery> queries = recorded_queries(matching, inputs, 60.0);
   nlohmann::ordered_json out = {{"file", file}, {"frames", db.frame_count()}, {"searches", queries.size()}};
   for (const auto& [name, method] :
        {std::pair{"boxes_us", SearchMethod::Boxes}, std::pair{"brute_us", SearchMethod::BruteForce}}) {
@@ -280,7 +267,8 @@ void bench_match(const std::string& file) {
     out[name] = {{"median", percentile(times, 0.5)}, {"p99", percentile(times, 0.99)}};
   }
   const MatchingOptions options;
-  state = start_matching(matching, Eigen::Vector3d::Zero(), 0.0);
+  MatchingState state = start_matching(matching, Eigen::Vector3d::Zero(), 0.0);
+  MatchingOutput output;
   std::vector<double> updates;
   for (const MatchingInput& in : inputs)
     updates.push_back(time([&] { MatchingUpdateJob{&matching, &options, in, 1.0 / 60.0, &state, &output}.run(); }));

@@ -8,6 +8,10 @@
 namespace marionette {
 namespace {
 
+Gait gait_of(const MatchingInput& input) { return input.dash ? Gait::Dash : input.run ? Gait::Run : Gait::Walk; }
+
+}  // namespace
+
 double percentile(std::vector<double> values, double p) {
   if (values.empty()) return 0.0;
   const std::size_t k = std::min(values.size() - 1, static_cast<std::size_t>(p * static_cast<double>(values.size())));
@@ -15,9 +19,19 @@ double percentile(std::vector<double> values, double p) {
   return values[k];
 }
 
-Gait gait_of(const MatchingInput& input) { return input.dash ? Gait::Dash : input.run ? Gait::Run : Gait::Walk; }
-
-}  // namespace
+std::vector<MotionQuery> recorded_queries(const MatchingDatabase& database, std::span<const MatchingInput> inputs,
+                                          double fps) {
+  MatchingOptions every_frame;
+  every_frame.search_interval = 0.0;
+  MatchingState state = start_matching(database, Eigen::Vector3d::Zero(), 0.0);
+  MatchingOutput output;
+  std::vector<MotionQuery> queries;
+  for (const MatchingInput& in : inputs) {
+    MatchingUpdateJob{&database, &every_frame, in, 1.0 / fps, &state, &output}.run();
+    queries.push_back(state.last_query);
+  }
+  return queries;
+}
 
 double database_rotation_change_p999(const MotionDatabase& db) {
   std::vector<double> changes;

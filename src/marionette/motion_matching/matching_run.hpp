@@ -48,6 +48,13 @@ MatchingRun run_matching(const MatchingDatabase& database, const MatchingOptions
 // (radians per frame at the database's rate).
 double database_rotation_change_p999(const MotionDatabase& db);
 
+// The queries the controller makes on `inputs` at `fps` when it searches at every frame: benchmarks time them.
+std::vector<MotionQuery> recorded_queries(const MatchingDatabase& database, std::span<const MatchingInput> inputs,
+                                          double fps);
+
+// The p-quantile of `samples` by nearest rank (0.5: the median); 0 for none.
+double percentile(std::vector<double> samples, double p);
+
 // A 42 s tour of what a player does, one input per frame at `fps`: stand, walk ahead, turn 90 then 180
 // degrees, stop, walk a circle, run, dash, stop, strafe a square (facing held), and walk in the database's
 // second and third styles (where it has them), then stop. Tests, benchmarks and `bench match` run it.

@@ -10,6 +10,14 @@
 #include "marionette/skinning/dual_quaternion.hpp"
 
 namespace marionette {
+
+// A vertex of the lines program: grid, bones, joints, axes, overlays.
+struct LineVertex {
+  Eigen::Vector3f position;
+  Eigen::Vector4f colour;
+  float size = 1.0f;
+};
+
 namespace {
 
 // The static part of a skinned vertex, as the skin program's attributes 0-5 read it: at most kGpuInfluences
@@ -19,13 +27,6 @@ struct SkinVertex {
   std::array<float, 3> normal;
   std::array<std::uint16_t, kGpuInfluences> joints;
   std::array<float, kGpuInfluences> weights;
-};
-
-// A vertex of the lines program: grid, bones, joints, axes.
-struct LineVertex {
-  Eigen::Vector3f position;
-  Eigen::Vector4f colour;
-  float size = 1.0f;
 };
 
 const Eigen::Vector4f kBone(0.86f, 0.86f, 0.80f, 1.0f);
@@ -340,6 +341,11 @@ void Renderer::draw_skeleton(const AnimatedCharacter& character, const DrawSetti
   if (settings.selected_joint >= 0 && settings.selected_joint < s.joint_count())
     std::swap(vertices[line_count + settings.selected_joint], vertices.back());
 
+  draw_line_vertices(character, vertices, line_count, view_projection);
+}
+
+void Renderer::draw_line_vertices(const AnimatedCharacter& character, const std::vector<LineVertex>& vertices,
+                                  int line_count, const Eigen::Matrix4f& view_projection) {
   glUseProgram(lines_.get());
   glUniformMatrix4fv(gl::uniform(lines_, "u_model"), 1, GL_FALSE, to_matrix4f(character.normalization()).data());
   glUniformMatrix4fv(gl::uniform(lines_, "u_view_projection"), 1, GL_FALSE, view_projection.data());
@@ -350,7 +356,7 @@ void Renderer::draw_skeleton(const AnimatedCharacter& character, const DrawSetti
   glUniform1i(gl::uniform(lines_, "u_round_points"), 0);
   glDrawArrays(GL_LINES, 0, line_count);
   glUniform1i(gl::uniform(lines_, "u_round_points"), 1);
-  glDrawArrays(GL_POINTS, line_count, s.joint_count());
+  glDrawArrays(GL_POINTS, line_count, static_cast<GLsizei>(vertices.size()) - line_count);
   glLineWidth(1.0f);
 }
 
@@ -362,18 +368,7 @@ void Renderer::draw_overlay(const AnimatedCharacter& character, const Overlay& o
   for (const OverlayVertex& v : overlay.lines) vertices.push_back({v.position, v.colour, v.pixels});
   for (const OverlayVertex& v : overlay.points) vertices.push_back({v.position, v.colour, v.pixels});
   glDisable(GL_DEPTH_TEST);
-  glUseProgram(lines_.get());
-  glUniformMatrix4fv(gl::uniform(lines_, "u_model"), 1, GL_FALSE, to_matrix4f(character.normalization()).data());
-  glUniformMatrix4fv(gl::uniform(lines_, "u_view_projection"), 1, GL_FALSE, view_projection.data());
-  glUniform1f(gl::uniform(lines_, "u_fade_radius"), 0.0f);
-  buffer_data(GL_ARRAY_BUFFER, lines_buffer_, vertices, GL_STREAM_DRAW);
-  glBindVertexArray(lines_array_.get());
-  glLineWidth(line_width_);
-  glUniform1i(gl::uniform(lines_, "u_round_points"), 0);
-  glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(overlay.lines.size()));
-  glUniform1i(gl::uniform(lines_, "u_round_points"), 1);
-  glDrawArrays(GL_POINTS, static_cast<GLsizei>(overlay.lines.size()), static_cast<GLsizei>(overlay.points.size()));
-  glLineWidth(1.0f);
+  draw_line_vertices(character, vertices, static_cast<int>(overlay.lines.size()), view_projection);
   glEnable(GL_DEPTH_TEST);
 }
 

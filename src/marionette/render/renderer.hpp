@@ -69,6 +69,8 @@ struct DrawSettings {
 // Distinct colours for neighbouring indices: hues a golden angle apart.
 Eigen::Vector3f joint_colour(int joint);
 
+struct LineVertex;  // renderer.cpp: a position, a colour and a size in pixels
+
 class Renderer {
  public:
   // Compiles the programs; an OpenGL 3.3 core context must be current, here and in every call.
@@ -108,6 +110,9 @@ class Renderer {
   void draw_skeleton(const AnimatedCharacter& character, const DrawSettings& settings,
                      const Eigen::Matrix4f& view_projection);
   void draw_overlay(const AnimatedCharacter& character, const Overlay& overlay, const Eigen::Matrix4f& view_projection);
+  // Lines (vertex pairs) then points, through the lines program in the character's world.
+  void draw_line_vertices(const AnimatedCharacter& character, const std::vector<LineVertex>& vertices, int line_count,
+                          const Eigen::Matrix4f& view_projection);
 
   gl::Program lines_, skin_;
   gl::VertexArray lines_array_, grid_array_;

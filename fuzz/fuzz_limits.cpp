@@ -22,10 +22,11 @@ namespace {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace marionette;
-  static const Skeleton skeleton = builtin_character().skeleton;
+  static const Character character = builtin_character();
+  static const Skeleton& skeleton = character.skeleton;
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   try {
-    const JointLimits limits = parse_joint_limits(skeleton, text, "fuzz.limits.json");
+    const JointLimits limits = parse_joint_limits(skeleton, character.layout(), text, "fuzz.limits.json");
     if (limits.joints.size() != static_cast<std::size_t>(skeleton.joint_count())) bug("not one entry per joint");
     for (const auto& axes : limits.joints)
       for (const AxisLimit& axis : axes)

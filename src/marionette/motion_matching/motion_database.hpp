@@ -79,7 +79,7 @@ struct MotionDatabase {
   std::vector<Eigen::Vector3f> root_positions;
   std::vector<Eigen::Quaternionf> root_facings;
   std::vector<std::uint8_t> contacts;  // bit 0: left foot on the ground, bit 1: right foot
-  std::vector<std::uint32_t> tags;     // gait_bit(gait) | style_bit(style) << kGaitCount
+  std::vector<std::uint32_t> tags;     // gait_bit(gait) | style_tag(style)
   // Raw features (before normalisation), kFeatureCount per frame, and per feature the mean and the standard
   // deviation of its group over the database.
   std::vector<float> raw_features;

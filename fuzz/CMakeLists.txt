@@ -16,3 +16,4 @@ marionette_fuzzer(limits marionette::io marionette::character)  # joint limits (
 marionette_fuzzer(humanoid_map marionette::io marionette::character marionette::retarget)  # humanoid maps (--map)
 marionette_fuzzer(match_script marionette::io)   # headless motion-matching input (match run --input)
 marionette_fuzzer(motion_database marionette::io)  # motion-matching databases (.mmdb)
+marionette_fuzzer(pose_prior marionette::io)  # pose priors (PRIOR.json, ik --prior)

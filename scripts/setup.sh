@@ -13,6 +13,8 @@ packages=(
   libhwy-dev libtbb-dev
   # motion-matching databases (.mmdb): FlatBuffers' headers and flatc, which generates the payload's code
   libflatbuffers-dev flatbuffers-compiler
+  # L-BFGS(-B) for learning the pose prior (header-only, Eigen)
+  liblbfgspp-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # the window and rendering: GLFW, OpenGL through libepoxy, EGL, Dear ImGui (with its GLFW and OpenGL 3

@@ -14,10 +14,12 @@ endfunction()
 #                                                           from Skeleton: ik needs the joints' editing orders)
 #                          animation, ik -> retarget        (retarget: humanoid maps, motion between skeletons)
 #                                       -> motion_matching  (mocap databases, their search, the controller)
+#                                       -> pose_prior       (poses learned from mocap: PCA, GPLVM; style IK)
 #   -> io                                                   format-independent reading and writing: files,
 #                                                           text and JSON cursors, InputError, the mesh every
 #                                                           importer ends with, joint-limits and humanoid-map
-#                                                           files, match scripts, motion databases (.mmdb)
+#                                                           files, match scripts, motion databases (.mmdb),
+#                                                           pose priors (PRIOR.json)
 #   -> bvh, course, gltf, assimp                            one folder per file format
 #   -> character                                            load_character: a character from any of them
 #   -> playback                                             a character's per-frame state (sample, FK, skin)
@@ -51,7 +53,7 @@ marionette_library(skinning SOURCES marionette/skinning/skinned_mesh.cpp marione
 # Inverse kinematics: damped least squares over the chains' Euler angles, within per-joint limits, and the
 # analytic two-bone solve (foot locking).
 marionette_library(ik SOURCES marionette/ik/ik_solve_job.cpp marionette/ik/joint_limits.cpp
-                   marionette/ik/ik_problems.cpp marionette/ik/two_bone_ik.cpp
+                   marionette/ik/ik_problems.cpp marionette/ik/two_bone_ik.cpp marionette/ik/effector_tracking.cpp
                    DEPS marionette::skeleton)
 # Retargeting between skeletons: humanoid maps found from topology and the rest pose, the per-frame job.
 marionette_library(retarget SOURCES marionette/retarget/humanoid_map.cpp marionette/retarget/retarget_job.cpp
@@ -63,6 +65,11 @@ marionette_library(motion_matching SOURCES marionette/motion_matching/motion_tag
                    marionette/motion_matching/motion_search.cpp marionette/motion_matching/motion_search_kernels.cpp
                    marionette/motion_matching/matching_character.cpp marionette/motion_matching/matching_run.cpp
                    DEPS marionette::retarget marionette::ik marionette::platform fmt::fmt hwy::hwy)
+# Pose priors: features of a pose, Gaussian (PCA) and scaled GPLVM models learned by L-BFGS-B (LBFGSpp, header
+# only), and the prior style IK solves with.
+marionette_library(pose_prior SOURCES marionette/pose_prior/pose_features.cpp marionette/pose_prior/pose_prior.cpp
+                   marionette/pose_prior/learn_pose_prior.cpp marionette/pose_prior/style_prior.cpp
+                   DEPS marionette::retarget marionette::ik fmt::fmt)
 
 find_package(nlohmann_json 3 REQUIRED)
 # The .mmdb payload's FlatBuffers code, generated into the build folder as
@@ -80,8 +87,9 @@ add_custom_command(OUTPUT ${mmdb_header}
 marionette_library(io SOURCES marionette/io/text_cursor.cpp marionette/io/file.cpp marionette/io/json_input.cpp
                    marionette/io/imported_mesh.cpp marionette/io/joint_limits_file.cpp
                    marionette/io/humanoid_map_file.cpp marionette/io/unique_names.cpp marionette/io/child_process.cpp
-                   marionette/io/match_script_file.cpp marionette/io/motion_database_file.cpp ${mmdb_header}
-                   DEPS marionette::skinning marionette::ik marionette::retarget marionette::motion_matching fmt::fmt
+                   marionette/io/match_script_file.cpp marionette/io/motion_database_file.cpp
+                   marionette/io/pose_prior_file.cpp ${mmdb_header}
+                   DEPS marionette::skinning marionette::ik marionette::retarget marionette::motion_matching marionette::pose_prior fmt::fmt
                         nlohmann_json::nlohmann_json flatbuffers::flatbuffers)
 target_include_directories(marionette_io SYSTEM PUBLIC ${MARIONETTE_GENERATED_DIR})
 marionette_library(bvh SOURCES marionette/bvh/bvh_motion.cpp marionette/bvh/bvh_motion_sse41.cpp
@@ -130,7 +138,8 @@ marionette_library(render SOURCES marionette/render/gl.cpp marionette/render/con
                    DEPS marionette::playback marionette::io PkgConfig::EPOXY PkgConfig::STB glfw)
 marionette_library(app SOURCES app/app.cpp app/controls.cpp app/files.cpp app/gui.cpp app/ik_tool.cpp app/timeline.cpp
                    app/play_mode.cpp
-                   DEPS marionette::render marionette::project marionette::ik marionette::motion_matching PkgConfig::IMGUI glfw
+                   DEPS marionette::render marionette::project marionette::ik marionette::motion_matching marionette::pose_prior
+                        PkgConfig::IMGUI glfw
                         nlohmann_json::nlohmann_json)
 
 add_subdirectory(cli)

@@ -331,6 +331,7 @@ void run_app(const AppOptions& options) {
   state.antialias = !gl::software_renderer();
   open_file(state, options.file);
   if (!options.match.empty()) load_play_database(state, options.match);
+  for (const std::string& prior : options.priors) ik_load_prior(state, prior);
   if (options.play) toggle_play_mode(state);
 
   std::string title;

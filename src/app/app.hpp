@@ -2,6 +2,7 @@
 // The interactive app: a GLFW window with OpenGL 3.3 core and a Dear ImGui GUI.
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "marionette/render/renderer.hpp"
 
@@ -13,8 +14,9 @@ struct AppOptions {
   View view = View::Skeleton;
   // > 0: run this many seconds with vsync off, then quit and print the frame rate as JSON on stdout.
   double quit_after = 0.0;
-  std::string match;  // a motion database (.mmdb) for play mode, or none
-  bool play = false;  // start in play mode (with `match`)
+  std::string match;                // a motion database (.mmdb) for play mode, or none
+  bool play = false;                // start in play mode (with `match`)
+  std::vector<std::string> priors;  // pose priors (PRIOR.json) for style IK; the last one is chosen
 };
 
 // No window could be opened: no display, or no OpenGL 3.3 there. The message is one line.

@@ -7,9 +7,11 @@
 
 #include <fmt/format.h>
 #include <imgui.h>
+#include <imgui_stdlib.h>
 
 #include "app/state.hpp"
 #include "marionette/io/joint_limits_file.hpp"
+#include "marionette/io/pose_prior_file.hpp"
 
 namespace marionette::app {
 namespace {
@@ -158,6 +160,49 @@ bool ik_push(AppState& state, double steps) {
 
 void ik_end_drag(AppState& state) { state.ik.dragged = -1; }
 
+namespace {
+
+// The chosen style(s) bound to the character, built when first needed after a change; null without a style or
+// when the priors do not fit the character (the panel says why).
+const StylePrior* bound_prior(AppState& state) {
+  IkTool& ik = state.ik;
+  const int count = static_cast<int>(ik.priors.size());
+  if (ik.style < 0 || ik.style >= count || !state.character) return nullptr;
+  if (ik.bound) return ik.bound.get();
+  const Character& c = state.character->character();
+  std::vector<WeightedPosePrior> parts = {{&ik.priors[static_cast<std::size_t>(ik.style)], 1.0 - ik.blend}};
+  if (ik.blend_style >= 0 && ik.blend_style < count)
+    parts.push_back({&ik.priors[static_cast<std::size_t>(ik.blend_style)], ik.blend});
+  else
+    parts.front().weight = 1.0;
+  try {
+    const HumanoidReference reference =
+        find_humanoid_reference(c.skeleton, c.clips.empty() ? nullptr : &c.clips.front(), std::nullopt);
+    ik.bound = std::make_unique<StylePrior>(c.skeleton, reference.pose, &reference.detection.map, parts);
+  } catch (const std::exception& e) {
+    ik.prior_message = e.what();
+    ik.style = -1;
+  }
+  return ik.bound.get();
+}
+
+}  // namespace
+
+bool ik_load_prior(AppState& state, const std::string& path) {
+  IkTool& ik = state.ik;
+  try {
+    ik.priors.push_back(read_pose_prior(path));
+  } catch (const std::exception& e) {
+    ik.prior_message = e.what();
+    return false;
+  }
+  const PosePrior& p = ik.priors.back();
+  ik.prior_message = fmt::format("{}: {} prior of style \"{}\", {} frames", path, p.kind(), p.style, p.training_frames);
+  ik.style = static_cast<int>(ik.priors.size()) - 1;
+  ik.bound.reset();
+  return true;
+}
+
 void ik_solve_drag(AppState& state) {
   IkTool& ik = state.ik;
   if (ik.dragged < 0 || !state.character) return;
@@ -194,6 +239,8 @@ void ik_solve_drag(AppState& state) {
   job.workspace = &ik.workspace;
   job.output = &solved;
   job.output_degrees = degrees;
+  job.prior = bound_prior(state);
+  job.prior_weight = ik.prior_weight;
   // A frame's worth: the drag goes on next frame from where this one stopped.
   job.options.max_iterations = 30;
   // 1e-5 of the character's size, in model units (the normalisation is a uniform scale).
@@ -229,6 +276,7 @@ void ik_on_character_changed(AppState& state) {
   ik.hovered = ik.dragged = -1;
   ik.last = {};
   ik.limits_message.clear();
+  ik.bound.reset();
   if (!state.character) return;
   const Character& c = state.character->character();
   ik.limits = JointLimits(c.skeleton.joint_count());
@@ -286,6 +334,48 @@ void ik_section(AppState& state) {
   if (ik.last.valid && !ik.last.residuals.empty())
     ImGui::TextColored(ImVec4(0.65f, 0.65f, 0.65f, 1.0f), "last solve: %d iterations, %d DOFs, %.3f ms, off by %.3g",
                        ik.last.iterations, ik.last.degrees_of_freedom, ik.last_solve_ms, ik.last.residuals[0]);
+  // Style: the prior the drag follows, a second one to blend with, and the prior's weight.
+  ImGui::SetNextItemWidth(-60.0f);
+  const bool entered = ImGui::InputText("##prior", &ik.prior_path, ImGuiInputTextFlags_EnterReturnsTrue);
+  ImGui::SameLine();
+  if ((ImGui::Button("Load##prior") || entered) && !ik.prior_path.empty()) ik_load_prior(state, ik.prior_path);
+  const auto style_name = [&](int i) {
+    return i < 0 ? std::string("none")
+                 : fmt::format("{} ({})", ik.priors[static_cast<std::size_t>(i)].style,
+                               ik.priors[static_cast<std::size_t>(i)].kind());
+  };
+  const auto style_combo = [&](const char* label, int& choice) {
+    bool changed = false;
+    ImGui::SetNextItemWidth(-90.0f);
+    if (ImGui::BeginCombo(label, style_name(choice).c_str())) {
+      for (int i = -1; i < static_cast<int>(ik.priors.size()); ++i)
+        if (ImGui::Selectable(style_name(i).c_str(), i == choice)) {
+          changed = choice != i;
+          choice = i;
+        }
+      ImGui::EndCombo();
+    }
+    return changed;
+  };
+  if (!ik.priors.empty()) {
+    bool changed = style_combo("Style", ik.style);
+    if (ik.style >= 0) {
+      changed |= style_combo("Blend with", ik.blend_style);
+      if (ik.blend_style >= 0) {
+        ImGui::SetNextItemWidth(-90.0f);
+        changed |= ImGui::SliderFloat("Blend", &ik.blend, 0.0f, 1.0f, "%.2f");
+      }
+      ImGui::SetNextItemWidth(-90.0f);
+      ImGui::SliderFloat("Prior weight", &ik.prior_weight, 0.0f, 10.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+    }
+    if (changed) ik.bound.reset();
+    if (ik.last.valid && ik.style >= 0)
+      ImGui::TextColored(ImVec4(0.65f, 0.65f, 0.65f, 1.0f), "-log p %.4g after %d prior steps", ik.last.prior_energy,
+                         ik.last.prior_iterations);
+  } else {
+    ImGui::TextColored(ImVec4(0.65f, 0.65f, 0.65f, 1.0f), "a pose prior (PRIOR.json): `marionette prior learn`");
+  }
+  if (!ik.prior_message.empty()) ImGui::TextWrapped("%s", ik.prior_message.c_str());
   // Limits of the selected joint, per Euler axis in its editing order.
   if (selected < 0 || selected >= s.joint_count()) return;
   const EulerOrder order = editing_order(state.character->character().layout(), selected);

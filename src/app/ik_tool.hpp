@@ -2,7 +2,10 @@
 // Inverse kinematics in the app: hover and pick joints on screen (nearest, then nearest the camera), drag one
 // with the right button in the camera's plane through it (Shift, or the wheel while dragging: along the
 // viewing direction), pin joints so they hold still, and solve every frame while dragging. The solved
-// angles go into the joint overrides, so they play, save and key like any edited pose.
+// angles go into the joint overrides, so they play, save and key like any edited pose. With a pose prior
+// loaded (PRIOR.json, `marionette prior learn`), the drag follows a style: the solve returns the most likely
+// pose of that style (or of a blend of two) that reaches the target.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -10,6 +13,7 @@
 
 #include "marionette/ik/ik_solve_job.hpp"
 #include "marionette/ik/joint_limits.hpp"
+#include "marionette/pose_prior/style_prior.hpp"
 
 namespace marionette::app {
 
@@ -29,6 +33,13 @@ struct IkTool {
   IkWorkspace workspace;
   IkResult last;  // of the last solve
   double last_solve_ms = 0.0;
+  // Style IK: the priors loaded, the style chosen (-1: none) and another to blend with (-1: none; blend 0 is
+  // the first style alone, 1 the other), bound to the character when the choice changes.
+  std::vector<PosePrior> priors;
+  int style = -1, blend_style = -1;
+  float blend = 0.0f, prior_weight = 1.0f;
+  std::unique_ptr<StylePrior> bound;
+  std::string prior_path, prior_message;
 };
 
 // The joint nearest to window point (x, y) within a few pixels; among joints that close to it, the one
@@ -52,6 +63,8 @@ void ik_toggle_pin(AppState& state);
 // A new character: no pins, its stored limits (FILE.limits.json) or none.
 void ik_on_character_changed(AppState& state);
 void ik_save_limits(AppState& state);
+// Reads a pose prior and chooses its style; a failure is shown in the panel. False when it failed.
+bool ik_load_prior(AppState& state, const std::string& path);
 
 // ImGui: the panel section, and the markers over the scene (pins, the hovered joint, the drag target).
 void ik_section(AppState& state);

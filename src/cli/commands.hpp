@@ -37,6 +37,7 @@ void add_bake_command(CLI::App& app);
 void add_ik_command(CLI::App& app);
 void add_retarget_command(CLI::App& app);
 void add_match_command(CLI::App& app);
+void add_prior_command(CLI::App& app);
 
 // The window on the built-in character: `marionette` with no subcommand.
 void run_default_view();
@@ -68,6 +69,13 @@ void require_extension(std::string_view what, const std::string& path,
 // .glb (the character, its skin and one clip of `interpolation` tracks). Returns the number of frames written.
 int write_motion_file(const std::filesystem::path& out, const Character& character, const RawPoseKeys& keys, double fps,
                       TrackInterpolation interpolation);
+
+// The character files of CLIPS_OR_FOLDERS inputs: files as given, folders' files (not their subfolders') by name.
+// InputError for a folder without any.
+std::vector<std::filesystem::path> clip_files(const std::vector<std::string>& inputs);
+
+// A key of linear interpolation, for motion written frame by frame.
+PoseKey linear_key(double time, const Pose& pose);
 
 // The median of timing samples (the upper one of an even count; 0 for none).
 double median(std::vector<double> samples);

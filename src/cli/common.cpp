@@ -13,6 +13,7 @@
 #include "marionette/animation/bake.hpp"
 #include "marionette/bvh/bvh.hpp"
 #include "marionette/gltf/gltf_writer.hpp"
+#include "marionette/io/input_error.hpp"
 #include "marionette/project/clip_file.hpp"
 
 namespace marionette::cli {
@@ -90,6 +91,34 @@ double median(std::vector<double> samples) {
 
 void print_json(const nlohmann::ordered_json& result, int indent) {
   fmt::print("{}\n", result.dump(indent, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
+}
+
+std::vector<std::filesystem::path> clip_files(const std::vector<std::string>& inputs) {
+  std::vector<std::filesystem::path> files;
+  for (const std::string& input : inputs) {
+    std::error_code error;
+    if (std::filesystem::is_directory(input, error)) {
+      std::vector<std::filesystem::path> found;
+      for (const auto& entry : std::filesystem::directory_iterator(input, error))
+        if (entry.is_regular_file(error) && is_character_spec(entry.path().string())) found.push_back(entry.path());
+      if (error) throw InputError(fmt::format("{}: cannot list the folder: {}", input, error.message()));
+      std::sort(found.begin(), found.end());
+      if (found.empty())
+        throw InputError(fmt::format("{}: expected a folder with clip files (.bvh, .glb, ...), found none", input));
+      files.insert(files.end(), found.begin(), found.end());
+    } else {
+      files.emplace_back(input);
+    }
+  }
+  return files;
+}
+
+PoseKey linear_key(double time, const Pose& pose) {
+  PoseKey key;
+  key.time = time;
+  key.pose = pose;
+  key.interpolation = KeyInterpolation::Linear;
+  return key;
 }
 
 }  // namespace marionette::cli

@@ -1,8 +1,12 @@
-// `marionette ik`: inverse kinematics from one frame of a BVH clip, written as a one-frame BVH.
+// `marionette ik`: inverse kinematics from one frame of a BVH clip, written as a one-frame BVH; or, with
+// --effectors-from, every frame of a clip solved so that a few joints follow it (missing markers). Either with a
+// pose prior (style IK).
 #include <algorithm>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -12,8 +16,13 @@
 #include "commands.hpp"
 #include "marionette/animation/clip.hpp"
 #include "marionette/bvh/bvh.hpp"
+#include "marionette/ik/effector_tracking.hpp"
 #include "marionette/ik/ik_solve_job.hpp"
+#include "marionette/io/input_error.hpp"
 #include "marionette/io/joint_limits_file.hpp"
+#include "marionette/io/pose_prior_file.hpp"
+#include "marionette/pose_prior/learn_pose_prior.hpp"
+#include "marionette/pose_prior/style_prior.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
 #include "marionette/skeleton/normalization.hpp"
 
@@ -31,8 +40,33 @@ struct IkCommandOptions {
   bool root_translation = false;
   std::string limits;
   bool no_limits = false;
+  std::string prior;
+  double prior_weight = 1.0;
+  std::string effectors_from, frames;
+  std::vector<std::string> effectors;
   std::string out;
 };
+
+// A prior from PRIOR.json bound to the skeleton (its reference pose and map from the first clip, as
+// find_humanoid_reference gives them), with the prior it owns.
+struct LoadedPrior {
+  PosePrior prior;
+  std::unique_ptr<StylePrior> style;
+};
+std::unique_ptr<LoadedPrior> load_prior(const std::string& path, const Character& c) {
+  if (path.empty()) return nullptr;
+  auto loaded = std::make_unique<LoadedPrior>();
+  loaded->prior = read_pose_prior(path);
+  const HumanoidReference reference =
+      find_humanoid_reference(c.skeleton, c.clips.empty() ? nullptr : &c.clips.front(), std::nullopt);
+  const WeightedPosePrior parts[] = {{&loaded->prior, 1.0}};
+  try {
+    loaded->style = std::make_unique<StylePrior>(c.skeleton, reference.pose, &reference.detection.map, parts);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(fmt::format("{}: {}", path, e.what()));
+  }
+  return loaded;
+}
 
 int find_joint(const Skeleton& s, const std::string& name, std::string_view option) {
   const std::optional<int> j = s.find(name);
@@ -97,7 +131,129 @@ bool has_all_position_channels(std::span<const Channel> channels) {
 
 nlohmann::ordered_json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
+// "A:B", frames A to B inclusive, within [0, count).
+std::pair<int, int> parse_frames(const std::string& text, int count) {
+  int first = 0, last = count - 1;
+  if (!text.empty()) {
+    const std::size_t colon = text.find(':');
+    const auto number = [&](std::string_view part, int& value) {
+      const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), value);
+      return ec == std::errc() && end == part.data() + part.size();
+    };
+    if (colon == std::string::npos || !number(std::string_view(text).substr(0, colon), first) ||
+        !number(std::string_view(text).substr(colon + 1), last))
+      throw UsageError(fmt::format("--frames: expected A:B (frame numbers), found \"{}\"", text));
+  }
+  if (first < 0 || last >= count || first > last)
+    throw UsageError(fmt::format("--frames: expected frames within 0:{}, found {}:{}", count - 1, first, last));
+  return {first, last};
+}
+
+std::vector<std::string> split_names(const std::vector<std::string>& lists) {
+  std::vector<std::string> out;
+  for (const std::string& list : lists)
+    for (std::size_t begin = 0; begin <= list.size();) {
+      const std::size_t comma = std::min(list.find(',', begin), list.size());
+      if (comma > begin) out.push_back(list.substr(begin, comma - begin));
+      begin = comma + 1;
+    }
+  return out;
+}
+
+// Missing markers: FILE's skeleton follows CLIP's markers frame by frame; per-frame residuals and the error of
+// every joint against CLIP (which holds the whole motion) are printed.
+void run_tracking(const IkCommandOptions& o) {
+  require_extension("--out", o.out, {".bvh", ".glb"});
+  const Character c = load_for_command(o.spec);
+  const Skeleton& s = c.skeleton;
+  const Character source = load_for_command(o.effectors_from);
+  bool same = source.skeleton.joint_count() == s.joint_count();
+  for (int j = 0; same && j < s.joint_count(); ++j) same = source.skeleton.joint(j).name == s.joint(j).name;
+  if (!same)
+    throw UsageError(fmt::format("--effectors-from: expected a clip on the skeleton of {} ({} joints), found {} joints",
+                                 o.spec, s.joint_count(), source.skeleton.joint_count()));
+  if (source.clips.empty()) throw UsageError(fmt::format("--effectors-from: {} has no clip", o.effectors_from));
+  const std::vector<std::string> names = split_names(o.effectors);
+  if (names.empty()) throw UsageError("--effectors: expected joint names, J1,J2,...");
+  std::vector<int> markers;
+  for (const std::string& name : names) markers.push_back(find_joint(s, name, "--effectors"));
+
+  const double fps = source.clips.front().channels() != nullptr ? 1.0 / source.clips.front().channels()->frame_time
+                                                                : kKeyframedClipFps;
+  std::vector<Pose> frames = clip_poses(source.skeleton, source.clips.front(), fps);
+  const auto [first, last] = parse_frames(o.frames, static_cast<int>(frames.size()));
+  frames = std::vector<Pose>(frames.begin() + first, frames.begin() + last + 1);
+  const std::unique_ptr<LoadedPrior> prior = load_prior(o.prior, c);
+
+  // The first frame starts from FILE's frame --frame (its first by default).
+  Pose start = rest_pose(s);
+  if (!c.clips.empty()) {
+    const std::vector<Pose> own = clip_poses(s, c.clips.front(), fps);
+    if (o.frame < 0 || o.frame >= static_cast<int>(own.size()))
+      throw UsageError(fmt::format("--frame: expected a frame from 0 to {}, found {}", own.size() - 1, o.frame));
+    start = own[static_cast<std::size_t>(o.frame)];
+  }
+  std::vector<Pose> solved;
+  std::vector<std::vector<double>> residuals;
+  EffectorTrackingJob job;
+  job.skeleton = &s;
+  job.layout = c.layout();
+  job.reference = frames;
+  job.markers = markers;
+  job.start = &start;
+  job.prior = prior ? prior->style.get() : nullptr;
+  job.prior_weight = o.prior_weight;
+  job.options.max_iterations = o.max_iterations;
+  if (o.tolerance >= 0.0) job.options.tolerance = o.tolerance;
+  job.output = &solved;
+  job.residuals = &residuals;
+  const auto started = std::chrono::steady_clock::now();
+  if (!job.run()) throw UsageError("ik: the options do not make a solvable problem");
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+
+  RawPoseKeys keys;
+  keys.name = "ik";
+  keys.fps = fps;
+  for (std::size_t f = 0; f < solved.size(); ++f)
+    keys.keys.push_back(linear_key(static_cast<double>(f) / fps, solved[f]));
+  keys.length = keys.keys.back().time;
+  write_motion_file(o.out, c, keys, fps, TrackInterpolation::Linear);
+
+  const HumanoidReference reference =
+      find_humanoid_reference(s, c.clips.empty() ? nullptr : &c.clips.front(), std::nullopt);
+  const int hips = reference.detection.map.joint(HumanoidRole::Hips);
+  const std::vector<int> body = hips >= 0 ? joint_subtree(s, hips) : std::vector<int>{};
+  nlohmann::ordered_json per_frame = nlohmann::ordered_json::array();
+  double worst = 0.0;
+  for (std::size_t f = 0; f < residuals.size(); ++f) {
+    double max = 0.0;
+    for (double r : residuals[f]) max = std::max(max, r);
+    worst = std::max(worst, max);
+    per_frame.push_back({{"frame", first + static_cast<int>(f)},
+                         {"max_residual", max},
+                         {"error", mean_joint_position_error(s, std::span(solved).subspan(f, 1),
+                                                             std::span(frames).subspan(f, 1), body)}});
+  }
+  nlohmann::ordered_json out = {
+      {"file", o.spec},
+      {"effectors_from", o.effectors_from},
+      {"effectors", names},
+      {"frames", {first, last}},
+      {"prior", o.prior.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(o.prior)},
+      {"prior_model", prior ? nlohmann::ordered_json(prior->prior.kind()) : nlohmann::ordered_json()},
+      {"prior_weight", o.prior_weight},
+      {"mpjpe", mean_joint_position_error(s, solved, frames, body)},
+      {"mpjpe_joints", body.empty() ? s.joint_count() : static_cast<int>(body.size())},
+      {"max_residual", worst},
+      {"milliseconds_per_frame", 1e3 * seconds / static_cast<double>(solved.size())},
+      {"per_frame", per_frame},
+      {"out", o.out}};
+  print_json(out);
+}
+
 void run_ik(const IkCommandOptions& o) {
+  if (!o.effectors_from.empty()) return run_tracking(o);
+  if (o.targets.empty()) throw UsageError("ik: expected --target JOINT=x,y,z (or --effectors-from CLIP)");
   require_extension("--out", o.out, {".bvh"});
   const Character c = load_for_command(o.spec);
   const Skeleton& s = c.skeleton;
@@ -161,6 +317,9 @@ void run_ik(const IkCommandOptions& o) {
   job.options.max_iterations = o.max_iterations;
   job.options.tolerance = o.tolerance >= 0.0 ? o.tolerance : 1e-5 * height;
   job.options.solve_root_translation = o.root_translation;
+  const std::unique_ptr<LoadedPrior> prior = load_prior(o.prior, c);
+  job.prior = prior ? prior->style.get() : nullptr;
+  job.prior_weight = o.prior_weight;
   if (!job.validate()) throw UsageError("ik: the options do not make a solvable problem");
   const IkResult result = job.run();
 
@@ -203,6 +362,8 @@ void run_ik(const IkCommandOptions& o) {
       {"converged", result.converged},
       {"tolerance", job.options.tolerance},
       {"degrees_of_freedom", result.degrees_of_freedom},
+      {"prior", o.prior.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(o.prior)},
+      {"prior_energy", result.prior_energy},
       {"limits", limits_file.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(limits_file)},
       {"effectors", list},
       {"out", o.out}};
@@ -217,7 +378,6 @@ void add_ik_command(CLI::App& app) {
   cmd->add_option("FILE", o->spec, "a .bvh file or builtin:")->required();
   cmd->add_option("--frame", o->frame, "the frame to start from (default 0)");
   cmd->add_option("--target", o->targets, "JOINT=x,y,z: a joint and where it should be, in file units (repeatable)")
-      ->required()
       ->allow_extra_args(false);
   cmd->add_option("--pin", o->pins, "joints that keep their position (one or more names)");
   cmd->add_option("--chain", o->chain, "ancestors of each effector the solve may turn (default 0: all)");
@@ -228,7 +388,16 @@ void add_ik_command(CLI::App& app) {
   cmd->add_flag("--root-translation", o->root_translation, "let the root move as well as turn");
   auto* limits = cmd->add_option("--limits", o->limits, "joint limits JSON (default FILE.limits.json where it exists)");
   cmd->add_flag("--no-limits", o->no_limits, "ignore joint limits")->excludes(limits);
-  cmd->add_option("--out", o->out, "the pose as a one-frame BVH, written atomically")->required();
+  cmd->add_option("--prior", o->prior,
+                  "a pose prior (marionette prior learn): the most likely pose that meets the targets");
+  cmd->add_option("--prior-weight", o->prior_weight, "the prior's weight against the targets (default 1)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--effectors-from", o->effectors_from,
+                  "a clip on the same skeleton: solve each of its frames so that --effectors follow it");
+  cmd->add_option("--effectors", o->effectors, "J1,J2,...: the joints that follow --effectors-from");
+  cmd->add_option("--frames", o->frames, "A:B, the frames of --effectors-from to solve (default all)");
+  cmd->add_option("--out", o->out, "the pose as a one-frame BVH (--effectors-from: .bvh or .glb), written atomically")
+      ->required();
   cmd->callback([o] { run_ik(*o); });
 }
 

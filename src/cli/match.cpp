@@ -34,27 +34,6 @@ struct RunOptions {
   bool no_foot_locking = false;
 };
 
-// The character files of the inputs: files as given, folders' files (not their subfolders') by name.
-std::vector<std::filesystem::path> clip_files(const std::vector<std::string>& inputs) {
-  std::vector<std::filesystem::path> files;
-  for (const std::string& input : inputs) {
-    std::error_code error;
-    if (std::filesystem::is_directory(input, error)) {
-      std::vector<std::filesystem::path> found;
-      for (const auto& entry : std::filesystem::directory_iterator(input, error))
-        if (entry.is_regular_file(error) && is_character_spec(entry.path().string())) found.push_back(entry.path());
-      if (error) throw InputError(fmt::format("{}: cannot list the folder: {}", input, error.message()));
-      std::sort(found.begin(), found.end());
-      if (found.empty())
-        throw InputError(fmt::format("{}: expected a folder with clip files (.bvh, .glb, ...), found none", input));
-      files.insert(files.end(), found.begin(), found.end());
-    } else {
-      files.emplace_back(input);
-    }
-  }
-  return files;
-}
-
 void run_build(const BuildOptions& o) {
   require_extension("--out", o.out, {".mmdb"});
   if (!(std::isfinite(o.fps) && o.fps > 0.0 && o.fps <= 240.0))
@@ -105,14 +84,6 @@ void run_build(const BuildOptions& o) {
   summary["gait_frames"] = gaits;
   summary["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   print_json(summary);
-}
-
-PoseKey linear_key(double time, const Pose& pose) {
-  PoseKey key;
-  key.time = time;
-  key.pose = pose;
-  key.interpolation = KeyInterpolation::Linear;
-  return key;
 }
 
 // The script as one input per output frame, its style names resolved against the database's.

@@ -21,6 +21,7 @@ struct ViewOptions {
   std::string view = "skeleton";
   double quit_after = 0.0;
   std::string match;
+  std::vector<std::string> priors;
   bool play = false;
 };
 
@@ -28,7 +29,7 @@ void run_view(const ViewOptions& o) {
   const auto [width, height] = parse_size(o.size);
   try {
     if (o.play && o.match.empty()) throw UsageError("--play needs a motion database: --match DB.mmdb");
-    app::run_app({o.file, width, height, kViewNames.at(o.view), o.quit_after, o.match, o.play});
+    app::run_app({o.file, width, height, kViewNames.at(o.view), o.quit_after, o.match, o.play, o.priors});
   } catch (const app::WindowError& e) {
     throw UsageError(e.what());
   }
@@ -48,6 +49,7 @@ void add_view_command(CLI::App& app) {
   cmd->add_option("--match", o->match,
                   "a motion database (.mmdb, from `marionette match build`) for play mode (key 6)");
   cmd->add_flag("--play", o->play, "start in play mode (with --match)");
+  cmd->add_option("--prior", o->priors, "pose priors (PRIOR.json) for style IK: right-drag joints in a style");
   cmd->callback([o] { run_view(*o); });
 }
 

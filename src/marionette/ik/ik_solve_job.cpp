@@ -47,6 +47,7 @@ void chain_fk(const Skeleton& skeleton, const Pose& start, const Eigen::VectorXd
       local_axes.col(0) = unit_axis(order.axes[0]);
       local_axes.col(1) = r0.col(static_cast<int>(order.axes[1]));
       local_axes.col(2) = r01.col(static_cast<int>(order.axes[2]));
+      w.local_axes[s] = local_axes;
       if (scaled) {
         w.axes[s] = local_axes;
         w.parent_linear[s] = above.linear();
@@ -165,6 +166,14 @@ double prepare(const IkSolveJob& job, IkWorkspace& w, IkResult& result) {
       for (; j >= 0; j = s.joint(j).parent)
         w.mark[static_cast<std::size_t>(j)] = std::max(w.mark[static_cast<std::size_t>(j)], 1);
   }
+  // A prior turns every joint it covers, and what is above such a joint moves with it.
+  if (job.prior != nullptr)
+    for (int j = 0; j < n; ++j) {
+      if (!job.prior->covers(j) || !ik_can_rotate(layout, j)) continue;
+      w.mark[static_cast<std::size_t>(j)] = 2;
+      for (int a = s.joint(j).parent; a >= 0; a = s.joint(a).parent)
+        w.mark[static_cast<std::size_t>(a)] = std::max(w.mark[static_cast<std::size_t>(a)], 1);
+    }
   w.active.clear();
   w.order.clear();
   w.slot_of_joint.assign(size, -1);
@@ -255,6 +264,7 @@ double prepare(const IkSolveJob& job, IkWorkspace& w, IkResult& result) {
   w.axes.resize(w.active.size());
   w.parent_linear.resize(w.active.size());
   w.parent_inverse.resize(w.active.size());
+  w.local_axes.resize(w.active.size());
   w.error.resize(rows);
   w.trial_error.resize(rows);
   w.trial.resize(dofs);
@@ -267,6 +277,155 @@ double prepare(const IkSolveJob& job, IkWorkspace& w, IkResult& result) {
   w.scaled.resize(rows);
   w.solved.resize(rows);
   return reach;
+}
+
+// The prior's pose: the start with the DOFs' rotations and the root's translation from `angles`.
+void fill_prior_pose(const IkWorkspace& w, const Eigen::VectorXd& angles, Pose& pose) {
+  for (std::size_t slot = 0; slot < w.active.size(); ++slot) {
+    const IkWorkspace::Active& a = w.active[slot];
+    const auto j = static_cast<std::size_t>(a.joint);
+    if (a.dof >= 0) pose.rotations[j] = euler_to_quaternion(angles.segment<3>(a.dof), w.order[slot]);
+    if (a.translation_dof >= 0) pose.translations[j] = angles.segment<3>(a.translation_dof);
+  }
+}
+
+// The first phase with a prior: Levenberg-Marquardt over [angles, latent] on
+//   E = |e|^2 / scale^2 + weight P,   grad = -2/scale^2 J^T e + weight T^T grad P,
+//   H ~ 2/scale^2 J^T J + weight T^T H_P T,
+// T the map from the DOFs to the prior's variables: an Euler angle turns its joint about its axis in the
+// parent's frame (a column of local_axes), a root translation moves joint 0. Leaves w.angles and w.latent at
+// the best point found; returns the accepted steps.
+int solve_prior_phase(const IkSolveJob& job, IkWorkspace& w, double reach) {
+  const IkPosePrior& prior = *job.prior;
+  const Skeleton& s = *job.skeleton;
+  const IkOptions& options = job.options;
+  const auto dofs = w.angles.size();
+  const Eigen::Index latent_size = prior.latent_dimensions();
+  const Eigen::Index size = dofs + latent_size;
+  const Eigen::Index prior_size = 3 * s.joint_count() + 3 + latent_size;
+  const double scale = options.constraint_scale * reach;
+  const double inv_scale2 = 1.0 / (scale * scale);
+  const double weight = job.prior_weight;
+
+  w.prior_pose = *job.start;
+  fill_prior_pose(w, w.angles, w.prior_pose);
+  prior.start_latent(w.prior_pose, w.latent);
+  if (w.latent.size() != latent_size) return 0;
+
+  // The objective at (angles, latent): FK into w.world, e into `error`; the prior's gradient and Hessian
+  // where asked for.
+  const auto objective = [&](const Eigen::VectorXd& angles, const Eigen::VectorXd& latent, Eigen::VectorXd& error,
+                             bool derivatives, double& energy) {
+    chain_fk(s, *job.start, angles, w);
+    const double error2 = fill_error(w, error);
+    fill_prior_pose(w, angles, w.prior_pose);
+    energy = prior.evaluate(w.prior_pose, latent, derivatives ? &w.prior_gradient : nullptr,
+                            derivatives ? &w.prior_hessian : nullptr);
+    return inv_scale2 * error2 + weight * energy;
+  };
+  double energy = 0.0;
+  double value = objective(w.angles, w.latent, w.error, true, energy);
+  if (!std::isfinite(value)) return 0;
+
+  // Per DOF: the row of the prior's variables it moves and its direction there (3 rows: an axis).
+  const auto prior_row = [&](const IkWorkspace::Active& a, bool translation) {
+    return translation ? 3 * s.joint_count() : 3 * a.joint;
+  };
+  double damping = 1e-3;
+  int accepted_steps = 0;
+  for (int iteration = 0; iteration < options.prior_iterations; ++iteration) {
+    if (w.prior_gradient.size() != prior_size || w.prior_hessian.rows() != prior_size ||
+        w.prior_hessian.cols() != prior_size)
+      break;
+    fill_jacobian(*job.start, w);
+    w.normal_matrix.setZero(size, size);
+    w.normal_gradient.setZero(size);
+    w.normal_matrix.topLeftCorner(dofs, dofs).noalias() = 2.0 * inv_scale2 * w.jacobian.transpose() * w.jacobian;
+    w.normal_gradient.head(dofs).noalias() = -2.0 * inv_scale2 * w.jacobian.transpose() * w.error;
+    // T^T H_P T and T^T grad P, block by block (3 DOFs of one joint at a time).
+    for (std::size_t slot = 0; slot < w.active.size(); ++slot)
+      for (int translation = 0; translation < 2; ++translation) {
+        const IkWorkspace::Active& a = w.active[slot];
+        const int column = translation ? a.translation_dof : a.dof;
+        if (column < 0) continue;
+        const Eigen::Matrix3d ta = translation ? Eigen::Matrix3d::Identity() : w.local_axes[slot];
+        const Eigen::Index ra = prior_row(a, translation != 0);
+        w.normal_gradient.segment<3>(column) += weight * ta.transpose() * w.prior_gradient.segment<3>(ra);
+        for (std::size_t slot_b = 0; slot_b < w.active.size(); ++slot_b)
+          for (int translation_b = 0; translation_b < 2; ++translation_b) {
+            const IkWorkspace::Active& b = w.active[slot_b];
+            const int column_b = translation_b ? b.translation_dof : b.dof;
+            if (column_b < 0) continue;
+            const Eigen::Matrix3d tb = translation_b ? Eigen::Matrix3d::Identity() : w.local_axes[slot_b];
+            w.normal_matrix.block<3, 3>(column, column_b) +=
+                weight * ta.transpose() * w.prior_hessian.block<3, 3>(ra, prior_row(b, translation_b != 0)) * tb;
+          }
+        if (latent_size > 0) {
+          const Eigen::MatrixXd cross =
+              weight * ta.transpose() * w.prior_hessian.block(ra, prior_size - latent_size, 3, latent_size);
+          w.normal_matrix.block(column, dofs, 3, latent_size) += cross;
+          w.normal_matrix.block(dofs, column, latent_size, 3) += cross.transpose();
+        }
+      }
+    if (latent_size > 0) {
+      w.normal_gradient.tail(latent_size) = weight * w.prior_gradient.tail(latent_size);
+      w.normal_matrix.bottomRightCorner(latent_size, latent_size) =
+          weight * w.prior_hessian.bottomRightCorner(latent_size, latent_size);
+    }
+    // An angle at a limit that the descent direction pushes further out stays where it is.
+    for (Eigen::Index i = 0; i < dofs; ++i) {
+      if (!w.limited(i)) continue;
+      const double push = -w.normal_gradient(i);
+      if ((w.angles(i) <= w.lower(i) && push < 0.0) || (w.angles(i) >= w.upper(i) && push > 0.0)) {
+        w.normal_matrix.row(i).setZero();
+        w.normal_matrix.col(i).setZero();
+        w.normal_matrix(i, i) = 1.0;
+        w.normal_gradient(i) = 0.0;
+      }
+    }
+    const Eigen::VectorXd diagonal =
+        w.normal_matrix.diagonal().cwiseMax(1e-9 * (1.0 + w.normal_matrix.diagonal().maxCoeff()));
+    bool accepted = false;
+    double improvement = 0.0;
+    for (int attempt = 0; attempt < 12 && !accepted; ++attempt) {
+      Eigen::MatrixXd damped = w.normal_matrix;
+      damped.diagonal() += damping * diagonal;
+      w.normal_solver.compute(damped);
+      if (w.normal_solver.info() != Eigen::Success) {
+        damping *= 4.0;
+        continue;
+      }
+      w.normal_step = w.normal_solver.solve(-w.normal_gradient);
+      double shrink = 1.0;
+      for (const IkWorkspace::Active& a : w.active) {
+        if (a.dof >= 0)
+          shrink = std::max(shrink, w.normal_step.segment<3>(a.dof).cwiseAbs().maxCoeff() / options.max_step);
+        if (a.translation_dof >= 0)
+          shrink = std::max(shrink, w.normal_step.segment<3>(a.translation_dof).norm() / (options.max_step * reach));
+      }
+      w.trial = w.angles + w.normal_step.head(dofs) / shrink;
+      project_onto_limits(w, w.trial);
+      w.trial_latent = w.latent + w.normal_step.tail(latent_size) / shrink;
+      double trial_energy = 0.0;
+      const double trial_value = objective(w.trial, w.trial_latent, w.trial_error, false, trial_energy);
+      if (std::isfinite(trial_value) && trial_value < value) {
+        accepted = true;
+        improvement = value - trial_value;
+        value = trial_value;
+        w.angles.swap(w.trial);
+        w.latent.swap(w.trial_latent);
+        damping = std::max(damping * 0.3, 1e-9);
+      } else {
+        damping *= 4.0;
+      }
+    }
+    if (!accepted) break;
+    ++accepted_steps;
+    // The derivatives at the accepted point (and the FK the next Jacobian needs).
+    value = objective(w.angles, w.latent, w.error, true, energy);
+    if (improvement <= 1e-5 * (std::abs(value) + improvement)) break;
+  }
+  return accepted_steps;
 }
 
 }  // namespace
@@ -306,6 +465,9 @@ bool IkSolveJob::validate() const {
   }
   if (!output_degrees.empty() && output_degrees.size() != size) return false;
   const IkOptions& o = options;
+  if (prior != nullptr && !(std::isfinite(prior_weight) && prior_weight >= 0.0 && std::isfinite(o.constraint_scale) &&
+                            o.constraint_scale > 0.0 && o.prior_iterations >= 0))
+    return false;
   return o.max_iterations >= 0 && std::isfinite(o.tolerance) && o.tolerance >= 0.0 && std::isfinite(o.damping) &&
          o.damping > 0.0 && std::isfinite(o.max_step) && o.max_step > 0.0 && std::isfinite(o.pin_weight) &&
          o.pin_weight >= 0.0;
@@ -355,6 +517,10 @@ IkResult IkSolveJob::run() const {
     return true;
   };
 
+  if (prior != nullptr && dofs > 0) {
+    result.prior_iterations = solve_prior_phase(*this, w, reach);
+    if (output_latent != nullptr) *output_latent = w.latent;
+  }
   chain_fk(s, *start, w.angles, w);
   double error = fill_error(w, w.error);
   if (error_history != nullptr) error_history->push_back(std::sqrt(error));
@@ -431,6 +597,8 @@ IkResult IkSolveJob::run() const {
     }
     if (a.translation_dof >= 0) output->translations[j] = w.angles.segment<3>(a.translation_dof);
   }
+  if (prior != nullptr && w.latent.size() == prior->latent_dimensions())
+    result.prior_energy = prior->evaluate(*output, w.latent, nullptr, nullptr);
   return result;
 }
 

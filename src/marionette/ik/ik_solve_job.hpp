@@ -14,13 +14,21 @@
 //    retried (Levenberg-Marquardt), so unreachable targets settle without jitter and a straight arm stays
 //    stable.
 //  - Joint limits clamp each angle after the step; an angle held at a limit drops out of the next step.
+//  - With a pose prior (style IK, after Grochow et al. 2004), a first phase minimises
+//      |e|^2 / (constraint_scale x reach)^2 + prior_weight x (-log p(pose, latent))
+//    jointly over the angles and the prior's latent point, by Levenberg-Marquardt on the normal equations over
+//    the DOFs (the prior supplies its gradient and a Gauss-Newton Hessian); every joint the prior covers is a
+//    DOF, so the whole body follows it. The second phase is the solve above from that pose, so that reachable
+//    targets are still met to the tolerance, by the smallest change to the likely pose.
 // Joints outside the chains keep their start rotation exactly.
 #include <span>
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
+#include "marionette/ik/ik_pose_prior.hpp"
 #include "marionette/ik/joint_limits.hpp"
 #include "marionette/math/transform.hpp"
 #include "marionette/skeleton/channel_layout.hpp"
@@ -46,6 +54,13 @@ struct IkOptions {
   double max_step = 0.35;
   bool solve_root_translation = false;
   double pin_weight = 1.0;
+  // With a prior: an effector this far from its target (a fraction of the reach) costs as much as one unit of
+  // the prior's negative log-likelihood in the first phase.
+  double constraint_scale = 0.01;
+  // Steps of the prior's phase. On held-out Bandai clips the pose error was the same from 5 to 30 steps, and
+  // no better when the effectors' weight was then raised tenfold for more rounds (the second phase's smallest
+  // change does as well, for a fraction of the time).
+  int prior_iterations = 8;
 };
 
 // One column of the Jacobian: Euler angle `channel` (0-2, in editing order) of `joint`, or for 3-5 the x, y, z
@@ -63,6 +78,8 @@ struct IkResult {
   // Distance of each effector from its target after the solve: the effectors given, then the pins.
   std::vector<double> residuals;
   std::vector<int> moved_joints;  // the joints whose rotation the solve may change, in index order
+  int prior_iterations = 0;       // accepted steps of the prior's phase
+  double prior_energy = 0.0;      // -log p of the solved pose and latent point (0 without a prior)
 };
 
 // Buffers a solve needs, kept between solves so that a solve of the same shape allocates nothing.
@@ -81,6 +98,7 @@ struct IkWorkspace {
   // Per active slot: the three Euler axes as columns (in the world; in the parent's frame for a pose with
   // scale, which also keeps the parent's linear part and its inverse).
   std::vector<Eigen::Matrix3d> axes, parent_linear, parent_inverse;
+  std::vector<Eigen::Matrix3d> local_axes;  // per active slot: the Euler axes in the parent's frame
   std::vector<int> effector_joint, effector_slot;
   std::vector<double> effector_weight;
   std::vector<Eigen::Vector3d> effector_target;
@@ -97,6 +115,12 @@ struct IkWorkspace {
   using InlineMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kInlineRows, kInlineRows>;
   Eigen::SelfAdjointEigenSolver<InlineMatrix> inline_eigen;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen;
+  // The prior's phase: its pose, latent point, gradient and Hessian, and the normal equations over
+  // [angles, latent].
+  Pose prior_pose;
+  Eigen::VectorXd latent, trial_latent, prior_gradient, normal_gradient, normal_step;
+  Eigen::MatrixXd prior_hessian, normal_matrix;
+  Eigen::LDLT<Eigen::MatrixXd> normal_solver;
 };
 
 struct IkSolveJob {
@@ -114,6 +138,11 @@ struct IkSolveJob {
   // start's rotations.
   std::span<const Eigen::Vector3d> start_degrees;
   IkOptions options;
+  // Optional: a pose prior, weighted against the effectors' error (see above), and its latent point after the
+  // solve (resized; may be null).
+  const IkPosePrior* prior = nullptr;
+  double prior_weight = 1.0;
+  Eigen::VectorXd* output_latent = nullptr;
   IkWorkspace* workspace = nullptr;  // optional; a local one otherwise
 
   Pose* output = nullptr;  // required: start with the solved joints replaced (may be `start` itself)

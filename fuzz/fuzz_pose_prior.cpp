@@ -1,0 +1,56 @@
+// parse_pose_prior on arbitrary bytes. InputError is the expected way to fail; anything else (a crash, another
+// exception, a sanitizer report) is a bug. What parses must bind (or be refused as singular, the one
+// std::invalid_argument the CLI turns into an input error) and give a finite cost at its own mean.
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <numeric>
+#include <stdexcept>
+#include <string_view>
+#include <vector>
+
+#include "marionette/io/input_error.hpp"
+#include "marionette/io/pose_prior_file.hpp"
+
+namespace {
+
+[[noreturn]] void bug(const char* what) {
+  std::fprintf(stderr, "fuzz_pose_prior: %s\n", what);
+  std::abort();
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace marionette;
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  PosePrior prior;
+  try {
+    prior = parse_pose_prior(text, "fuzz.json");
+  } catch (const InputError&) {
+    return 0;
+  }
+  const int d = prior.layout.dimensions();
+  if (prior.layout.joints.size() > static_cast<std::size_t>(kMaxPriorJoints)) bug("too many joints");
+  std::vector<int> present(static_cast<std::size_t>(d));
+  std::iota(present.begin(), present.end(), 0);
+  // Binding a GPLVM costs M^3 by design (the kernel matrix's factorisation): the harness binds small ones only.
+  if (const auto* g = std::get_if<GplvmPoseModel>(&prior.model); g != nullptr && g->latent.rows() > 256) return 0;
+  try {
+    const BoundPoseModel model(prior, present);
+    if (model.dimensions() != d) bug("the bound model has other dimensions");
+    const Eigen::VectorXd mean = std::holds_alternative<GaussianPoseModel>(prior.model)
+                                     ? std::get<GaussianPoseModel>(prior.model).mean
+                                     : std::get<GplvmPoseModel>(prior.model).mean;
+    const Eigen::VectorXd latent = model.start_latent(mean);
+    Eigen::VectorXd gradient;
+    Eigen::MatrixXd hessian;
+    const double cost = model.negative_log_likelihood(mean, latent, &gradient, &hessian);
+    if (std::isnan(cost)) bug("a NaN cost at the mean");
+    if (gradient.size() != d + model.latent_dimensions()) bug("a gradient of the wrong size");
+  } catch (const std::invalid_argument&) {
+    // A singular kernel or covariance: refused, as the CLI does.
+  }
+  return 0;
+}

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Missing markers on the Bandai styles (../shared/data/bvh/bandai-styles): per style, priors learned on its
+# clips but walk_002, then walk_002 solved from its hips, head, hands and feet alone, without a prior, with the
+# style's PCA and GPLVM priors, and with the GPLVM of another style ("normal"; "proud" for normal itself).
+# Prints the README's table: MPJPE (cm, the body's 21 joints, the mean over all frames) and ms per frame.
+# Usage: scripts/evaluate_style_ik.sh [BUILD_DIR]   (default build/release)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+marionette="${1:-build/release}/marionette"
+data="${MARIONETTE_DATA_DIR:-../shared/data}/bvh/bandai-styles"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+styles=$(ls "$data" | sed -n 's/^dataset-1_walk_\(.*\)_002\.bvh$/\1/p')
+markers=Hips,Head,Hand_L,Hand_R,Foot_L,Foot_R
+field() { python3 -c "import json,sys; print(round(json.load(sys.stdin)['$1'], ${2:-2}))"; }
+for style in $styles; do
+  training=$(ls "$data"/dataset-1_*_"$style"_*.bvh | grep -v "_walk_${style}_002.bvh")
+  for model in pca gplvm; do
+    # shellcheck disable=SC2086
+    "$marionette" prior learn $training --model "$model" --style "$style" --out "$work/$style.$model.json" \
+      >"$work/$style.$model.learn" 2>/dev/null
+  done
+done
+echo "| style | no prior | PCA | GPLVM | GPLVM of another style | GPLVM ms/frame |"
+echo "|---|---|---|---|---|---|"
+for style in $styles; do
+  clip="$data/dataset-1_walk_${style}_002.bvh"
+  start="$data/dataset-1_walk_${style}_001.bvh"  # the first frame starts from another clip's first frame
+  other=normal
+  [ "$style" = normal ] && other=proud
+  solve() { "$marionette" ik "$start" --effectors-from "$clip" --effectors "$markers" "$@" --out "$work/out.bvh"; }
+  none=$(solve | field mpjpe)
+  pca=$(solve --prior "$work/$style.pca.json" | field mpjpe)
+  gplvm_json=$(solve --prior "$work/$style.gplvm.json")
+  gplvm=$(echo "$gplvm_json" | field mpjpe)
+  ms=$(echo "$gplvm_json" | field milliseconds_per_frame 1)
+  cross=$(solve --prior "$work/$other.gplvm.json" | field mpjpe)
+  echo "| $style | $none | $pca | $gplvm | $cross ($other) | $ms |"
+done

@@ -1,0 +1,23 @@
+#pragma once
+// Pose prior files (PRIOR.json, `marionette prior learn`): the model kind, its style and training rig, the
+// feature layout (joints, roles, reference rotations) and the model's numbers, written with round-trip
+// precision. Reading checks every size and number: text that is not JSON gets FILE:LINE:COL, a field that is
+// missing or wrong "FILE: PATH: expected X, found Y" (InputError).
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "marionette/pose_prior/pose_prior.hpp"
+
+namespace marionette {
+
+inline constexpr int kPosePriorFileVersion = 1;
+inline constexpr int kMaxPriorJoints = 1024;
+inline constexpr int kMaxPriorActivePoses = 4096;
+
+std::string format_pose_prior(const PosePrior& prior);
+PosePrior parse_pose_prior(std::string_view text, std::string_view file);
+PosePrior read_pose_prior(const std::filesystem::path& path);
+void write_pose_prior(const std::filesystem::path& path, const PosePrior& prior);  // atomic
+
+}  // namespace marionette

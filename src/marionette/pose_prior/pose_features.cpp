@@ -1,0 +1,268 @@
+#include "marionette/pose_prior/pose_features.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "marionette/skeleton/local_to_model.hpp"
+
+namespace marionette {
+namespace {
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+// log: the rotation vector of a rotation, angle in [0, pi].
+Eigen::Vector3d rotation_log(const Eigen::Quaterniond& q) {
+  Eigen::Quaterniond c = q.normalized();
+  if (c.w() < 0) c.coeffs() = -c.coeffs();
+  const double s = c.vec().norm();
+  if (s < 1e-12) return 2.0 * c.vec();
+  return (2.0 * std::atan2(s, c.w()) / s) * c.vec();
+}
+
+// J_l^-1(phi): d log(exp([d]) R) / dd at d = 0, where phi = log R.
+Eigen::Matrix3d inverse_left_jacobian(const Eigen::Vector3d& phi) {
+  const double theta = phi.norm();
+  const Eigen::Matrix3d k = skew(phi);
+  const double c =
+      theta < 1e-5 ? 1.0 / 12.0 : 1.0 / (theta * theta) - (1.0 + std::cos(theta)) / (2.0 * theta * std::sin(theta));
+  return Eigen::Matrix3d::Identity() - 0.5 * k + c * k * k;
+}
+
+// The hips' model rotation and height from the chain root..hips.
+struct HipsFrame {
+  Eigen::Quaterniond rotation;
+  double height;
+};
+HipsFrame hips_frame(const PoseFeatureBinding& b, const Pose& pose) {
+  Transform model = Transform::Identity();
+  Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
+  for (int j : b.hips_chain) {
+    const auto i = static_cast<std::size_t>(j);
+    Transform local = Transform::Identity();
+    local.linear() = pose.rotations[i].toRotationMatrix();
+    if (!pose.scales.empty()) local.linear() *= pose.scales[i].asDiagonal();
+    local.translation() = pose.translations[i];
+    model = model * local;
+    rotation = rotation * pose.rotations[i];
+  }
+  return {rotation.normalized(), model.translation().y()};
+}
+
+// Tilt (3) and height (1) of the hips.
+Eigen::Vector4d hips_features(const PoseFeatureBinding& b, const Pose& pose) {
+  const HipsFrame frame = hips_frame(b, pose);
+  const Eigen::Quaterniond change = frame.rotation * b.hips_reference_world_inverse;
+  const Eigen::Vector3d forward = change * Eigen::Vector3d::UnitZ();
+  const double heading = std::atan2(forward.x(), forward.z());
+  const Eigen::Quaterniond tilt = Eigen::AngleAxisd(-heading, Eigen::Vector3d::UnitY()) * change;
+  Eigen::Vector4d out;
+  out.head<3>() = rotation_log(tilt);
+  out(3) = (frame.height - b.hips_reference_height) / b.leg_length;
+  return out;
+}
+
+// Each joint's model-space rotation (parents come first in a skeleton).
+std::vector<Eigen::Quaterniond> world_rotations(const Skeleton& skeleton, const Pose& pose) {
+  std::vector<Eigen::Quaterniond> world(static_cast<std::size_t>(skeleton.joint_count()));
+  for (int j = 0; j < skeleton.joint_count(); ++j) {
+    const int parent = skeleton.joint(j).parent;
+    const auto i = static_cast<std::size_t>(j);
+    world[i] =
+        (parent < 0 ? pose.rotations[i] : world[static_cast<std::size_t>(parent)] * pose.rotations[i]).normalized();
+  }
+  return world;
+}
+
+double distance(const std::vector<Transform>& model, int a, int b) {
+  return (model[static_cast<std::size_t>(a)].translation() - model[static_cast<std::size_t>(b)].translation()).norm();
+}
+
+}  // namespace
+
+bool PoseFeatureBinding::covers(int joint) const {
+  return std::find(joints.begin(), joints.end(), joint) != joints.end() ||
+         std::find(hips_chain.begin(), hips_chain.end(), joint) != hips_chain.end();
+}
+
+PoseFeatureLayout make_pose_feature_layout(const Skeleton& skeleton, const Pose& reference, const HumanoidMap& map) {
+  const int hips = map.joint(HumanoidRole::Hips);
+  if (hips < 0) throw std::invalid_argument("a pose prior needs a skeleton with hips");
+  std::vector<Transform> model(static_cast<std::size_t>(skeleton.joint_count()));
+  LocalToModelJob{&skeleton, &reference, Transform::Identity(), model}.run();
+
+  PoseFeatureLayout layout;
+  layout.hips = skeleton.joint(hips).name;
+  const std::vector<Eigen::Quaterniond> world_rotation = world_rotations(skeleton, reference);
+  layout.hips_reference_world = world_rotation[static_cast<std::size_t>(hips)];
+  layout.hips_reference_height = model[static_cast<std::size_t>(hips)].translation().y();
+  // Upper leg to foot, the mean of the sides that have them.
+  double legs = 0.0;
+  int sides = 0;
+  for (BodySide side : {BodySide::Left, BodySide::Right}) {
+    const int upper = map.joint(sided(HumanoidRole::LeftUpperLeg, side));
+    const int lower = map.joint(sided(HumanoidRole::LeftLowerLeg, side));
+    const int foot = map.joint(sided(HumanoidRole::LeftFoot, side));
+    if (upper < 0 || lower < 0 || foot < 0) continue;
+    legs += distance(model, upper, lower) + distance(model, lower, foot);
+    ++sides;
+  }
+  if (sides == 0 || !(legs > 0.0)) throw std::invalid_argument("a pose prior needs a skeleton with legs");
+  layout.leg_length = legs / sides;
+
+  // Every joint below the hips, with its role where the map gives one.
+  for (int j = 0; j < skeleton.joint_count(); ++j) {
+    bool below = false;
+    for (int a = skeleton.joint(j).parent; a >= 0 && !below; a = skeleton.joint(a).parent) below = a == hips;
+    if (!below) continue;
+    PoseFeatureJoint joint;
+    joint.name = skeleton.joint(j).name;
+    for (int r = 0; r < kHumanoidRoleCount; ++r) {
+      const auto chain = map.chain(static_cast<HumanoidRole>(r));
+      const auto found = std::find(chain.begin(), chain.end(), j);
+      if (found == chain.end()) continue;
+      joint.role = static_cast<HumanoidRole>(r);
+      joint.role_index = static_cast<int>(found - chain.begin());
+    }
+    joint.reference_local = reference.rotations[static_cast<std::size_t>(j)].normalized();
+    joint.reference_parent_world = world_rotation[static_cast<std::size_t>(skeleton.joint(j).parent)];
+    layout.joints.push_back(joint);
+  }
+  return layout;
+}
+
+PoseFeatureBinding bind_pose_features(const PoseFeatureLayout& layout, const Skeleton& skeleton, const Pose& reference,
+                                      const HumanoidMap* map) {
+  PoseFeatureBinding b;
+  b.joint_count = skeleton.joint_count();
+  const auto by_role = [&](std::optional<HumanoidRole> role, int index) {
+    if (map == nullptr || !role) return -1;
+    const auto chain = map->chain(*role);
+    return index < static_cast<int>(chain.size()) ? chain[static_cast<std::size_t>(index)] : -1;
+  };
+  // The target's own reference, for joints found by role.
+  const std::vector<Eigen::Quaterniond> world_rotation = world_rotations(skeleton, reference);
+
+  b.hips = skeleton.find(layout.hips).value_or(-1);
+  const bool same_rig = b.hips >= 0;
+  if (!same_rig) b.hips = by_role(HumanoidRole::Hips, 0);
+  if (b.hips < 0) throw std::invalid_argument(fmt::format("the skeleton has no hips (\"{}\" or by role)", layout.hips));
+  for (int j = b.hips; j >= 0; j = skeleton.joint(j).parent) b.hips_chain.insert(b.hips_chain.begin(), j);
+  if (same_rig) {
+    b.hips_reference_world_inverse = layout.hips_reference_world.inverse();
+    b.hips_reference_height = layout.hips_reference_height;
+    b.leg_length = layout.leg_length;
+  } else {
+    const PoseFeatureLayout own = make_pose_feature_layout(skeleton, reference, *map);
+    b.hips_reference_world_inverse = own.hips_reference_world.inverse();
+    b.hips_reference_height = own.hips_reference_height;
+    b.leg_length = own.leg_length;
+  }
+
+  for (std::size_t k = 0; k < layout.joints.size(); ++k) {
+    const PoseFeatureJoint& joint = layout.joints[k];
+    int j = same_rig ? skeleton.find(joint.name).value_or(-1) : -1;
+    Eigen::Quaterniond local = joint.reference_local, parent_world = joint.reference_parent_world;
+    if (j < 0) {
+      j = by_role(joint.role, joint.role_index);
+      if (j >= 0 && skeleton.joint(j).parent >= 0) {
+        local = reference.rotations[static_cast<std::size_t>(j)].normalized();
+        parent_world = world_rotation[static_cast<std::size_t>(skeleton.joint(j).parent)];
+      }
+    }
+    if (j >= 0 && skeleton.joint(j).parent < 0) j = -1;
+    b.joints.push_back(j);
+    const Eigen::Matrix3d p = parent_world.toRotationMatrix();
+    b.pre.push_back(p);
+    b.post.push_back(local.toRotationMatrix().transpose() * p.transpose());
+    if (j >= 0)
+      for (int d = 0; d < 3; ++d) b.present.push_back(static_cast<int>(3 * k) + d);
+  }
+  for (int d = 0; d < PoseFeatureLayout::kHipsFeatures; ++d)
+    b.present.push_back(3 * static_cast<int>(layout.joints.size()) + d);
+  return b;
+}
+
+void pose_features(const PoseFeatureBinding& b, const Skeleton& skeleton, const Pose& pose, Eigen::VectorXd& out) {
+  (void)skeleton;
+  out.resize(b.dimensions());
+  Eigen::Index row = 0;
+  for (std::size_t k = 0; k < b.joints.size(); ++k) {
+    const int j = b.joints[k];
+    if (j < 0) continue;
+    const Eigen::Matrix3d r = b.pre[k] * pose.rotations[static_cast<std::size_t>(j)].toRotationMatrix() * b.post[k];
+    out.segment<3>(row) = rotation_log(Eigen::Quaterniond(r));
+    row += 3;
+  }
+  out.segment<4>(row) = hips_features(b, pose);
+}
+
+void pose_feature_jacobian(const PoseFeatureBinding& b, const Skeleton& skeleton, const Pose& pose,
+                           const Eigen::VectorXd& features, std::vector<FeatureJacobianBlock>& out) {
+  (void)skeleton;
+  out.clear();
+  int row = 0;
+  for (std::size_t k = 0; k < b.joints.size(); ++k) {
+    const int j = b.joints[k];
+    if (j < 0) continue;
+    // f = log(P exp([w]) L Q) = log(exp([P w]) P L Q): df/dw = J_l^-1(f) P.
+    FeatureJacobianBlock block;
+    block.row = row;
+    block.rows = 3;
+    block.variable_blocks = {j};
+    block.values = inverse_left_jacobian(features.segment<3>(row)) * b.pre[k];
+    out.push_back(std::move(block));
+    row += 3;
+  }
+  // The hips: central differences over the chain's rotations and the root's translation.
+  FeatureJacobianBlock hips;
+  hips.row = row;
+  hips.rows = PoseFeatureLayout::kHipsFeatures;
+  hips.variable_blocks = b.hips_chain;
+  hips.variable_blocks.push_back(b.joint_count);
+  hips.values.resize(hips.rows, 3 * static_cast<Eigen::Index>(hips.variable_blocks.size()));
+  Pose probe = pose;
+  constexpr double h = 1e-6;
+  for (std::size_t v = 0; v < hips.variable_blocks.size(); ++v) {
+    const int block = hips.variable_blocks[v];
+    for (int d = 0; d < 3; ++d) {
+      Eigen::Vector4d plus, minus;
+      for (int sign : {1, -1}) {
+        if (block < b.joint_count) {
+          const auto i = static_cast<std::size_t>(block);
+          probe.rotations[i] =
+              Eigen::Quaterniond(Eigen::AngleAxisd(sign * h, Eigen::Vector3d::Unit(d))) * pose.rotations[i];
+        } else {
+          probe.translations[0](d) = pose.translations[0](d) + sign * h * b.leg_length;
+        }
+        (sign > 0 ? plus : minus) = hips_features(b, probe);
+        if (block < b.joint_count)
+          probe.rotations[static_cast<std::size_t>(block)] = pose.rotations[static_cast<std::size_t>(block)];
+        else
+          probe.translations[0] = pose.translations[0];
+      }
+      const double step = block < b.joint_count ? h : h * b.leg_length;
+      hips.values.col(static_cast<Eigen::Index>(3 * v) + d) = (plus - minus) / (2.0 * step);
+    }
+  }
+  out.push_back(std::move(hips));
+}
+
+Eigen::MatrixXd pose_feature_rows(const PoseFeatureBinding& binding, const Skeleton& skeleton,
+                                  std::span<const Pose> poses) {
+  Eigen::MatrixXd rows(static_cast<Eigen::Index>(poses.size()), binding.dimensions());
+  Eigen::VectorXd f;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    pose_features(binding, skeleton, poses[i], f);
+    rows.row(static_cast<Eigen::Index>(i)) = f.transpose();
+  }
+  return rows;
+}
+
+}  // namespace marionette

@@ -1,0 +1,88 @@
+#pragma once
+// The features a pose prior models, one vector per pose:
+//  - per feature joint (every joint below the hips), its local rotation relative to the reference pose's, as a
+//    rotation vector in world axes at the reference: f_j = log(W_parent,ref L_j L_j,ref^-1 W_parent,ref^-1).
+//    Smooth (no Euler singularities), zero at the reference, and the same for rigs whose joint frames differ;
+//  - the hips' tilt: log(Y(-heading) W_hips W_hips,ref^-1), the hips' world rotation relative to the
+//    reference's with the heading taken out, so the prior does not care which way the body faces;
+//  - the hips' height above the reference's, over the leg length.
+// A layout names its joints and their humanoid roles and keeps the reference it was made with, so a model
+// learned on one rig scores poses of the same rig exactly and binds to another rig through the humanoid map
+// (there the target's own reference pose stands in: exact where the two reference poses agree).
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "marionette/retarget/humanoid_map.hpp"
+#include "marionette/skeleton/pose.hpp"
+#include "marionette/skeleton/skeleton.hpp"
+
+namespace marionette {
+
+struct PoseFeatureJoint {
+  std::string name;
+  std::optional<HumanoidRole> role;
+  int role_index = 0;                         // place in a chain role (spine, neck) from the hips outwards
+  Eigen::Quaterniond reference_local;         // L_j,ref on the layout's rig
+  Eigen::Quaterniond reference_parent_world;  // W_parent,ref there
+};
+
+struct PoseFeatureLayout {
+  std::string hips;
+  Eigen::Quaterniond hips_reference_world = Eigen::Quaterniond::Identity();
+  double hips_reference_height = 0.0;
+  double leg_length = 1.0;
+  std::vector<PoseFeatureJoint> joints;
+
+  int dimensions() const { return 3 * static_cast<int>(joints.size()) + 4; }
+  static constexpr int kHipsFeatures = 4;  // tilt (3) and height, after the joints' features
+};
+
+// The layout of `skeleton` with its reference pose (see find_humanoid_reference) and map; the hips are the
+// map's. Throws std::invalid_argument where the map has no hips or legs.
+PoseFeatureLayout make_pose_feature_layout(const Skeleton& skeleton, const Pose& reference, const HumanoidMap& map);
+
+// A layout bound to a skeleton: each layout joint found by name, else by its role in `map` (then the constants
+// come from `reference`, the skeleton's own reference pose). Joints found neither way are left out: `present`
+// lists the layout's feature dimensions the binding computes, in order.
+struct PoseFeatureBinding {
+  int joint_count = 0;
+  int hips = -1;
+  std::vector<int> joints;                 // per layout joint: the skeleton's joint, or -1
+  std::vector<Eigen::Matrix3d> pre, post;  // f_j = log(pre_j L_j post_j)
+  Eigen::Quaterniond hips_reference_world_inverse = Eigen::Quaterniond::Identity();
+  double hips_reference_height = 0.0, leg_length = 1.0;
+  std::vector<int> present;
+  std::vector<int> hips_chain;  // the hips and its ancestors, root first
+
+  int dimensions() const { return static_cast<int>(present.size()); }
+  bool covers(int joint) const;
+};
+
+// Throws std::invalid_argument when the hips are found neither way.
+PoseFeatureBinding bind_pose_features(const PoseFeatureLayout& layout, const Skeleton& skeleton, const Pose& reference,
+                                      const HumanoidMap* map);
+
+// The binding's features of `pose` (binding.dimensions() values).
+void pose_features(const PoseFeatureBinding& binding, const Skeleton& skeleton, const Pose& pose, Eigen::VectorXd& out);
+
+// d features / d variables, the variables those of IkPosePrior: [w_0 .. w_{n-1}, t_root]. Sparse: a joint's three
+// features depend on its own w only, the hips' four on the w of the hips and its ancestors and on t_root. Kept
+// as blocks: rows [row, row + rows), columns 3 x variable_blocks[k] + (0..2) for block k.
+struct FeatureJacobianBlock {
+  int row = 0, rows = 0;
+  std::vector<int> variable_blocks;  // joint index, or joint_count for t_root
+  Eigen::MatrixXd values;            // rows x 3 x variable_blocks.size()
+};
+void pose_feature_jacobian(const PoseFeatureBinding& binding, const Skeleton& skeleton, const Pose& pose,
+                           const Eigen::VectorXd& features, std::vector<FeatureJacobianBlock>& out);
+
+// Features of every frame of `poses`, one row each.
+Eigen::MatrixXd pose_feature_rows(const PoseFeatureBinding& binding, const Skeleton& skeleton,
+                                  std::span<const Pose> poses);
+
+}  // namespace marionette

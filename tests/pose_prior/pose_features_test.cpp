@@ -1,0 +1,97 @@
+#include "marionette/pose_prior/pose_features.hpp"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "pose_prior/prior_fixture.hpp"
+
+namespace marionette {
+namespace {
+
+using testing::BuiltinPrior;
+
+TEST(PoseFeatures, AreZeroAtTheReference) {
+  const BuiltinPrior b;
+  Eigen::VectorXd f;
+  pose_features(b.binding, b.character.skeleton, b.reference, f);
+  ASSERT_EQ(f.size(), b.layout.dimensions());
+  EXPECT_LT(f.cwiseAbs().maxCoeff(), 1e-9);
+  // Every joint below the hips has features, and the map named the limbs.
+  EXPECT_EQ(b.binding.dimensions(), 3 * (b.character.skeleton.joint_count() - 1) + 4);
+  int with_role = 0;
+  for (const PoseFeatureJoint& j : b.layout.joints) with_role += j.role.has_value();
+  EXPECT_GE(with_role, 16);
+}
+
+TEST(PoseFeatures, IgnoreTheHeading) {
+  const BuiltinPrior b;
+  std::mt19937 random(3);
+  const Pose pose = testing::jitter(b.walk[7], 0.3, random);
+  Pose turned = pose;
+  turned.rotations[0] = Eigen::Quaterniond(Eigen::AngleAxisd(1.9, Eigen::Vector3d::UnitY())) * pose.rotations[0];
+  Eigen::VectorXd f, g;
+  pose_features(b.binding, b.character.skeleton, pose, f);
+  pose_features(b.binding, b.character.skeleton, turned, g);
+  EXPECT_LT((f - g).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(PoseFeatures, JacobianMatchesCentralDifferences) {
+  const BuiltinPrior b;
+  const Skeleton& s = b.character.skeleton;
+  std::mt19937 random(5);
+  const Pose pose = testing::jitter(b.walk[3], 0.5, random);
+  Eigen::VectorXd f;
+  pose_features(b.binding, s, pose, f);
+  std::vector<FeatureJacobianBlock> blocks;
+  pose_feature_jacobian(b.binding, s, pose, f, blocks);
+  // Dense: rows the features, columns [w_0 .. w_{n-1}, t].
+  const int n = s.joint_count();
+  Eigen::MatrixXd analytic = Eigen::MatrixXd::Zero(f.size(), 3 * n + 3);
+  for (const FeatureJacobianBlock& block : blocks)
+    for (std::size_t k = 0; k < block.variable_blocks.size(); ++k)
+      analytic.block(block.row, 3 * block.variable_blocks[k], block.rows, 3) =
+          block.values.middleCols(static_cast<Eigen::Index>(3 * k), 3);
+  constexpr double h = 1e-6;
+  for (int v = 0; v < 3 * n + 3; ++v) {
+    Eigen::VectorXd plus, minus;
+    for (int sign : {1, -1}) {
+      Pose probe = pose;
+      if (v < 3 * n)
+        probe.rotations[static_cast<std::size_t>(v / 3)] =
+            Eigen::Quaterniond(Eigen::AngleAxisd(sign * h, Eigen::Vector3d::Unit(v % 3))) *
+            pose.rotations[static_cast<std::size_t>(v / 3)];
+      else
+        probe.translations[0](v - 3 * n) += sign * h;
+      pose_features(b.binding, s, probe, sign > 0 ? plus : minus);
+    }
+    const Eigen::VectorXd numeric = (plus - minus) / (2 * h);
+    EXPECT_LT((numeric - analytic.col(v)).cwiseAbs().maxCoeff(), 1e-5) << "variable " << v;
+  }
+}
+
+TEST(PoseFeatures, BindToAnotherRigByRole) {
+  const BuiltinPrior b;
+  // The same body with other joint names: found through the humanoid map, the features agree.
+  Skeleton renamed;
+  for (int j = 0; j < b.character.skeleton.joint_count(); ++j) {
+    Joint joint = b.character.skeleton.joint(j);
+    joint.name = "bone" + std::to_string(j);
+    renamed.add_joint(joint);
+  }
+  const HumanoidMap renamed_map = detect_humanoid_map(renamed, b.reference).map;
+  const PoseFeatureBinding other = bind_pose_features(b.layout, renamed, b.reference, &renamed_map);
+  ASSERT_EQ(other.hips, b.binding.hips);
+  std::mt19937 random(7);
+  const Pose pose = testing::jitter(b.walk[11], 0.4, random);
+  Eigen::VectorXd f, g;
+  pose_features(b.binding, b.character.skeleton, pose, f);
+  pose_features(other, renamed, pose, g);
+  // Joints without a role are left out on the other rig; those with one agree.
+  ASSERT_LE(g.size(), f.size());
+  ASSERT_GE(g.size(), 3 * 16 + 4);
+  for (Eigen::Index i = 0; i < g.size(); ++i) EXPECT_NEAR(g(i), f(other.present[static_cast<std::size_t>(i)]), 1e-9);
+}
+
+}  // namespace
+}  // namespace marionette

@@ -1,0 +1,125 @@
+#include "marionette/pose_prior/pose_prior.hpp"
+
+#include <random>
+
+#include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
+
+#include "marionette/pose_prior/learn_pose_prior.hpp"
+#include "pose_prior/prior_fixture.hpp"
+
+namespace marionette {
+namespace {
+
+using testing::BuiltinPrior;
+
+Eigen::VectorXd numeric_gradient(const std::function<double(const Eigen::VectorXd&)>& f, const Eigen::VectorXd& x,
+                                 double h = 1e-6) {
+  Eigen::VectorXd g(x.size());
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    Eigen::VectorXd plus = x, minus = x;
+    plus(i) += h;
+    minus(i) -= h;
+    g(i) = (f(plus) - f(minus)) / (2 * h);
+  }
+  return g;
+}
+
+TEST(GplvmTraining, GradientMatchesCentralDifferences) {
+  std::mt19937 random(11);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const int m = 9, d = 5, q = 2;
+  Eigen::MatrixXd outputs(m, d);
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < d; ++j) outputs(i, j) = n(random);
+  Eigen::VectorXd v(m * q + 4);
+  for (Eigen::Index i = 0; i < v.size(); ++i) v(i) = 0.5 * n(random);
+  v.tail(4) << 0.1, -0.3, -2.0, -1.5;
+  Eigen::VectorXd analytic;
+  gplvm_training_objective(outputs, q, v, &analytic);
+  const Eigen::VectorXd numeric =
+      numeric_gradient([&](const Eigen::VectorXd& x) { return gplvm_training_objective(outputs, q, x, nullptr); }, v);
+  EXPECT_LT((analytic - numeric).cwiseAbs().maxCoeff(), 1e-5 * (1 + numeric.cwiseAbs().maxCoeff()));
+}
+
+// -log p over [features, latent] against central differences, and the Hessian positive semi-definite.
+void expect_consistent(const PosePrior& prior, const Eigen::MatrixXd& features) {
+  std::vector<int> present(static_cast<std::size_t>(features.cols()));
+  for (std::size_t i = 0; i < present.size(); ++i) present[i] = static_cast<int>(i);
+  const BoundPoseModel model(prior, present);
+  const Eigen::Index d = features.cols(), q = model.latent_dimensions();
+  std::mt19937 random(2);
+  std::normal_distribution<double> n(0.0, 0.05);
+  Eigen::VectorXd y = features.row(5).transpose();
+  for (Eigen::Index i = 0; i < d; ++i) y(i) += n(random);
+  Eigen::VectorXd x = model.start_latent(y);
+  ASSERT_EQ(x.size(), q);
+  for (Eigen::Index i = 0; i < q; ++i) x(i) += n(random);
+  Eigen::VectorXd yx(d + q);
+  yx << y, x;
+  Eigen::VectorXd gradient;
+  Eigen::MatrixXd hessian;
+  model.negative_log_likelihood(y, x, &gradient, &hessian);
+  // h = 1e-4: the GP's predicted variance, a difference of two numbers near one, is good to about 1e-10, so
+  // smaller steps measure rounding rather than the slope.
+  const Eigen::VectorXd numeric = numeric_gradient(
+      [&](const Eigen::VectorXd& v) { return model.negative_log_likelihood(v.head(d), v.tail(q), nullptr, nullptr); },
+      yx, 1e-4);
+  for (Eigen::Index i = 0; i < d + q; ++i)
+    EXPECT_NEAR(gradient(i), numeric(i), 1e-4 * (1 + std::abs(numeric(i)))) << prior.kind() << " variable " << i;
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(hessian).eigenvalues().minCoeff(), -1e-9);
+}
+
+TEST(PosePrior, GaussianGradientMatchesCentralDifferences) {
+  const BuiltinPrior b;
+  expect_consistent(b.learn(PoseModelKind::Pca), b.walk_features());
+}
+
+TEST(PosePrior, GplvmGradientMatchesCentralDifferences) {
+  const BuiltinPrior b;
+  expect_consistent(b.learn(PoseModelKind::Gplvm, 30), b.walk_features());
+}
+
+TEST(PosePrior, LearningLowersTheGplvmObjective) {
+  const BuiltinPrior b;
+  const Eigen::MatrixXd features = b.walk_features();
+  std::vector<double> objective;
+  PosePriorOptions options;
+  options.latent = 2;
+  options.active = 40;
+  options.iterations = 40;
+  learn_pose_prior(b.layout, features, options, [&](int, int, double value) { objective.push_back(value); });
+  ASSERT_GE(objective.size(), 10u);
+  EXPECT_LT(objective.back(), objective.front() - 1.0);
+}
+
+TEST(PosePrior, TrainingPosesAreMoreLikelyThanJitteredOnes) {
+  const BuiltinPrior b;
+  std::mt19937 random(4);
+  for (PoseModelKind kind : {PoseModelKind::Pca, PoseModelKind::Gplvm}) {
+    const PosePrior prior = b.learn(kind);
+    const BoundPoseModel model(prior, b.binding.present);
+    double training = 0, jittered = 0;
+    Eigen::VectorXd f;
+    for (std::size_t i = 0; i < b.walk.size(); i += 5) {
+      pose_features(b.binding, b.character.skeleton, b.walk[i], f);
+      training += model.negative_log_likelihood(f, model.start_latent(f), nullptr, nullptr);
+      pose_features(b.binding, b.character.skeleton, testing::jitter(b.walk[i], 0.4, random), f);
+      jittered += model.negative_log_likelihood(f, model.start_latent(f), nullptr, nullptr);
+    }
+    EXPECT_LT(training, jittered) << prior.kind();
+  }
+}
+
+TEST(PosePrior, RefusesBadOptions) {
+  const BuiltinPrior b;
+  PosePriorOptions options;
+  options.latent = 0;
+  EXPECT_THROW(learn_pose_prior(b.layout, b.walk_features(), options), std::invalid_argument);
+  options.latent = 2;
+  EXPECT_THROW(learn_pose_prior(b.layout, b.walk_features().topRows(1), options), std::invalid_argument);
+  EXPECT_THROW(learn_pose_prior(b.layout, b.walk_features().leftCols(3), options), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace marionette

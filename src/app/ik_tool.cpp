@@ -196,7 +196,8 @@ bool ik_load_prior(AppState& state, const std::string& path) {
     ik.prior_message = e.what();
     return false;
   }
-  const PosePrior& p = ik.priors.back();
+  PosePrior& p = ik.priors.back();
+  if (p.style.empty()) p.style = std::filesystem::path(path).stem().string();  // the combo's name for it
   ik.prior_message = fmt::format("{}: {} prior of style \"{}\", {} frames", path, p.kind(), p.style, p.training_frames);
   ik.style = static_cast<int>(ik.priors.size()) - 1;
   ik.bound.reset();

@@ -11,21 +11,6 @@
 namespace marionette {
 namespace {
 
-constexpr int kSmallPerLarge = kSearchLargeBox / kSearchBlock;
-
-// A box's lower bound: the squared distance from the query to the box, feature by feature in order. Each
-// term is at most the term of any frame in the box and rounds no higher, so the bound never exceeds a cost.
-float box_bound(const float* box, const float* query, float limit) {
-  float bound = 0.0f;
-  for (int k = 0; k < kFeatureCount; ++k) {
-    const float below = box[k] - query[k], above = query[k] - box[kPaddedFeatures + k];
-    const float d = std::max(std::max(below, above), 0.0f);
-    bound += d * d;
-    if (bound > limit) break;  // already out: the rest can only add
-  }
-  return bound;
-}
-
 bool matches(std::uint64_t tag, const MotionQuery& q) {
   return (tag & q.gaits) != 0 && (tag & q.styles) != 0 && (tag >> kContactTagShift & q.contact_states) != 0;
 }
@@ -51,22 +36,28 @@ void cost_block(const MotionSearchIndex& index, const MotionQuery& q, int block,
   }
 }
 
-void boxes_of(std::span<const float> features, const std::vector<std::uint64_t>& tags, int frame_count, int size,
-              std::vector<float>& boxes, std::vector<std::uint64_t>& box_tags) {
-  const int count = (frame_count + size - 1) / size;
-  boxes.assign(static_cast<std::size_t>(count) * 2 * kPaddedFeatures, 0.0f);
-  box_tags.assign(count, 0);
-  for (int b = 0; b < count; ++b) {
-    float* box = &boxes[static_cast<std::size_t>(b) * 2 * kPaddedFeatures];
-    for (int k = 0; k < kFeatureCount; ++k) box[k] = INFINITY, box[kPaddedFeatures + k] = -INFINITY;
-    for (int f = b * size; f < std::min((b + 1) * size, frame_count); ++f) {
-      if (tags[f] == 0) continue;  // never matched: its features need not widen the box
-      box_tags[b] |= tags[f];
-      for (int k = 0; k < kFeatureCount; ++k) {
-        const float v = features[static_cast<std::size_t>(f) * kFeatureCount + k];
-        box[k] = std::min(box[k], v);
-        box[kPaddedFeatures + k] = std::max(box[kPaddedFeatures + k], v);
-      }
+// The smallest and largest features of each box of `size` frames (the frames that may match only) and the
+// union of their tags, the boxes in groups of kSearchBlock (kBoxBlockFloats each).
+void box_blocks(std::span<const float> features, const std::vector<std::uint64_t>& tags, int frame_count, int size,
+                std::vector<float>& blocks, std::vector<std::uint64_t>& box_tags) {
+  const std::size_t groups = (static_cast<std::size_t>(frame_count) + size * kSearchBlock - 1) / (size * kSearchBlock);
+  blocks.resize(groups * kBoxBlockFloats);
+  for (std::size_t g = 0; g < groups; ++g) {
+    float* group = &blocks[g * kBoxBlockFloats];
+    std::fill(group, group + kBoxBlockFloats / 2, INFINITY);
+    std::fill(group + kBoxBlockFloats / 2, group + kBoxBlockFloats, -INFINITY);
+  }
+  box_tags.assign(groups * kSearchBlock, 0);
+  for (int f = 0; f < frame_count; ++f) {
+    if (tags[f] == 0) continue;  // never matched: its features need not widen the box
+    const int box = f / size;
+    box_tags[box] |= tags[f];
+    float* smallest = &blocks[static_cast<std::size_t>(box / kSearchBlock) * kBoxBlockFloats + box % kSearchBlock];
+    float* largest = smallest + kFeatureCount * kSearchBlock;
+    for (int k = 0; k < kFeatureCount; ++k) {
+      const float v = features[static_cast<std::size_t>(f) * kFeatureCount + k];
+      smallest[k * kSearchBlock] = std::min(smallest[k * kSearchBlock], v);
+      largest[k * kSearchBlock] = std::max(largest[k * kSearchBlock], v);
     }
   }
 }
@@ -89,24 +80,21 @@ MotionSearchIndex build_search_index(const MotionDatabase& db, std::span<const f
   for (const MotionRange& r : db.ranges)
     for (int f = r.begin; f < std::max(r.begin + 1, r.end - margin); ++f)
       index.tags[f] = db.tags[f] | std::uint64_t{1} << (kContactTagShift + (db.contacts[f] & 3));
-  boxes_of(features, index.tags, n, kSearchBlock, index.small_boxes, index.small_tags);
-  std::vector<float> large;
-  boxes_of(features, index.tags, n, kSearchLargeBox, large, index.large_tags);
-  const std::size_t groups = (index.large_tags.size() + kSearchBlock - 1) / kSearchBlock;
-  index.large_blocks.assign(groups * 2 * kFeatureCount * kSearchBlock, INFINITY);  // padding: never near
-  for (std::size_t b = 0; b < index.large_tags.size(); ++b)
-    for (int k = 0; k < kFeatureCount; ++k)
-      for (int side = 0; side < 2; ++side)
-        index.large_blocks[((b / kSearchBlock * 2 + side) * kFeatureCount + k) * kSearchBlock + b % kSearchBlock] =
-            large[b * 2 * kPaddedFeatures + side * kPaddedFeatures + k];
+  box_blocks(features, index.tags, n, kSearchBlock, index.small_blocks, index.small_tags);
+  box_blocks(features, index.tags, n, kSearchLargeBox, index.large_blocks, index.large_tags);
   return index;
 }
 
 bool MotionSearchJob::validate() const {
-  return index && result &&
-         index->blocks.size() == static_cast<std::size_t>((index->frame_count + kSearchBlock - 1) / kSearchBlock) *
-                                     kFeatureCount * kSearchBlock &&
-         !std::isnan(query.cost_to_beat);
+  if (!index || !result || std::isnan(query.cost_to_beat)) return false;
+  const auto count = [](std::size_t items, std::size_t per) { return (items + per - 1) / per; };
+  const std::size_t n = static_cast<std::size_t>(std::max(index->frame_count, 0));
+  const std::size_t larges = count(n, kSearchLargeBox), large_groups = count(larges, kSearchBlock);
+  return index->blocks.size() == count(n, kSearchBlock) * kFeatureCount * kSearchBlock &&
+         index->tags.size() == count(n, kSearchBlock) * kSearchBlock &&
+         index->small_blocks.size() == larges * kBoxBlockFloats && index->small_tags.size() == larges * kSearchBlock &&
+         index->large_blocks.size() == large_groups * kBoxBlockFloats &&
+         index->large_tags.size() == large_groups * kSearchBlock;
 }
 
 bool MotionSearchJob::run() const {
@@ -123,22 +111,22 @@ bool MotionSearchJob::run() const {
     const std::size_t large_count = x.large_tags.size();
     thread_local std::vector<float> bounds;
     thread_local std::vector<std::pair<float, int>> order;
-    bounds.resize((large_count + kSearchBlock - 1) / kSearchBlock * kSearchBlock);
+    bounds.resize(large_count);
     for (std::size_t group = 0; group * kSearchBlock < large_count; ++group)
-      box_block_bounds(&x.large_blocks[group * 2 * kFeatureCount * kSearchBlock], q, &bounds[group * kSearchBlock]);
+      box_block_bounds(&x.large_blocks[group * kBoxBlockFloats], q, &bounds[group * kSearchBlock]);
     order.clear();
     for (std::size_t large = 0; large < large_count; ++large)
       if (matches(x.large_tags[large], query) && bounds[large] <= best.prune_limit())
         order.emplace_back(bounds[large], static_cast<int>(large));
     std::sort(order.begin(), order.end());
+    alignas(64) float small_bounds[kSearchBlock];
     for (const auto& [bound, large] : order) {
       if (bound > best.prune_limit()) break;  // and so are all after it
-      for (int small = large * kSmallPerLarge; small < std::min((large + 1) * kSmallPerLarge, blocks); ++small) {
-        if (!matches(x.small_tags[small], query)) continue;
-        if (box_bound(&x.small_boxes[static_cast<std::size_t>(small) * 2 * kPaddedFeatures], q, best.prune_limit()) >
-            best.prune_limit())
-          continue;
-        cost_block(x, query, small, best);
+      box_block_bounds(&x.small_blocks[static_cast<std::size_t>(large) * kBoxBlockFloats], q, small_bounds);
+      for (int i = 0; i < kSearchBlock; ++i) {
+        const int small = large * kSearchBlock + i;
+        if (small_bounds[i] <= best.prune_limit() && matches(x.small_tags[small], query))
+          cost_block(x, query, small, best);
       }
     }
   }

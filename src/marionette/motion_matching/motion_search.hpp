@@ -4,10 +4,12 @@
 //
 // Two searches that return the same frame and cost, bit for bit:
 //  - BruteForce: every frame, sixteen at a time by the SIMD kernel (Highway, the target in force);
-//  - Boxes: Holden's bounding boxes. The features' smallest and largest values over boxes of 16 and of 64
-//    frames give a lower bound of the cost of every frame inside. The large boxes' bounds are computed at once
-//    (SIMD) and the boxes visited nearest first, so that the best cost falls fast; a box whose bound exceeds
-//    the best cost so far is skipped, and the frames of the others are costed by the brute force's kernel.
+//  - Boxes: Holden's bounding boxes, two levels of them. The features' smallest and largest values over
+//    boxes of 16 and of 256 frames give a lower bound of the cost of every frame inside. The large boxes'
+//    bounds are computed at once (SIMD, sixteen boxes at a time) and the boxes visited nearest first, so that
+//    the best cost falls fast; a visited large box's sixteen small boxes get their bounds at once too, and
+//    the frames of those that could hold a better frame are costed by the brute force's kernel. A box whose
+//    tags cannot match the query is never looked at.
 // Ties go to the lower frame index, so both agree on equal costs too.
 #include <array>
 #include <cmath>
@@ -19,9 +21,11 @@
 
 namespace marionette {
 
-inline constexpr int kSearchBlock = 16;     // frames costed together; a small box
-inline constexpr int kSearchLargeBox = 64;  // frames in a large box
-inline constexpr int kPaddedFeatures = 32;  // a small box holds its smallest values, then its largest, this far apart
+inline constexpr int kSearchBlock = 16;  // frames costed together, frames in a small box, small boxes in a large one
+inline constexpr int kSearchLargeBox = kSearchBlock * kSearchBlock;  // frames in a large box
+// Boxes in groups of kSearchBlock, laid out like a block of frames: kFeatureCount rows of the boxes' smallest
+// values, then kFeatureCount rows of their largest.
+inline constexpr int kBoxBlockFloats = 2 * kFeatureCount * kSearchBlock;
 
 struct MotionSearchIndex {
   int frame_count = 0;
@@ -32,10 +36,10 @@ struct MotionSearchIndex {
   // state; or 0 where it may not be matched (the last frames of each range, whose future runs past the clip's
   // end; padding).
   std::vector<std::uint64_t> tags;
-  // Per small box: kPaddedFeatures smallest then kPaddedFeatures largest values. The large boxes in groups of
-  // kSearchBlock, laid out like a block of frames: kFeatureCount rows of the group's smallest values, then
-  // of its largest. And per box, the union of the tags of its frames.
-  std::vector<float> small_boxes, large_blocks;
+  // Per large box, its small boxes (kBoxBlockFloats); per kSearchBlock large boxes, theirs. A box's smallest
+  // value is +infinity and its largest -infinity where it holds no frame that may match. And per box, the
+  // union of the tags of its frames.
+  std::vector<float> small_blocks, large_blocks;
   std::vector<std::uint64_t> small_tags, large_tags;
 };
 inline constexpr int kContactTagShift = 32;
@@ -83,7 +87,8 @@ struct MotionSearchJob {
 // The kernel both searches use: the costs of the kSearchBlock frames of `block` (feature-major) against
 // `query` (kFeatureCount values), summed feature by feature in order (no fused multiply-add).
 void block_costs(const float* block, const float* query, float* costs);
-// The lower bounds of the kSearchBlock boxes of a group (MotionSearchIndex::large_blocks' layout).
+// The lower bounds of the kSearchBlock boxes of a group (kBoxBlockFloats, MotionSearchIndex's layout): the
+// squared distances from the query to the boxes, summed feature by feature in order like the costs.
 void box_block_bounds(const float* boxes, const float* query, float* bounds);
 
 }  // namespace marionette

@@ -190,6 +190,13 @@ void load_play_database(AppState& state, const std::string& path) {
   }
 }
 
+void set_play_weights(AppState& state, const FeatureWeights& weights) {
+  PlayMode& p = state.play;
+  p.options.weights = weights;
+  // Frames keep their indices: the state playing stays valid.
+  if (p.database) p.matching = prepare_matching_database(*p.database, weights);
+}
+
 void toggle_play_mode(AppState& state) {
   PlayMode& p = state.play;
   if (!p.database) {
@@ -381,6 +388,23 @@ void play_section(AppState& state) {
   if (ImGui::RadioButton("Brute force", p.options.search == SearchMethod::BruteForce))
     p.options.search = SearchMethod::BruteForce;
   ImGui::Checkbox("Foot locking", &p.options.foot_locking);
+  if (ImGui::TreeNode("Feature weights")) {
+    // Applied when a slider is let go: each change rebuilds the search data.
+    FeatureWeights weights = p.options.weights;
+    bool changed = false;
+    for (int g = 0; g < kFeatureGroupCount; ++g) {
+      constexpr double kLeast = 0.0, kMost = 5.0;  // ctrl+click types a value up to kMaxFeatureWeight
+      ImGui::SetNextItemWidth(-150.0f);
+      ImGui::SliderScalar(std::string(feature_group_name(static_cast<FeatureGroup>(g))).c_str(), ImGuiDataType_Double,
+                          &weights.weights[g], &kLeast, &kMost, "%.2f");
+      weights.weights[g] = std::clamp(weights.weights[g], 0.0, kMaxFeatureWeight);
+      changed |= ImGui::IsItemDeactivatedAfterEdit();
+      p.options.weights.weights[g] = weights.weights[g];
+    }
+    if (ImGui::SmallButton("Defaults")) weights = FeatureWeights{}, changed = true;
+    if (changed) set_play_weights(state, weights);
+    ImGui::TreePop();
+  }
   ImGui::Checkbox("Desired", &p.draw_desired);
   ImGui::SameLine();
   ImGui::Checkbox("Matched", &p.draw_matched);

@@ -71,6 +71,9 @@ struct PlayMode {
 // was loaded before.
 void load_play_database(AppState& state, const std::string& path);
 void toggle_play_mode(AppState& state);
+// New feature weights: the search data rebuilt for them (tens of milliseconds on a large database), the
+// character carrying on from where it is.
+void set_play_weights(AppState& state, const FeatureWeights& weights);
 // Rebuilds the shown character (after the file open changes, or a different choice of character); a file
 // that is not humanoid falls back to the built-in character, with the reason in play.error.
 void show_play_character(AppState& state, PlayCharacter character);

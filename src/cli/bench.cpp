@@ -246,10 +246,11 @@ void bench_ik(const std::string& spec, double seconds) {
 
 // Motion matching on a database: the searches the controller makes on the tour (matching_run.hpp), each timed
 // alone by both methods, and whole character updates.
-void bench_match(const std::string& file) {
+void bench_match(const std::string& file, const std::string& weights_text) {
+  const FeatureWeights weights = weights_option(weights_text);
   const nlohmann::ordered_json machine = measured_on(1);
   const MotionDatabase db = read_motion_database(file);
-  const MatchingDatabase matching = prepare_matching_database(db, {});
+  const MatchingDatabase matching = prepare_matching_database(db, weights);
   const std::vector<MatchingInput> inputs = tour_inputs(60.0, static_cast<int>(db.styles.size()));
   const auto time = [](auto&& run) {
     const auto started = std::chrono::steady_clock::now();
@@ -257,7 +258,10 @@ void bench_match(const std::string& file) {
     return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - started).count();
   };
   const std::vector<MotionQuery> queries = recorded_queries(matching, inputs, 60.0);
-  nlohmann::ordered_json out = {{"file", file}, {"frames", db.frame_count()}, {"searches", queries.size()}};
+  nlohmann::ordered_json out = {{"file", file},
+                                {"frames", db.frame_count()},
+                                {"weights", format_feature_weights(weights)},
+                                {"searches", queries.size()}};
   for (const auto& [name, method] :
        {std::pair{"boxes_us", SearchMethod::Boxes}, std::pair{"brute_us", SearchMethod::BruteForce}}) {
     std::vector<double> times;
@@ -312,8 +316,10 @@ void add_bench_command(CLI::App& app) {
   auto* match = bench->add_subcommand(
       "match",
       "Motion matching: {boxes_us, brute_us} per search on the tour's queries, {update_us} per character update");
+  auto weights = std::make_shared<std::string>();
   match->add_option("DB", *file, "a database from `match build`")->required();
-  match->callback([file] { bench_match(*file); });
+  match->add_option("--weights", *weights, kWeightsHelp);
+  match->callback([file, weights] { bench_match(*file, *weights); });
 }
 
 }  // namespace marionette::cli

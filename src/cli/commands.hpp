@@ -17,6 +17,10 @@
 #include "marionette/animation/raw_track_clip.hpp"
 #include "marionette/project/document.hpp"
 
+namespace marionette {
+struct FeatureWeights;  // motion_matching/motion_database.hpp
+}  // namespace marionette
+
 namespace marionette::cli {
 
 // Bad usage: options or values that do not make a command (exit code 2).
@@ -37,6 +41,12 @@ void add_bake_command(CLI::App& app);
 void add_ik_command(CLI::App& app);
 void add_retarget_command(CLI::App& app);
 void add_match_command(CLI::App& app);
+// The --weights option of `match run` and `bench match`: parse_feature_weights of `text` (the defaults where
+// empty), UsageError otherwise.
+FeatureWeights weights_option(const std::string& text);
+inline constexpr const char* kWeightsHelp =
+    "feature weights as group=value,... (foot_position, foot_velocity, hips_velocity, trajectory_position, "
+    "trajectory_direction; default 0.75, 1, 1, 1, 1.5)";
 
 // The window on the built-in character: `marionette` with no subcommand.
 void run_default_view();

@@ -30,7 +30,7 @@ struct BuildOptions {
 };
 
 struct RunOptions {
-  std::string database, input, character, out, search = "boxes";
+  std::string database, input, character, out, search = "boxes", weights;
   bool no_foot_locking = false;
 };
 
@@ -143,6 +143,8 @@ void run_match(const RunOptions& o) {
   require_extension("--out", o.out, {".bvh", ".glb"});
   if (o.search != "boxes" && o.search != "brute")
     throw UsageError(fmt::format("--search: expected boxes or brute, found \"{}\"", o.search));
+  MatchingOptions options;
+  options.weights = weights_option(o.weights);
   const MotionDatabase db = read_motion_database(o.database);
   const MatchScript script = read_match_script(o.input);
   const std::vector<MatchingInput> inputs = frame_inputs(script, db, o.input);
@@ -153,7 +155,6 @@ void run_match(const RunOptions& o) {
     throw InputError(fmt::format("{}: expected at most {} frames times joints, found {} frames of {} joints", o.input,
                                  kMaxBakedJointSamples, inputs.size(), joints));
 
-  MatchingOptions options;
   options.search = o.search == "brute" ? SearchMethod::BruteForce : SearchMethod::Boxes;
   options.foot_locking = !o.no_foot_locking;
   const MatchingDatabase matching = prepare_matching_database(db, options.weights);
@@ -194,6 +195,7 @@ void run_match(const RunOptions& o) {
   summary["out"] = o.out;
   summary["frames"] = r.frames;
   summary["fps"] = script.fps;
+  summary["weights"] = format_feature_weights(options.weights);
   summary["searches"] = r.searches;
   summary["transitions"] = r.transitions;
   summary["search_us"] = {{"median", r.search_median_microseconds}, {"p99", r.search_p99_microseconds}};
@@ -213,6 +215,15 @@ void run_match(const RunOptions& o) {
 }
 
 }  // namespace
+
+FeatureWeights weights_option(const std::string& text) {
+  if (text.empty()) return {};
+  try {
+    return parse_feature_weights(text);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(fmt::format("--weights: {}", e.what()));
+  }
+}
 
 void add_match_command(CLI::App& app) {
   auto* match = app.add_subcommand("match", "Motion matching: build a database of clips, drive a character from it");
@@ -236,6 +247,7 @@ void add_match_command(CLI::App& app) {
       ->required();
   run->add_option("--character", r->character, "show the motion on this humanoid character (retargeted)");
   run->add_option("--search", r->search, "boxes (default) or brute: the same frames, at another speed");
+  run->add_option("--weights", r->weights, kWeightsHelp);
   run->add_flag("--no-foot-locking", r->no_foot_locking, "let the feet slide as the database's frames do");
   run->add_option("--out", r->out, "output, written atomically: .bvh or .glb (with the character's skin)")->required();
   run->callback([r] { run_match(*r); });

@@ -89,6 +89,31 @@ TEST(PlayMode, TheCharacterWalksWhereTheCameraLooks) {
   }
 }
 
+TEST(PlayMode, NewWeightsRebuildTheSearchAndTheCharacterWalksOn) {
+  MARIONETTE_REQUIRE_SHARED_DATA();
+  const testing::TempDir dir;
+  AppState state;
+  state.character = std::make_unique<AnimatedCharacter>(builtin_character());
+  load_play_database(state, write_small_database(dir.path()).string());
+  ASSERT_TRUE(state.play.database != nullptr) << state.play.error;
+  toggle_play_mode(state);
+  PlayControls forward;
+  forward.move = {0.0, 1.0};
+  for (int frame = 0; frame < 60; ++frame) update_play_mode(state, forward, 1.0 / 60.0);
+  const std::vector<float> before = state.play.matching.features;
+  const int searches = state.play.state.searches;
+  FeatureWeights weights;
+  weights[FeatureGroup::TrajectoryPosition] = 3.0;
+  set_play_weights(state, weights);
+  EXPECT_EQ(state.play.matching.weights.weights, weights.weights);
+  EXPECT_EQ(state.play.options.weights.weights, weights.weights);
+  EXPECT_NE(state.play.matching.features, before);
+  const Eigen::Vector3d start = play_world_root(state);
+  for (int frame = 0; frame < 60; ++frame) update_play_mode(state, forward, 1.0 / 60.0);
+  EXPECT_GT(state.play.state.searches, searches);
+  EXPECT_GT((play_world_root(state) - start).norm(), 0.5);
+}
+
 TEST(PlayMode, NeedsADatabaseAndSaysWhyOne) {
   AppState state;
   state.character = std::make_unique<AnimatedCharacter>(builtin_character());

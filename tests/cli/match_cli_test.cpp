@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -122,10 +123,40 @@ TEST_F(MatchCli, BadInputIsRefusedWithItsPlace) {
   EXPECT_EQ(r.code, exit_code::kBadInput) << r.err;
 }
 
+TEST_F(MatchCli, WeightsChangeWhatIsMatchedAndBadOnesAreUsageErrors) {
+  const std::string plain = (dir / "plain.bvh").string(), weighted = (dir / "weighted.bvh").string();
+  Result r = run({"match", "run", db, "--input", example("walk_turn_stop.json"), "--out", plain});
+  ASSERT_EQ(r.code, exit_code::kDone) << r.err;
+  EXPECT_EQ(json::parse(r.out)["weights"],
+            "foot_position=0.75,foot_velocity=1,hips_velocity=1,trajectory_position=1,trajectory_direction=1.5");
+  r = run({"match", "run", db, "--input", example("walk_turn_stop.json"), "--weights",
+           "foot_velocity=0, trajectory_position=3", "--out", weighted});
+  ASSERT_EQ(r.code, exit_code::kDone) << r.err;
+  EXPECT_EQ(json::parse(r.out)["weights"],
+            "foot_position=0.75,foot_velocity=0,hips_velocity=1,trajectory_position=3,trajectory_direction=1.5");
+  EXPECT_NE(read_file(plain), read_file(weighted));  // other weights, other frames matched
+  for (const auto& [weights, message] : std::vector<std::pair<std::string, std::string>>{
+           {"feet=1",
+            "--weights: expected GROUP=VALUE with GROUP one of foot_position, foot_velocity, "
+            "hips_velocity, trajectory_position, trajectory_direction, found \"feet=1\""},
+           {"hips_velocity=-1", "--weights: hips_velocity: expected a weight from 0 to 100, found \"-1\""},
+           {"hips_velocity=2x", "found \"2x\""},
+           {"hips_velocity=1,hips_velocity=2", "expected each group once, found hips_velocity twice"}}) {
+    r = run({"match", "run", db, "--input", example("walk_turn_stop.json"), "--weights", weights, "--out", plain});
+    EXPECT_EQ(r.code, exit_code::kBadUsage) << weights;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    r = run({"bench", "match", db, "--weights", weights});
+    EXPECT_EQ(r.code, exit_code::kBadUsage) << weights;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+  }
+}
+
 TEST_F(MatchCli, BenchTimesBothSearchesAndTheUpdate) {
-  const Result r = run({"bench", "match", db});
+  const Result r = run({"bench", "match", db, "--weights", "trajectory_direction=2"});
   ASSERT_EQ(r.code, exit_code::kDone) << r.err;
   const json out = json::parse(r.out);
+  EXPECT_EQ(out["weights"],
+            "foot_position=0.75,foot_velocity=1,hips_velocity=1,trajectory_position=1,trajectory_direction=2");
   EXPECT_GT(out["boxes_us"]["median"].get<double>(), 0.0);
   EXPECT_GT(out["brute_us"]["median"].get<double>(), 0.0);
   EXPECT_GT(out["update_us"]["median"].get<double>(), 0.0);

@@ -1,5 +1,7 @@
 // Databases built from real clips: frames, ranges, tags, contacts, the ground frame and the features.
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -25,6 +27,34 @@ TEST(MotionTags, FromClipNames) {
   EXPECT_FALSE(tags_from_name("01_01").gait.has_value());
 }
 
+TEST(FeatureWeights, ParsedByGroupNameWithTheRestKept) {
+  const FeatureWeights w = parse_feature_weights("trajectory_direction=2, foot_position=0");
+  EXPECT_EQ(w[FeatureGroup::TrajectoryDirection], 2.0);
+  EXPECT_EQ(w[FeatureGroup::FootPosition], 0.0);
+  EXPECT_EQ(w[FeatureGroup::FootVelocity], FeatureWeights{}[FeatureGroup::FootVelocity]);
+  EXPECT_EQ(format_feature_weights(w),
+            "foot_position=0,foot_velocity=1,hips_velocity=1,trajectory_position=1,trajectory_direction=2");
+  EXPECT_EQ(parse_feature_weights(format_feature_weights(w)).weights, w.weights);
+  const auto message = [](std::string_view text) {
+    try {
+      parse_feature_weights(text);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(message(""),
+            "expected GROUP=VALUE with GROUP one of foot_position, foot_velocity, hips_velocity, "
+            "trajectory_position, trajectory_direction, found \"\"");
+  EXPECT_NE(message("foot_position=1,").find("found \"\""), std::string::npos);
+  EXPECT_NE(message("foot_position").find("found \"foot_position\""), std::string::npos);
+  EXPECT_EQ(message("hips_velocity=nan"), "hips_velocity: expected a weight from 0 to 100, found \"nan\"");
+  EXPECT_EQ(message("hips_velocity=101"), "hips_velocity: expected a weight from 0 to 100, found \"101\"");
+  EXPECT_EQ(message("hips_velocity=1,hips_velocity=1"), "expected each group once, found hips_velocity twice");
+  EXPECT_EQ(message("foot_position=0,foot_velocity=0,hips_velocity=0,trajectory_position=0,trajectory_direction=0"),
+            "expected a weight above 0, found all 5 at 0");
+}
+
 TEST(MotionDatabase, BuiltinWalkWithoutSharedData) {
   const Character c = builtin_character();
   const DatabaseClip clip{"walk", &c.skeleton, &c.clips.front()};
@@ -33,6 +63,18 @@ TEST(MotionDatabase, BuiltinWalkWithoutSharedData) {
   EXPECT_EQ(db.frame_count(), baked_frame_count(c.clips.front().duration(), 30.0));
   EXPECT_EQ(db.ranges[0].gait, Gait::Walk);
   EXPECT_EQ(db.raw_features.size(), static_cast<std::size_t>(db.frame_count()) * kFeatureCount);
+  // A group's weight scales its normalised features and nothing else.
+  FeatureWeights heavier;
+  heavier[FeatureGroup::HipsVelocity] *= 4.0;
+  const std::vector<float> plain = normalized_features(db, {}), weighted = normalized_features(db, heavier);
+  const int hips = feature_group_begin(FeatureGroup::HipsVelocity);
+  for (std::size_t i = 0; i < plain.size(); ++i) {
+    const int k = static_cast<int>(i % kFeatureCount);
+    if (k >= hips && k < hips + feature_group_size(FeatureGroup::HipsVelocity))
+      EXPECT_FLOAT_EQ(weighted[i], 4.0f * plain[i]);
+    else
+      EXPECT_EQ(weighted[i], plain[i]);
+  }
 }
 
 class BandaiDatabase : public ::testing::Test {

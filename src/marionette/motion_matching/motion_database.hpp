@@ -52,6 +52,13 @@ struct FeatureWeights {
   double& operator[](FeatureGroup g) { return weights[static_cast<int>(g)]; }
   double operator[](FeatureGroup g) const { return weights[static_cast<int>(g)]; }
 };
+inline constexpr double kMaxFeatureWeight = 100.0;
+// Weights as "group=value,..." (feature_group_name's names, values in [0, kMaxFeatureWeight]); groups not
+// named keep their value in `base`. Throws std::invalid_argument saying what is wrong:
+// `expected GROUP=VALUE with GROUP one of foot_position, ..., found "x"`.
+FeatureWeights parse_feature_weights(std::string_view text, FeatureWeights base = {});
+// Every group in the form parse_feature_weights reads, in order.
+std::string format_feature_weights(const FeatureWeights& weights);
 
 // One clip (or its mirror image) in the database: frames [begin, end).
 struct MotionRange {

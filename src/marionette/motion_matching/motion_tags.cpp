@@ -1,7 +1,11 @@
 // Gaits, styles, feature groups and the tags read from clip names.
 #include <algorithm>
 #include <cctype>
+#include <charconv>
+#include <cmath>
 #include <stdexcept>
+
+#include <fmt/format.h>
 
 #include "marionette/motion_matching/motion_database.hpp"
 
@@ -36,7 +40,56 @@ std::string_view feature_group_name(FeatureGroup group) {
 
 namespace {
 constexpr std::array<int, kFeatureGroupCount> kGroupSizes = {6, 6, 3, 6, 6};
+
+std::string_view trimmed(std::string_view s) {
+  while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
+  while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
+  return s;
+}
+
+std::string group_names() {
+  std::string out;
+  for (int g = 0; g < kFeatureGroupCount; ++g)
+    out += (g ? ", " : "") + std::string(feature_group_name(static_cast<FeatureGroup>(g)));
+  return out;
+}
 }  // namespace
+
+FeatureWeights parse_feature_weights(std::string_view text, FeatureWeights base) {
+  std::array<bool, kFeatureGroupCount> seen{};
+  std::size_t start = 0;
+  do {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    const std::string_view item = trimmed(text.substr(start, comma - start));
+    start = comma + 1;
+    const std::size_t equals = item.find('=');
+    const std::string_view name = trimmed(item.substr(0, equals));
+    int group = 0;
+    while (group < kFeatureGroupCount && feature_group_name(static_cast<FeatureGroup>(group)) != name) ++group;
+    if (equals == std::string_view::npos || group == kFeatureGroupCount)
+      throw std::invalid_argument(
+          fmt::format("expected GROUP=VALUE with GROUP one of {}, found \"{}\"", group_names(), item));
+    if (seen[group]) throw std::invalid_argument(fmt::format("expected each group once, found {} twice", name));
+    seen[group] = true;
+    const std::string_view number = trimmed(item.substr(equals + 1));
+    double value = NAN;
+    const auto [end, error] = std::from_chars(number.data(), number.data() + number.size(), value);
+    if (error != std::errc() || end != number.data() + number.size() || !(value >= 0.0 && value <= kMaxFeatureWeight))
+      throw std::invalid_argument(
+          fmt::format("{}: expected a weight from 0 to {}, found \"{}\"", name, kMaxFeatureWeight, number));
+    base.weights[group] = value;
+  } while (start <= text.size());
+  if (std::all_of(base.weights.begin(), base.weights.end(), [](double w) { return w == 0.0; }))
+    throw std::invalid_argument(fmt::format("expected a weight above 0, found all {} at 0", kFeatureGroupCount));
+  return base;
+}
+
+std::string format_feature_weights(const FeatureWeights& weights) {
+  std::string out;
+  for (int g = 0; g < kFeatureGroupCount; ++g)
+    out += fmt::format("{}{}={}", g ? "," : "", feature_group_name(static_cast<FeatureGroup>(g)), weights.weights[g]);
+  return out;
+}
 
 int feature_group_size(FeatureGroup group) { return kGroupSizes[static_cast<int>(group)]; }
 int feature_group_begin(FeatureGroup group) {

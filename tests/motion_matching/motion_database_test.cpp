@@ -169,7 +169,7 @@ TEST_F(BandaiDatabase, TrajectoryFeaturesPointWhereTheClipGoes) {
   const float* x = &db->raw_features[static_cast<std::size_t>(f) * kFeatureCount];
   const int p = feature_group_begin(FeatureGroup::TrajectoryPosition),
             d = feature_group_begin(FeatureGroup::TrajectoryDirection);
-  const double speed = db->gait_speed(Gait::Walk, 0);
+  const double speed = db->gait_speeds()[0][static_cast<int>(Gait::Walk)];
   EXPECT_GT(speed, 80.0);  // cm/s
   EXPECT_LT(speed, 200.0);
   EXPECT_GT(x[p + 5], 0.6 * speed);             // forward (z) at 1 s

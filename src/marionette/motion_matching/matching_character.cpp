@@ -98,9 +98,7 @@ MatchingDatabase prepare_matching_database(const MotionDatabase& db, const Featu
   out.index = build_search_index(db, out.features);
   out.has_standing =
       std::any_of(db.ranges.begin(), db.ranges.end(), [](const MotionRange& r) { return r.gait == Gait::Stand; });
-  out.speeds.resize(db.styles.size());
-  for (std::size_t s = 0; s < db.styles.size(); ++s)
-    for (int g = 0; g < kGaitCount; ++g) out.speeds[s][g] = db.gait_speed(static_cast<Gait>(g), static_cast<int>(s));
+  out.speeds = db.gait_speeds();
   return out;
 }
 
@@ -240,7 +238,12 @@ bool MatchingUpdateJob::run() const {
     const int neighbourhood = static_cast<int>(std::lround(kNeighbourhood * db.fps));
     query.exclude_begin = std::max(range->begin, frame - neighbourhood);
     query.exclude_end = std::min(range->end, frame + neighbourhood + 1);
-    if (!at_end) {
+    // Where playing on is no choice (the clip ended, its gait or style is not asked for, or it stands while the
+    // stick moves), any frame beats it; and if none has the tags asked, the search widens until one does: any
+    // contacts, then (moving) any style.
+    const bool must_leave = at_end || (gait_bit(range->gait) & query.gaits) == 0 ||
+                            (moving && ((style_tag(range->style) & query.styles) == 0 || range->gait == Gait::Stand));
+    if (!must_leave) {
       // Playing on costs what the playing frame costs: a transition must beat it by the bias.
       float cost = 0.0f;
       for (int k = 0; k < kFeatureCount; ++k) {
@@ -253,10 +256,6 @@ bool MatchingUpdateJob::run() const {
     query.contact_states = static_cast<std::uint8_t>(1u << (db.contacts[frame] & 3));
     const auto started = std::chrono::steady_clock::now();
     MotionSearchJob{&database->index, query, o.search, &s.last_search}.run();
-    // Where playing on is no choice (the clip ended, its gait or style is not asked for, or it stands while the
-    // stick moves), widen the search until it finds a frame: any contacts, then (moving) any style.
-    const bool must_leave = at_end || (gait_bit(range->gait) & query.gaits) == 0 ||
-                            (moving && ((style_tag(range->style) & query.styles) == 0 || range->gait == Gait::Stand));
     if (s.last_search.frame < 0 && must_leave) {
       query.contact_states = 0xF;
       MotionSearchJob{&database->index, query, o.search, &s.last_search}.run();
@@ -327,39 +326,53 @@ bool MatchingUpdateJob::run() const {
   const std::array<int, 2> feet = {db.map.joint(HumanoidRole::LeftFoot), db.map.joint(HumanoidRole::RightFoot)};
   for (int side = 0; side < 2; ++side) {
     MatchingState::Foot& foot = s.feet[side];
-    const Vector3d animated = output->model[feet[side]].translation();
-    output->unlocked_feet[side] = animated;
+    output->unlocked_feet[side] = output->model[feet[side]].translation();
     foot.contact = (db.contacts[frame] >> side & 1) != 0;
     if (!o.foot_locking) continue;
-    decay_offset(foot.release_offset, foot.release_velocity, o.foot_release_halflife, dt);
+    const std::array<int, 3> leg = {upper[side], lower[side], feet[side]};
+    std::array<Quaterniond, 3> animated;
+    bool offset = false;
+    for (int k = 0; k < 3; ++k) {
+      animated[k] = out.rotations[leg[k]];
+      decay_offset(foot.release_offsets[k], foot.release_velocities[k], o.foot_release_halflife, dt);
+      offset |= foot.release_offsets[k].squaredNorm() > 1e-16;
+    }
+    if (offset) {
+      for (int k = 0; k < 3; ++k)
+        out.rotations[leg[k]] = (from_rotation_vector(foot.release_offsets[k]) * animated[k]).normalized();
+      LocalToModelJob{&db.skeleton, &out, Transform::Identity(), output->model}.run();
+    }
+    const Vector3d shown = output->model[feet[side]].translation();
     const bool contact_began = foot.contact && !foot.had_contact;
     foot.had_contact = foot.contact;
     if (contact_began) {
       foot.locked = true;
-      foot.lock_position = animated + foot.release_offset;
-      foot.release_offset.setZero();
-      foot.release_velocity.setZero();
+      foot.lock_position = shown;
     }
-    if (foot.locked && !foot.contact) {
+    if (!foot.locked) continue;
+    // A lock the foot has left too far behind is dragged along at that distance: the foot slides only by what
+    // the body's motion forces.
+    const double reach = o.unlock_distance * db.leg_length, lag = (shown - foot.lock_position).norm();
+    if (lag > reach) foot.lock_position = shown + (foot.lock_position - shown) * (reach / lag);
+    if ((foot.lock_position - shown).norm() >= 1e-6 * db.leg_length) {
+      TwoBoneIkJob ik;
+      ik.skeleton = &db.skeleton;
+      ik.root = upper[side];
+      ik.mid = lower[side];
+      ik.tip = feet[side];
+      ik.target = foot.lock_position;
+      ik.pose = &out;
+      ik.model = output->model;
+      ik.run();  // a leg with joints between its roles is not locked (validate() fails)
+    }
+    if (!foot.contact) {
+      // Released: shown locked this once more, then the leg eases back to the animation.
       foot.locked = false;
-      foot.release_offset = foot.lock_position - animated;
-      foot.release_velocity.setZero();
+      for (int k = 0; k < 3; ++k) {
+        foot.release_offsets[k] = rotation_vector(out.rotations[leg[k]] * animated[k].conjugate());
+        foot.release_velocities[k].setZero();
+      }
     }
-    // A lock the animated foot has left too far behind is dragged along at that distance: the foot slides only
-    // by what the body's motion forces.
-    const double reach = o.unlock_distance * db.leg_length, lag = (animated - foot.lock_position).norm();
-    if (foot.locked && lag > reach) foot.lock_position = animated + (foot.lock_position - animated) * (reach / lag);
-    const Vector3d target = foot.locked ? foot.lock_position : animated + foot.release_offset;
-    if ((target - animated).norm() < 1e-6 * db.leg_length) continue;
-    TwoBoneIkJob ik;
-    ik.skeleton = &db.skeleton;
-    ik.root = upper[side];
-    ik.mid = lower[side];
-    ik.tip = feet[side];
-    ik.target = target;
-    ik.pose = &out;
-    ik.model = output->model;
-    ik.run();  // a leg with joints between its roles is not locked (validate() fails)
   }
   return true;
 }

@@ -88,7 +88,14 @@ struct MatchingState {
   struct Foot {
     bool locked = false;
     Eigen::Vector3d lock_position = Eigen::Vector3d::Zero();
-    Eigen::Vector3d release_offset = Eigen::Vector3d::Zero(), release_velocity = Eigen::Vector3d::Zero();
+    // From the release of a lock on: the leg's local rotation offsets (upper leg, lower leg, foot; scaled angle
+    // axis) from the animated leg to the leg last shown locked, decaying with their velocities. In joint space,
+    // so that a leg released straight bends back smoothly (through IK, positions near full extension would snap
+    // the knee).
+    std::array<Eigen::Vector3d, 3> release_offsets{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                                   Eigen::Vector3d::Zero()};
+    std::array<Eigen::Vector3d, 3> release_velocities{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                                      Eigen::Vector3d::Zero()};
     bool contact = false;      // the playing frame's
     bool had_contact = false;  // at the update before: a foot locks only where a contact begins
   };

@@ -416,17 +416,27 @@ Pose database_reference_pose(const MotionDatabase& db) {
   return pose;
 }
 
-double MotionDatabase::gait_speed(Gait gait, int style) const {
-  std::vector<double> speeds;
-  for (int pass = 0; pass < 2 && speeds.empty(); ++pass)
-    for (const MotionRange& r : ranges) {
-      if (r.gait != gait || (pass == 0 && r.style != style)) continue;
-      for (int f = r.begin + 1; f < r.end; ++f)
-        speeds.push_back((root_positions[f] - root_positions[f - 1]).cast<double>().norm() * fps);
+std::vector<std::array<double, kGaitCount>> MotionDatabase::gait_speeds() const {
+  // Each frame's speed into its style's and gait's list and its gait's.
+  std::vector<std::array<std::vector<double>, kGaitCount>> own(styles.size());
+  std::array<std::vector<double>, kGaitCount> every;
+  for (const MotionRange& r : ranges)
+    for (int f = r.begin + 1; f < r.end; ++f) {
+      const double speed = (root_positions[f] - root_positions[f - 1]).cast<double>().norm() * fps;
+      own[static_cast<std::size_t>(r.style)][static_cast<int>(r.gait)].push_back(speed);
+      every[static_cast<int>(r.gait)].push_back(speed);
     }
-  if (speeds.empty()) return 0.0;
-  std::nth_element(speeds.begin(), speeds.begin() + speeds.size() / 2, speeds.end());
-  return speeds[speeds.size() / 2];
+  const auto median = [](std::vector<double>& v) {
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  std::array<double, kGaitCount> fallback{};
+  for (int g = 0; g < kGaitCount; ++g) fallback[g] = median(every[g]);
+  std::vector<std::array<double, kGaitCount>> out(styles.size());
+  for (std::size_t s = 0; s < styles.size(); ++s)
+    for (int g = 0; g < kGaitCount; ++g) out[s][g] = own[s][g].empty() ? fallback[g] : median(own[s][g]);
+  return out;
 }
 
 }  // namespace marionette

@@ -96,9 +96,10 @@ struct MotionDatabase {
   int joint_count() const { return skeleton.joint_count(); }
   // The range a frame belongs to.
   const MotionRange& range_of(int frame) const;
-  // The median speed of the ground frame over the frames of a gait in a style (every style where the style
-  // has none), in units per second; 0 where the database has no such frames.
-  double gait_speed(Gait gait, int style) const;
+  // Per style and gait, the median speed of the ground frame over the frames of that gait in that style
+  // (over every style's where the style has none), in units per second; 0 where the database has no frames
+  // of the gait. One pass over the database.
+  std::vector<std::array<double, kGaitCount>> gait_speeds() const;
   int find_style(std::string_view name) const;  // -1 when absent
 };
 

@@ -93,10 +93,11 @@ TEST(MatchingCharacter, TourOnTheBandaiDatabase) {
   EXPECT_LE(r.foot_sliding_cm_per_s, 1.0);
   EXPECT_LE(r.heading_error_median_degrees, 15.0);
   for (const MatchingReport::GaitSpeed& s : r.speeds) {
-    // Strafing falls short: Bandai holds one clip of about a second per side and back step and style, so
-    // the character keeps changing clips on the way (see the README's figures).
-    const bool strafing = s.gait == Gait::Back || s.gait == Gait::SideLeft || s.gait == Gait::SideRight;
-    EXPECT_GE(s.reached, (strafing ? 0.4 : 0.8) * s.expected) << gait_name(s.gait);
+    // Side steps fall short (72-74%): Bandai's walk-left and walk-right move 18 degrees off the body's facing
+    // (33 over all styles), so with the facing held they cannot go sideways, and clip ends get matched
+    // (see the README's figures). Stepping back reaches 95%.
+    const bool side = s.gait == Gait::SideLeft || s.gait == Gait::SideRight;
+    EXPECT_GE(s.reached, (side ? 0.7 : 0.8) * s.expected) << gait_name(s.gait);
     EXPECT_LE(s.reached, 1.2 * s.expected) << gait_name(s.gait);
   }
   for (double s : r.stop_seconds) {

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "bandai.hpp"
+#include "marionette/motion_matching/matching_run.hpp"
 #include "marionette/motion_matching/motion_search.hpp"
 #include "marionette/platform/simd_target.hpp"
 
@@ -141,6 +142,25 @@ TEST(MotionSearch, InvalidJobsWriteNothing) {
   EXPECT_FALSE((MotionSearchJob{&index, q, SearchMethod::Boxes, &result}.run()));
   EXPECT_FALSE((MotionSearchJob{nullptr, q, SearchMethod::Boxes, &result}.run()));
   EXPECT_EQ(result.frame, 42);
+}
+
+TEST(MotionSearch, TheControllersQueriesFindTheSameFrameByBoth) {
+  // The queries the controller makes on the tour (searching at every frame): standing, starts, turns, style
+  // changes and strafing, with their real tags, contacts, exclusions and costs to beat.
+  MARIONETTE_REQUIRE_SHARED_DATA();
+  const testing::BandaiClips clips = testing::load_bandai(testing::kBandaiSample);
+  const MotionDatabase db = build_motion_database(clips.clips, {.fps = 60.0, .mirror = true});
+  const MatchingDatabase matching = prepare_matching_database(db, {});
+  int found = 0;
+  for (const MotionQuery& q : recorded_queries(matching, tour_inputs(60.0, static_cast<int>(db.styles.size())), 60.0)) {
+    const MotionSearchResult brute = search(matching.index, q, SearchMethod::BruteForce);
+    const MotionSearchResult boxes = search(matching.index, q, SearchMethod::Boxes);
+    ASSERT_EQ(boxes.frame, brute.frame);
+    ASSERT_EQ(std::memcmp(&boxes.cost, &brute.cost, sizeof(float)), 0);
+    ASSERT_EQ(brute.frame, plain_search(matching.index, matching.features, q));
+    found += brute.frame >= 0;
+  }
+  EXPECT_GT(found, 100);
 }
 
 TEST(MotionSearch, BandaiFeaturesBoxesEqualBruteForce) {

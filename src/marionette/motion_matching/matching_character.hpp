@@ -49,7 +49,7 @@ struct MatchingOptions {
   double synchronization_halflife = 0.05;  // the simulated root drawn to the animated one
   double clamp_radius = 0.25;              // leg lengths the animated root may be from the simulated one
   bool foot_locking = true;
-  double unlock_distance = 0.5;  // leg lengths a locked foot may lag its animated position
+  double unlock_distance = 0.6;  // leg lengths a locked foot may lag its animated position
   double foot_release_halflife = 0.1;
   // A sharp change of input searches at once: the desired velocity turning by more than this (m/s-like
   // units: a fraction of the walk speed) or a toggle of strafe, gait or style.

@@ -245,8 +245,9 @@ void bench_ik(const std::string& spec, double seconds) {
 }
 
 // Motion matching on a database: the searches the controller makes on the tour (matching_run.hpp), each timed
-// alone by both methods, and whole character updates.
+// alone by both methods (the median of five runs), and whole character updates.
 void bench_match(const std::string& file, const std::string& weights_text) {
+  constexpr int kRunsPerQuery = 5;
   const FeatureWeights weights = weights_option(weights_text);
   const nlohmann::ordered_json machine = measured_on(1);
   const MotionDatabase db = read_motion_database(file);
@@ -264,10 +265,16 @@ void bench_match(const std::string& file, const std::string& weights_text) {
                                 {"searches", queries.size()}};
   for (const auto& [name, method] :
        {std::pair{"boxes_us", SearchMethod::Boxes}, std::pair{"brute_us", SearchMethod::BruteForce}}) {
+    // Each query's time is the median of a few runs, so that the 99th percentile is of the slow queries rather
+    // than of the moments the machine was busy elsewhere.
     std::vector<double> times;
     MotionSearchResult result;
-    for (const MotionQuery& q : queries)
-      times.push_back(time([&] { MotionSearchJob{&matching.index, q, method, &result}.run(); }));
+    for (const MotionQuery& q : queries) {
+      std::vector<double> runs;
+      for (int run = 0; run < kRunsPerQuery; ++run)
+        runs.push_back(time([&] { MotionSearchJob{&matching.index, q, method, &result}.run(); }));
+      times.push_back(percentile(std::move(runs), 0.5));
+    }
     out[name] = {{"median", percentile(times, 0.5)}, {"p99", percentile(times, 0.99)}};
   }
   const MatchingOptions options;

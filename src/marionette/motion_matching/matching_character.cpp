@@ -238,12 +238,7 @@ bool MatchingUpdateJob::run() const {
     const int neighbourhood = static_cast<int>(std::lround(kNeighbourhood * db.fps));
     query.exclude_begin = std::max(range->begin, frame - neighbourhood);
     query.exclude_end = std::min(range->end, frame + neighbourhood + 1);
-    // Where playing on is no choice (the clip ended, its gait or style is not asked for, or it stands while the
-    // stick moves), any frame beats it; and if none has the tags asked, the search widens until one does: any
-    // contacts, then (moving) any style.
-    const bool must_leave = at_end || (gait_bit(range->gait) & query.gaits) == 0 ||
-                            (moving && ((style_tag(range->style) & query.styles) == 0 || range->gait == Gait::Stand));
-    if (!must_leave) {
+    if (!at_end) {
       // Playing on costs what the playing frame costs: a transition must beat it by the bias.
       float cost = 0.0f;
       for (int k = 0; k < kFeatureCount; ++k) {
@@ -256,13 +251,27 @@ bool MatchingUpdateJob::run() const {
     query.contact_states = static_cast<std::uint8_t>(1u << (db.contacts[frame] & 3));
     const auto started = std::chrono::steady_clock::now();
     MotionSearchJob{&database->index, query, o.search, &s.last_search}.run();
-    if (s.last_search.frame < 0 && must_leave) {
+    // Where playing on is no choice (the clip ended, its gait or style is not asked for, or it stands while the
+    // stick moves) and nothing beats it, the search widens until a frame does: any contacts, then (moving) any
+    // style; and if still none, the same again with any frame beating it (moving: one that moves, or the
+    // character would stand on).
+    const bool must_leave = at_end || (gait_bit(range->gait) & query.gaits) == 0 ||
+                            (moving && ((style_tag(range->style) & query.styles) == 0 || range->gait == Gait::Stand));
+    const MotionQuery asked = query;
+    for (int pass = 0; pass < 2 && s.last_search.frame < 0 && must_leave && !(pass == 1 && at_end); ++pass) {
+      if (pass == 1) {
+        query = asked;
+        query.cost_to_beat = INFINITY;
+        if (moving) query.gaits &= ~gait_bit(Gait::Stand);
+        MotionSearchJob{&database->index, query, o.search, &s.last_search}.run();
+        if (s.last_search.frame >= 0) break;
+      }
       query.contact_states = 0xF;
       MotionSearchJob{&database->index, query, o.search, &s.last_search}.run();
-    }
-    if (s.last_search.frame < 0 && must_leave && moving) {
-      query.styles = ~0u << kGaitCount;
-      MotionSearchJob{&database->index, query, o.search, &s.last_search}.run();
+      if (s.last_search.frame < 0 && moving) {
+        query.styles = ~0u << kGaitCount;
+        MotionSearchJob{&database->index, query, o.search, &s.last_search}.run();
+      }
     }
     s.last_search_microseconds =
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - started).count();

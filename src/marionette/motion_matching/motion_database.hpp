@@ -52,6 +52,13 @@ struct FeatureWeights {
   double& operator[](FeatureGroup g) { return weights[static_cast<int>(g)]; }
   double operator[](FeatureGroup g) const { return weights[static_cast<int>(g)]; }
 };
+inline constexpr double kMaxFeatureWeight = 100.0;
+// Weights as "group=value,..." (feature_group_name's names, values in [0, kMaxFeatureWeight]); groups not
+// named keep their value in `base`. Throws std::invalid_argument saying what is wrong:
+// `expected GROUP=VALUE with GROUP one of foot_position, ..., found "x"`.
+FeatureWeights parse_feature_weights(std::string_view text, FeatureWeights base = {});
+// Every group in the form parse_feature_weights reads, in order.
+std::string format_feature_weights(const FeatureWeights& weights);
 
 // One clip (or its mirror image) in the database: frames [begin, end).
 struct MotionRange {
@@ -89,9 +96,10 @@ struct MotionDatabase {
   int joint_count() const { return skeleton.joint_count(); }
   // The range a frame belongs to.
   const MotionRange& range_of(int frame) const;
-  // The median speed of the ground frame over the frames of a gait in a style (every style where the style
-  // has none), in units per second; 0 where the database has no such frames.
-  double gait_speed(Gait gait, int style) const;
+  // Per style and gait, the median speed of the ground frame over the frames of that gait in that style
+  // (over every style's where the style has none), in units per second; 0 where the database has no frames
+  // of the gait. One pass over the database.
+  std::vector<std::array<double, kGaitCount>> gait_speeds() const;
   int find_style(std::string_view name) const;  // -1 when absent
 };
 

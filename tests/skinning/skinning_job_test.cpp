@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "marionette/platform/simd_target.hpp"
+#include "marionette/skinning/dual_quaternion.hpp"
 #include "marionette/skinning/synthetic_skin.hpp"
 #include "skinning_fixtures.hpp"
 
@@ -93,6 +94,34 @@ TEST(SkinningJob, MatchesTheReferenceOnEveryTargetInfluenceCountAndThreadCount) 
         }
         set_simd_target(SimdTarget::Avx512);
       }
+}
+
+// Rotations of up to 180 degrees: many of a vertex's joints lie in the other hemisphere from its first one,
+// so the blend takes the short arc only when each such pair's quaternion is negated, on every target.
+TEST(SkinningJob, DualQuaternionsTakeTheShortArcOnEveryTarget) {
+  constexpr int kJoints = 24;
+  for (int influences : {2, 3, 4, 8, 12}) {
+    const auto seed = static_cast<std::uint32_t>(100 + influences);
+    const SkinnedMesh mesh = synthetic_skinned_mesh(597, kJoints, influences, seed);
+    const std::vector<Transform> pose = testing::moderate_pose(kJoints, seed, kPi);
+    std::size_t opposed = 0;
+    for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
+      for (int k = 1; k < influences; ++k)
+        opposed += rigid_and_stretch(pose[mesh.vertex_joints(v)[k]])
+                       .rigid.real.dot(rigid_and_stretch(pose[mesh.vertex_joints(v)[0]]).rigid.real) < 0.0;
+    ASSERT_GT(opposed, mesh.vertex_count() / 4) << "the pose should oppose many pairs";
+    const testing::Skinned expected =
+        testing::skin(testing::Implementation::Reference, SkinningMethod::DualQuaternion, mesh, pose);
+    for (const SimdTarget target : supported_simd_targets()) {
+      ASSERT_EQ(set_simd_target(target), target);
+      SCOPED_TRACE(::testing::Message() << simd_target_name(target) << ", " << influences << " influences");
+      const testing::Skinned out =
+          testing::skin(testing::Implementation::Fast, SkinningMethod::DualQuaternion, mesh, pose);
+      EXPECT_LT(testing::relative_error(out.positions, expected.positions), 1e-5);
+      EXPECT_LT(testing::relative_error(out.normals, expected.normals), 1e-5);
+    }
+    set_simd_target(SimdTarget::Avx512);
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace marionette {
 
@@ -15,6 +16,8 @@ PackedSkin::PackedSkin(const SkinnedMesh& mesh)
     throw std::invalid_argument("PackedSkin: the mesh is not as validate_skinned_mesh leaves it");
   attributes_.resize(block_count() * (6 + k));
   joints_.resize(block_count() * k);
+  pairs_.resize(block_count() * (k - 1));
+  std::unordered_map<std::uint32_t, std::uint32_t> pair_index;  // first << 16 | other -> index
   for (std::size_t b = 0; b < block_count(); ++b) {
     FloatLanes* a = &attributes_[b * (6 + k)];
     std::array<std::uint16_t, kBlock>* j = &joints_[b * k];
@@ -34,6 +37,15 @@ PackedSkin::PackedSkin(const SkinnedMesh& mesh)
         j[i][lane] = mesh.joints[v * k + i];
       }
     }
+    // Padding lanes too (joint 0 throughout): the kernels skin whole groups.
+    for (std::size_t i = 1; i < k; ++i)
+      for (std::size_t lane = 0; lane < kBlock; ++lane) {
+        const std::array<std::uint16_t, 2> pair = {j[0][lane], j[i][lane]};
+        const auto [at, added] = pair_index.try_emplace(std::uint32_t{pair[0]} << 16 | pair[1],
+                                                        static_cast<std::uint32_t>(joint_pairs_.size()));
+        if (added) joint_pairs_.push_back(pair);
+        pairs_[b * (k - 1) + i - 1][lane] = at->second;
+      }
   }
 }
 

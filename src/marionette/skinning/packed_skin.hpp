@@ -32,6 +32,13 @@ class PackedSkin {
   const FloatLanes* attributes(std::size_t block) const { return &attributes_[block * (6 + influences_)]; }
   // Block b: the joint index of each influence.
   const std::array<std::uint16_t, kBlock>* joints(std::size_t block) const { return &joints_[block * influences_]; }
+  // Block b: for each influence after the first, the index in joint_pairs() of (the vertex's first joint, this
+  // influence's joint). Dual quaternion skinning decides a pair's hemisphere once per pose, not per vertex.
+  const std::array<std::uint32_t, kBlock>* pairs(std::size_t block) const {
+    return pairs_.data() + block * static_cast<std::size_t>(influences_ - 1);
+  }
+  // The distinct (first joint, other joint) pairs of the vertices, padding included.
+  const std::vector<std::array<std::uint16_t, 2>>& joint_pairs() const { return joint_pairs_; }
 
  private:
   std::size_t vertex_count_ = 0;
@@ -39,6 +46,8 @@ class PackedSkin {
   int influences_ = 1;
   std::vector<FloatLanes> attributes_;
   std::vector<std::array<std::uint16_t, kBlock>> joints_;
+  std::vector<std::array<std::uint32_t, kBlock>> pairs_;
+  std::vector<std::array<std::uint16_t, 2>> joint_pairs_;
 };
 
 }  // namespace marionette

@@ -74,8 +74,9 @@ bool SkinningJob::run() const {
   kernel.normals = normals.data()->data();
   std::vector<FloatLanes> matrix_palette;
   std::vector<FloatLanes> dual_quaternion_palette;
+  std::vector<std::uint32_t> pair_records;
   matrix_palette.reserve(matrices.size());
-  dual_quaternion_palette.reserve(matrices.size());
+  dual_quaternion_palette.reserve(2 * matrices.size());
   if (method == SkinningMethod::Linear) {
     kernel.mode = detail::KernelMode::Linear;
     for (const Transform& m : matrices) matrix_palette.push_back(pack(m.matrix()));
@@ -92,9 +93,22 @@ bool SkinningJob::run() const {
       dual_quaternion_palette.push_back(pack(joint.rigid));
       if (!rigid) matrix_palette.push_back(pack_stretch(joint.stretch));
     }
+    // Then each negated, for the pairs whose second joint lies in the other hemisphere from the first: the
+    // kernels blend whole records without testing signs, and the test is the reference's, in double.
+    for (std::size_t j = 0; j < joints.size(); ++j) {
+      FloatLanes negated = dual_quaternion_palette[j];
+      for (float& x : negated.lanes) x = -x;
+      dual_quaternion_palette.push_back(negated);
+    }
+    pair_records.reserve(skin->joint_pairs().size());
+    for (const auto& [first, other] : skin->joint_pairs()) {
+      const bool flip = joints[other].rigid.real.dot(joints[first].rigid.real) < 0.0;
+      pair_records.push_back(static_cast<std::uint32_t>(other + (flip ? joints.size() : 0)));
+    }
   }
   kernel.matrices = matrix_palette.data();
   kernel.dual_quaternions = dual_quaternion_palette.data();
+  kernel.pair_records = pair_records.data();
 
   const std::size_t blocks = skin->block_count();
   if (threads == 1 || blocks < 2 * kMinBlocksPerThread) {

@@ -203,60 +203,70 @@ struct DualQuat {
   V dw;
 };
 
-// The group's joints' dual quaternions (8 floats each), transposed: q[c] holds float c for every vertex.
+// A dual quaternion's 8 floats in vectors of at most 8 lanes: one (AVX2; AVX-512 at half width), two (SSE4)
+// or eight (the portable baseline).
+constexpr std::size_t kRecordLanes = N < 8 ? N : 8;
+constexpr std::size_t kRecordParts = 8 / kRecordLanes;
+using DR = hn::CappedTag<float, kRecordLanes>;
+using VR = hn::Vec<DR>;
+
+// b: the group's blended dual quaternions, vertex after vertex, kRecordParts vectors each; q[c] gets float c
+// of every vertex. SSE4 and AVX2 by Transpose4 (AVX2's rows from the records of vertices v and v + 4),
+// AVX-512 by Deinterleave, two records to a vector.
 template <class Vector>
-HWY_INLINE void GatherDualQuaternions(const FloatLanes* table, const BlockJoints& joints, std::size_t lane,
-                                      Vector (&q)[8]) {
+HWY_INLINE void TransposeRecords(const VR (&b)[N * kRecordParts], Vector (&q)[8]) {
   const hn::DFromV<Vector> d;
-  const auto record = [&](std::size_t vertex) { return table[joints[lane + vertex]].lanes.data(); };
-  if constexpr (N == 4 || N == 8) {  // real and dual parts by Transpose4, the AVX2 rows loaded two blocks apiece
+  if constexpr (N == 4 || N == 8) {
     Vector real[4], dual[4];
     for (std::size_t v = 0; v < 4; ++v) {
       if constexpr (N == 4) {
-        real[v] = hn::Load(d, record(v));
-        dual[v] = hn::Load(d, record(v) + 4);
+        real[v] = b[2 * v];
+        dual[v] = b[2 * v + 1];
       } else {
-        const hn::Half<decltype(d)> dh;
-        real[v] = Combine(d, hn::Load(dh, record(v + 4)), hn::Load(dh, record(v)));
-        dual[v] = Combine(d, hn::Load(dh, record(v + 4) + 4), hn::Load(dh, record(v) + 4));
+        real[v] = ConcatLowerLower(d, b[v + 4], b[v]);
+        dual[v] = ConcatUpperUpper(d, b[v + 4], b[v]);
       }
     }
     Transpose4<4>(real, q);
     Transpose4<4>(dual, q + 4);
-  } else {
-    if constexpr (N == 16) {  // two records per vector
-      const hn::Half<decltype(d)> dh;
-      for (std::size_t i = 0; i < 8; ++i)
-        q[i] = Combine(d, hn::Load(dh, record(2 * i + 1)), hn::Load(dh, record(2 * i)));
-    } else {
-      for (std::size_t i = 0; i < 8; ++i) q[i] = hn::Load(d, record(i * N / 8) + i * N % 8);
-    }
+  } else if constexpr (N == 16) {
+    for (std::size_t i = 0; i < 8; ++i) q[i] = Combine(d, b[2 * i + 1], b[2 * i]);
     Deinterleave(q);
+  } else {
+    for (std::size_t c = 0; c < 8; ++c) q[c] = b[c];
   }
 }
 
-// sum_k (+-w_k) q_jk, each influence on the side of the first's real part. The dot products that choose the
-// sides need the quaternions' floats in vectors of their own, so each influence is transposed before the
-// blend. K influences, or `influences` when K is 0.
+using BlockPairs = std::array<std::uint32_t, PackedSkin::kBlock>;
+
+// sum_k w_k q_k for each vertex of the group, each q_k on the side of the first's real part: the pair's
+// record is the negated one where it is not (SkinningJob decides per joint pair and pose). As BlendMatrices
+// does, a vector operation per influence on each part of a record, then one transpose. K influences, or
+// `influences` when K is 0.
 template <int K>
-HWY_INLINE DualQuat BlendDualQuaternions(const FloatLanes* table, const FloatLanes* weights, const BlockJoints* joints,
-                                         std::size_t lane, int influences) {
+HWY_INLINE DualQuat BlendDualQuaternions(const SkinningKernel& kernel, const FloatLanes* weights,
+                                         const BlockJoints* joints, const BlockPairs* pairs, std::size_t lane,
+                                         int influences) {
   const int count = K > 0 ? K : influences;
-  const D d;
-  V first[8];
-  GatherDualQuaternions(table, joints[0], lane, first);
-  const V w0 = hn::Load(d, weights[0].lanes.data() + lane);
-  V sum[8];
-  for (int c = 0; c < 8; ++c) sum[c] = hn::Mul(w0, first[c]);
-  for (int k = 1; k < count; ++k) {
-    V q[8];
-    GatherDualQuaternions(table, joints[k], lane, q);
-    const V dot =
-        hn::MulAdd(q[0], first[0], hn::MulAdd(q[1], first[1], hn::MulAdd(q[2], first[2], hn::Mul(q[3], first[3]))));
-    const V w = hn::Xor(hn::Load(d, weights[k].lanes.data() + lane), hn::And(dot, hn::SignBit(d)));
-    for (int c = 0; c < 8; ++c) sum[c] = hn::MulAdd(w, q[c], sum[c]);
+  const DR dr;
+  VR b[N * kRecordParts];
+  HWY_UNROLL(16)
+  for (std::size_t v = 0; v < N; ++v) {
+    const float* first = kernel.dual_quaternions[joints[0][lane + v]].lanes.data();
+    const VR w0 = hn::Set(dr, weights[0].lanes[lane + v]);
+    for (std::size_t part = 0; part < kRecordParts; ++part)
+      b[v * kRecordParts + part] = hn::Mul(w0, hn::Load(dr, first + part * kRecordLanes));
+    for (int k = 1; k < count; ++k) {
+      const float* record = kernel.dual_quaternions[kernel.pair_records[pairs[k - 1][lane + v]]].lanes.data();
+      const VR w = hn::Set(dr, weights[k].lanes[lane + v]);
+      for (std::size_t part = 0; part < kRecordParts; ++part)
+        b[v * kRecordParts + part] =
+            hn::MulAdd(w, hn::Load(dr, record + part * kRecordLanes), b[v * kRecordParts + part]);
+    }
   }
-  return {{sum[0], sum[1], sum[2]}, sum[3], {sum[4], sum[5], sum[6]}, sum[7]};
+  V q[8];
+  TransposeRecords(b, q);
+  return {{q[0], q[1], q[2]}, q[3], {q[4], q[5], q[6]}, q[7]};
 }
 
 // Both read the blend q as q / |r| without normalising it: s = 2 / |r|^2.
@@ -299,7 +309,7 @@ HWY_INLINE Blend<kMode> BlendGroup(const SkinningKernel& kernel, std::size_t gro
   if constexpr (kMode != KernelMode::DualQuaternion)
     b.matrix = BlendMatrices<K>(kernel.matrices, weights, joints, lane, influences);
   if constexpr (kMode != KernelMode::Linear)
-    b.dual = BlendDualQuaternions<K>(kernel.dual_quaternions, weights, joints, lane, influences);
+    b.dual = BlendDualQuaternions<K>(kernel, weights, joints, kernel.skin->pairs(block), lane, influences);
   return b;
 }
 

@@ -100,13 +100,13 @@ void AssimpImportBvh(benchmark::State& state, const char* relative) {
 
 BENCHMARK_CAPTURE(ParseBvh, cmu_01_01, "bvh/cmu/01_01.bvh")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(FindRows, cmu_01_01, "bvh/cmu/01_01.bvh")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(ParseRows, cmu_01_01 / portable, "bvh/cmu/01_01.bvh", marionette::bvh_motion::RowParser::Portable)
+BENCHMARK_CAPTURE(ParseRows, cmu_01_01_portable, "bvh/cmu/01_01.bvh", marionette::bvh_motion::RowParser::Portable)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(ParseRows, cmu_01_01 / sse41, "bvh/cmu/01_01.bvh", marionette::bvh_motion::RowParser::Sse41)
+BENCHMARK_CAPTURE(ParseRows, cmu_01_01_sse41, "bvh/cmu/01_01.bvh", marionette::bvh_motion::RowParser::Sse41)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(ParseRows, cmu_01_01 / avx2, "bvh/cmu/01_01.bvh", marionette::bvh_motion::RowParser::Avx2)
+BENCHMARK_CAPTURE(ParseRows, cmu_01_01_avx2, "bvh/cmu/01_01.bvh", marionette::bvh_motion::RowParser::Avx2)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(ParseRows, cmu_01_01 / avx512, "bvh/cmu/01_01.bvh", marionette::bvh_motion::RowParser::Avx512)
+BENCHMARK_CAPTURE(ParseRows, cmu_01_01_avx512, "bvh/cmu/01_01.bvh", marionette::bvh_motion::RowParser::Avx512)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(ParseHeader, cmu_01_01, "bvh/cmu/01_01.bvh")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(LoadBvhWithTracks, cmu_01_01, "bvh/cmu/01_01.bvh")->Unit(benchmark::kMillisecond);

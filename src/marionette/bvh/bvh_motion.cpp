@@ -19,9 +19,9 @@ namespace marionette::bvh_motion {
 bool parse_rows_sse41(const char* text, std::size_t size, const std::uint32_t* begin, const std::uint32_t* end,
                       std::size_t rows, std::size_t width, double* values, std::uint64_t* starts);
 bool parse_rows_avx2(const char* text, std::size_t size, const std::uint32_t* begin, const std::uint32_t* end,
-                     std::size_t rows, std::size_t width, double* values, std::uint16_t* starts, std::uint16_t* ends);
+                     std::size_t rows, std::size_t width, double* values, std::uint16_t* bounds);
 bool parse_rows_avx512(const char* text, std::size_t size, const std::uint32_t* begin, const std::uint32_t* end,
-                       std::size_t rows, std::size_t width, double* values, std::uint16_t* starts, std::uint16_t* ends);
+                       std::size_t rows, std::size_t width, double* values, std::uint16_t* bounds);
 std::size_t find_line_break_avx512(const char* text, std::size_t from, std::size_t size);
 
 // A number that must be finite (BVH motion has no use for inf or nan). Also the SIMD units' way to the rare
@@ -106,10 +106,10 @@ bool parse_rows(std::string_view block, const Rows& rows, std::size_t width, dou
       longest = std::max<std::size_t>(longest, rows.end[r] - rows.begin[r]);
   // The AVX-512 and AVX2 paths keep 16-bit offsets into a row.
   if ((parser == RowParser::Avx512 || parser == RowParser::Avx2) && longest < 65472) {
-    std::vector<std::uint16_t> starts(width + 64), ends(width + 64);
+    std::vector<std::uint16_t> bounds(2 * width + 128);
     return (parser == RowParser::Avx512 ? parse_rows_avx512 : parse_rows_avx2)(
-        block.data(), block.size(), rows.begin.data(), rows.end.data(), rows.begin.size(), width, values, starts.data(),
-        ends.data());
+        block.data(), block.size(), rows.begin.data(), rows.end.data(), rows.begin.size(), width, values,
+        bounds.data());
   }
   if (parser != RowParser::Portable) {
     std::vector<std::uint64_t> starts(longest / 64 + 1);  // a bit per byte of a row

@@ -20,6 +20,17 @@ namespace {
 alignas(32) constexpr double kPowersOfTenLow[4] = {1e0, 1e1, 1e2, 1e3};
 alignas(32) constexpr double kPowersOfTenHigh[4] = {1e4, 1e5, 1e6, 1e7};
 
+// For each byte value, the positions of its set bits, lowest first.
+struct BitPositions {
+  alignas(64) std::uint8_t at[256][8];
+  constexpr BitPositions() : at{} {
+    for (unsigned byte = 0; byte < 256; ++byte)
+      for (unsigned bit = 0, k = 0; bit < 8; ++bit)
+        if (byte >> bit & 1) at[byte][k++] = static_cast<std::uint8_t>(bit);
+  }
+};
+constexpr BitPositions kBitPositions;
+
 // A row's bytes 32 at a time (mark_numbers in bvh_motion_loop.hpp).
 struct Chunk {
   using Mask = std::uint32_t;
@@ -31,32 +42,30 @@ struct Chunk {
     const __m256i control = _mm256_cmpeq_epi8(_mm256_min_epu8(from_tab, _mm256_set1_epi8(3)), from_tab);
     return static_cast<Mask>(_mm256_movemask_epi8(_mm256_or_si256(space, control)));
   }
-  // The first eight unconditionally, so that the usual chunk (four or five numbers) takes no unpredictable
-  // branch.
+  // Eight bits at a time through a table of their positions, so that no chain of bit clears runs per offset;
+  // 8 offsets are stored per byte of the mask whatever its count, 32 at most past the last.
   static std::size_t append_offsets(Mask mask, std::size_t base, std::uint16_t* out) {
-    const auto count = static_cast<std::size_t>(_mm_popcnt_u32(mask));
-    for (std::size_t k = 0; k < 8; ++k) {
-      out[k] = static_cast<std::uint16_t>(base + _tzcnt_u32(mask));
-      mask = _blsr_u32(mask);
-    }
-    for (std::size_t k = 8; k < count; ++k) {
-      out[k] = static_cast<std::uint16_t>(base + _tzcnt_u32(mask));
-      mask = _blsr_u32(mask);
+    std::size_t count = 0;
+    for (unsigned byte = 0; byte < 4; ++byte) {
+      const unsigned bits = (mask >> (8 * byte)) & 0xff;
+      const __m128i at = _mm_cvtepu8_epi16(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(kBitPositions.at[bits])));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(out + count),
+                       _mm_add_epi16(at, _mm_set1_epi16(static_cast<short>(base + 8 * byte))));
+      count += static_cast<std::size_t>(_mm_popcnt_u32(bits));
     }
     return count;
   }
 };
 
-// The `n` (1 to 4) numbers that start at row + starts[j] and end at row + ends[j], into out[0, n). A number
+// The `n` (1 to 4) numbers that start at row + bounds[2 j] and end at row + bounds[2 j + 1], into out[0, n). A number
 // is read by the vector path when it is a plain decimal of at most 8 characters after its sign: m / 10^k, one
 // correctly rounded division, as from_chars rounds. Groups with anything else go to the portable parser.
-inline bool parse_group(const char* row, const char* text_end, const std::uint16_t* starts, const std::uint16_t* ends,
-                        unsigned n, double* out) {
-  if (text_end - (row + starts[n - 1]) >= 9) {  // 8 bytes past each sign
+inline bool parse_group(const char* row, const char* text_end, const std::uint16_t* bounds, unsigned n, double* out) {
+  if (text_end - (row + bounds[2 * (n - 1)]) >= 9) {  // 8 bytes past each sign
     std::uint64_t bytes[4];
     long long sign[4];
     for (unsigned j = 0; j < 4; ++j) {
-      const char* const p = row + starts[j < n ? j : 0];  // lanes past n repeat the first
+      const char* const p = row + bounds[2 * (j < n ? j : 0)];  // lanes past n repeat the first
       const bool negative = *p == '-';
       std::memcpy(&bytes[j], p + negative, 8);
       sign[j] = -static_cast<long long>(negative);
@@ -66,9 +75,10 @@ inline bool parse_group(const char* row, const char* text_end, const std::uint16
     const __m256i chars = _mm256_setr_epi64x(static_cast<long long>(bytes[0]), static_cast<long long>(bytes[1]),
                                              static_cast<long long>(bytes[2]), static_cast<long long>(bytes[3]));
     const __m256i negative = _mm256_setr_epi64x(sign[0], sign[1], sign[2], sign[3]);
-    const __m128i from = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(starts));
-    const __m128i to = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(ends));
-    const __m256i length = _mm256_add_epi64(_mm256_cvtepu16_epi64(_mm_sub_epi16(to, from)), negative);
+    // Lane j: start | end << 16.
+    const __m256i bound = _mm256_cvtepu32_epi64(_mm_loadu_si128(reinterpret_cast<const __m128i*>(bounds)));
+    const __m256i length = _mm256_add_epi64(
+        _mm256_sub_epi64(_mm256_srli_epi64(bound, 16), _mm256_and_si256(bound, _mm256_set1_epi64x(0xffff))), negative);
     // Bytes [0, length) of each lane: the number's.
     const __m256i keep =
         _mm256_srlv_epi64(ones, _mm256_sub_epi64(_mm256_set1_epi64x(64), _mm256_slli_epi64(length, 3)));
@@ -120,15 +130,14 @@ inline bool parse_group(const char* row, const char* text_end, const std::uint16
       return true;
     }
   }
-  return parse_each(row, text_end, starts, ends, n, out, parse_number_portable);
+  return parse_each(row, text_end, bounds, n, out, parse_number_portable);
 }
 
 }  // namespace
 
 bool parse_rows_avx2(const char* text, std::size_t size, const std::uint32_t* begin, const std::uint32_t* end,
-                     std::size_t rows, std::size_t width, double* values, std::uint16_t* starts, std::uint16_t* ends) {
-  return parse_rows_in_groups<4>(text, size, begin, end, rows, width, values, starts, ends, mark_numbers<Chunk>,
-                                 parse_group);
+                     std::size_t rows, std::size_t width, double* values, std::uint16_t* bounds) {
+  return parse_rows_in_groups<4>(text, size, begin, end, rows, width, values, bounds, mark_numbers<Chunk>, parse_group);
 }
 
 }  // namespace marionette::bvh_motion

@@ -47,28 +47,30 @@ struct Chunk {
         _mm512_cmple_epu8_mask(_mm512_sub_epi8(bytes, _mm512_set1_epi8('\t')), _mm512_set1_epi8(3));  // 9 to 12
     return static_cast<Mask>(space | control);
   }
-  // By compression: at most 32 bits of a chunk are set (numbers start or end at most every other byte), so
-  // the low half of the compressed bytes holds them all; 32 offsets are stored whatever the count.
+  // By compression; 64 offsets are stored whatever the count (32 where no more than 32 bits are set).
   static std::size_t append_offsets(Mask mask, std::size_t base, std::uint16_t* out) {
     const __m512i at = _mm512_maskz_compress_epi8(mask, load(kTables.iota));
-    _mm512_storeu_si512(out, _mm512_add_epi16(_mm512_cvtepu8_epi16(_mm512_castsi512_si256(at)),
-                                              _mm512_set1_epi16(static_cast<short>(base))));
-    return static_cast<std::size_t>(__builtin_popcountll(mask));
+    const __m512i offset = _mm512_set1_epi16(static_cast<short>(base));
+    _mm512_storeu_si512(out, _mm512_add_epi16(_mm512_cvtepu8_epi16(_mm512_castsi512_si256(at)), offset));
+    const auto count = static_cast<std::size_t>(__builtin_popcountll(mask));
+    if (count > 32)
+      _mm512_storeu_si512(out + 32, _mm512_add_epi16(_mm512_cvtepu8_epi16(_mm512_extracti64x4_epi64(at, 1)), offset));
+    return count;
   }
 };
 
-// The `n` (1 to 8) numbers that start at row + starts[j] and end at row + ends[j], into out[0, n). A number
+// The `n` (1 to 8) numbers that start at row + bounds[2 j] and end at row + bounds[2 j + 1], into out[0, n). A number
 // is read by the vector path when it is a plain decimal of at most 8 characters after its sign: the digits,
 // the dot squeezed out, right-aligned in a 64-bit lane and summed by multiply-adds, then m / 10^k, one
 // correctly rounded division, as from_chars rounds. Groups with anything else go to the portable parser.
-inline bool parse_group(const char* row, const char* text_end, const std::uint16_t* starts, const std::uint16_t* ends,
-                        unsigned n, double* out) {
-  const char* const window = row + starts[0];
+inline bool parse_group(const char* row, const char* text_end, const std::uint16_t* bounds, unsigned n, double* out) {
+  const char* const window = row + bounds[0];
   const auto lanes = static_cast<__mmask8>((1u << n) - 1);
   if (text_end - window >= 128) {
-    const __m128i base = _mm_set1_epi16(static_cast<short>(starts[0]));
-    const __m128i from = _mm_sub_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(starts)), base);
-    const __m128i to = _mm_sub_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(ends)), base);
+    const __m256i bound = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(bounds));  // start | end << 16
+    const __m128i base = _mm_set1_epi16(static_cast<short>(bounds[0]));
+    const __m128i from = _mm_sub_epi16(_mm256_cvtepi32_epi16(_mm256_and_si256(bound, _mm256_set1_epi32(0xffff))), base);
+    const __m128i to = _mm_sub_epi16(_mm256_cvtepi32_epi16(_mm256_srli_epi32(bound, 16)), base);
     if (_mm_mask_cmpgt_epu16_mask(lanes, to, _mm_set1_epi16(128)) == 0) {  // all inside the window
       const __m512i low = _mm512_loadu_si512(window), high = _mm512_loadu_si512(window + 64);
       const __m512i one = _mm512_set1_epi64(1);
@@ -116,7 +118,7 @@ inline bool parse_group(const char* row, const char* text_end, const std::uint16
       }
     }
   }
-  return parse_each(row, text_end, starts, ends, n, out, parse_number_portable);
+  return parse_each(row, text_end, bounds, n, out, parse_number_portable);
 }
 
 }  // namespace
@@ -135,10 +137,8 @@ std::size_t find_line_break_avx512(const char* text, std::size_t from, std::size
 }
 
 bool parse_rows_avx512(const char* text, std::size_t size, const std::uint32_t* begin, const std::uint32_t* end,
-                       std::size_t rows, std::size_t width, double* values, std::uint16_t* starts,
-                       std::uint16_t* ends) {
-  return parse_rows_in_groups<8>(text, size, begin, end, rows, width, values, starts, ends, mark_numbers<Chunk>,
-                                 parse_group);
+                       std::size_t rows, std::size_t width, double* values, std::uint16_t* bounds) {
+  return parse_rows_in_groups<8>(text, size, begin, end, rows, width, values, bounds, mark_numbers<Chunk>, parse_group);
 }
 
 }  // namespace marionette::bvh_motion

@@ -62,18 +62,20 @@ bool parse_rows_with(const char* text, std::size_t size, const std::uint32_t* be
 }
 
 // The row-relative offsets where the numbers of a row (runs of non-blank bytes) start and end (the blank
-// after, or the row's end), a chunk of vector bytes at a time. Returns how many there are, or stops once
-// there are more than `limit`. Each array holds `limit` + 64 offsets; `readable` bytes from `row` may be read.
-// `Chunk` is the instruction set's part: Mask (one bit per byte of a chunk), blank_bits(bytes) (the blank
-// bytes of the chunk at `bytes`, loaded unaligned) and append_offsets(mask, base, out) (writes base + the
-// position of each set bit, returns how many).
+// after, or the row's end), in pairs: bounds[2 j] and bounds[2 j + 1] for number j. One pass over the row a
+// chunk of vector bytes at a time; starts and ends are the same bits (where a byte differs from the one
+// before), extracted together. Returns how many numbers there are, or stops once there are more than
+// `limit`. `bounds` holds 2 `limit` + 128 offsets; `readable` bytes from `row` may be read. `Chunk` is the
+// instruction set's part: Mask (one bit per byte of a chunk), blank_bits(bytes) (the blank bytes of the chunk
+// at `bytes`, loaded unaligned) and append_offsets(mask, base, out) (writes base + the position of each set
+// bit, returns how many).
 template <class Chunk>
 std::size_t mark_numbers(const char* row, std::size_t length, std::size_t readable, std::size_t limit,
-                         std::uint16_t* starts, std::uint16_t* ends) {
+                         std::uint16_t* bounds) {
   using Mask = typename Chunk::Mask;
   constexpr std::size_t kWidth = sizeof(Mask) * 8;
-  std::size_t count = 0, ended = 0;  // a number may end in the chunk after the one it starts in
-  Mask carry = 0;                    // the byte before the chunk is part of a number
+  std::size_t count = 0;  // starts and ends
+  Mask carry = 0;         // the byte before the chunk is part of a number
   // `<=`: where a row fills its last chunk, the end of its last number lies in the next.
   for (std::size_t i = 0; i <= length; i += kWidth) {
     Mask blank;
@@ -85,31 +87,29 @@ std::size_t mark_numbers(const char* row, std::size_t length, std::size_t readab
       blank = Chunk::blank_bits(tail);
     }
     if (length - i < kWidth) blank |= static_cast<Mask>(~Mask{0} << (length - i));  // past the row: blank
-    const Mask shifted =
+    const Mask before =
         static_cast<Mask>(static_cast<Mask>(~blank) << 1) | carry;  // the byte before each is in a number
     carry = static_cast<Mask>(~blank) >> (kWidth - 1);
-    count += Chunk::append_offsets(static_cast<Mask>(~blank & ~shifted), i, starts + count);
-    ended += Chunk::append_offsets(static_cast<Mask>(blank & shifted), i, ends + ended);
-    if (count > limit) break;
+    count += Chunk::append_offsets(static_cast<Mask>(~blank ^ before), i, bounds + count);
+    if (count > 2 * limit + 1) break;  // an odd count has a number still open
   }
-  return count;
+  return count / 2;
 }
 
 // The AVX2 and AVX-512 loop: each row's numbers marked (16-bit offsets into the row of where each starts and
-// ends: `starts` and `ends` hold `width` + 64 each), then parsed kGroup at a time. Rows are shorter than
-// 65 472 bytes.
+// ends: `bounds` holds 2 `width` + 128), then parsed kGroup at a time. Rows are shorter than 65 472 bytes.
 template <unsigned kGroup, class MarkNumbers, class ParseGroup>
 bool parse_rows_in_groups(const char* text, std::size_t size, const std::uint32_t* begin, const std::uint32_t* end,
-                          std::size_t rows, std::size_t width, double* values, std::uint16_t* starts,
-                          std::uint16_t* ends, MarkNumbers mark_numbers, ParseGroup parse_group) {
+                          std::size_t rows, std::size_t width, double* values, std::uint16_t* bounds,
+                          MarkNumbers mark_numbers, ParseGroup parse_group) {
   const char* const text_end = text + size;
   for (std::size_t r = 0; r < rows; ++r) {
     const char* const row = text + begin[r];
-    if (mark_numbers(row, end[r] - begin[r], size - begin[r], width, starts, ends) != width) return false;
+    if (mark_numbers(row, end[r] - begin[r], size - begin[r], width, bounds) != width) return false;
     double* const v = values + r * width;
     for (std::size_t g = 0; g < width; g += kGroup) {
       const auto n = static_cast<unsigned>(width - g < kGroup ? width - g : kGroup);
-      if (!parse_group(row, text_end, starts + g, ends + g, n, v + g)) return false;
+      if (!parse_group(row, text_end, bounds + 2 * g, n, v + g)) return false;
     }
   }
   return true;
@@ -117,11 +117,11 @@ bool parse_rows_in_groups(const char* text, std::size_t size, const std::uint32_
 
 // The `n` numbers of a group that its vector path leaves to `parse` (the portable parser), one by one.
 template <class ParseNumber>
-bool parse_each(const char* row, const char* text_end, const std::uint16_t* starts, const std::uint16_t* ends,
-                unsigned n, double* out, ParseNumber parse) {
+bool parse_each(const char* row, const char* text_end, const std::uint16_t* bounds, unsigned n, double* out,
+                ParseNumber parse) {
   for (unsigned j = 0; j < n; ++j) {
-    const char* const p = row + starts[j];
-    if (*p == '+' || parse(p, text_end, out[j]) != row + ends[j]) return false;
+    const char* const p = row + bounds[2 * j];
+    if (*p == '+' || parse(p, text_end, out[j]) != row + bounds[2 * j + 1]) return false;
   }
   return true;
 }

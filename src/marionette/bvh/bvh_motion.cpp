@@ -23,6 +23,7 @@ bool parse_rows_avx2(const char* text, std::size_t size, const std::uint32_t* be
 bool parse_rows_avx512(const char* text, std::size_t size, const std::uint32_t* begin, const std::uint32_t* end,
                        std::size_t rows, std::size_t width, double* values, std::uint16_t* bounds);
 std::size_t find_line_break_avx512(const char* text, std::size_t from, std::size_t size);
+std::size_t find_line_break_avx2(const char* text, std::size_t from, std::size_t size);
 
 // A number that must be finite (BVH motion has no use for inf or nan). Also the SIMD units' way to the rare
 // cases (exponents, long mantissas, the end of the buffer), so that they include no inline library code.
@@ -81,7 +82,10 @@ RowParser best_row_parser() {
 }
 
 std::size_t find_rows(std::string_view block, std::size_t max_rows, Rows& out, RowParser parser) {
-  const auto line_break = parser == RowParser::Avx512 && supported(parser) ? find_line_break_avx512 : find_line_break;
+  const auto line_break = !supported(parser)            ? find_line_break
+                          : parser == RowParser::Avx512 ? find_line_break_avx512
+                          : parser == RowParser::Avx2   ? find_line_break_avx2
+                                                        : find_line_break;
   out.begin.clear();
   out.end.clear();
   const char* const text = block.data();

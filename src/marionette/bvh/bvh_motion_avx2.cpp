@@ -135,6 +135,19 @@ inline bool parse_group(const char* row, const char* text_end, const std::uint16
 
 }  // namespace
 
+// The first line break at or after `from`, or `size`.
+std::size_t find_line_break_avx2(const char* text, std::size_t from, std::size_t size) {
+  std::size_t i = from;
+  for (; i + 32 <= size; i += 32) {
+    const __m256i bytes = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(text + i));
+    const auto breaks = static_cast<std::uint32_t>(_mm256_movemask_epi8(_mm256_or_si256(
+        _mm256_cmpeq_epi8(bytes, _mm256_set1_epi8('\n')), _mm256_cmpeq_epi8(bytes, _mm256_set1_epi8('\r')))));
+    if (breaks != 0) return i + _tzcnt_u32(breaks);
+  }
+  while (i < size && text[i] != '\n' && text[i] != '\r') ++i;
+  return i;
+}
+
 bool parse_rows_avx2(const char* text, std::size_t size, const std::uint32_t* begin, const std::uint32_t* end,
                      std::size_t rows, std::size_t width, double* values, std::uint16_t* bounds) {
   return parse_rows_in_groups<4>(text, size, begin, end, rows, width, values, bounds, mark_numbers<Chunk>, parse_group);

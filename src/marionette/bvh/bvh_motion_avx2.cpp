@@ -59,7 +59,7 @@ struct Chunk {
 
 // The `n` (1 to 4) numbers that start at row + bounds[2 j] and end at row + bounds[2 j + 1], into out[0, n). A number
 // is read by the vector path when it is a plain decimal of at most 8 characters after its sign: m / 10^k, one
-// correctly rounded division, as from_chars rounds. Groups with anything else go to the portable parser.
+// correctly rounded division, as from_chars rounds. Declines groups with anything else.
 inline bool parse_group(const char* row, const char* text_end, const std::uint16_t* bounds, unsigned n, double* out) {
   if (text_end - (row + bounds[2 * (n - 1)]) >= 9) {  // 8 bytes past each sign
     std::uint64_t bytes[4];
@@ -130,7 +130,7 @@ inline bool parse_group(const char* row, const char* text_end, const std::uint16
       return true;
     }
   }
-  return parse_each(row, text_end, bounds, n, out, parse_number_portable);
+  return false;
 }
 
 }  // namespace
@@ -150,7 +150,8 @@ std::size_t find_line_break_avx2(const char* text, std::size_t from, std::size_t
 
 bool parse_rows_avx2(const char* text, std::size_t size, const std::uint32_t* begin, const std::uint32_t* end,
                      std::size_t rows, std::size_t width, double* values, std::uint16_t* bounds) {
-  return parse_rows_in_groups<4>(text, size, begin, end, rows, width, values, bounds, mark_numbers<Chunk>, parse_group);
+  return parse_rows_in_groups<4>(text, size, begin, end, rows, width, values, bounds, mark_numbers<Chunk>, parse_group,
+                                 parse_number_portable);
 }
 
 }  // namespace marionette::bvh_motion

@@ -62,7 +62,7 @@ struct Chunk {
 // The `n` (1 to 8) numbers that start at row + bounds[2 j] and end at row + bounds[2 j + 1], into out[0, n). A number
 // is read by the vector path when it is a plain decimal of at most 8 characters after its sign: the digits,
 // the dot squeezed out, right-aligned in a 64-bit lane and summed by multiply-adds, then m / 10^k, one
-// correctly rounded division, as from_chars rounds. Groups with anything else go to the portable parser.
+// correctly rounded division, as from_chars rounds. Declines groups with anything else.
 inline bool parse_group(const char* row, const char* text_end, const std::uint16_t* bounds, unsigned n, double* out) {
   const char* const window = row + bounds[0];
   const auto lanes = static_cast<__mmask8>((1u << n) - 1);
@@ -118,7 +118,7 @@ inline bool parse_group(const char* row, const char* text_end, const std::uint16
       }
     }
   }
-  return parse_each(row, text_end, bounds, n, out, parse_number_portable);
+  return false;
 }
 
 }  // namespace
@@ -138,7 +138,8 @@ std::size_t find_line_break_avx512(const char* text, std::size_t from, std::size
 
 bool parse_rows_avx512(const char* text, std::size_t size, const std::uint32_t* begin, const std::uint32_t* end,
                        std::size_t rows, std::size_t width, double* values, std::uint16_t* bounds) {
-  return parse_rows_in_groups<8>(text, size, begin, end, rows, width, values, bounds, mark_numbers<Chunk>, parse_group);
+  return parse_rows_in_groups<8>(text, size, begin, end, rows, width, values, bounds, mark_numbers<Chunk>, parse_group,
+                                 parse_number_portable);
 }
 
 }  // namespace marionette::bvh_motion

@@ -96,25 +96,6 @@ std::size_t mark_numbers(const char* row, std::size_t length, std::size_t readab
   return count / 2;
 }
 
-// The AVX2 and AVX-512 loop: each row's numbers marked (16-bit offsets into the row of where each starts and
-// ends: `bounds` holds 2 `width` + 128), then parsed kGroup at a time. Rows are shorter than 65 472 bytes.
-template <unsigned kGroup, class MarkNumbers, class ParseGroup>
-bool parse_rows_in_groups(const char* text, std::size_t size, const std::uint32_t* begin, const std::uint32_t* end,
-                          std::size_t rows, std::size_t width, double* values, std::uint16_t* bounds,
-                          MarkNumbers mark_numbers, ParseGroup parse_group) {
-  const char* const text_end = text + size;
-  for (std::size_t r = 0; r < rows; ++r) {
-    const char* const row = text + begin[r];
-    if (mark_numbers(row, end[r] - begin[r], size - begin[r], width, bounds) != width) return false;
-    double* const v = values + r * width;
-    for (std::size_t g = 0; g < width; g += kGroup) {
-      const auto n = static_cast<unsigned>(width - g < kGroup ? width - g : kGroup);
-      if (!parse_group(row, text_end, bounds + 2 * g, n, v + g)) return false;
-    }
-  }
-  return true;
-}
-
 // The `n` numbers of a group that its vector path leaves to `parse` (the portable parser), one by one.
 template <class ParseNumber>
 bool parse_each(const char* row, const char* text_end, const std::uint16_t* bounds, unsigned n, double* out,
@@ -122,6 +103,36 @@ bool parse_each(const char* row, const char* text_end, const std::uint16_t* boun
   for (unsigned j = 0; j < n; ++j) {
     const char* const p = row + bounds[2 * j];
     if (*p == '+' || parse(p, text_end, out[j]) != row + bounds[2 * j + 1]) return false;
+  }
+  return true;
+}
+
+// The AVX2 and AVX-512 loop: each row's numbers marked (16-bit offsets into the row of where each starts and
+// ends: `bounds` holds 2 `width` + 128), then parsed kGroup at a time by `parse_group`, which declines
+// (returns false) what its vector path does not read; those groups go to `parse` afterwards, up to 64 groups
+// at a time, so that the vector loop makes no calls (its constants stay in registers). Rows are shorter
+// than 65 472 bytes.
+template <unsigned kGroup, class MarkNumbers, class ParseGroup, class ParseNumber>
+bool parse_rows_in_groups(const char* text, std::size_t size, const std::uint32_t* begin, const std::uint32_t* end,
+                          std::size_t rows, std::size_t width, double* values, std::uint16_t* bounds,
+                          MarkNumbers mark_numbers, ParseGroup parse_group, ParseNumber parse) {
+  const char* const text_end = text + size;
+  const auto group_size = [&](std::size_t g) { return static_cast<unsigned>(width - g < kGroup ? width - g : kGroup); };
+  for (std::size_t r = 0; r < rows; ++r) {
+    const char* const row = text + begin[r];
+    if (mark_numbers(row, end[r] - begin[r], size - begin[r], width, bounds) != width) return false;
+    double* const v = values + r * width;
+    for (std::size_t first = 0; first < width; first += 64 * kGroup) {
+      const std::size_t last = width - first < 64 * kGroup ? width : first + 64 * kGroup;
+      std::uint64_t declined = 0;  // a bit per group
+      for (std::size_t g = first; g < last; g += kGroup)
+        declined |= std::uint64_t{!parse_group(row, text_end, bounds + 2 * g, group_size(g), v + g)}
+                    << (g - first) / kGroup;
+      for (; declined != 0; declined &= declined - 1) {
+        const std::size_t g = first + kGroup * static_cast<std::size_t>(__builtin_ctzll(declined));
+        if (!parse_each(row, text_end, bounds + 2 * g, group_size(g), v + g, parse)) return false;
+      }
+    }
   }
   return true;
 }

@@ -1,6 +1,7 @@
 #include "marionette/math/transform.hpp"
 #include "marionette/skinning/skinning_job.hpp"
 
+#include <array>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -55,6 +56,25 @@ TEST(PackedSkin, RejectsAMeshThatValidationWouldReject) {
   mesh = synthetic_skinned_mesh(10, 4, 2, 4);
   mesh.normals.clear();
   EXPECT_THROW(PackedSkin{mesh}, std::invalid_argument);
+}
+
+TEST(PackedSkin, NamesEachVertexsJointPairsOnceEach) {
+  const SkinnedMesh mesh = synthetic_skinned_mesh(37, 6, 3, 5);  // 3 blocks, the last one padded
+  const PackedSkin skin(mesh);
+  const auto& pairs = skin.joint_pairs();
+  for (std::size_t a = 0; a < pairs.size(); ++a)
+    for (std::size_t b = a + 1; b < pairs.size(); ++b) EXPECT_NE(pairs[a], pairs[b]);
+  for (std::size_t block = 0; block < skin.block_count(); ++block)
+    for (std::size_t lane = 0; lane < PackedSkin::kBlock; ++lane) {
+      const std::size_t v = block * PackedSkin::kBlock + lane;
+      for (int k = 1; k < 3; ++k) {
+        const std::array<std::uint16_t, 2> expected =
+            v < mesh.vertex_count() ? std::array<std::uint16_t, 2>{mesh.vertex_joints(v)[0], mesh.vertex_joints(v)[k]}
+                                    : std::array<std::uint16_t, 2>{0, 0};  // padding: joint 0 throughout
+        ASSERT_LT(skin.pairs(block)[k - 1][lane], pairs.size());
+        EXPECT_EQ(pairs[skin.pairs(block)[k - 1][lane]], expected) << "vertex " << v << ", influence " << k;
+      }
+    }
 }
 
 struct Case {

@@ -44,7 +44,8 @@ struct SkinningJob {
   int threads = 1;
 
   bool validate() const;
-  // Returns false, computing nothing, when validate() fails. Allocates the joints' single-precision palette.
+  // Returns false, computing nothing, when validate() fails. Allocates the joints' single-precision palette
+  // (for dual quaternions also each negated, and a record for each of the skin's joint pairs).
   bool run() const;
 };
 

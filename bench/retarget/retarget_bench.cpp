@@ -1,6 +1,6 @@
 // One retargeted frame onto the built-in character (22 joints), with the feet planted by inverse kinematics
-// where the source's are in contact (target: at most 20 us), and without planting. The frames are the
-// clip's own, in order, each with the plants retarget_clip would give it.
+// where the source's are in contact (target: at most 20 us), with the hands' goals too, and without planting. The
+// frames are the clip's own, in order, each with the plants retarget_clip would give it.
 #include <array>
 #include <filesystem>
 #include <string>
@@ -15,7 +15,7 @@ namespace {
 
 using namespace marionette;
 
-void Run(benchmark::State& state, const std::string& source_spec, bool planted_frames) {
+void Run(benchmark::State& state, const std::string& source_spec, bool planted_frames, bool hand_goals) {
   if (!std::filesystem::exists(source_spec)) return state.SkipWithError("shared data not found");
   const Character source = load_character(source_spec);
   const Character target = load_character("builtin:");
@@ -50,7 +50,7 @@ void Run(benchmark::State& state, const std::string& source_spec, bool planted_f
   }
   std::size_t f = 0;
   for (auto _ : state) {
-    RetargetJob{&rig, &poses[f], plants[f], &workspace, &out}.run();
+    RetargetJob{&rig, &poses[f], plants[f], &workspace, &out, hand_goals}.run();
     benchmark::DoNotOptimize(out.rotations.data());
     f = f + 1 < poses.size() ? f + 1 : 0;
   }
@@ -64,7 +64,10 @@ const std::string kBandai = (kData / "bvh/bandai-locomotion/dataset-2_walk_norma
 
 }  // namespace
 
-BENCHMARK_CAPTURE(Run, cmu_01_01_to_builtin_contact_ik, kCmu, true)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(Run, cmu_01_01_to_builtin_no_contacts, kCmu, false)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(Run, bandai_walk_to_builtin_contact_ik, kBandai, true)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(Run, bandai_walk_to_builtin_no_contacts, kBandai, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(Run, cmu_01_01_to_builtin_contact_ik, kCmu, true, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(Run, cmu_01_01_to_builtin_contact_ik_hand_goals, kCmu, true, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(Run, cmu_01_01_to_builtin_no_contacts, kCmu, false, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(Run, bandai_walk_to_builtin_contact_ik, kBandai, true, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(Run, bandai_walk_to_builtin_contact_ik_hand_goals, kBandai, true, true)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(Run, bandai_walk_to_builtin_no_contacts, kBandai, false, false)->Unit(benchmark::kMicrosecond);

@@ -21,29 +21,8 @@ struct RetargetOptions {
   std::string source, target, out, clip, map, target_map;
   std::optional<int> reference_frame;
   bool no_contacts = false;
+  bool hand_goals = false;
 };
-
-// A character's map and the pose it holds: from the file where one is given, else found on the reference.
-struct MappedCharacter {
-  HumanoidReference reference;
-  HumanoidMap map;
-};
-
-MappedCharacter map_character(const Character& c, const Clip* clip, std::optional<double> time,
-                              const std::string& map_file) {
-  MappedCharacter out{find_humanoid_reference(c.skeleton, clip, time), {}};
-  out.map = map_file.empty() ? out.reference.detection.map : read_humanoid_map(c.skeleton, map_file);
-  std::vector<std::string_view> missing;
-  for (HumanoidRole role : out.map.missing_core_roles()) missing.push_back(humanoid_role_name(role));
-  if (!missing.empty()) {
-    std::string why;
-    for (const std::string& note : out.reference.detection.notes) why += fmt::format("; {}", note);
-    throw InputError(fmt::format("{}: expected a humanoid skeleton, found no {}{}{}",
-                                 map_file.empty() ? c.source : map_file, fmt::join(missing, ", "),
-                                 map_file.empty() ? "" : " in the map", why));
-  }
-  return out;
-}
 
 void run_retarget(const RetargetOptions& o) {
   require_extension("--out", o.out, {".bvh", ".glb"});
@@ -65,12 +44,13 @@ void run_retarget(const RetargetOptions& o) {
                                    clip.name(), *o.reference_frame));
     reference_time = *o.reference_frame / fps;
   }
-  const MappedCharacter from = map_character(source, &clip, reference_time, o.map);
-  const MappedCharacter to =
-      map_character(target, target.clips.empty() ? nullptr : &target.clips.front(), std::nullopt, o.target_map);
+  const MappedHumanoid from = map_humanoid(source.skeleton, &clip, reference_time, o.map, source.source);
+  const MappedHumanoid to = map_humanoid(target.skeleton, target.clips.empty() ? nullptr : &target.clips.front(),
+                                         std::nullopt, o.target_map, target.source);
   const RetargetRig rig = build_retarget_rig({&source.skeleton, &from.map, &from.reference.pose, source.layout()},
                                              {&target.skeleton, &to.map, &to.reference.pose, target.layout()});
-  const RetargetedFrames frames = retarget_clip(rig, clip, {.fps = fps, .plant_feet = !o.no_contacts});
+  const RetargetedFrames frames =
+      retarget_clip(rig, clip, {.fps = fps, .plant_feet = !o.no_contacts, .hand_goals = o.hand_goals});
 
   write_motion_file(o.out, target, frames.keys, fps, TrackInterpolation::Linear);
   const auto count = [](const std::vector<char>& contact) { return std::count(contact.begin(), contact.end(), 1); };
@@ -82,6 +62,8 @@ void run_retarget(const RetargetOptions& o) {
   summary["leg_ratio"] = rig.leg_ratio;
   summary["contact_frames"] = {count(frames.contacts[0]), count(frames.contacts[1])};
   summary["planted"] = !o.no_contacts && (rig.target_feet[0] >= 0 || rig.target_feet[1] >= 0);
+  summary["hand_goals"] = o.hand_goals && (rig.target_hands[0] >= 0 || rig.target_hands[1] >= 0);
+  summary["arm_ratio"] = rig.arm_ratio;
   print_json(summary);
 }
 
@@ -100,6 +82,8 @@ void add_retarget_command(CLI::App& app) {
                   "the SOURCE frame that lines up with TARGET's rest pose (CMU clips hold a T-pose at 0); default: "
                   "SOURCE's rest pose");
   cmd->add_flag("--no-contacts", o->no_contacts, "do not plant the feet while the source's are on the ground");
+  cmd->add_flag("--hand-goals", o->hand_goals,
+                "draw each hand by IK to the source's, relative to the upper arm and scaled by the arms' lengths");
   cmd->add_option("--out", o->out,
                   "output, written atomically: .bvh (TARGET's skeleton with the new motion) or .glb (TARGET, its "
                   "skin and the new clip)")

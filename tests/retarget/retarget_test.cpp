@@ -343,6 +343,58 @@ TEST(Retarget, ThreeSpineJointsOntoOneOrFiveShareTheTurn) {
   }
 }
 
+// Hand goals: the built-in walk onto the built-in skeleton with a shorter upper arm and a longer forearm. Each
+// hand then reaches as far, in arm lengths, and the same way from its upper arm as the source's, and keeps
+// its retargeted world rotation; without goals the reach differs where the elbow bends.
+TEST(Retarget, HandGoalsReachAsFarInArmLengthsAsTheSource) {
+  const Character c = builtin_character();
+  Skeleton long_forearms;
+  for (Joint joint : c.skeleton.joints()) {
+    if (joint.name == "LeftForeArm" || joint.name == "RightForeArm") joint.offset *= 0.8;
+    if (joint.name == "LeftHand" || joint.name == "RightHand") joint.offset *= 1.3;
+    long_forearms.add_joint(joint);
+  }
+  for (const EndSite& site : c.skeleton.end_sites()) long_forearms.add_end_site(site);
+  const Pose rest = rest_pose(c.skeleton), target_rest = rest_pose(long_forearms);
+  const HumanoidMap map = detect_humanoid_map(c.skeleton, rest).map;
+  const HumanoidMap target_map = detect_humanoid_map(long_forearms, target_rest).map;
+  const RetargetRig rig = build_retarget_rig({&c.skeleton, &map, &rest, c.layout()},
+                                             {&long_forearms, &target_map, &target_rest, c.layout()});
+  ASSERT_GE(rig.target_hands[0], 0);
+  ASSERT_GE(rig.target_hands[1], 0);
+  EXPECT_NEAR(rig.arm_ratio, 1.0, 0.1);
+  const RetargetedFrames plain = retarget_clip(rig, c.clips.front(), {.fps = 30.0});
+  const RetargetedFrames goals = retarget_clip(rig, c.clips.front(), {.fps = 30.0, .hand_goals = true});
+  ASSERT_EQ(plain.keys.keys.size(), goals.keys.keys.size());
+  const ClipPlayer player(c.skeleton, c.clips.front());
+  Pose source(c.skeleton.joint_count());
+  double worst_with = 0.0, worst_without = 0.0, worst_turn = 0.0;
+  for (std::size_t f = 0; f < goals.keys.keys.size(); ++f) {
+    player.sample(goals.keys.keys[f].time, WrapMode::Clamp, source);
+    const std::vector<Transform> from = model_of(c.skeleton, source);
+    const std::vector<Transform> with = model_of(long_forearms, goals.keys.keys[f].pose);
+    const std::vector<Transform> without = model_of(long_forearms, plain.keys.keys[f].pose);
+    for (int side = 0; side < 2; ++side) {
+      const int upper = rig.target_upper_arms[side], hand = rig.target_hands[side];
+      const Eigen::Vector3d goal =
+          rig.arm_ratio * (rig.target_from_source * (from[rig.source_hands[side]].translation() -
+                                                     from[rig.source_upper_arms[side]].translation()));
+      const auto miss = [&](const std::vector<Transform>& model) {
+        return (model[hand].translation() - model[upper].translation() - goal).norm() / rig.target_leg_length;
+      };
+      worst_with = std::max(worst_with, miss(with));
+      worst_without = std::max(worst_without, miss(without));
+      const Eigen::Quaterniond turn_with(with[hand].linear()), turn_without(without[hand].linear());
+      worst_turn = std::max(worst_turn, turn_with.angularDistance(turn_without));
+    }
+  }
+  std::printf("figure: hands off their goals by at most %.5f leg lengths with goals, %.5f without\n", worst_with,
+              worst_without);
+  EXPECT_LT(worst_with, 2e-3);
+  EXPECT_GT(worst_without, 10.0 * worst_with);
+  EXPECT_LT(worst_turn, 1e-9);
+}
+
 TEST(Retarget, ARigThatIsNotHumanoidIsRefused) {
   const Character c = builtin_character();
   const Pose rest = rest_pose(c.skeleton);

@@ -191,4 +191,13 @@ std::filesystem::path user_config_folder() {
   return {};
 }
 
+std::filesystem::path character_settings_path(std::string_view character_source, std::string_view suffix) {
+  if (character_source.empty() || character_source == "builtin:") {
+    const std::filesystem::path folder = user_config_folder();
+    const std::string name = fmt::format("builtin{}", suffix);
+    return folder.empty() ? std::filesystem::path(name) : folder / name;
+  }
+  return std::filesystem::path(fmt::format("{}{}", character_source, suffix));
+}
+
 }  // namespace marionette

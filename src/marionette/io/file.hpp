@@ -41,5 +41,8 @@ std::string lowercase_extension(const std::filesystem::path& path);
 // Where Marionette keeps its settings: $XDG_CONFIG_HOME/marionette, else ~/.config/marionette; empty when
 // neither variable is set.
 std::filesystem::path user_config_folder();
+// A file the app keeps for a character, named by `suffix`: "walk.bvh" -> "walk.bvh.limits.json" beside it;
+// "builtin:" -> user_config_folder() / "builtin.limits.json" (just the name where there is no such folder).
+std::filesystem::path character_settings_path(std::string_view character_source, std::string_view suffix);
 
 }  // namespace marionette

@@ -228,4 +228,22 @@ void write_humanoid_map(const std::filesystem::path& path, const Skeleton& skele
   write_file_atomically(path, format_humanoid_map(skeleton, map));
 }
 
+std::filesystem::path humanoid_map_path(std::string_view character_source) {
+  return character_settings_path(character_source, ".humanoid.json");
+}
+
+MappedHumanoid map_humanoid(const Skeleton& skeleton, const Clip* clip, std::optional<double> time,
+                            const std::filesystem::path& map_file, std::string_view name) {
+  MappedHumanoid out{find_humanoid_reference(skeleton, clip, time), {}};
+  out.map = map_file.empty() ? out.reference.detection.map : read_humanoid_map(skeleton, map_file);
+  std::vector<std::string_view> missing;
+  for (HumanoidRole role : out.map.missing_core_roles()) missing.push_back(humanoid_role_name(role));
+  if (missing.empty()) return out;
+  std::string why;
+  for (const std::string& note : out.reference.detection.notes) why += fmt::format("; {}", note);
+  throw InputError(fmt::format("{}: expected a humanoid skeleton, found no {}{}{}",
+                               map_file.empty() ? std::string(name) : map_file.string(), fmt::join(missing, ", "),
+                               map_file.empty() ? "" : " in the map", why));
+}
+
 }  // namespace marionette

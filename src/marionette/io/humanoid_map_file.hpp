@@ -6,6 +6,7 @@
 // array from the hips (chest) outwards, or one name; a role that is absent or null is unmapped. Other
 // top-level fields are skipped (info --humanoid --json adds the roles it left empty and its notes).
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -22,5 +23,20 @@ HumanoidMap parse_humanoid_map(const Skeleton& skeleton, std::string_view text, 
 HumanoidMap read_humanoid_map(const Skeleton& skeleton, const std::filesystem::path& path);
 // Atomic: a temporary file beside `path`, then a rename.
 void write_humanoid_map(const std::filesystem::path& path, const Skeleton& skeleton, const HumanoidMap& map);
+// Where the app keeps a character's preset: "walk.bvh" -> "walk.bvh.humanoid.json"; "builtin:" ->
+// ~/.config/marionette/builtin.humanoid.json (or under $XDG_CONFIG_HOME).
+std::filesystem::path humanoid_map_path(std::string_view character_source);
+
+// A skeleton ready to retarget: its map and the reference pose the map holds on.
+struct MappedHumanoid {
+  HumanoidReference reference;
+  HumanoidMap map;
+};
+// The map read from `map_file` where one is given, else the one found on the reference
+// (find_humanoid_reference: `clip` at `time`, or the rest pose). Throws InputError as read_humanoid_map does,
+// and "NAME: expected a humanoid skeleton, found no left_upper_leg, ...; NOTE..." when core roles stay empty
+// (NAME: the map file, or `name`; the notes say why the detection left them empty).
+MappedHumanoid map_humanoid(const Skeleton& skeleton, const Clip* clip, std::optional<double> time,
+                            const std::filesystem::path& map_file, std::string_view name);
 
 }  // namespace marionette

@@ -90,11 +90,7 @@ void write_joint_limits(const std::filesystem::path& path, const Skeleton& skele
 }
 
 std::filesystem::path joint_limits_path(std::string_view character_source) {
-  if (character_source.empty() || character_source == "builtin:") {
-    const std::filesystem::path folder = user_config_folder();
-    return folder.empty() ? "builtin.limits.json" : folder / "builtin.limits.json";
-  }
-  return std::filesystem::path(std::string(character_source) + ".limits.json");
+  return character_settings_path(character_source, ".limits.json");
 }
 
 }  // namespace marionette

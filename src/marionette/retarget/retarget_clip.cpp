@@ -1,6 +1,7 @@
 #include "marionette/retarget/retarget_clip.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "marionette/animation/bake.hpp"
@@ -40,44 +41,64 @@ std::vector<char> foot_contacts(std::span<const Eigen::Vector3d> positions, cons
   return contact;
 }
 
-RetargetedFrames retarget_clip(const RetargetRig& rig, const Clip& clip, const RetargetClipOptions& options) {
+RetargetPlayer::RetargetPlayer(const RetargetRig& rig, const Clip& clip, const RetargetClipOptions& options)
+    : rig_(&rig),
+      player_(*rig.source, clip),
+      options_(options),
+      duration_(clip.duration()),
+      source_(rig.source->joint_count()),
+      scratch_(rig.target->joint_count()) {
   const int frames = baked_frame_count(clip.duration(), options.fps);
-  const ClipPlayer player(*rig.source, clip);
-  std::vector<Pose> source(static_cast<std::size_t>(frames), Pose(rig.source->joint_count()));
-  for (int f = 0; f < frames; ++f)
-    if (!player.sample(f / options.fps, WrapMode::Clamp, source[f]))
-      throw std::invalid_argument("retarget_clip: the clip does not fit the source skeleton");
-
   // The source's contacts, from its feet's world positions.
-  RetargetedFrames out;
-  RetargetWorkspace workspace;
   std::array<std::vector<Eigen::Vector3d>, 2> feet;
+  workspace_.source_model.resize(static_cast<std::size_t>(rig.source->joint_count()));
   for (int f = 0; f < frames; ++f) {
-    workspace.source_model.resize(static_cast<std::size_t>(rig.source->joint_count()));
-    LocalToModelJob{rig.source, &source[f], Transform::Identity(), workspace.source_model}.run();
+    if (!player_.sample(f / options.fps, WrapMode::Clamp, source_))
+      throw std::invalid_argument("retarget_clip: the clip does not fit the source skeleton");
+    LocalToModelJob{rig.source, &source_, Transform::Identity(), workspace_.source_model}.run();
     for (int side = 0; side < 2; ++side)
-      if (rig.source_feet[side] >= 0) feet[side].push_back(workspace.source_model[rig.source_feet[side]].translation());
+      if (rig.source_feet[side] >= 0)
+        feet[side].push_back(workspace_.source_model[rig.source_feet[side]].translation());
   }
-  for (int side = 0; side < 2; ++side)
-    out.contacts[side] = rig.source_feet[side] >= 0
-                             ? foot_contacts(feet[side], rig.source_up, rig.source_leg_length, options.fps)
-                             : std::vector<char>(static_cast<std::size_t>(frames), 0);
+  for (int side = 0; side < 2; ++side) {
+    contacts_[side] = rig.source_feet[side] >= 0
+                          ? foot_contacts(feet[side], rig.source_up, rig.source_leg_length, options.fps)
+                          : std::vector<char>(static_cast<std::size_t>(frames), 0);
+    contact_start_[side].assign(static_cast<std::size_t>(frames), -1);
+    for (int f = 0; f < frames; ++f)
+      if (contacts_[side][f])
+        contact_start_[side][f] = f > 0 && contacts_[side][f - 1] ? contact_start_[side][f - 1] : f;
+  }
+}
 
+void RetargetPlayer::sample(double time, Pose& output) {
+  const double t = std::clamp(time, 0.0, duration_);
+  const int frame = std::clamp(static_cast<int>(std::lround(t * options_.fps)), 0, std::max(frame_count() - 1, 0));
+  for (int side = 0; side < 2; ++side) {
+    const int foot = rig_->target_feet[side];
+    const int start = options_.plant_feet && foot >= 0 && frame < frame_count() ? contact_start_[side][frame] : -1;
+    if (start >= 0 && planted_from_[side] != start) {  // a new contact: where the foot is at its first frame
+      player_.sample(start / options_.fps, WrapMode::Clamp, source_);
+      RetargetJob{rig_, &source_, {}, &workspace_, &scratch_}.run();
+      plants_[side].position = workspace_.target_model[foot].translation();
+    }
+    planted_from_[side] = start;
+    plants_[side].planted = start >= 0;
+  }
+  player_.sample(t, WrapMode::Clamp, source_);
+  RetargetJob{rig_, &source_, plants_, &workspace_, &output, options_.hand_goals}.run();
+}
+
+RetargetedFrames retarget_clip(const RetargetRig& rig, const Clip& clip, const RetargetClipOptions& options) {
+  RetargetPlayer player(rig, clip, options);
+  RetargetedFrames out;
+  out.contacts = player.contacts();
   out.keys.name = clip.name();
   out.keys.fps = options.fps;
   out.keys.length = clip.duration();
-  std::array<FootPlant, 2> plants;
   Pose pose(rig.target->joint_count());
-  for (int f = 0; f < frames; ++f) {
-    // A plant begins where the retargeted foot is at the contact's first frame.
-    RetargetJob{&rig, &source[f], {}, &workspace, &pose}.run();
-    for (int side = 0; side < 2; ++side) {
-      const bool contact = options.plant_feet && rig.target_feet[side] >= 0 && out.contacts[side][f];
-      if (contact && !plants[side].planted)
-        plants[side].position = workspace.target_model[rig.target_feet[side]].translation();
-      plants[side].planted = contact;
-    }
-    if (plants[0].planted || plants[1].planted) RetargetJob{&rig, &source[f], plants, &workspace, &pose}.run();
+  for (int f = 0; f < player.frame_count(); ++f) {
+    player.sample(f / options.fps, pose);
     out.keys.keys.push_back({f / options.fps, pose, KeyInterpolation::Linear});
   }
   return out;

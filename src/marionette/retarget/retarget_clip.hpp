@@ -28,8 +28,38 @@ std::vector<char> foot_contacts(std::span<const Eigen::Vector3d> positions, cons
                                 double leg_length, double fps);
 
 struct RetargetClipOptions {
-  double fps = 30.0;       // frames sampled from the clip, 0, 1/fps, ... up to its duration
-  bool plant_feet = true;  // hold each target foot where a source contact began until it ends
+  double fps = 30.0;        // frames sampled from the clip, 0, 1/fps, ... up to its duration
+  bool plant_feet = true;   // hold each target foot where a source contact began until it ends
+  bool hand_goals = false;  // draw the hands to the source's (RetargetJob::hand_goals)
+};
+
+// A clip retargeted as it plays (the app), and baked by retarget_clip: the source's foot contacts are found
+// once, over the clip's frames at options.fps; then each sample retargets the source's pose at that time and,
+// while the nearest frame has a source foot in contact, holds the target's foot where it was retargeted at
+// that contact's first frame. Keeps pointers to the rig and the clip, which must outlive it.
+class RetargetPlayer {
+ public:
+  // Throws as retarget_clip does.
+  RetargetPlayer(const RetargetRig& rig, const Clip& clip, const RetargetClipOptions& options);
+
+  int frame_count() const { return static_cast<int>(contacts_[0].size()); }
+  double fps() const { return options_.fps; }
+  // The source's, per foot (left, right) and frame.
+  const std::array<std::vector<char>, 2>& contacts() const { return contacts_; }
+  // The target's pose at `time`, clamped to the clip, into `output` (written whole).
+  void sample(double time, Pose& output);
+
+ private:
+  const RetargetRig* rig_;
+  ClipPlayer player_;
+  RetargetClipOptions options_;
+  double duration_;
+  std::array<std::vector<char>, 2> contacts_;
+  std::array<std::vector<int>, 2> contact_start_;  // per frame in contact: the contact's first frame
+  std::array<int, 2> planted_from_{-1, -1};        // the first frame of the contact each plant holds
+  std::array<FootPlant, 2> plants_;
+  Pose source_, scratch_;
+  RetargetWorkspace workspace_;
 };
 
 struct RetargetedFrames {

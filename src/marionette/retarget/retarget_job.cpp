@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -112,7 +113,28 @@ struct Reference {
     }
     return total / 2.0;
   }
+
+  // Upper arm to forearm to hand, the mean of the arms that map all three; 0 where none does.
+  double arm_length() const {
+    double total = 0.0;
+    int arms = 0;
+    for (BodySide side : {BodySide::Left, BodySide::Right}) {
+      const int upper = map.joint(sided(R::LeftUpperArm, side)), fore = map.joint(sided(R::LeftForearm, side));
+      const int hand = map.joint(sided(R::LeftHand, side));
+      if (upper < 0 || fore < 0 || hand < 0) continue;
+      total += (at(fore) - at(upper)).norm() + (at(hand) - at(fore)).norm();
+      ++arms;
+    }
+    return arms > 0 ? total / arms : 0.0;
+  }
 };
+
+// The world rotation of `joint` in `pose`, up its ancestors.
+Eigen::Quaterniond world_rotation(const Skeleton& s, const Pose& pose, int joint) {
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  for (int j = joint; j >= 0; j = s.joint(j).parent) q = pose.rotations[j] * q;
+  return q;
+}
 
 void check_side(const RetargetSkeleton& side, const char* which) {
   if (!side.skeleton || !side.map || !side.reference)
@@ -185,9 +207,24 @@ RetargetRig build_retarget_rig(const RetargetSkeleton& source_side, const Retarg
   rig.target_leg_length = target.leg_length();
   rig.leg_ratio = rig.source_leg_length > 0.0 ? rig.target_leg_length / rig.source_leg_length : 1.0;
   for (BodySide side : {BodySide::Left, BodySide::Right}) {
-    rig.source_feet[static_cast<int>(side)] = source.map.joint(sided(R::LeftFoot, side));
-    rig.target_feet[static_cast<int>(side)] = target.map.joint(sided(R::LeftFoot, side));
+    const int i = static_cast<int>(side);
+    rig.source_feet[i] = source.map.joint(sided(R::LeftFoot, side));
+    rig.target_feet[i] = target.map.joint(sided(R::LeftFoot, side));
+    const auto arm = [&](const Reference& r) {
+      return r.map.has(sided(R::LeftForearm, side))
+                 ? std::pair(r.map.joint(sided(R::LeftUpperArm, side)), r.map.joint(sided(R::LeftHand, side)))
+                 : std::pair(-1, -1);
+    };
+    const auto [source_upper, source_hand] = arm(source);
+    const auto [target_upper, target_hand] = arm(target);
+    if (source_upper < 0 || source_hand < 0 || target_upper < 0 || target_hand < 0) continue;
+    rig.source_upper_arms[i] = source_upper;
+    rig.source_hands[i] = source_hand;
+    rig.target_upper_arms[i] = target_upper;
+    rig.target_hands[i] = target_hand;
   }
+  const double source_arm = source.arm_length(), target_arm = target.arm_length();
+  rig.arm_ratio = source_arm > 0.0 && target_arm > 0.0 ? target_arm / source_arm : 1.0;
   return rig;
 }
 
@@ -232,22 +269,47 @@ bool RetargetJob::run() const {
     w.target_model[j] = parent_model * local;
   }
 
+  // The feet first, then the hands, each a solve of its own so that hand goals leave the legs as they are.
+  const auto solve = [&] {
+    if (w.effectors.empty()) return;
+    IkSolveJob ik;
+    ik.skeleton = &target;
+    ik.layout = rig->target_layout;
+    ik.start = output;
+    ik.effectors = w.effectors;
+    ik.chain_length = 2;  // the lower and upper leg; the forearm and upper arm
+    ik.options.max_iterations = 12;
+    ik.options.tolerance = 1e-3 * rig->target_leg_length;
+    ik.workspace = &w.ik;
+    ik.output = output;
+    ik.run();
+  };
   w.effectors.clear();
   for (std::size_t side = 0; side < plants.size(); ++side)
     if (plants[side].planted && rig->target_feet[side] >= 0)
       w.effectors.push_back({rig->target_feet[side], plants[side].position, 1.0});
-  if (w.effectors.empty()) return true;
-  IkSolveJob ik;
-  ik.skeleton = &target;
-  ik.layout = rig->target_layout;
-  ik.start = output;
-  ik.effectors = w.effectors;
-  ik.chain_length = 2;  // the lower and upper leg
-  ik.options.max_iterations = 12;
-  ik.options.tolerance = 1e-3 * rig->target_leg_length;
-  ik.workspace = &w.ik;
-  ik.output = output;
-  ik.run();
+  solve();
+  if (!hand_goals) return true;
+  w.effectors.clear();
+  for (int side = 0; side < 2; ++side) {
+    const int hand = rig->target_hands[side];
+    if (hand < 0) continue;
+    // The feet's solve moved only the legs: the upper arm is where it was retargeted.
+    const Eigen::Vector3d reach = w.source_model[rig->source_hands[side]].translation() -
+                                  w.source_model[rig->source_upper_arms[side]].translation();
+    w.effectors.push_back({hand,
+                           w.target_model[rig->target_upper_arms[side]].translation() +
+                               rig->arm_ratio * (rig->target_from_source * reach),
+                           1.0});
+  }
+  solve();
+  // The forearm turned under the hand: give the hand back the world rotation it was retargeted to.
+  for (const IkEffector& e : w.effectors) {
+    const int parent = target.joint(e.joint).parent;
+    const Eigen::Quaterniond parent_world =
+        parent < 0 ? Eigen::Quaterniond::Identity() : world_rotation(target, *output, parent);
+    output->rotations[e.joint] = (parent_world.inverse() * w.target_world[e.joint]).normalized();
+  }
   return true;
 }
 

@@ -19,7 +19,11 @@
 //    of the legs' lengths (upper leg to the leg's last joint);
 //  - unmapped target joints keep their rest rotation; every joint but the hips keeps its rest translation.
 // The per-frame job then optionally plants the feet: each given foot target is reached by inverse kinematics
-// that turns that leg's upper and lower leg (IkSolveJob), everything else as retargeted.
+// that turns that leg's upper and lower leg (IkSolveJob), everything else as retargeted. With hand goals, each
+// hand is also drawn to the source's hand position relative to its upper arm, turned by G^-1 and scaled by the
+// ratio of the arms' lengths, by the forearm and upper arm; the hand keeps its retargeted world rotation. (On
+// bones that already point as the source's this changes only how far the arm reaches: a source elbow bent so
+// that the hand is at 80% of its arm's reach gives 80% on the target too, whatever the forearm's share.)
 #include <array>
 #include <optional>
 #include <span>
@@ -74,6 +78,10 @@ struct RetargetRig {
   // The feet, left then right, for contacts and planting; -1 where a rig maps none (Greenman, Robot: then
   // that foot is not planted).
   std::array<int, 2> target_feet{-1, -1}, source_feet{-1, -1};
+  // The arms, left then right, for hand goals: the upper arm and the hand, -1 where a rig maps no upper arm,
+  // forearm or hand (then that hand has no goal).
+  std::array<int, 2> target_upper_arms{-1, -1}, target_hands{-1, -1}, source_upper_arms{-1, -1}, source_hands{-1, -1};
+  double arm_ratio = 1.0;  // target arm length / source arm length (upper arm to hand, the mean of the arms)
 };
 
 // Throws std::invalid_argument when a map does not fit its skeleton (validate_humanoid_map), misses a core
@@ -102,6 +110,8 @@ struct RetargetJob {
   std::span<const FootPlant> plants;
   RetargetWorkspace* workspace = nullptr;  // required
   Pose* output = nullptr;                  // a pose of rig->target, written whole
+  // Draw each hand to the source's, relative to the upper arm and scaled by the arms' lengths (see the top).
+  bool hand_goals = false;
 
   bool validate() const;
   // Returns false, writing nothing, when validate() fails.

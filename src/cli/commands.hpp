@@ -44,7 +44,7 @@ void run_default_view();
 std::pair<int, int> parse_size(const std::string& text);
 
 // open_document's character, with its warnings on stderr. With a clip file, that file's clips replace the character's
-// (matched to its joints by name), so --clip counts them.
+// (load_clip_onto: by joint name on the same rig, else through the humanoid maps), so --clip counts them.
 Character load_for_command(std::string_view spec, const std::string& clip_file = {});
 // The --clip-file option of the commands that play clips.
 void add_clip_file_option(CLI::App& command, std::string& clip_file);

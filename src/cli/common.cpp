@@ -20,16 +20,20 @@ namespace marionette::cli {
 Character load_for_command(std::string_view spec, const std::string& clip_file) {
   Character c = open_document(spec).character;
   if (!clip_file.empty()) {
-    c.clips.clear();
+    // The character's own clips are dropped once the file's are on: its first may give its reference pose (Bandai).
+    const auto own = static_cast<std::ptrdiff_t>(c.clips.size());
     load_clip_onto(c, clip_file);
+    c.clips.erase(c.clips.begin(), c.clips.begin() + own);
   }
   for (const std::string& w : c.warnings) fmt::print(stderr, "{}\n", w);
   return c;
 }
 
 void add_clip_file_option(CLI::App& command, std::string& clip_file) {
-  command.add_option("--clip-file", clip_file,
-                     "play the clips of this file instead, matched to FILE's joints by name (walk.fbx on arnaud.fbx)");
+  command.add_option(
+      "--clip-file", clip_file,
+      "play the clips of this file instead: by joint name on the same rig (walk.fbx on arnaud.fbx), else "
+      "retargeted through the humanoid maps (a Bandai walk on builtin:)");
 }
 
 void add_clip_option(CLI::App& command, std::string& clip) {

@@ -1,4 +1,5 @@
 // `marionette info --humanoid` and `marionette retarget`, run as child processes.
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -122,6 +123,90 @@ TEST(RetargetCli, TheMapInfoPrintsIsAMapFile) {
                         (dir / "walk.bvh").string()});
   EXPECT_EQ(r.code, exit_code::kDone) << r.err;
   EXPECT_EQ(json::parse(r.out)["leg_ratio"], 1.0);
+}
+
+TEST(RetargetCli, HandGoalsMoveTheArmsOnly) {
+  MARIONETTE_REQUIRE_SHARED_DATA();
+  const testing::TempDir dir;
+  const std::string cmu = data("bvh/cmu/01_01.bvh");
+  const Result plain = run({"retarget", cmu, "--to", "builtin:", "--out", (dir / "plain.bvh").string()});
+  const Result goals =
+      run({"retarget", cmu, "--to", "builtin:", "--hand-goals", "--out", (dir / "goals.bvh").string()});
+  ASSERT_EQ(plain.code, exit_code::kDone) << plain.err;
+  ASSERT_EQ(goals.code, exit_code::kDone) << goals.err;
+  EXPECT_FALSE(json::parse(plain.out)["hand_goals"].get<bool>());
+  EXPECT_TRUE(json::parse(goals.out)["hand_goals"].get<bool>());
+  const BvhFile a = read_bvh((dir / "plain.bvh").string()), b = read_bvh((dir / "goals.bvh").string());
+  ASSERT_EQ(a.motion.values.size(), b.motion.values.size());
+  // Only the arms' channels change: the upper arms, forearms and the hands (which keep their world rotation).
+  int arm_changed = 0;
+  for (int j = 0; j < a.skeleton.joint_count(); ++j) {
+    const std::string& name = a.skeleton.joint(j).name;
+    const bool arm = name.find("Arm") != std::string::npos || name.find("Hand") != std::string::npos;
+    const ChannelLayout& layout = a.motion.layout;
+    const auto row = static_cast<std::size_t>(layout.channel_count());
+    bool changed = false;
+    for (std::size_t f = 0; f < static_cast<std::size_t>(a.motion.frame_count); ++f)
+      for (std::size_t c = 0; c < layout.channels(j).size(); ++c) {
+        const std::size_t i = f * row + static_cast<std::size_t>(layout.offset(j)) + c;
+        changed |= std::abs(a.motion.values[i] - b.motion.values[i]) > 1e-6;
+      }
+    if (!arm) {
+      EXPECT_FALSE(changed) << name;
+    }
+    arm_changed += changed;
+  }
+  EXPECT_GE(arm_changed, 4);
+}
+
+// Every command that takes --clip-file plays another skeleton's clip through the humanoid maps: the same
+// motion as `retarget` writes.
+TEST(ClipFile, AClipOfAnotherSkeletonIsRetargetedThroughTheMaps) {
+  MARIONETTE_REQUIRE_SHARED_DATA();
+  const testing::TempDir dir;
+  const std::string walk = data("bvh/bandai-locomotion/dataset-2_walk_normal_001.bvh");  // 30 fps
+  const Result posed = run({"pose", "builtin:", "--clip-file", walk, "--frames", "0,45"});
+  ASSERT_EQ(posed.code, exit_code::kDone) << posed.err;
+  EXPECT_NE(posed.err.find("retargeted onto builtin: through the humanoid maps"), std::string::npos) << posed.err;
+  const std::string baked = (dir / "walk.bvh").string();
+  ASSERT_EQ(run({"retarget", walk, "--to", "builtin:", "--out", baked}).code, exit_code::kDone);
+  const Result expected = run({"pose", baked, "--frames", "0,45"});
+  ASSERT_EQ(expected.code, exit_code::kDone) << expected.err;
+  const json got = json::parse(posed.out), want = json::parse(expected.out);
+  ASSERT_EQ(got["joints"], want["joints"]);
+  for (const char* frame : {"0", "45"})
+    for (std::size_t j = 0; j < got["joints"].size(); ++j)
+      for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(got["frames"][frame][j][k].get<double>(), want["frames"][frame][j][k].get<double>(), 1e-3)
+            << got["joints"][j] << " at frame " << frame;
+  // The hips walk: more than half a metre in 1.5 s.
+  const double moved = std::hypot(got["frames"]["45"][0][0].get<double>() - got["frames"]["0"][0][0].get<double>(),
+                                  got["frames"]["45"][0][2].get<double>() - got["frames"]["0"][0][2].get<double>());
+  EXPECT_GT(moved, 50.0);
+
+  // info lists the clip, convert writes it, as every command through the one loader.
+  const Result info = run({"info", "builtin:", "--clip-file", walk, "--json"});
+  ASSERT_EQ(info.code, exit_code::kDone) << info.err;
+  ASSERT_EQ(json::parse(info.out)["clips"].size(), 1u);
+  EXPECT_NEAR(json::parse(info.out)["clips"][0]["duration"].get<double>(), 272 / 30.0, 1e-3);
+  const std::string glb = (dir / "walk.glb").string();
+  const Result converted = run({"convert", "builtin:", glb, "--clip-file", walk});
+  ASSERT_EQ(converted.code, exit_code::kDone) << converted.err;
+  EXPECT_EQ(json::parse(run({"info", glb, "--json"}).out)["clips"].size(), 1u);
+}
+
+TEST(ClipFile, OneRigStaysByNameAndANonHumanoidWithoutNamesInCommonIsRefused) {
+  MARIONETTE_REQUIRE_SHARED_DATA();
+  const Result same = run({"info", data("skinned/other/ozz_pab/arnaud.fbx"), "--clip-file",
+                           data("skinned/other/ozz_pab/walk.fbx"), "--json"});
+  ASSERT_EQ(same.code, exit_code::kDone) << same.err;
+  EXPECT_EQ(same.err.find("humanoid maps"), std::string::npos) << same.err;
+  const Result fox = run({"pose", "builtin:", "--clip-file", data("skinned/gltf/Fox/Fox.glb"), "--frames", "0"});
+  EXPECT_EQ(fox.code, exit_code::kBadInput);
+  EXPECT_NE(fox.err.find("Fox.glb: expected a humanoid skeleton, found no left_upper_leg, left_lower_leg, "
+                         "right_upper_leg, right_lower_leg"),
+            std::string::npos)
+      << fox.err;
 }
 
 TEST(RetargetCli, UsageErrorsExitTwo) {

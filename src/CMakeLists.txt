@@ -129,7 +129,7 @@ marionette_library(render SOURCES marionette/render/gl.cpp marionette/render/con
                    marionette/render/offscreen.cpp marionette/render/timers.cpp
                    DEPS marionette::playback marionette::io PkgConfig::EPOXY PkgConfig::STB glfw)
 marionette_library(app SOURCES app/app.cpp app/controls.cpp app/files.cpp app/gui.cpp app/ik_tool.cpp app/timeline.cpp
-                   app/play_mode.cpp
+                   app/play_mode.cpp app/retarget_panel.cpp
                    DEPS marionette::render marionette::project marionette::ik marionette::motion_matching PkgConfig::IMGUI glfw
                         nlohmann_json::nlohmann_json)
 

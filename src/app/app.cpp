@@ -19,6 +19,7 @@
 #include "app/files.hpp"
 #include "app/gui.hpp"
 #include "app/play_mode.hpp"
+#include "app/retarget_panel.hpp"
 #include "app/state.hpp"
 #include "app/timeline.hpp"
 #include "marionette/character/builtin.hpp"
@@ -139,6 +140,7 @@ void open_file(AppState& state, const std::string& spec) {
       show_play_character(state, PlayCharacter::Loaded);
     state.overrides.clear();
     ik_on_character_changed(state);
+    retarget_on_character_changed(state);
     state.selected_joint = 0;
     state.playback.clip = 0;
     state.playback.time = 0.0;
@@ -176,7 +178,7 @@ double pose_character(AppState& state) {
     c.update(play_pose_request(state));
   else
     c.update({state.playback.clip, state.playback.time, state.playback.loop ? WrapMode::Loop : WrapMode::Clamp,
-              state.bind_pose, &state.overrides, &state.timeline.clip, nullptr});
+              state.bind_pose, &state.overrides, &state.timeline.clip, retarget_pose(state)});
   const View view = state.draw.view;
   if (!is_skin_view(view) || is_gpu_view(view) || c.meshes().empty()) return 0.0;
   return 1e3 * c.skin_on_cpu(view_method(view));
@@ -208,13 +210,15 @@ void place_camera(AppState& state) {
   const AnimatedCharacter& character = *shown_character(state);
   Eigen::AlignedBox3d framing = character.framing_bounds();
   Eigen::Vector3f root = character.world_root().cast<float>();
-  if (state.play.active) {
-    // The character's ground point: a glTF's first joint may be a node above the hips that never moves.
-    const Eigen::Vector3d ground = play_world_root(state);
-    Eigen::Vector3d shift = ground - character.world_bounds().center();
+  // Play mode's ground point, or a retargeted clip's hips: a glTF's first joint may be a node above the hips
+  // that never moves.
+  const std::optional<Eigen::Vector3d> followed =
+      state.play.active ? std::optional(play_world_root(state)) : retarget_world_hips(state);
+  if (followed) {
+    Eigen::Vector3d shift = *followed - character.world_bounds().center();
     shift.y() = 0.0;
     framing = character.world_bounds().translated(shift);
-    root = ground.cast<float>();
+    root = followed->cast<float>();
   }
   if (state.frame_camera) {
     camera.frame(framing.cast<float>(), state.scene.aspect());
@@ -330,6 +334,7 @@ void run_app(const AppOptions& options) {
   GuiContext context{0, 0, reinterpret_cast<const char*>(glGetString(GL_RENDERER)), 0.0};
   state.antialias = !gl::software_renderer();
   open_file(state, options.file);
+  if (!options.clip_file.empty()) open_retarget_clip(state, options.clip_file);
   if (!options.match.empty()) load_play_database(state, options.match);
   if (options.play) toggle_play_mode(state);
 
@@ -373,6 +378,8 @@ void run_app(const AppOptions& options) {
                      {"character", play_character_name(p.shown)},
                      {"style", p.database->styles.empty() ? "" : p.database->styles[p.style]}};
     }
+    if (const RetargetPanel& r = state.retarget; r.source)
+      out["retarget"] = {{"clip_file", r.source->source}, {"playing", retarget_playing(state)}, {"error", r.error}};
     fmt::print("{}\n", out.dump());
   }
 }

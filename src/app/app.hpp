@@ -13,8 +13,9 @@ struct AppOptions {
   View view = View::Skeleton;
   // > 0: run this many seconds with vsync off, then quit and print the frame rate as JSON on stdout.
   double quit_after = 0.0;
-  std::string match;  // a motion database (.mmdb) for play mode, or none
-  bool play = false;  // start in play mode (with `match`)
+  std::string match;      // a motion database (.mmdb) for play mode, or none
+  bool play = false;      // start in play mode (with `match`)
+  std::string clip_file;  // a clip file played on `file` through the humanoid maps (the Retarget panel), or none
 };
 
 // No window could be opened: no display, or no OpenGL 3.3 there. The message is one line.

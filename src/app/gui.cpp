@@ -9,6 +9,7 @@
 #include "app/controls.hpp"
 #include "app/files.hpp"
 #include "app/play_mode.hpp"
+#include "app/retarget_panel.hpp"
 
 namespace marionette::app {
 namespace {
@@ -90,7 +91,7 @@ void view_section(AppState& state, const GuiContext& context) {
 
 void playback_section(AppState& state) {
   const Character& c = state.character->character();
-  if (c.clips.empty()) {
+  if (c.clips.empty() && !retarget_playing(state)) {
     ImGui::TextColored(kDimColour, "no clips: the rest pose");
     return;
   }
@@ -102,7 +103,7 @@ void playback_section(AppState& state) {
   const double zero = 0.0;
   ImGui::SetNextItemWidth(-50.0f);
   ImGui::SliderScalar("Time", ImGuiDataType_Double, &p.time, &zero, &duration, "%.3f s");
-  if (const ChannelClip* channels = c.clips[p.clip].channels())
+  if (const ChannelClip* channels = retarget_playing(state) ? nullptr : c.clips[p.clip].channels())
     ImGui::TextColored(kDimColour, "frame %.2f of %d, %.4g fps", p.time / channels->frame_time, channels->frame_count,
                        1.0 / channels->frame_time);
   ImGui::SetNextItemWidth(-50.0f);
@@ -175,6 +176,8 @@ void main_panel(AppState& state, const GuiContext& context) {
     if (ImGui::CollapsingHeader("Playback", ImGuiTreeNodeFlags_DefaultOpen)) playback_section(state);
     if (ImGui::CollapsingHeader("Joint", ImGuiTreeNodeFlags_DefaultOpen)) joint_section(state);
     if (ImGui::CollapsingHeader("Inverse kinematics")) ik_section(state);
+    if (ImGui::CollapsingHeader("Retarget", state.retarget.source ? ImGuiTreeNodeFlags_DefaultOpen : 0))
+      retarget_section(state);
   }
   ImGui::Separator();
   if (ImGui::Button(state.show_help ? "Hide help (H)" : "Help (H)")) state.show_help = !state.show_help;

@@ -11,6 +11,7 @@
 #include "app/timeline.hpp"
 #include "app/ik_tool.hpp"
 #include "app/play_mode.hpp"
+#include "app/retarget_panel.hpp"
 #include "marionette/playback/animated_character.hpp"
 #include "marionette/render/camera.hpp"
 #include "marionette/render/renderer.hpp"
@@ -34,9 +35,10 @@ struct Timings {  // milliseconds, smoothed
 struct AppState {
   std::unique_ptr<AnimatedCharacter> character;
   JointOverrides overrides;
-  Timeline timeline;  // keys laid on the character: while there are any, they drive the pose
-  IkTool ik;          // right-drag inverse kinematics, pins and joint limits
-  PlayMode play;      // key 6: a motion-matching character steered by the keyboard or a gamepad
+  Timeline timeline;       // keys laid on the character: while there are any, they drive the pose
+  IkTool ik;               // right-drag inverse kinematics, pins and joint limits
+  PlayMode play;           // key 6: a motion-matching character steered by the keyboard or a gamepad
+  RetargetPanel retarget;  // a clip file played on the character through the humanoid maps
   // Bumped whenever the character drawn may have changed (a file opened, play mode's character): the
   // renderer uploads the one shown again.
   int character_generation = 0;

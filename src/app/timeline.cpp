@@ -190,6 +190,7 @@ bool keys_drive_pose(const AppState& state) { return !state.timeline.clip.keys.e
 
 double playback_duration(const AppState& state) {
   if (keys_drive_pose(state)) return state.timeline.clip.duration();
+  if (retarget_playing(state)) return retarget_duration(state);
   return state.character ? state.character->clip_duration(state.playback.clip) : 0.0;
 }
 

@@ -22,13 +22,14 @@ struct ViewOptions {
   double quit_after = 0.0;
   std::string match;
   bool play = false;
+  std::string clip_file;
 };
 
 void run_view(const ViewOptions& o) {
   const auto [width, height] = parse_size(o.size);
   try {
     if (o.play && o.match.empty()) throw UsageError("--play needs a motion database: --match DB.mmdb");
-    app::run_app({o.file, width, height, kViewNames.at(o.view), o.quit_after, o.match, o.play});
+    app::run_app({o.file, width, height, kViewNames.at(o.view), o.quit_after, o.match, o.play, o.clip_file});
   } catch (const app::WindowError& e) {
     throw UsageError(e.what());
   }
@@ -48,6 +49,8 @@ void add_view_command(CLI::App& app) {
   cmd->add_option("--match", o->match,
                   "a motion database (.mmdb, from `marionette match build`) for play mode (key 6)");
   cmd->add_flag("--play", o->play, "start in play mode (with --match)");
+  cmd->add_option("--clip-file", o->clip_file,
+                  "play this file's clip on FILE through the humanoid maps, live (the Retarget panel)");
   cmd->callback([o] { run_view(*o); });
 }
 

@@ -12,3 +12,5 @@ marionette_test(ik_tool_test SOURCES ik_tool_test.cpp DEPS marionette::app)
 marionette_test(timeline_test SOURCES timeline_test.cpp DEPS marionette::app)
 # Play mode driven without a window: the stick follows the camera for every character shown.
 marionette_test(play_mode_test SOURCES play_mode_test.cpp DEPS marionette::app)
+# The Retarget panel driven without a window: a clip file played on the character live, a role changed, the preset saved.
+marionette_test(retarget_panel_test SOURCES retarget_panel_test.cpp DEPS marionette::app)

@@ -383,6 +383,36 @@ TEST_F(App, ThePathFieldOpensAFile) {
   EXPECT_TRUE(app_running());
 }
 
+// `view FILE --clip-file CLIP` plays CLIP on FILE through the humanoid maps, live; a clip of a skeleton that is
+// no humanoid says why in the panel and the character's own clip plays on.
+TEST_F(App, AClipFileOfAnotherSkeletonPlaysOnTheCharacterRetargeted) {
+  MARIONETTE_REQUIRE_SHARED_DATA();
+  for (const auto& [clip, playing] : {std::pair{"bvh/bandai-locomotion/dataset-2_walk_normal_001.bvh", true},
+                                      std::pair{"skinned/gltf/Fox/Fox.glb", false}}) {
+    SCOPED_TRACE(clip);
+    start({"builtin:", "--clip-file", testing::shared_data(clip).string(), "--quit-after", "600"});
+    keys({"ctrl+q"});
+    int status = -1;
+    for (auto deadline = std::chrono::steady_clock::now() + 30s;
+         ::waitpid(app_, &status, WNOHANG) == 0 && std::chrono::steady_clock::now() < deadline;)
+      std::this_thread::sleep_for(100ms);
+    app_ = -1;
+    window_.clear();
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << app_err();
+    const nlohmann::json j = nlohmann::json::parse(read_file(dir_ / "app.out"));
+    ASSERT_TRUE(j.contains("retarget")) << j.dump();
+    EXPECT_EQ(j["retarget"]["playing"].get<bool>(), playing) << j.dump();
+    if (playing) {
+      EXPECT_TRUE(j["retarget"]["error"].get<std::string>().empty()) << j.dump();
+      EXPECT_NE(app_err().find("retargeting"), std::string::npos) << app_err();
+    } else {
+      EXPECT_NE(j["retarget"]["error"].get<std::string>().find("expected a humanoid skeleton, found no"),
+                std::string::npos)
+          << j.dump();
+    }
+  }
+}
+
 // Play mode as a player meets it: a small database of Bandai clips (built here), key 6, W held for two seconds
 // walks the character away from the camera; Ctrl+Q then ends the run and its JSON says how far the root went.
 TEST_F(App, PlayModeWalksTheCharacterWhileWIsHeld) {

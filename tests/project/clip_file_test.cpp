@@ -1,6 +1,6 @@
-// Clips from one file on the character of another, by joint name: walk.fbx (animation only, the 77 nodes of
-// the ProAnimationBank rig) on arnaud.fbx (the skinned 56), and the LAFAN1-resolved BVH files on Geno.fbx,
-// the mesh of their skeleton.
+// Clips from one file on the character of another, by joint name on one rig: walk.fbx (animation only, the 77
+// nodes of the ProAnimationBank rig) on arnaud.fbx (the skinned 56), and the LAFAN1-resolved BVH files on
+// Geno.fbx, the mesh of their skeleton; through the humanoid maps where the skeletons differ.
 #include <string>
 #include <vector>
 
@@ -127,15 +127,32 @@ TEST(ClipFile, GenoBindMotionPutsTheMeshInItsBindPose) {
   }
 }
 
-TEST(ClipFile, NeedsClipsAndCommonNames) {
+// Another skeleton's clips go on through the humanoid maps; a file without clips, or a skeleton with no name in
+// common that is no humanoid, is refused, and nothing is appended.
+TEST(ClipFile, NeedsClipsAndCommonNamesOrTwoHumanoids) {
   MARIONETTE_REQUIRE_SHARED_DATA();
   Character geno = load_character(shared("skinned/other/Geno/Geno.fbx"));
   EXPECT_EQ(testing::input_error_of([&] { load_clip_onto(geno, shared("skinned/other/ozz_pab/arnaud.fbx")); }),
             shared("skinned/other/ozz_pab/arnaud.fbx") + ": expected a file with clips, found none");
-  EXPECT_EQ(testing::input_error_of([&] { load_clip_onto(geno, shared("skinned/other/collada/seymour.dae")); }),
-            shared("skinned/other/collada/seymour.dae") + ": expected joints named as in " +
-                shared("skinned/other/Geno/Geno.fbx") + ", found no name in common");
+  const std::string fox = shared("skinned/gltf/Fox/Fox.glb");
+  EXPECT_EQ(testing::input_error_of([&] { load_clip_onto(geno, fox); })
+                .find(fox + ": expected a humanoid skeleton, found no left_upper_leg, left_lower_leg, right_upper_leg, "
+                            "right_lower_leg"),
+            0u);
   EXPECT_TRUE(geno.clips.empty());
+
+  // Seymour shares no joint name with Geno, but both are humanoids.
+  const std::string seymour = shared("skinned/other/collada/seymour.dae");
+  ASSERT_EQ(testing::input_error_of([&] { load_clip_onto(geno, seymour); }), testing::kNoError);
+  ASSERT_FALSE(geno.clips.empty());
+  EXPECT_NE(geno.warnings.back().find(seymour + ": retargeted onto " + geno.source + " through the humanoid maps"),
+            std::string::npos)
+      << geno.warnings.back();
+  // A clip of Geno's skeleton: one track per joint, and it plays there.
+  ASSERT_NE(geno.clips.front().tracks(), nullptr);
+  EXPECT_EQ(geno.clips.front().tracks()->joints.size(), static_cast<std::size_t>(geno.skeleton.joint_count()));
+  Pose pose(geno.skeleton.joint_count());
+  EXPECT_TRUE(ClipPlayer(geno.skeleton, geno.clips.front()).sample(0.5, WrapMode::Clamp, pose));
 }
 
 }  // namespace

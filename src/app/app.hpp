@@ -16,6 +16,7 @@ struct AppOptions {
   double quit_after = 0.0;
   std::string match;                // a motion database (.mmdb) for play mode, or none
   bool play = false;                // start in play mode (with `match`)
+  std::string clip_file;            // a clip file played on `file` through the humanoid maps (the Retarget panel)
   std::vector<std::string> priors;  // pose priors (PRIOR.json) for style IK; the last one is chosen
 };
 

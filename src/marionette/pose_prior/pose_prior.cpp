@@ -9,11 +9,6 @@
 namespace marionette {
 namespace {
 
-template <class... F>
-struct Overloaded : F... {
-  using F::operator()...;
-};
-
 Eigen::VectorXd select(const Eigen::VectorXd& v, std::span<const int> rows) {
   Eigen::VectorXd out(static_cast<Eigen::Index>(rows.size()));
   for (std::size_t i = 0; i < rows.size(); ++i) out(static_cast<Eigen::Index>(i)) = v(rows[i]);
@@ -34,44 +29,41 @@ int PosePrior::latent_dimensions() const {
 const char* PosePrior::kind() const { return std::holds_alternative<GplvmPoseModel>(model) ? "gplvm" : "pca"; }
 
 BoundPoseModel::BoundPoseModel(const PosePrior& prior, std::span<const int> present) {
-  std::visit(
-      Overloaded{
-          [&](const GaussianPoseModel& m) {
-            // S = U L U^T + r (I - U U^T); the marginal of the present rows is S's submatrix.
-            const Eigen::Index d = m.mean.size();
-            Eigen::MatrixXd covariance = m.residual_variance * Eigen::MatrixXd::Identity(d, d);
-            covariance.noalias() += m.components * (m.variances.array() - m.residual_variance).matrix().asDiagonal() *
-                                    m.components.transpose();
-            const auto n = static_cast<Eigen::Index>(present.size());
-            Eigen::MatrixXd sub(n, n);
-            for (Eigen::Index i = 0; i < n; ++i)
-              for (Eigen::Index j = 0; j < n; ++j)
-                sub(i, j) = covariance(present[static_cast<std::size_t>(i)], present[static_cast<std::size_t>(j)]);
-            mean_ = select(m.mean, present);
-            precision_ = sub.ldlt().solve(Eigen::MatrixXd::Identity(n, n));
-          },
-          [&](const GplvmPoseModel& m) {
-            gplvm_ = true;
-            mean_ = select(m.mean, present);
-            scales_ = select(m.scales, present);
-            latent_ = m.latent;
-            kernel_ = m.kernel;
-            outputs_.resize(m.outputs.rows(), static_cast<Eigen::Index>(present.size()));
-            for (std::size_t i = 0; i < present.size(); ++i)
-              outputs_.col(static_cast<Eigen::Index>(i)) = m.outputs.col(present[i]);
-            const Eigen::Index count = latent_.rows();
-            Eigen::MatrixXd k(count, count);
-            for (Eigen::Index i = 0; i < count; ++i)
-              for (Eigen::Index j = 0; j < count; ++j)
-                k(i, j) = kernel_(latent_.row(i).transpose(), latent_.row(j).transpose()) +
-                          (i == j ? kernel_.noise_variance : 0.0);
-            const Eigen::LLT<Eigen::MatrixXd> llt(k);
-            if (llt.info() != Eigen::Success) throw std::invalid_argument("the GPLVM's kernel matrix is singular");
-            kernel_inverse_ = llt.solve(Eigen::MatrixXd::Identity(count, count));
-            weights_ = kernel_inverse_ * outputs_;
-          },
-      },
-      prior.model);
+  if (const auto* gaussian = std::get_if<GaussianPoseModel>(&prior.model)) {
+    const GaussianPoseModel& m = *gaussian;
+    // S = U L U^T + r (I - U U^T); the marginal of the present rows is S's submatrix.
+    const Eigen::Index d = m.mean.size();
+    Eigen::MatrixXd covariance = m.residual_variance * Eigen::MatrixXd::Identity(d, d);
+    covariance.noalias() +=
+        m.components * (m.variances.array() - m.residual_variance).matrix().asDiagonal() * m.components.transpose();
+    const auto n = static_cast<Eigen::Index>(present.size());
+    Eigen::MatrixXd sub(n, n);
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (Eigen::Index j = 0; j < n; ++j)
+        sub(i, j) = covariance(present[static_cast<std::size_t>(i)], present[static_cast<std::size_t>(j)]);
+    mean_ = select(m.mean, present);
+    precision_ = sub.ldlt().solve(Eigen::MatrixXd::Identity(n, n));
+    return;
+  }
+  const GplvmPoseModel& m = std::get<GplvmPoseModel>(prior.model);
+  gplvm_ = true;
+  mean_ = select(m.mean, present);
+  scales_ = select(m.scales, present);
+  latent_ = m.latent;
+  kernel_ = m.kernel;
+  outputs_.resize(m.outputs.rows(), static_cast<Eigen::Index>(present.size()));
+  for (std::size_t i = 0; i < present.size(); ++i)
+    outputs_.col(static_cast<Eigen::Index>(i)) = m.outputs.col(present[i]);
+  const Eigen::Index count = latent_.rows();
+  Eigen::MatrixXd k(count, count);
+  for (Eigen::Index i = 0; i < count; ++i)
+    for (Eigen::Index j = 0; j < count; ++j)
+      k(i, j) =
+          kernel_(latent_.row(i).transpose(), latent_.row(j).transpose()) + (i == j ? kernel_.noise_variance : 0.0);
+  const Eigen::LLT<Eigen::MatrixXd> llt(k);
+  if (llt.info() != Eigen::Success) throw std::invalid_argument("the GPLVM's kernel matrix is singular");
+  kernel_inverse_ = llt.solve(Eigen::MatrixXd::Identity(count, count));
+  weights_ = kernel_inverse_ * outputs_;
 }
 
 Eigen::VectorXd BoundPoseModel::start_latent(const Eigen::VectorXd& features) const {

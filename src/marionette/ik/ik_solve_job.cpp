@@ -315,16 +315,15 @@ int solve_prior_phase(const IkSolveJob& job, IkWorkspace& w, double reach) {
   // The objective at (angles, latent): FK into w.world, e into `error`; the prior's gradient and Hessian
   // where asked for.
   const auto objective = [&](const Eigen::VectorXd& angles, const Eigen::VectorXd& latent, Eigen::VectorXd& error,
-                             bool derivatives, double& energy) {
+                             bool derivatives) {
     chain_fk(s, *job.start, angles, w);
     const double error2 = fill_error(w, error);
     fill_prior_pose(w, angles, w.prior_pose);
-    energy = prior.evaluate(w.prior_pose, latent, derivatives ? &w.prior_gradient : nullptr,
-                            derivatives ? &w.prior_hessian : nullptr);
+    const double energy = prior.evaluate(w.prior_pose, latent, derivatives ? &w.prior_gradient : nullptr,
+                                         derivatives ? &w.prior_hessian : nullptr);
     return inv_scale2 * error2 + weight * energy;
   };
-  double energy = 0.0;
-  double value = objective(w.angles, w.latent, w.error, true, energy);
+  double value = objective(w.angles, w.latent, w.error, true);
   if (!std::isfinite(value)) return 0;
 
   // Per DOF: the row of the prior's variables it moves and its direction there (3 rows: an axis).
@@ -406,8 +405,7 @@ int solve_prior_phase(const IkSolveJob& job, IkWorkspace& w, double reach) {
       w.trial = w.angles + w.normal_step.head(dofs) / shrink;
       project_onto_limits(w, w.trial);
       w.trial_latent = w.latent + w.normal_step.tail(latent_size) / shrink;
-      double trial_energy = 0.0;
-      const double trial_value = objective(w.trial, w.trial_latent, w.trial_error, false, trial_energy);
+      const double trial_value = objective(w.trial, w.trial_latent, w.trial_error, false);
       if (std::isfinite(trial_value) && trial_value < value) {
         accepted = true;
         improvement = value - trial_value;
@@ -422,7 +420,7 @@ int solve_prior_phase(const IkSolveJob& job, IkWorkspace& w, double reach) {
     if (!accepted) break;
     ++accepted_steps;
     // The derivatives at the accepted point (and the FK the next Jacobian needs).
-    value = objective(w.angles, w.latent, w.error, true, energy);
+    value = objective(w.angles, w.latent, w.error, true);
     if (improvement <= 1e-5 * (std::abs(value) + improvement)) break;
   }
   return accepted_steps;

@@ -189,6 +189,15 @@ class App : public ::testing::Test {
 
   std::string app_err() const { return fs::exists(dir_ / "app.err") ? read_file(dir_ / "app.err") : ""; }
   bool app_running() const { return ::waitpid(app_, nullptr, WNOHANG) == 0; }
+  // The app's wait status once it has quit (within 30 s; -1 if it has not), and the app forgotten.
+  int wait_for_exit() {
+    int status = -1;
+    for (auto deadline = std::chrono::steady_clock::now() + 30s;
+         ::waitpid(app_, &status, WNOHANG) == 0 && std::chrono::steady_clock::now() < deadline;)
+      std::this_thread::sleep_for(100ms);
+    app_ = -1;
+    return status;
+  }
 
   int drop(const fs::path& file) const {
     return testing::run({MARIONETTE_XDND_DROP, window_, std::to_string(kWidth / 2), std::to_string(kHeight / 2),
@@ -392,11 +401,7 @@ TEST_F(App, AClipFileOfAnotherSkeletonPlaysOnTheCharacterRetargeted) {
     SCOPED_TRACE(clip);
     start({"builtin:", "--clip-file", testing::shared_data(clip).string(), "--quit-after", "600"});
     keys({"ctrl+q"});
-    int status = -1;
-    for (auto deadline = std::chrono::steady_clock::now() + 30s;
-         ::waitpid(app_, &status, WNOHANG) == 0 && std::chrono::steady_clock::now() < deadline;)
-      std::this_thread::sleep_for(100ms);
-    app_ = -1;
+    const int status = wait_for_exit();
     window_.clear();
     ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << app_err();
     const nlohmann::json j = nlohmann::json::parse(read_file(dir_ / "app.out"));
@@ -431,11 +436,7 @@ TEST_F(App, PlayModeWalksTheCharacterWhileWIsHeld) {
   xdotool({"keyup", "w"});
   std::this_thread::sleep_for(300ms);
   keys({"ctrl+q"});
-  int status = -1;
-  for (auto deadline = std::chrono::steady_clock::now() + 30s;
-       ::waitpid(app_, &status, WNOHANG) == 0 && std::chrono::steady_clock::now() < deadline;)
-    std::this_thread::sleep_for(100ms);
-  app_ = -1;
+  const int status = wait_for_exit();
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << app_err();
   const nlohmann::json j = nlohmann::json::parse(read_file(dir_ / "app.out"));
   ASSERT_TRUE(j.contains("play")) << j.dump();

@@ -176,9 +176,7 @@ const StylePrior* bound_prior(AppState& state) {
   else
     parts.front().weight = 1.0;
   try {
-    const HumanoidReference reference =
-        find_humanoid_reference(c.skeleton, c.clips.empty() ? nullptr : &c.clips.front(), std::nullopt);
-    ik.bound = std::make_unique<StylePrior>(c.skeleton, reference.pose, &reference.detection.map, parts);
+    ik.bound = make_style_prior(c.skeleton, c.clips.empty() ? nullptr : &c.clips.front(), parts);
   } catch (const std::exception& e) {
     ik.prior_message = e.what();
     ik.style = -1;

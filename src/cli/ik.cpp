@@ -47,8 +47,7 @@ struct IkCommandOptions {
   std::string out;
 };
 
-// A prior from PRIOR.json bound to the skeleton (its reference pose and map from the first clip, as
-// find_humanoid_reference gives them), with the prior it owns.
+// A prior from PRIOR.json bound to the character (make_style_prior), with the prior it owns.
 struct LoadedPrior {
   PosePrior prior;
   std::unique_ptr<StylePrior> style;
@@ -57,11 +56,9 @@ std::unique_ptr<LoadedPrior> load_prior(const std::string& path, const Character
   if (path.empty()) return nullptr;
   auto loaded = std::make_unique<LoadedPrior>();
   loaded->prior = read_pose_prior(path);
-  const HumanoidReference reference =
-      find_humanoid_reference(c.skeleton, c.clips.empty() ? nullptr : &c.clips.front(), std::nullopt);
   const WeightedPosePrior parts[] = {{&loaded->prior, 1.0}};
   try {
-    loaded->style = std::make_unique<StylePrior>(c.skeleton, reference.pose, &reference.detection.map, parts);
+    loaded->style = make_style_prior(c.skeleton, c.clips.empty() ? nullptr : &c.clips.front(), parts);
   } catch (const std::invalid_argument& e) {
     throw InputError(fmt::format("{}: {}", path, e.what()));
   }

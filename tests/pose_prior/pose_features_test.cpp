@@ -14,7 +14,7 @@ using testing::BuiltinPrior;
 TEST(PoseFeatures, AreZeroAtTheReference) {
   const BuiltinPrior b;
   Eigen::VectorXd f;
-  pose_features(b.binding, b.character.skeleton, b.reference, f);
+  pose_features(b.binding, b.reference, f);
   ASSERT_EQ(f.size(), b.layout.dimensions());
   EXPECT_LT(f.cwiseAbs().maxCoeff(), 1e-9);
   // Every joint below the hips has features, and the map named the limbs.
@@ -31,8 +31,8 @@ TEST(PoseFeatures, IgnoreTheHeading) {
   Pose turned = pose;
   turned.rotations[0] = Eigen::Quaterniond(Eigen::AngleAxisd(1.9, Eigen::Vector3d::UnitY())) * pose.rotations[0];
   Eigen::VectorXd f, g;
-  pose_features(b.binding, b.character.skeleton, pose, f);
-  pose_features(b.binding, b.character.skeleton, turned, g);
+  pose_features(b.binding, pose, f);
+  pose_features(b.binding, turned, g);
   EXPECT_LT((f - g).cwiseAbs().maxCoeff(), 1e-9);
 }
 
@@ -42,9 +42,9 @@ TEST(PoseFeatures, JacobianMatchesCentralDifferences) {
   std::mt19937 random(5);
   const Pose pose = testing::jitter(b.walk[3], 0.5, random);
   Eigen::VectorXd f;
-  pose_features(b.binding, s, pose, f);
+  pose_features(b.binding, pose, f);
   std::vector<FeatureJacobianBlock> blocks;
-  pose_feature_jacobian(b.binding, s, pose, f, blocks);
+  pose_feature_jacobian(b.binding, pose, f, blocks);
   // Dense: rows the features, columns [w_0 .. w_{n-1}, t].
   const int n = s.joint_count();
   Eigen::MatrixXd analytic = Eigen::MatrixXd::Zero(f.size(), 3 * n + 3);
@@ -63,7 +63,7 @@ TEST(PoseFeatures, JacobianMatchesCentralDifferences) {
             pose.rotations[static_cast<std::size_t>(v / 3)];
       else
         probe.translations[0](v - 3 * n) += sign * h;
-      pose_features(b.binding, s, probe, sign > 0 ? plus : minus);
+      pose_features(b.binding, probe, sign > 0 ? plus : minus);
     }
     const Eigen::VectorXd numeric = (plus - minus) / (2 * h);
     EXPECT_LT((numeric - analytic.col(v)).cwiseAbs().maxCoeff(), 1e-5) << "variable " << v;
@@ -85,8 +85,8 @@ TEST(PoseFeatures, BindToAnotherRigByRole) {
   std::mt19937 random(7);
   const Pose pose = testing::jitter(b.walk[11], 0.4, random);
   Eigen::VectorXd f, g;
-  pose_features(b.binding, b.character.skeleton, pose, f);
-  pose_features(other, renamed, pose, g);
+  pose_features(b.binding, pose, f);
+  pose_features(other, pose, g);
   // Joints without a role are left out on the other rig; those with one agree.
   ASSERT_LE(g.size(), f.size());
   ASSERT_GE(g.size(), 3 * 16 + 4);

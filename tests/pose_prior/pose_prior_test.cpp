@@ -102,9 +102,9 @@ TEST(PosePrior, TrainingPosesAreMoreLikelyThanJitteredOnes) {
     double training = 0, jittered = 0;
     Eigen::VectorXd f;
     for (std::size_t i = 0; i < b.walk.size(); i += 5) {
-      pose_features(b.binding, b.character.skeleton, b.walk[i], f);
+      pose_features(b.binding, b.walk[i], f);
       training += model.negative_log_likelihood(f, model.start_latent(f), nullptr, nullptr);
-      pose_features(b.binding, b.character.skeleton, testing::jitter(b.walk[i], 0.4, random), f);
+      pose_features(b.binding, testing::jitter(b.walk[i], 0.4, random), f);
       jittered += model.negative_log_likelihood(f, model.start_latent(f), nullptr, nullptr);
     }
     EXPECT_LT(training, jittered) << prior.kind();

@@ -18,7 +18,7 @@ struct BuiltinPrior {
   PoseFeatureBinding binding = bind_pose_features(layout, character.skeleton, reference, nullptr);
   std::vector<Pose> walk = clip_poses(character.skeleton, character.clips.front(), 30.0);
 
-  Eigen::MatrixXd walk_features() const { return pose_feature_rows(binding, character.skeleton, walk); }
+  Eigen::MatrixXd walk_features() const { return pose_feature_rows(binding, walk); }
   PosePrior learn(PoseModelKind kind, int iterations = 60) const {
     PosePriorOptions options;
     options.kind = kind;

@@ -1,6 +1,7 @@
 #include "marionette/ik/effector_tracking.hpp"
 
 #include <memory>
+#include <stdexcept>
 
 #include "marionette/skeleton/local_to_model.hpp"
 
@@ -60,6 +61,9 @@ std::vector<int> joint_subtree(const Skeleton& skeleton, int joint) {
 double mean_joint_position_error(const Skeleton& skeleton, std::span<const Pose> a, std::span<const Pose> b,
                                  std::span<const int> joints) {
   const auto n = static_cast<std::size_t>(skeleton.joint_count());
+  for (int j : joints)
+    if (j < 0 || static_cast<std::size_t>(j) >= n)
+      throw std::invalid_argument("mean_joint_position_error: a joint out of range");
   std::vector<Transform> ma(n), mb(n);
   double sum = 0.0;
   std::size_t count = 0;

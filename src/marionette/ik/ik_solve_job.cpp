@@ -279,8 +279,19 @@ double prepare(const IkSolveJob& job, IkWorkspace& w, IkResult& result) {
   return reach;
 }
 
-// The prior's pose: the start with the DOFs' rotations and the root's translation from `angles`.
-void fill_prior_pose(const IkWorkspace& w, const Eigen::VectorXd& angles, Pose& pose) {
+// The divisor that clamps a step: no angle turns more than max_step, no root moves more than max_step x reach.
+double step_shrink(const IkWorkspace& w, const Eigen::VectorXd& step, double max_step, double reach) {
+  double shrink = 1.0;
+  for (const IkWorkspace::Active& a : w.active) {
+    if (a.dof >= 0) shrink = std::max(shrink, step.segment<3>(a.dof).cwiseAbs().maxCoeff() / max_step);
+    if (a.translation_dof >= 0)
+      shrink = std::max(shrink, step.segment<3>(a.translation_dof).norm() / (max_step * reach));
+  }
+  return shrink;
+}
+
+// `pose` with the DOFs' rotations and the roots' translations from `angles` (other joints as they are).
+void write_angles(const IkWorkspace& w, const Eigen::VectorXd& angles, Pose& pose) {
   for (std::size_t slot = 0; slot < w.active.size(); ++slot) {
     const IkWorkspace::Active& a = w.active[slot];
     const auto j = static_cast<std::size_t>(a.joint);
@@ -308,7 +319,7 @@ int solve_prior_phase(const IkSolveJob& job, IkWorkspace& w, double reach) {
   const double weight = job.prior_weight;
 
   w.prior_pose = *job.start;
-  fill_prior_pose(w, w.angles, w.prior_pose);
+  write_angles(w, w.angles, w.prior_pose);
   prior.start_latent(w.prior_pose, w.latent);
   if (w.latent.size() != latent_size) return 0;
 
@@ -318,7 +329,7 @@ int solve_prior_phase(const IkSolveJob& job, IkWorkspace& w, double reach) {
                              bool derivatives) {
     chain_fk(s, *job.start, angles, w);
     const double error2 = fill_error(w, error);
-    fill_prior_pose(w, angles, w.prior_pose);
+    write_angles(w, angles, w.prior_pose);
     const double energy = prior.evaluate(w.prior_pose, latent, derivatives ? &w.prior_gradient : nullptr,
                                          derivatives ? &w.prior_hessian : nullptr);
     return inv_scale2 * error2 + weight * energy;
@@ -387,21 +398,15 @@ int solve_prior_phase(const IkSolveJob& job, IkWorkspace& w, double reach) {
     bool accepted = false;
     double improvement = 0.0;
     for (int attempt = 0; attempt < 12 && !accepted; ++attempt) {
-      Eigen::MatrixXd damped = w.normal_matrix;
-      damped.diagonal() += damping * diagonal;
-      w.normal_solver.compute(damped);
+      w.damped_matrix = w.normal_matrix;
+      w.damped_matrix.diagonal() += damping * diagonal;
+      w.normal_solver.compute(w.damped_matrix);
       if (w.normal_solver.info() != Eigen::Success) {
         damping *= 4.0;
         continue;
       }
       w.normal_step = w.normal_solver.solve(-w.normal_gradient);
-      double shrink = 1.0;
-      for (const IkWorkspace::Active& a : w.active) {
-        if (a.dof >= 0)
-          shrink = std::max(shrink, w.normal_step.segment<3>(a.dof).cwiseAbs().maxCoeff() / options.max_step);
-        if (a.translation_dof >= 0)
-          shrink = std::max(shrink, w.normal_step.segment<3>(a.translation_dof).norm() / (options.max_step * reach));
-      }
+      const double shrink = step_shrink(w, w.normal_step, options.max_step, reach);
       w.trial = w.angles + w.normal_step.head(dofs) / shrink;
       project_onto_limits(w, w.trial);
       w.trial_latent = w.latent + w.normal_step.tail(latent_size) / shrink;
@@ -517,7 +522,6 @@ IkResult IkSolveJob::run() const {
 
   if (prior != nullptr && dofs > 0) {
     result.prior_iterations = solve_prior_phase(*this, w, reach);
-    if (output_latent != nullptr) *output_latent = w.latent;
   }
   chain_fk(s, *start, w.angles, w);
   double error = fill_error(w, w.error);
@@ -548,13 +552,7 @@ IkResult IkSolveJob::run() const {
         for (Eigen::Index i = 0; i < rows; ++i) w.scaled(i) = w.projected(i) / (w.singular2(i) + damping2);
         w.solved.noalias() = w.basis * w.scaled;
         w.step.noalias() = w.jacobian.transpose() * w.solved;
-        // The clamp: no angle turns more than max_step, no root moves more than max_step x reach.
-        double shrink = 1.0;
-        for (const IkWorkspace::Active& a : w.active) {
-          if (a.dof >= 0) shrink = std::max(shrink, w.step.segment<3>(a.dof).cwiseAbs().maxCoeff() / options.max_step);
-          if (a.translation_dof >= 0)
-            shrink = std::max(shrink, w.step.segment<3>(a.translation_dof).norm() / (options.max_step * reach));
-        }
+        const double shrink = step_shrink(w, w.step, options.max_step, reach);
         w.trial = w.angles + w.step / shrink;
         project_onto_limits(w, w.trial);
         chain_fk(s, *start, w.trial, w);
@@ -585,16 +583,11 @@ IkResult IkSolveJob::run() const {
   result.converged = within_tolerance();
 
   if (output != start) *output = *start;
-  for (std::size_t slot = 0; slot < w.active.size(); ++slot) {
-    const IkWorkspace::Active& a = w.active[slot];
-    const auto j = static_cast<std::size_t>(a.joint);
-    if (a.dof >= 0) {
-      const Eigen::Vector3d angles = w.angles.segment<3>(a.dof);
-      output->rotations[j] = euler_to_quaternion(angles, w.order[slot]);
-      if (!output_degrees.empty()) output_degrees[j] = angles / kDegreesToRadians;
-    }
-    if (a.translation_dof >= 0) output->translations[j] = w.angles.segment<3>(a.translation_dof);
-  }
+  write_angles(w, w.angles, *output);
+  if (!output_degrees.empty())
+    for (const IkWorkspace::Active& a : w.active)
+      if (a.dof >= 0)
+        output_degrees[static_cast<std::size_t>(a.joint)] = w.angles.segment<3>(a.dof) / kDegreesToRadians;
   if (prior != nullptr && w.latent.size() == prior->latent_dimensions())
     result.prior_energy = prior->evaluate(*output, w.latent, nullptr, nullptr);
   return result;

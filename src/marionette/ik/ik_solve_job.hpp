@@ -119,7 +119,7 @@ struct IkWorkspace {
   // [angles, latent].
   Pose prior_pose;
   Eigen::VectorXd latent, trial_latent, prior_gradient, normal_gradient, normal_step;
-  Eigen::MatrixXd prior_hessian, normal_matrix;
+  Eigen::MatrixXd prior_hessian, normal_matrix, damped_matrix;
   Eigen::LDLT<Eigen::MatrixXd> normal_solver;
 };
 
@@ -138,11 +138,9 @@ struct IkSolveJob {
   // start's rotations.
   std::span<const Eigen::Vector3d> start_degrees;
   IkOptions options;
-  // Optional: a pose prior, weighted against the effectors' error (see above), and its latent point after the
-  // solve (resized; may be null).
+  // Optional: a pose prior, weighted against the effectors' error (see above).
   const IkPosePrior* prior = nullptr;
   double prior_weight = 1.0;
-  Eigen::VectorXd* output_latent = nullptr;
   IkWorkspace* workspace = nullptr;  // optional; a local one otherwise
 
   Pose* output = nullptr;  // required: start with the solved joints replaced (may be `start` itself)

@@ -251,7 +251,7 @@ PosePrior learn_pose_prior_from_clips(std::span<const TrainingClip> clips, const
   }
   PosePriorOptions named = options;
   if (named.skeleton.empty()) named.skeleton = rig.joint(0).name;
-  return learn_pose_prior(layout, pose_feature_rows(binding, rig, poses), named, progress);
+  return learn_pose_prior(layout, pose_feature_rows(binding, poses), named, progress);
 }
 
 }  // namespace marionette

@@ -189,8 +189,7 @@ PoseFeatureBinding bind_pose_features(const PoseFeatureLayout& layout, const Ske
   return b;
 }
 
-void pose_features(const PoseFeatureBinding& b, const Skeleton& skeleton, const Pose& pose, Eigen::VectorXd& out) {
-  (void)skeleton;
+void pose_features(const PoseFeatureBinding& b, const Pose& pose, Eigen::VectorXd& out) {
   out.resize(b.dimensions());
   Eigen::Index row = 0;
   for (std::size_t k = 0; k < b.joints.size(); ++k) {
@@ -203,9 +202,8 @@ void pose_features(const PoseFeatureBinding& b, const Skeleton& skeleton, const 
   out.segment<4>(row) = hips_features(b, pose);
 }
 
-void pose_feature_jacobian(const PoseFeatureBinding& b, const Skeleton& skeleton, const Pose& pose,
-                           const Eigen::VectorXd& features, std::vector<FeatureJacobianBlock>& out) {
-  (void)skeleton;
+void pose_feature_jacobian(const PoseFeatureBinding& b, const Pose& pose, const Eigen::VectorXd& features,
+                           std::vector<FeatureJacobianBlock>& out) {
   out.clear();
   int row = 0;
   for (std::size_t k = 0; k < b.joints.size(); ++k) {
@@ -254,12 +252,11 @@ void pose_feature_jacobian(const PoseFeatureBinding& b, const Skeleton& skeleton
   out.push_back(std::move(hips));
 }
 
-Eigen::MatrixXd pose_feature_rows(const PoseFeatureBinding& binding, const Skeleton& skeleton,
-                                  std::span<const Pose> poses) {
+Eigen::MatrixXd pose_feature_rows(const PoseFeatureBinding& binding, std::span<const Pose> poses) {
   Eigen::MatrixXd rows(static_cast<Eigen::Index>(poses.size()), binding.dimensions());
   Eigen::VectorXd f;
   for (std::size_t i = 0; i < poses.size(); ++i) {
-    pose_features(binding, skeleton, poses[i], f);
+    pose_features(binding, poses[i], f);
     rows.row(static_cast<Eigen::Index>(i)) = f.transpose();
   }
   return rows;

@@ -68,7 +68,7 @@ PoseFeatureBinding bind_pose_features(const PoseFeatureLayout& layout, const Ske
                                       const HumanoidMap* map);
 
 // The binding's features of `pose` (binding.dimensions() values).
-void pose_features(const PoseFeatureBinding& binding, const Skeleton& skeleton, const Pose& pose, Eigen::VectorXd& out);
+void pose_features(const PoseFeatureBinding& binding, const Pose& pose, Eigen::VectorXd& out);
 
 // d features / d variables, the variables those of IkPosePrior: [w_0 .. w_{n-1}, t_root]. Sparse: a joint's three
 // features depend on its own w only, the hips' four on the w of the hips and its ancestors and on t_root. Kept
@@ -78,11 +78,10 @@ struct FeatureJacobianBlock {
   std::vector<int> variable_blocks;  // joint index, or joint_count for t_root
   Eigen::MatrixXd values;            // rows x 3 x variable_blocks.size()
 };
-void pose_feature_jacobian(const PoseFeatureBinding& binding, const Skeleton& skeleton, const Pose& pose,
-                           const Eigen::VectorXd& features, std::vector<FeatureJacobianBlock>& out);
+void pose_feature_jacobian(const PoseFeatureBinding& binding, const Pose& pose, const Eigen::VectorXd& features,
+                           std::vector<FeatureJacobianBlock>& out);
 
 // Features of every frame of `poses`, one row each.
-Eigen::MatrixXd pose_feature_rows(const PoseFeatureBinding& binding, const Skeleton& skeleton,
-                                  std::span<const Pose> poses);
+Eigen::MatrixXd pose_feature_rows(const PoseFeatureBinding& binding, std::span<const Pose> poses);
 
 }  // namespace marionette

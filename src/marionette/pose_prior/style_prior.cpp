@@ -19,6 +19,12 @@ StylePrior::StylePrior(const Skeleton& skeleton, const Pose& reference, const Hu
   }
 }
 
+std::unique_ptr<StylePrior> make_style_prior(const Skeleton& skeleton, const Clip* clip,
+                                             std::span<const WeightedPosePrior> priors) {
+  const HumanoidReference reference = find_humanoid_reference(skeleton, clip, std::nullopt);
+  return std::make_unique<StylePrior>(skeleton, reference.pose, &reference.detection.map, priors);
+}
+
 bool StylePrior::covers(int joint) const {
   for (const Part& part : parts_)
     if (part.weight > 0.0 && part.binding.covers(joint)) return true;
@@ -29,7 +35,7 @@ void StylePrior::start_latent(const Pose& pose, Eigen::VectorXd& latent) const {
   latent.resize(latent_size_);
   for (const Part& part : parts_) {
     if (part.model.latent_dimensions() == 0) continue;
-    pose_features(part.binding, *skeleton_, pose, features_);
+    pose_features(part.binding, pose, features_);
     latent.segment(part.latent_offset, part.model.latent_dimensions()) = part.model.start_latent(features_);
   }
 }
@@ -45,13 +51,13 @@ double StylePrior::evaluate(const Pose& pose, const Eigen::VectorXd& latent, Eig
   for (const Part& part : parts_) {
     if (part.weight == 0.0) continue;
     const Eigen::Index q = part.model.latent_dimensions(), d = part.model.dimensions();
-    pose_features(part.binding, *skeleton_, pose, features_);
+    pose_features(part.binding, pose, features_);
     latent_part_ = latent.segment(part.latent_offset, q);
     value += part.weight * part.model.negative_log_likelihood(features_, latent_part_,
                                                               derivatives ? &model_gradient_ : nullptr,
                                                               derivatives ? &model_hessian_ : nullptr);
     if (!derivatives) continue;
-    pose_feature_jacobian(part.binding, *skeleton_, pose, features_, blocks_);
+    pose_feature_jacobian(part.binding, pose, features_, blocks_);
     const Eigen::Index latent_column = pose_variables + part.latent_offset;
     const double w = part.weight;
     for (const FeatureJacobianBlock& g : blocks_) {

@@ -5,9 +5,11 @@
 // each prior with its own features (its own binding) and latent point; the chain rule through the features'
 // sparse Jacobian gives the gradient and Gauss-Newton Hessian over the solver's variables.
 // Not thread-safe: evaluate() reuses buffers.
+#include <memory>
 #include <span>
 #include <vector>
 
+#include "marionette/animation/clip.hpp"
 #include "marionette/ik/ik_pose_prior.hpp"
 #include "marionette/pose_prior/pose_features.hpp"
 #include "marionette/pose_prior/pose_prior.hpp"
@@ -46,5 +48,10 @@ class StylePrior final : public IkPosePrior {
   mutable Eigen::MatrixXd model_hessian_;
   mutable std::vector<FeatureJacobianBlock> blocks_;
 };
+
+// The priors bound to a character's skeleton with the reference pose and humanoid map find_humanoid_reference
+// finds from its first clip (`clip`, or null). Throws std::invalid_argument as the constructor does.
+std::unique_ptr<StylePrior> make_style_prior(const Skeleton& skeleton, const Clip* clip,
+                                             std::span<const WeightedPosePrior> priors);
 
 }  // namespace marionette

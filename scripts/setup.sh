@@ -15,6 +15,11 @@ packages=(
   libflatbuffers-dev flatbuffers-compiler
   # L-BFGS(-B) for learning the pose prior (header-only, Eigen)
   liblbfgspp-dev
+  # markerless capture: XNNPACK runs the pose estimator's networks (read from .tflite files with FlatBuffers);
+  # FFmpeg's libraries decode video; npm fetches the models (below; Debian's npm where the
+  # machine has no node of its own); opencv-doc has real test media
+  # (messi5.jpg, vtest.avi)
+  libxnnpack-dev libpthreadpool-dev libavformat-dev libavcodec-dev libavutil-dev libswscale-dev opencv-doc
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # the window and rendering: GLFW, OpenGL through libepoxy, EGL, Dear ImGui (with its GLFW and OpenGL 3
@@ -26,18 +31,19 @@ packages=(
 )
 
 missing=()
+command -v npm >/dev/null || packages+=(npm)
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
     missing+=("$p")
   fi
 done
 
-if [ ${#missing[@]} -eq 0 ]; then
-  exit 0
+if [ ${#missing[@]} -gt 0 ]; then
+  sudo=""
+  if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+  echo "setup: installing ${missing[*]}"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-sudo=""
-if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
-echo "setup: installing ${missing[*]}"
-$sudo apt-get update -qq
-DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+"$(dirname "$0")/fetch_models.sh"

@@ -70,6 +70,10 @@ marionette_library(motion_matching SOURCES marionette/motion_matching/motion_tag
 marionette_library(pose_prior SOURCES marionette/pose_prior/pose_features.cpp marionette/pose_prior/pose_prior.cpp
                    marionette/pose_prior/learn_pose_prior.cpp marionette/pose_prior/style_prior.cpp
                    DEPS marionette::retarget marionette::ik fmt::fmt)
+# Markerless capture: body landmarks (MediaPipe's 33; other estimators' keypoints mapped onto them) and their
+# fitting onto a skeleton.
+marionette_library(capture SOURCES marionette/capture/landmarks.cpp
+                   DEPS marionette::pose_prior marionette::retarget marionette::ik fmt::fmt)
 
 find_package(nlohmann_json 3 REQUIRED)
 # The .mmdb payload's FlatBuffers code, generated into the build folder as

@@ -41,6 +41,7 @@ struct RenderOptions {
   std::optional<double> frame;
   std::string frames;  // A:B:STEP
   int turntable = 0;
+  double yaw = 0, pitch = 0;  // degrees, the camera turned from the framing view
   std::string view;  // skeleton, skin, weights, difference; default skin where there is one
   std::string skinning = "gpu";
   std::string method = "lbs";
@@ -157,9 +158,9 @@ void run_render(const RenderOptions& o) {
   for (const Shot& shot : shots) {
     character.update({clip.value_or(0), shot.time, WrapMode::Clamp, o.bind_pose, nullptr});
     if (is_skin_view(settings.view) && !is_gpu_view(settings.view)) character.skin_on_cpu(view_method(settings.view));
-    // Framed on each shot, so that a walk stays in view; turned for a turntable.
+    // Framed on each shot, so that a walk stays in view; turned for a turntable and by --yaw and --pitch.
     camera.frame(character.framing_bounds().cast<float>(), static_cast<float>(width) / static_cast<float>(height));
-    camera.orbit(static_cast<float>(shot.turn), 0.0f);
+    camera.orbit(static_cast<float>(shot.turn + o.yaw * kPi / 180), static_cast<float>(o.pitch * kPi / 180));
     target.bind();
     renderer.draw(character, camera, settings, {0, 0, width, height});
     write_png(shot.path, target.read());
@@ -287,6 +288,10 @@ void add_render_command(CLI::App& app) {
   time->excludes(frame)->excludes(frames);
   frame->excludes(frames);
   turntable->excludes(frames);
+  cmd->add_option("--yaw", o->yaw, "degrees the camera turns about the vertical from the framing view (default 0)")
+      ->check(CLI::Range(-360.0, 360.0));
+  cmd->add_option("--pitch", o->pitch, "degrees the camera rises (above 0) or sinks from the framing view (default 0)")
+      ->check(CLI::Range(-80.0, 80.0));
   cmd->add_option("--view", o->view,
                   "skeleton, skin (lit), weights or difference (|LBS - DQS|); default skin, or "
                   "skeleton for a file without one")

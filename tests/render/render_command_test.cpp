@@ -72,6 +72,19 @@ TEST(RenderCommand, CpuAndGpuSkinningRenderAlike) {
   }
 }
 
+TEST(RenderCommand, YawAndPitchTurnTheCamera) {
+  MARIONETTE_REQUIRE_GL();
+  TempDir dir;
+  const Image front = render_image(dir, "front", {"builtin:"});
+  const Image full_turn = render_image(dir, "full_turn", {"builtin:", "--yaw", "360"});
+  const Image side = render_image(dir, "side", {"builtin:", "--yaw", "90"});
+  const Image above = render_image(dir, "above", {"builtin:", "--pitch", "40"});
+  EXPECT_LT(changed_fraction(front, full_turn), 0.002);
+  EXPECT_GT(changed_fraction(front, side), 0.05);
+  EXPECT_GT(changed_fraction(front, above), 0.05);
+  EXPECT_EQ(render({"builtin:", "--pitch", "90", "--out", (dir / "x.png").string()}).code, 2);
+}
+
 TEST(RenderCommand, FramesWriteANumberedSequence) {
   MARIONETTE_REQUIRE_GL();
   TempDir dir;

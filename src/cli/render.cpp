@@ -42,7 +42,7 @@ struct RenderOptions {
   std::string frames;  // A:B:STEP
   int turntable = 0;
   double yaw = 0, pitch = 0;  // degrees, the camera turned from the framing view
-  std::string view;  // skeleton, skin, weights, difference; default skin where there is one
+  std::string view;           // skeleton, skin, weights, difference; default skin where there is one
   std::string skinning = "gpu";
   std::string method = "lbs";
   std::string size = "1280x720";

@@ -87,6 +87,22 @@ std::vector<std::filesystem::path> clip_files(const std::vector<std::string>& in
 // A key of linear interpolation, for motion written frame by frame.
 PoseKey linear_key(double time, const Pose& pose);
 
+// Progress of long work on stderr: "capture: [=========>          ] 120/300 frames, 24.8/s, 7 s left", redrawn in
+// place on a terminal; elsewhere (a log, a pipe) a line at every tenth of the work. finish() ends the line.
+class ProgressBar {
+ public:
+  ProgressBar(std::string label, std::size_t total, std::string unit);
+  void update(std::size_t done);
+  void finish();
+
+ private:
+  std::string label_, unit_;
+  std::size_t total_;
+  bool terminal_;
+  int last_tenth_ = -1;
+  double started_, last_drawn_ = -1;
+};
+
 // The median of timing samples (the upper one of an even count; 0 for none).
 double median(std::vector<double> samples);
 

@@ -2,8 +2,12 @@
 // JSON.
 #include <algorithm>
 #include <charconv>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <utility>
+
+#include <unistd.h>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -84,6 +88,45 @@ int write_motion_file(const std::filesystem::path& out, const Character& charact
   const Clip clip{keys_to_track_clip(character.skeleton, keys, fps, interpolation)};
   write_glb(out, character.skeleton, character.meshes, std::span<const Clip>(&clip, 1));
   return clip.tracks()->joints.empty() ? 0 : static_cast<int>(clip.tracks()->joints[0].rotation.times.size());
+}
+
+namespace {
+double seconds_now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+ProgressBar::ProgressBar(std::string label, std::size_t total, std::string unit)
+    : label_(std::move(label)),
+      unit_(std::move(unit)),
+      total_(total),
+      terminal_(isatty(fileno(stderr)) == 1),
+      started_(seconds_now()) {}
+
+void ProgressBar::update(std::size_t done) {
+  const double now = seconds_now(), elapsed = now - started_;
+  const double fraction = total_ > 0 ? std::min(1.0, static_cast<double>(done) / static_cast<double>(total_)) : 1.0;
+  const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
+  if (terminal_) {
+    if (now - last_drawn_ < 0.1 && done < total_) return;  // redrawing faster than the eye is wasted output
+    last_drawn_ = now;
+    constexpr int kWidth = 30;
+    const int filled = static_cast<int>(fraction * kWidth);
+    const std::string bar = std::string(static_cast<std::size_t>(filled), '=') + (filled < kWidth ? ">" : "") +
+                            std::string(static_cast<std::size_t>(std::max(0, kWidth - filled - 1)), ' ');
+    const double left = rate > 0 ? static_cast<double>(total_ - std::min(done, total_)) / rate : 0.0;
+    fmt::print(stderr, "\r{}: [{}] {}/{} {}, {:.1f}/s, {:.0f} s left\x1b[K", label_, bar, done, total_, unit_, rate,
+               left);
+    return;
+  }
+  const int tenth = static_cast<int>(fraction * 10);
+  if (tenth == last_tenth_) return;
+  last_tenth_ = tenth;
+  fmt::print(stderr, "{}: {}/{} {} ({:.0f}%), {:.1f}/s\n", label_, done, total_, unit_, 100 * fraction, rate);
+}
+
+void ProgressBar::finish() {
+  if (terminal_) fmt::print(stderr, "\n");
 }
 
 double median(std::vector<double> samples) {

@@ -42,12 +42,13 @@ void run_build(const BuildOptions& o) {
   const std::vector<std::filesystem::path> files = clip_files(o.inputs);
   std::vector<Character> characters;
   characters.reserve(files.size());
+  ProgressBar reading("match build: reading", files.size(), "files");
   for (std::size_t i = 0; i < files.size(); ++i) {
     characters.push_back(load_character(files[i].string()));
     for (const std::string& w : characters.back().warnings) fmt::print(stderr, "{}\n", w);
-    if ((i + 1) % 25 == 0 || i + 1 == files.size())
-      fmt::print(stderr, "match build: read {}/{} files\n", i + 1, files.size());
+    reading.update(i + 1);
   }
+  reading.finish();
   std::vector<DatabaseClip> clips;
   for (std::size_t i = 0; i < files.size(); ++i) {
     const Character& c = characters[i];
@@ -58,10 +59,11 @@ void run_build(const BuildOptions& o) {
   }
   if (clips.empty()) throw InputError(fmt::format("{}: expected clips, found none", fmt::join(o.inputs, ", ")));
   MotionDatabase db;
+  ProgressBar adding("match build: adding", clips.size(), "clips");
   try {
-    db = build_motion_database(clips, {.fps = o.fps, .mirror = o.mirror}, [](int done, int all) {
-      if (done % 25 == 0 || done == all) fmt::print(stderr, "match build: added {}/{} clips\n", done, all);
-    });
+    db = build_motion_database(clips, {.fps = o.fps, .mirror = o.mirror},
+                               [&](int done, int) { adding.update(static_cast<std::size_t>(done)); });
+    adding.finish();
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());  // a clip that is not humanoid enough, or too many frames
   }

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Missing markers on the Bandai styles (../shared/data/bvh/bandai-styles): per style, priors learned on its
 # clips but walk_002, then walk_002 solved from its hips, head, hands and feet alone, without a prior, with the
-# style's PCA and GPLVM priors, and with the GPLVM of another style ("normal"; "proud" for normal itself).
+# style's PCA and GPLVM priors, and with the PCA and GPLVM of another style ("normal"; "proud" for normal itself).
 # Prints the README's table: MPJPE (cm, the body's 21 joints, the mean over all frames) and ms per frame.
 # Usage: scripts/evaluate_style_ik.sh [BUILD_DIR]   (default build/release)
 set -euo pipefail
@@ -21,8 +21,8 @@ for style in $styles; do
       >"$work/$style.$model.learn" 2>/dev/null
   done
 done
-echo "| style | no prior | PCA | GPLVM | GPLVM of another style | GPLVM ms/frame |"
-echo "|---|---|---|---|---|---|"
+echo "| style | no prior | PCA | PCA of another style | GPLVM | GPLVM of another style | GPLVM ms/frame |"
+echo "|---|---|---|---|---|---|---|"
 for style in $styles; do
   clip="$data/dataset-1_walk_${style}_002.bvh"
   start="$data/dataset-1_walk_${style}_001.bvh"  # the first frame starts from another clip's first frame
@@ -34,6 +34,7 @@ for style in $styles; do
   gplvm_json=$(solve --prior "$work/$style.gplvm.json")
   gplvm=$(echo "$gplvm_json" | field mpjpe)
   ms=$(echo "$gplvm_json" | field milliseconds_per_frame 1)
+  pca_cross=$(solve --prior "$work/$other.pca.json" | field mpjpe)
   cross=$(solve --prior "$work/$other.gplvm.json" | field mpjpe)
-  echo "| $style | $none | $pca | $gplvm | $cross ($other) | $ms |"
+  echo "| $style | $none | $pca | $pca_cross ($other) | $gplvm | $cross ($other) | $ms |"
 done

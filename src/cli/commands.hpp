@@ -87,6 +87,19 @@ std::vector<std::filesystem::path> clip_files(const std::vector<std::string>& in
 // A key of linear interpolation, for motion written frame by frame.
 PoseKey linear_key(double time, const Pose& pose);
 
+// The whole of `text` as a decimal int, or none.
+std::optional<int> parse_int(std::string_view text);
+
+// Where a file name pattern numbers a sequence (render --frames, capture --overlay): the first "%d" or "%0Nd"
+// in it; begin is npos where there is none.
+struct NumberField {
+  std::size_t begin = std::string::npos, end = 0;
+  int width = 0;
+};
+NumberField number_field(const std::string& pattern);
+// The pattern with its number field replaced by `index`.
+std::string sequence_path(const std::string& pattern, int index);
+
 // Progress of long work on stderr: "capture: [=========>          ] 120/300 frames, 24.8/s, 7 s left", redrawn in
 // place on a terminal; elsewhere (a log, a pipe) a line at every tenth of the work. finish() ends the line.
 class ProgressBar {

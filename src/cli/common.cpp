@@ -90,6 +90,28 @@ int write_motion_file(const std::filesystem::path& out, const Character& charact
   return clip.tracks()->joints.empty() ? 0 : static_cast<int>(clip.tracks()->joints[0].rotation.times.size());
 }
 
+std::optional<int> parse_int(std::string_view text) {
+  int value = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  return value;
+}
+
+NumberField number_field(const std::string& pattern) {
+  for (std::size_t p = pattern.find('%'); p != std::string::npos; p = pattern.find('%', p + 1)) {
+    std::size_t q = p + 1;
+    while (q < pattern.size() && pattern[q] >= '0' && pattern[q] <= '9') ++q;
+    if (q < pattern.size() && pattern[q] == 'd')
+      return {p, q + 1, q > p + 1 ? parse_int(std::string_view(pattern).substr(p + 1, q - p - 1)).value_or(0) : 0};
+  }
+  return {};
+}
+
+std::string sequence_path(const std::string& pattern, int index) {
+  const NumberField f = number_field(pattern);
+  return pattern.substr(0, f.begin) + fmt::format("{:0{}}", index, f.width) + pattern.substr(f.end);
+}
+
 namespace {
 double seconds_now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();

@@ -26,13 +26,6 @@ namespace {
 
 const std::vector<std::string> kContextNames = {"auto", "egl-device", "egl-surfaceless", "glfw"};
 
-std::optional<int> parse_int(std::string_view text) {
-  int value = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc() || end != text.data() + text.size()) return std::nullopt;
-  return value;
-}
-
 struct RenderOptions {
   std::string file;
   std::string clip;
@@ -58,27 +51,6 @@ struct Shot {
   double turn = 0.0;
   std::string path;
 };
-
-// Where OUT numbers a sequence: the first "%d" or "%0Nd" in it.
-struct NumberField {
-  std::size_t begin = std::string::npos, end = 0;
-  int width = 0;
-};
-
-NumberField number_field(const std::string& pattern) {
-  for (std::size_t p = pattern.find('%'); p != std::string::npos; p = pattern.find('%', p + 1)) {
-    std::size_t q = p + 1;
-    while (q < pattern.size() && pattern[q] >= '0' && pattern[q] <= '9') ++q;
-    if (q < pattern.size() && pattern[q] == 'd')
-      return {p, q + 1, q > p + 1 ? parse_int(std::string_view(pattern).substr(p + 1, q - p - 1)).value_or(0) : 0};
-  }
-  return {};
-}
-
-std::string sequence_path(const std::string& pattern, int index) {
-  const NumberField f = number_field(pattern);
-  return pattern.substr(0, f.begin) + fmt::format("{:0{}}", index, f.width) + pattern.substr(f.end);
-}
 
 double frame_time(const Character& c, std::optional<int> clip) {
   const ChannelClip* channels = clip ? c.clips[static_cast<std::size_t>(*clip)].channels() : nullptr;

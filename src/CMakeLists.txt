@@ -92,8 +92,9 @@ marionette_library(io SOURCES marionette/io/text_cursor.cpp marionette/io/file.c
                    marionette/io/imported_mesh.cpp marionette/io/joint_limits_file.cpp
                    marionette/io/humanoid_map_file.cpp marionette/io/unique_names.cpp marionette/io/child_process.cpp
                    marionette/io/match_script_file.cpp marionette/io/motion_database_file.cpp
-                   marionette/io/pose_prior_file.cpp ${mmdb_header}
-                   DEPS marionette::skinning marionette::ik marionette::retarget marionette::motion_matching marionette::pose_prior fmt::fmt
+                   marionette/io/pose_prior_file.cpp marionette/io/keypoints_file.cpp ${mmdb_header}
+                   DEPS marionette::skinning marionette::ik marionette::retarget marionette::motion_matching marionette::pose_prior
+                        marionette::capture fmt::fmt
                         nlohmann_json::nlohmann_json flatbuffers::flatbuffers)
 target_include_directories(marionette_io SYSTEM PUBLIC ${MARIONETTE_GENERATED_DIR})
 marionette_library(bvh SOURCES marionette/bvh/bvh_motion.cpp marionette/bvh/bvh_motion_sse41.cpp

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 
 #include "marionette/io/input_error.hpp"
@@ -224,6 +225,263 @@ bool JsonReader::boolean(const json& object, const std::string& path, const char
 const std::string& JsonReader::string(const json& value, const std::string& path) const {
   if (!value.is_string()) fail(path, "a string", describe_json(value));
   return value.get_ref<const std::string&>();
+}
+
+}  // namespace marionette
+
+namespace marionette {
+namespace {
+
+bool is_json_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+bool in_number_token(char c) {
+  return (c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.' || c == 'e' || c == 'E';
+}
+// The offset just past the string whose opening quote is at `offset`.
+std::size_t end_of_string(std::string_view text, std::size_t offset) {
+  std::size_t i = offset + 1;
+  while (i < text.size() && text[i] != '"') i += text[i] == '\\' ? 2 : 1;
+  return std::min(i + 1, text.size());
+}
+// A number below the smallest subnormal ("1e-400") is out of range for from_chars; JSON's value is 0.
+bool is_underflow(std::string_view token) {
+  const std::size_t e = token.find_first_of("eE");
+  return e != std::string_view::npos && e + 1 < token.size() && token[e + 1] == '-';
+}
+template <class T>
+T signed_zero(std::string_view token) {
+  return token.front() == '-' ? -T(0) : T(0);
+}
+
+}  // namespace
+
+JsonCursor::JsonCursor(std::string_view text, std::string file)
+    : text_(text), file_(std::move(file)), cursor_(text, file_) {
+  check_json_nesting(text_, file_);
+  if (!json::accept(text_.begin(), text_.end())) parse_json_text(text_, file_);  // throws with the position
+}
+
+void JsonCursor::skip_space() {
+  while (pos_ < text_.size() && is_json_space(text_[pos_])) ++pos_;
+}
+
+std::size_t JsonCursor::offset() {
+  skip_space();
+  return pos_;
+}
+
+JsonCursor::Kind JsonCursor::peek() {
+  skip_space();
+  switch (pos_ < text_.size() ? text_[pos_] : '\0') {
+    case '{': return Kind::object;
+    case '[': return Kind::array;
+    case '"': return Kind::string;
+    case 't':
+    case 'f': return Kind::boolean;
+    case 'n': return Kind::null;
+    default: return Kind::number;
+  }
+}
+
+void JsonCursor::expect(char c, std::string_view expected) {
+  skip_space();
+  if (pos_ >= text_.size() || text_[pos_] != c) fail(expected);
+  ++pos_;
+}
+
+void JsonCursor::enter_object(std::string_view expected) {
+  if (peek() != Kind::object) fail(expected);
+  ++pos_;
+  after_open_ = true;
+}
+
+bool JsonCursor::next_key(std::string& key) {
+  skip_space();
+  if (pos_ < text_.size() && text_[pos_] == '}') {
+    ++pos_;
+    after_open_ = false;
+    return false;
+  }
+  if (!after_open_) expect(',', "',' or '}'");
+  after_open_ = false;
+  key = string("a key");
+  expect(':', "':'");
+  return true;
+}
+
+void JsonCursor::enter_array(std::string_view expected) {
+  if (peek() != Kind::array) fail(expected);
+  ++pos_;
+  after_open_ = true;
+}
+
+bool JsonCursor::next_element() {
+  skip_space();
+  if (pos_ < text_.size() && text_[pos_] == ']') {
+    ++pos_;
+    after_open_ = false;
+    return false;
+  }
+  if (!after_open_) expect(',', "',' or ']'");
+  after_open_ = false;
+  return true;
+}
+
+std::string_view JsonCursor::number_token(std::string_view expected) {
+  skip_space();
+  if (pos_ >= text_.size() || !(text_[pos_] == '-' || (text_[pos_] >= '0' && text_[pos_] <= '9'))) fail(expected);
+  std::size_t end = pos_;
+  while (end < text_.size() && in_number_token(text_[end])) ++end;
+  return text_.substr(pos_, end - pos_);
+}
+
+double JsonCursor::number(std::string_view expected) {
+  const std::string_view token = number_token(expected);
+  double value = 0;
+  const auto [stop, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
+  if (ec == std::errc::result_out_of_range && is_underflow(token))
+    value = signed_zero<double>(token);
+  else if (ec != std::errc() || stop != token.data() + token.size() || !std::isfinite(value))
+    fail_at(pos_, "a number in the range of a double", describe_at(pos_));
+  pos_ += token.size();
+  return value;
+}
+
+float JsonCursor::number_float(std::string_view expected) {
+  const std::string_view token = number_token(expected);
+  float value = 0;
+  const auto [stop, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
+  if (ec == std::errc::result_out_of_range && is_underflow(token))
+    value = signed_zero<float>(token);
+  else if (ec != std::errc() || stop != token.data() + token.size() || !std::isfinite(value))
+    fail_at(pos_, fmt::format("{} in the range of a float", expected), describe_at(pos_));
+  pos_ += token.size();
+  return value;
+}
+
+std::string JsonCursor::string(std::string_view expected) {
+  if (peek() != Kind::string) fail(expected);
+  const std::size_t end = end_of_string(text_, pos_);
+  // The validator has read the text: escapes are complete, \u has four hex digits, surrogates come paired.
+  std::string out;
+  const auto hex4 = [&](std::size_t at) {
+    unsigned v = 0;
+    for (std::size_t i = at; i < at + 4 && i < end; ++i) {
+      const char c = text_[i];
+      v = v * 16 + static_cast<unsigned>(c <= '9' ? c - '0' : (c | 0x20) - 'a' + 10);
+    }
+    return v;
+  };
+  for (std::size_t i = pos_ + 1; i + 1 < end; ++i) {
+    if (text_[i] != '\\') {
+      out += text_[i];
+      continue;
+    }
+    const char c = text_[++i];
+    switch (c) {
+      case 'b': out += '\b'; break;
+      case 'f': out += '\f'; break;
+      case 'n': out += '\n'; break;
+      case 'r': out += '\r'; break;
+      case 't': out += '\t'; break;
+      case 'u': {
+        unsigned code = hex4(i + 1);
+        i += 4;
+        if (code >= 0xD800 && code < 0xDC00 && i + 6 < end) {  // a surrogate pair: \uD83D\uDE00
+          code = 0x10000 + ((code - 0xD800) << 10) + (hex4(i + 3) - 0xDC00);
+          i += 6;
+        }
+        if (code < 0x80) {
+          out += static_cast<char>(code);
+        } else if (code < 0x800) {
+          out += static_cast<char>(0xC0 | (code >> 6));
+          out += static_cast<char>(0x80 | (code & 0x3F));
+        } else if (code < 0x10000) {
+          out += static_cast<char>(0xE0 | (code >> 12));
+          out += static_cast<char>(0x80 | ((code >> 6) & 0x3F));
+          out += static_cast<char>(0x80 | (code & 0x3F));
+        } else {
+          out += static_cast<char>(0xF0 | (code >> 18));
+          out += static_cast<char>(0x80 | ((code >> 12) & 0x3F));
+          out += static_cast<char>(0x80 | ((code >> 6) & 0x3F));
+          out += static_cast<char>(0x80 | (code & 0x3F));
+        }
+        break;
+      }
+      default: out += c;  // " \ /
+    }
+  }
+  pos_ = end;
+  return out;
+}
+
+bool JsonCursor::null() {
+  if (peek() != Kind::null) return false;
+  pos_ += 4;
+  return true;
+}
+
+std::size_t JsonCursor::end_of_value(std::size_t offset) const {
+  if (offset >= text_.size()) return offset;
+  const char first = text_[offset];
+  if (first == '"') return end_of_string(text_, offset);
+  if (first != '[' && first != '{') {
+    std::size_t end = offset;
+    while (end < text_.size() && (in_number_token(text_[end]) || (text_[end] >= 'a' && text_[end] <= 'z'))) ++end;
+    return end;
+  }
+  int depth = 0;
+  for (std::size_t i = offset; i < text_.size();) {
+    const char c = text_[i];
+    if (c == '"') {
+      i = end_of_string(text_, i);
+      continue;
+    }
+    if (c == '[' || c == '{') ++depth;
+    if ((c == ']' || c == '}') && --depth == 0) return i + 1;
+    ++i;
+  }
+  return text_.size();
+}
+
+void JsonCursor::skip() {
+  skip_space();
+  pos_ = end_of_value(pos_);
+}
+
+std::string JsonCursor::describe_at(std::size_t offset) const {
+  if (offset >= text_.size()) return "the end of the file";
+  const std::size_t end = end_of_value(offset);
+  switch (text_[offset]) {
+    case '{': return "an object";
+    case '[': {
+      std::size_t count = 0;
+      for (std::size_t i = offset + 1; i + 1 < end;) {
+        if (is_json_space(text_[i]) || text_[i] == ',') {
+          ++i;
+          continue;
+        }
+        ++count;
+        i = end_of_value(i);
+      }
+      return fmt::format("an array of {}", count);
+    }
+    default: {
+      std::string token(text_.substr(offset, end - offset));
+      if (token.size() > 40) token = token.substr(0, 37) + "...";
+      if (text_[offset] == '"') return fmt::format("the string {}", token);
+      if (text_[offset] == 't' || text_[offset] == 'f' || text_[offset] == 'n') return token;
+      return fmt::format("{} (number)", token);
+    }
+  }
+}
+
+void JsonCursor::fail(std::string_view expected) {
+  skip_space();
+  fail_at(pos_, expected, describe_at(pos_));
+}
+
+void JsonCursor::fail_at(std::size_t offset, std::string_view expected, std::string_view found) const {
+  cursor_.fail(cursor_.location_at(offset), expected, found);
 }
 
 }  // namespace marionette

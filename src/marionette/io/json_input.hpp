@@ -10,6 +10,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "marionette/io/text_cursor.hpp"
+
 namespace marionette {
 
 // The deepest nesting of arrays and objects any JSON reader here accepts. nlohmann parses without recursion,
@@ -33,6 +35,59 @@ std::string describe_json(const nlohmann::json& value);
 std::string escape_bytes(std::string_view bytes);
 // The bytes escape_bytes was given; nullopt for text it cannot have made (a backslash not followed by \ or xNN).
 std::optional<std::string> unescape_bytes(std::string_view text);
+
+// A pull reader over JSON text for readers whose every error, of syntax or of content, names the line and
+// column of the value at fault: "FILE:LINE:COL: expected X, found Y" (found as describe_json words it). The
+// whole text is checked first (check_json_nesting, then nlohmann's validator, with parse_json_text's messages
+// where it fails), so the reads below meet well-formed JSON only; no document is built, so a large results
+// file costs its text and nothing more.
+class JsonCursor {
+ public:
+  enum class Kind { null, boolean, number, string, array, object };
+
+  JsonCursor(std::string_view text, std::string file);
+  JsonCursor(const JsonCursor&) = delete;
+  JsonCursor& operator=(const JsonCursor&) = delete;
+
+  const std::string& file() const { return file_; }
+  void restart() { pos_ = 0, after_open_ = false; }  // back to the first value
+  // The next value's kind and where it starts (whitespace skipped).
+  Kind peek();
+  std::size_t offset();
+
+  // '{': fails with `expected` at any other value. Then next_key gives each key (the cursor on its value)
+  // until the closing '}', which it consumes and answers false to.
+  void enter_object(std::string_view expected);
+  bool next_key(std::string& key);
+  // '[', then next_element: true with the cursor on the next element, false at the ']' it consumes.
+  void enter_array(std::string_view expected);
+  bool next_element();
+
+  double number(std::string_view expected);  // finite; a number too small for a double reads as 0
+  // The decimal read straight to the nearest float (a float written as its shortest decimal reads back
+  // exactly); InputError beyond a float's range.
+  float number_float(std::string_view expected);
+  std::string string(std::string_view expected);  // unescaped, UTF-8
+  bool null();                                    // consumes a null and says true; false for another value
+  void skip();                                    // the next value, whatever it holds
+
+  // "an array of 3", "the string \"x\"", "2.5 (number)", ...: the value at `offset`.
+  std::string describe_at(std::size_t offset) const;
+  [[noreturn]] void fail(std::string_view expected);  // at the next value, found what it is
+  [[noreturn]] void fail_at(std::size_t offset, std::string_view expected, std::string_view found) const;
+
+ private:
+  void skip_space();
+  void expect(char c, std::string_view expected);
+  std::string_view number_token(std::string_view expected);
+  std::size_t end_of_value(std::size_t offset) const;
+
+  std::string_view text_;
+  std::string file_;
+  TextCursor cursor_;  // for locations and messages
+  std::size_t pos_ = 0;
+  bool after_open_ = false;  // just past '[' or '{': no ',' before the first element or key
+};
 
 // Reads a document's fields; every error names the file and the JSON path.
 class JsonReader {

@@ -19,6 +19,8 @@ option(MARIONETTE_TESTS "Build the unit tests" ON)
 option(MARIONETTE_BENCH "Build the Google Benchmark binaries" ON)
 set(MARIONETTE_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Shared real-world test data (BVH, glTF, FBX, COLLADA); tests skip when absent")
+set(MARIONETTE_MEDIA_DIR "/usr/share/doc/opencv-doc/examples/data" CACHE PATH
+    "Real photos and videos (Debian's opencv-doc: messi5.jpg, vtest.avi); media tests and benchmarks skip when absent")
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)

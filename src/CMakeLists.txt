@@ -21,6 +21,8 @@ endfunction()
 #                                                           files, match scripts, motion databases (.mmdb),
 #                                                           pose priors (PRIOR.json)
 #   -> bvh, course, gltf, assimp                            one folder per file format
+#   -> media                                                video (FFmpeg), image files (stb), the capture's
+#                                                           frame sources, overlays drawn on frames
 #   -> character                                            load_character: a character from any of them
 #   -> playback                                             a character's per-frame state (sample, FK, skin)
 #   -> project                                              animation projects (keys on a character) and
@@ -121,6 +123,16 @@ find_package(assimp REQUIRED)
 marionette_library(assimp SOURCES marionette/assimp/assimp_reader.cpp marionette/assimp/assimp_scene_wire.cpp DEPS marionette::io marionette::animation)
 target_link_libraries(marionette_assimp PRIVATE assimp::assimp)
 
+# Media: video through FFmpeg's libavformat, libavcodec and libswscale; JPEG, PNG and BMP through stb (Debian's
+# libstb holds the implementations of stb_image and stb_image_write, so nothing here defines them).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+marionette_library(media SOURCES marionette/media/image_file.cpp marionette/media/video_reader.cpp
+                   marionette/media/frame_source.cpp marionette/media/drawing.cpp
+                   DEPS marionette::io fmt::fmt)
+target_link_libraries(marionette_media PRIVATE PkgConfig::LIBAV PkgConfig::STB)
+
 marionette_library(character SOURCES marionette/character/character.cpp marionette/character/builtin.cpp
                    marionette/character/builtin_skin.cpp
                    DEPS marionette::bvh marionette::course marionette::gltf marionette::assimp)
@@ -133,14 +145,12 @@ target_link_libraries(marionette_project PRIVATE nlohmann_json::nlohmann_json)
 # Drawing: OpenGL 3.3 core through libepoxy (GLX or EGL), windowless contexts, PNG; then the GLFW + Dear ImGui
 # app. Imported targets' headers (imgui, stb) are SYSTEM includes.
 find_package(glfw3 3.3 REQUIRED)
-find_package(PkgConfig REQUIRED)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
-pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 marionette_library(render SOURCES marionette/render/gl.cpp marionette/render/context.cpp
                    marionette/render/camera.cpp marionette/render/shaders.cpp marionette/render/renderer.cpp
                    marionette/render/offscreen.cpp marionette/render/timers.cpp
-                   DEPS marionette::playback marionette::io PkgConfig::EPOXY PkgConfig::STB glfw)
+                   DEPS marionette::playback marionette::io marionette::media PkgConfig::EPOXY PkgConfig::STB glfw)
 marionette_library(app SOURCES app/app.cpp app/controls.cpp app/files.cpp app/gui.cpp app/ik_tool.cpp app/timeline.cpp
                    app/play_mode.cpp app/retarget_panel.cpp
                    DEPS marionette::render marionette::project marionette::ik marionette::motion_matching marionette::pose_prior

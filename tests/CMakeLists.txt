@@ -5,6 +5,7 @@ add_library(marionette_test_support INTERFACE)
 target_include_directories(marionette_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(marionette_test_support INTERFACE
   MARIONETTE_DATA_DIR="${MARIONETTE_DATA_DIR}"
+  MARIONETTE_MEDIA_DIR="${MARIONETTE_MEDIA_DIR}"
   MARIONETTE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_link_libraries(marionette_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
@@ -30,6 +31,7 @@ add_subdirectory(skeleton)
 add_subdirectory(animation)
 add_subdirectory(skinning)
 add_subdirectory(io)
+add_subdirectory(media)
 add_subdirectory(bvh)
 add_subdirectory(course)
 add_subdirectory(gltf)

@@ -4,10 +4,10 @@
 #include <string>
 
 #include <fmt/format.h>
-#include <stb_image_write.h>
 
 #include "marionette/io/file.hpp"
 #include "marionette/io/input_error.hpp"
+#include "marionette/media/image_file.hpp"
 
 namespace marionette {
 
@@ -66,13 +66,7 @@ void OffscreenTarget::resolve_to_window(const Viewport& d) const {
 }
 
 void write_png(const std::filesystem::path& path, const Image& image) {
-  std::string png;
-  const auto append = [](void* context, void* data, int size) {
-    static_cast<std::string*>(context)->append(static_cast<const char*>(data), static_cast<std::size_t>(size));
-  };
-  if (stbi_write_png_to_func(append, &png, image.width, image.height, 4, image.rgba.data(), image.width * 4) == 0)
-    throw OutputError(fmt::format("{}: could not encode a {}x{} PNG", path.string(), image.width, image.height));
-  write_file_atomically(path, png);
+  write_png(path, image.rgba.data(), image.width, image.height, 4);
 }
 
 }  // namespace marionette

@@ -33,7 +33,7 @@ class OffscreenTarget {
   gl::Renderbuffer colour_, depth_, resolved_colour_;
 };
 
-// PNG through stb_image_write, atomically (a temporary beside `path`, then a rename). Throws OutputError.
+// PNG through media/image_file (stb_image_write), atomically. Throws OutputError.
 void write_png(const std::filesystem::path& path, const Image& image);
 
 }  // namespace marionette

@@ -74,8 +74,10 @@ struct VideoReader::State {
 
   void convert(VideoFrame& out) {
     const auto source = static_cast<AVPixelFormat>(frame->format);
+    // Area averaging: frames are mostly made smaller, where it does not alias, and it costs less than
+    // bilinear here (vtest.avi to 640x480: 1.13 against 1.66 ms, bench/media).
     scaler = sws_getCachedContext(scaler, frame->width, frame->height, source, out_width, out_height, AV_PIX_FMT_RGB24,
-                                  SWS_BILINEAR, nullptr, nullptr, nullptr);
+                                  SWS_AREA, nullptr, nullptr, nullptr);
     if (scaler == nullptr)
       fail("frames of a pixel format FFmpeg converts to RGB",
            fmt::format("{}x{} {}", frame->width, frame->height, av_get_pix_fmt_name(source)));

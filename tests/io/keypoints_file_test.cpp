@@ -144,6 +144,8 @@ TEST(KeypointsFile, GuessesTheFormatFromTheContent) {
   EXPECT_EQ(guess_keypoints_format("{\"meta_info\": {}, \"instance_info\": []}", "f"), KeypointsFormat::coco);
   EXPECT_EQ(guess_keypoints_format("{\"version\": 1.3, \"people\": []}", "f"), KeypointsFormat::openpose);
   EXPECT_EQ(guess_keypoints_format("{\"fps\": 30, \"frames\": []}", "f"), KeypointsFormat::mediapipe);
+  EXPECT_EQ(guess_keypoints_format("\xEF\xBB\xBF{\"people\": []}", "f"), KeypointsFormat::openpose);  // a BOM
+  EXPECT_EQ(parse_keypoints("\xEF\xBB\xBF{\"people\": []}", "f").frames.size(), 1u);
   EXPECT_EQ(error_of("\n {\"version\": 1.3, \"persons\": []}"),
             "bad.json:2:2: expected keypoints: a COCO results list, or an object with \"instance_info\" (MMPose), "
             "\"people\" (OpenPose) or \"frames\" (landmarks), found an object with none of them");

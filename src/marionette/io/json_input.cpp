@@ -258,6 +258,7 @@ JsonCursor::JsonCursor(std::string_view text, std::string file)
     : text_(text), file_(std::move(file)), cursor_(text, file_) {
   check_json_nesting(text_, file_);
   if (!json::accept(text_.begin(), text_.end())) parse_json_text(text_, file_);  // throws with the position
+  if (text_.starts_with("\xEF\xBB\xBF")) start_ = pos_ = 3;
 }
 
 void JsonCursor::skip_space() {

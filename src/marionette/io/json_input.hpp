@@ -50,7 +50,7 @@ class JsonCursor {
   JsonCursor& operator=(const JsonCursor&) = delete;
 
   const std::string& file() const { return file_; }
-  void restart() { pos_ = 0, after_open_ = false; }  // back to the first value
+  void restart() { pos_ = start_, after_open_ = false; }  // back to the first value
   // The next value's kind and where it starts (whitespace skipped).
   Kind peek();
   std::size_t offset();
@@ -84,7 +84,8 @@ class JsonCursor {
 
   std::string_view text_;
   std::string file_;
-  TextCursor cursor_;  // for locations and messages
+  TextCursor cursor_;      // for locations and messages
+  std::size_t start_ = 0;  // past a UTF-8 byte order mark, which nlohmann allows too
   std::size_t pos_ = 0;
   bool after_open_ = false;  // just past '[' or '{': no ',' before the first element or key
 };

@@ -120,9 +120,14 @@ VideoReader::VideoReader(const std::filesystem::path& path, const VideoReaderOpt
   s.stream = av_find_best_stream(s.format, AVMEDIA_TYPE_VIDEO, -1, -1, &decoder, 0);
   if (s.stream == AVERROR_STREAM_NOT_FOUND)
     s.fail("a video stream", fmt::format("none among its {} streams", s.format->nb_streams));
-  const AVStream* st = s.format->streams[std::max(s.stream, 0)];
-  if (s.stream < 0 || decoder == nullptr)
-    s.fail("a video codec FFmpeg decodes", fmt::format("\"{}\"", avcodec_get_name(st->codecpar->codec_id)));
+  if (s.stream < 0 || decoder == nullptr) {  // a video stream, but no decoder for it: name its codec
+    for (unsigned i = 0; i < s.format->nb_streams; ++i)
+      if (s.format->streams[i]->codecpar->codec_type == AVMEDIA_TYPE_VIDEO)
+        s.fail("a video codec FFmpeg decodes",
+               fmt::format("\"{}\"", avcodec_get_name(s.format->streams[i]->codecpar->codec_id)));
+    s.fail("a video stream FFmpeg decodes", av_error_text(s.stream));
+  }
+  const AVStream* st = s.format->streams[s.stream];
   s.info.codec = avcodec_get_name(st->codecpar->codec_id);
   s.info.width = st->codecpar->width;
   s.info.height = st->codecpar->height;

@@ -19,10 +19,12 @@ endfunction()
 #                                                           text and JSON cursors, InputError, the mesh every
 #                                                           importer ends with, joint-limits and humanoid-map
 #                                                           files, match scripts, motion databases (.mmdb),
-#                                                           pose priors (PRIOR.json)
+#                                                           pose priors (PRIOR.json), keypoints (COCO,
+#                                                           OpenPose, our landmarks file: capture's landmarks)
 #   -> bvh, course, gltf, assimp                            one folder per file format
 #   -> media                                                video (FFmpeg), image files (stb), the capture's
-#                                                           frame sources, overlays drawn on frames
+#                                                           frame sources, overlays drawn on frames (render
+#                                                           writes its PNGs through media)
 #   -> character                                            load_character: a character from any of them
 #   -> playback                                             a character's per-frame state (sample, FK, skin)
 #   -> project                                              animation projects (keys on a character) and

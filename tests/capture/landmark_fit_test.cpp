@@ -11,6 +11,7 @@
 
 #include "capture_fixture.hpp"
 #include "marionette/pose_prior/learn_pose_prior.hpp"
+#include "marionette/pose_prior/style_prior.hpp"
 
 namespace marionette {
 namespace {
@@ -25,9 +26,13 @@ const BuiltinTarget& target() {
   return t;
 }
 
-std::vector<Pose> builtin_walk() {
+// The first `frames` frames of the built-in walk (67 in all), at 30 fps: short, so that the suite stays fast under
+// sanitizers.
+std::vector<Pose> builtin_walk(std::size_t frames = 40) {
   const Character& c = target().character;
-  return clip_poses(c.skeleton, c.clips.front(), 30.0);
+  std::vector<Pose> poses = clip_poses(c.skeleton, c.clips.front(), 30.0);
+  poses.resize(std::min(poses.size(), frames));
+  return poses;
 }
 
 // The walk moving forward at 1.2 m/s, so that the root travels in front of the camera.
@@ -69,7 +74,7 @@ TEST(LandmarkFit, ExactLandmarksGiveTheWalkBack) {
 }
 
 TEST(LandmarkFit, NoisyLandmarksOfAWalkMovingForward) {
-  const std::vector<Pose> walk = walking_forward();
+  const std::vector<Pose> walk = walking_forward();  // 40 frames: 1.6 m
   const SyntheticView view = orbit_view(target().rig, hips_centre(walk), 45.0, 450.0);
   const SyntheticNoise noise{.world_offset_metres = 0.015,
                              .world_jitter_metres = 0.01,
@@ -83,7 +88,7 @@ TEST(LandmarkFit, NoisyLandmarksOfAWalkMovingForward) {
   // The noise is about 31 mm per landmark in 3D.
   EXPECT_LT(world.mpjpe, 40.0);
   EXPECT_LT(world.pa_mpjpe, 30.0);
-  // The root follows the person across the image, not only hip-centred: the walk covers 2.6 m.
+  // The root follows the person across the image, not only hip-centred.
   EXPECT_LT(world.root, 150.0);
   EXPECT_LT(image.pa_mpjpe, 150.0);
 }
@@ -101,6 +106,100 @@ TEST(LandmarkFit, SeenFromBehind) {
   EXPECT_LT(image.pa_mpjpe, 150.0);
 }
 
+// The fitted joints' frame-to-frame change (RMS over the limb joints, rig units), from frame `from` on.
+double joint_jitter(const LandmarkFitResult& fit, std::size_t from) {
+  double sum = 0.0;
+  int count = 0;
+  for (std::size_t f = from + 1; f < fit.poses.size(); ++f) {
+    const std::vector<Eigen::Vector3d> a = limb_joint_positions(target().rig, *fit.poses[f - 1]);
+    const std::vector<Eigen::Vector3d> b = limb_joint_positions(target().rig, *fit.poses[f]);
+    for (std::size_t j = 0; j < a.size(); ++j, ++count) sum += (b[j] - a[j]).squaredNorm();
+  }
+  return std::sqrt(sum / count);
+}
+
+// Issue 14's goal for still poses, on the fitted joints: the filter lowers their jitter at least 3x, and after a
+// step (the person moving 20 cm sideways from one frame to the next) the fitted hips pass half the step within
+// one frame.
+TEST(LandmarkFit, FilterLowersJointJitterAndLagsAStepAtMostOneFrame) {
+  const std::vector<Pose> walk = builtin_walk();
+  const std::vector<Pose> still(60, walk[10]);
+  const SyntheticView view = orbit_view(target().rig, hips_centre(still), 30.0, 350.0);
+  const SyntheticNoise noise{.world_offset_metres = 0.0,
+                             .world_jitter_metres = 0.01,
+                             .image_offset_pixels = 0.0,
+                             .image_jitter_pixels = 1.5,
+                             .seed = 9};
+  for (bool world : {true, false}) {
+    LandmarkFitOptions options;
+    options.lock_feet = false;  // the filter's effect alone
+    LandmarkFitResult filtered, raw;
+    testing::fit_synthetic(target().rig, still, view, noise, world, options, &filtered);
+    options.filter = false;
+    testing::fit_synthetic(target().rig, still, view, noise, world, options, &raw);
+    const double ratio = joint_jitter(raw, 30) / joint_jitter(filtered, 30);
+    std::printf("figure: still pose, %s: joints' jitter %.2f cm a frame unfiltered, %.2fx lower filtered\n",
+                world ? "world landmarks" : "2D only", joint_jitter(raw, 30), ratio);
+    EXPECT_GE(ratio, 3.0) << world;
+  }
+  std::vector<Pose> step = still;
+  const Eigen::Vector3d sideways = 20.0 * target().rig.body.col(0);
+  for (std::size_t f = 40; f < step.size(); ++f) step[f].translations[0] += sideways;
+  for (bool world : {true, false}) {
+    LandmarkFitResult fit;
+    testing::fit_synthetic(target().rig, step, view, {}, world, {}, &fit);
+    const auto hips = [&](std::size_t f) {
+      const Eigen::Vector3d p = limb_joint_positions(target().rig, *fit.poses[f])[6];
+      return fit.model_from_camera.inverse() * p;
+    };
+    const Transform camera = camera_from_model(target().rig, view);
+    const Eigen::Vector3d direction = (camera.linear() * sideways).normalized();
+    const double before = hips(39).dot(direction), after = hips(59).dot(direction);
+    int lag = 20;
+    for (std::size_t f = 40; f < step.size() && lag == 20; ++f)
+      if (hips(f).dot(direction) - before >= (after - before) / 2.0) lag = static_cast<int>(f) - 40;
+    std::printf("figure: a 20 cm step, %s: the fitted hips pass half of it %d frames after it\n",
+                world ? "world landmarks" : "2D only", lag);
+    EXPECT_LE(lag, 1) << world;
+    EXPECT_NEAR(after - before, 20.0, 4.0) << world;
+  }
+}
+
+TEST(LandmarkFit, CocoKeypointsAndAPosePrior) {
+  const std::vector<Pose> walk = builtin_walk();
+  const SyntheticView view = orbit_view(target().rig, hips_centre(walk), 90.0, 350.0);
+  LandmarkSequence landmarks = synthetic_landmarks(target().rig, walk, 30.0, view, {}, 100.0, false);
+  // COCO-17 has the face's nose, eyes and ears, shoulders to wrists and hips to ankles; no heels, toes, fingers.
+  using L = BodyLandmark;
+  for (auto& frame : landmarks.frames)
+    for (L l : {L::left_eye_inner, L::left_eye_outer, L::right_eye_inner, L::right_eye_outer, L::mouth_left,
+                L::mouth_right, L::left_pinky, L::right_pinky, L::left_index, L::right_index, L::left_thumb,
+                L::right_thumb, L::left_heel, L::right_heel, L::left_foot_index, L::right_foot_index})
+      frame->image[static_cast<std::size_t>(l)].visibility = 0.0f;
+  LandmarkFitResult plain;
+  ASSERT_TRUE((LandmarkFitJob{&target().rig, &landmarks, {}, &plain}.run()));
+  const FitErrors without = testing::fit_errors(target().rig, walk, plain, view, testing::kBuiltinUnitsPerMetre);
+  // The built-in walk's own PCA prior (it has seen these poses: this shows the prior is used, not how well it
+  // generalises; the evaluation on retargeted mocap does that without one).
+  const Character& c = target().character;
+  const TrainingClip clip{"walk", &c.skeleton, &c.clips.front()};
+  PosePriorOptions prior_options;
+  prior_options.kind = PoseModelKind::Pca;
+  const PosePrior pca = learn_pose_prior_from_clips(std::span(&clip, 1), prior_options);
+  const WeightedPosePrior weighted{&pca, 1.0};
+  const auto prior = make_style_prior(c.skeleton, &c.clips.front(), std::span(&weighted, 1));
+  LandmarkFitOptions options;
+  options.prior = prior.get();
+  LandmarkFitResult with_prior;
+  ASSERT_TRUE((LandmarkFitJob{&target().rig, &landmarks, options, &with_prior}.run()));
+  const FitErrors with = testing::fit_errors(target().rig, walk, with_prior, view, testing::kBuiltinUnitsPerMetre);
+  print("builtin walk from the side, COCO-17 keypoints", without);
+  print("the same with the walk's PCA prior", with);
+  EXPECT_EQ(without.fitted, static_cast<int>(walk.size()));
+  EXPECT_LT(without.pa_mpjpe, 150.0);
+  EXPECT_LT(with.pa_mpjpe, 0.8 * without.pa_mpjpe);
+}
+
 TEST(LandmarkFit, FramesWithNoPersonStayMissing) {
   const std::vector<Pose> walk = builtin_walk();
   const SyntheticView view = orbit_view(target().rig, hips_centre(walk), 0.0, 350.0);
@@ -108,13 +207,13 @@ TEST(LandmarkFit, FramesWithNoPersonStayMissing) {
     LandmarkSequence landmarks = synthetic_landmarks(target().rig, walk, 30.0, view, {}, 100.0, world);
     for (std::size_t f : {0u, 20u, 21u, 22u}) landmarks.frames[f].reset();
     // A frame whose landmarks are all unseen gives no targets: missing too, not invented.
-    for (ImageLandmark& l : landmarks.frames[40]->image) l.visibility = 0.0f;
-    if (world) landmarks.frames[40]->world.reset();
+    for (ImageLandmark& l : landmarks.frames[30]->image) l.visibility = 0.0f;
+    if (world) landmarks.frames[30]->world.reset();
     LandmarkFitResult fit;
     ASSERT_TRUE((LandmarkFitJob{&target().rig, &landmarks, {}, &fit}.run()));
     ASSERT_EQ(fit.poses.size(), walk.size());
     for (std::size_t f = 0; f < walk.size(); ++f) {
-      const bool missing = f == 0 || f == 20 || f == 21 || f == 22 || f == 40;
+      const bool missing = f == 0 || f == 20 || f == 21 || f == 22 || f == 30;
       EXPECT_EQ(fit.poses[f].has_value(), !missing) << f;
       EXPECT_EQ(fit.frames[f].found, !missing) << f;
       if (!missing) {

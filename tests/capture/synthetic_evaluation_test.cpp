@@ -68,16 +68,16 @@ TEST(CaptureEvaluation, SyntheticLandmarksOfRetargetedMocap) {
   int count = 0;
   for (const Case& c : {Case{"Bandai walk", "bvh/bandai-locomotion/dataset-2_walk_normal_001.bvh", 1.0},
                         Case{"CMU 01_01", "bvh/cmu/01_01.bvh", 4.0}}) {
-    const std::vector<Pose> truth = retargeted(c.file, c.from_seconds, 60);
-    ASSERT_EQ(truth.size(), 60u) << c.name;
+    const std::vector<Pose> truth = retargeted(c.file, c.from_seconds, 45);
+    ASSERT_EQ(truth.size(), 45u) << c.name;
     for (double yaw : {0.0, 60.0}) {
       const SyntheticView view = testing::orbit_view(target().rig, mean_hips(truth), yaw, 400.0);
       const FitErrors world = testing::fit_synthetic(target().rig, truth, view, noise, true, {});
       const FitErrors image = testing::fit_synthetic(target().rig, truth, view, noise, false, {});
       std::printf("figure: | %s | %.0f deg | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f |\n", c.name, yaw, world.mpjpe,
                   world.pa_mpjpe, world.root, image.mpjpe, image.pa_mpjpe, image.root);
-      EXPECT_EQ(world.fitted, 60);
-      EXPECT_EQ(image.fitted, 60);
+      EXPECT_EQ(world.fitted, 45);
+      EXPECT_EQ(image.fitted, 45);
       // The goal on renders of the built-in character is 50 mm; with known landmarks and this noise
       // (about 31 mm per landmark in 3D) the world fit must be well under it.
       EXPECT_LT(world.pa_mpjpe, 40.0) << c.name << " " << yaw;
@@ -98,7 +98,7 @@ TEST(CaptureEvaluation, SyntheticLandmarksOfRetargetedMocap) {
 // Contacts found on the fitted Bandai walk and the locked feet holding still during them.
 TEST(CaptureEvaluation, FeetLockedDuringContacts) {
   MARIONETTE_REQUIRE_SHARED_DATA();
-  const std::vector<Pose> truth = retargeted("bvh/bandai-locomotion/dataset-2_walk_normal_001.bvh", 0.5, 90);
+  const std::vector<Pose> truth = retargeted("bvh/bandai-locomotion/dataset-2_walk_normal_001.bvh", 0.5, 75);
   const SyntheticView view = testing::orbit_view(target().rig, mean_hips(truth), 70.0, 450.0);
   const SyntheticNoise noise{.world_offset_metres = 0.015,
                              .world_jitter_metres = 0.01,

@@ -1,0 +1,266 @@
+// Landmarks fitted onto the built-in character: synthetic landmarks of its own walk (the truth known), from world
+// landmarks and from 2D points alone; missing frames; the root's motion; bad input.
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "capture_fixture.hpp"
+#include "marionette/pose_prior/learn_pose_prior.hpp"
+#include "marionette/pose_prior/style_prior.hpp"
+
+namespace marionette {
+namespace {
+
+using testing::BuiltinTarget;
+using testing::fit_synthetic;
+using testing::FitErrors;
+using testing::orbit_view;
+
+const BuiltinTarget& target() {
+  static const BuiltinTarget t;
+  return t;
+}
+
+// The first `frames` frames of the built-in walk (67 in all), at 30 fps: short, so that the suite stays fast under
+// sanitizers.
+std::vector<Pose> builtin_walk(std::size_t frames = 40) {
+  const Character& c = target().character;
+  std::vector<Pose> poses = clip_poses(c.skeleton, c.clips.front(), 30.0);
+  poses.resize(std::min(poses.size(), frames));
+  return poses;
+}
+
+// The walk moving forward at 1.2 m/s, so that the root travels in front of the camera.
+std::vector<Pose> walking_forward() {
+  std::vector<Pose> poses = builtin_walk();
+  const Eigen::Vector3d forward = target().rig.body.col(2);
+  for (std::size_t f = 0; f < poses.size(); ++f)
+    poses[f].translations[0] += 120.0 / 30.0 * static_cast<double>(f) * forward;
+  return poses;
+}
+
+Eigen::Vector3d hips_centre(const std::vector<Pose>& poses) {
+  const Pose& middle = poses[poses.size() / 2];
+  return limb_joint_positions(target().rig, middle)[6] / 2.0 + limb_joint_positions(target().rig, middle)[7] / 2.0;
+}
+
+void print(const char* what, const FitErrors& e) {
+  std::printf("figure: %s: MPJPE %.1f mm, PA-MPJPE %.1f mm, hips %.1f mm, %d frames\n", what, e.mpjpe, e.pa_mpjpe,
+              e.root, e.fitted);
+}
+
+TEST(LandmarkFit, ExactLandmarksGiveTheWalkBack) {
+  const std::vector<Pose> walk = builtin_walk();
+  const SyntheticView view = orbit_view(target().rig, hips_centre(walk), 20.0, 350.0);
+  LandmarkFitOptions options;
+  options.filter = false;
+  const FitErrors world = fit_synthetic(target().rig, walk, view, {}, true, options);
+  const FitErrors image = fit_synthetic(target().rig, walk, view, {}, false, options);
+  print("builtin walk, exact world landmarks", world);
+  print("builtin walk, exact 2D landmarks", image);
+  EXPECT_EQ(world.fitted, static_cast<int>(walk.size()));
+  EXPECT_LT(world.mpjpe, 10.0);
+  EXPECT_LT(world.root, 20.0);
+  EXPECT_EQ(image.fitted, static_cast<int>(walk.size()));
+  // 2D only, even exact, cannot tell a limb swinging towards the camera from one swinging away: the bound only
+  // catches a broken fit (see the evaluation's table).
+  EXPECT_LT(image.pa_mpjpe, 150.0);
+  EXPECT_LT(image.root, 150.0);
+}
+
+TEST(LandmarkFit, NoisyLandmarksOfAWalkMovingForward) {
+  const std::vector<Pose> walk = walking_forward();  // 40 frames: 1.6 m
+  const SyntheticView view = orbit_view(target().rig, hips_centre(walk), 45.0, 450.0);
+  const SyntheticNoise noise{.world_offset_metres = 0.015,
+                             .world_jitter_metres = 0.01,
+                             .image_offset_pixels = 2.0,
+                             .image_jitter_pixels = 1.5,
+                             .seed = 4};
+  const FitErrors world = fit_synthetic(target().rig, walk, view, noise, true, {});
+  const FitErrors image = fit_synthetic(target().rig, walk, view, noise, false, {});
+  print("builtin walk moving forward, noisy world landmarks", world);
+  print("builtin walk moving forward, noisy 2D landmarks", image);
+  // The noise is about 31 mm per landmark in 3D.
+  EXPECT_LT(world.mpjpe, 40.0);
+  EXPECT_LT(world.pa_mpjpe, 30.0);
+  // The root follows the person across the image, not only hip-centred.
+  EXPECT_LT(world.root, 150.0);
+  EXPECT_LT(image.pa_mpjpe, 150.0);
+}
+
+TEST(LandmarkFit, SeenFromBehind) {
+  const std::vector<Pose> walk = builtin_walk();
+  const SyntheticView view = orbit_view(target().rig, hips_centre(walk), 180.0, 350.0);
+  LandmarkFitOptions options;
+  options.filter = false;
+  const FitErrors world = fit_synthetic(target().rig, walk, view, {}, true, options);
+  const FitErrors image = fit_synthetic(target().rig, walk, view, {}, false, options);
+  print("builtin walk from behind, exact world landmarks", world);
+  print("builtin walk from behind, exact 2D landmarks", image);
+  EXPECT_LT(world.mpjpe, 10.0);
+  EXPECT_LT(image.pa_mpjpe, 150.0);
+}
+
+// The fitted joints' frame-to-frame change (RMS over the limb joints, rig units), from frame `from` on.
+double joint_jitter(const LandmarkFitResult& fit, std::size_t from) {
+  double sum = 0.0;
+  int count = 0;
+  for (std::size_t f = from + 1; f < fit.poses.size(); ++f) {
+    const std::vector<Eigen::Vector3d> a = limb_joint_positions(target().rig, *fit.poses[f - 1]);
+    const std::vector<Eigen::Vector3d> b = limb_joint_positions(target().rig, *fit.poses[f]);
+    for (std::size_t j = 0; j < a.size(); ++j, ++count) sum += (b[j] - a[j]).squaredNorm();
+  }
+  return std::sqrt(sum / count);
+}
+
+// Issue 14's goal for still poses, on the fitted joints: the filter lowers their jitter at least 3x, and after a
+// step (the person moving 20 cm sideways from one frame to the next) the fitted hips pass half the step within
+// one frame.
+TEST(LandmarkFit, FilterLowersJointJitterAndLagsAStepAtMostOneFrame) {
+  const std::vector<Pose> walk = builtin_walk();
+  const std::vector<Pose> still(60, walk[10]);
+  const SyntheticView view = orbit_view(target().rig, hips_centre(still), 30.0, 350.0);
+  const SyntheticNoise noise{.world_offset_metres = 0.0,
+                             .world_jitter_metres = 0.01,
+                             .image_offset_pixels = 0.0,
+                             .image_jitter_pixels = 1.5,
+                             .seed = 9};
+  for (bool world : {true, false}) {
+    LandmarkFitOptions options;
+    options.lock_feet = false;  // the filter's effect alone
+    LandmarkFitResult filtered, raw;
+    testing::fit_synthetic(target().rig, still, view, noise, world, options, &filtered);
+    options.filter = false;
+    testing::fit_synthetic(target().rig, still, view, noise, world, options, &raw);
+    const double ratio = joint_jitter(raw, 30) / joint_jitter(filtered, 30);
+    std::printf("figure: still pose, %s: joints' jitter %.2f cm a frame unfiltered, %.2fx lower filtered\n",
+                world ? "world landmarks" : "2D only", joint_jitter(raw, 30), ratio);
+    EXPECT_GE(ratio, 3.0) << world;
+  }
+  std::vector<Pose> step = still;
+  const Eigen::Vector3d sideways = 20.0 * target().rig.body.col(0);
+  for (std::size_t f = 40; f < step.size(); ++f) step[f].translations[0] += sideways;
+  for (bool world : {true, false}) {
+    LandmarkFitResult fit;
+    testing::fit_synthetic(target().rig, step, view, {}, world, {}, &fit);
+    const auto hips = [&](std::size_t f) {
+      const Eigen::Vector3d p = limb_joint_positions(target().rig, *fit.poses[f])[6];
+      return fit.model_from_camera.inverse() * p;
+    };
+    const Transform camera = camera_from_model(target().rig, view);
+    const Eigen::Vector3d direction = (camera.linear() * sideways).normalized();
+    const double before = hips(39).dot(direction), after = hips(59).dot(direction);
+    int lag = 20;
+    for (std::size_t f = 40; f < step.size() && lag == 20; ++f)
+      if (hips(f).dot(direction) - before >= (after - before) / 2.0) lag = static_cast<int>(f) - 40;
+    std::printf("figure: a 20 cm step, %s: the fitted hips pass half of it %d frames after it\n",
+                world ? "world landmarks" : "2D only", lag);
+    EXPECT_LE(lag, 1) << world;
+    EXPECT_NEAR(after - before, 20.0, 4.0) << world;
+  }
+}
+
+TEST(LandmarkFit, CocoKeypointsAndAPosePrior) {
+  const std::vector<Pose> walk = builtin_walk();
+  const SyntheticView view = orbit_view(target().rig, hips_centre(walk), 90.0, 350.0);
+  LandmarkSequence landmarks = synthetic_landmarks(target().rig, walk, 30.0, view, {}, 100.0, false);
+  // COCO-17 has the face's nose, eyes and ears, shoulders to wrists and hips to ankles; no heels, toes, fingers.
+  using L = BodyLandmark;
+  for (auto& frame : landmarks.frames)
+    for (L l : {L::left_eye_inner, L::left_eye_outer, L::right_eye_inner, L::right_eye_outer, L::mouth_left,
+                L::mouth_right, L::left_pinky, L::right_pinky, L::left_index, L::right_index, L::left_thumb,
+                L::right_thumb, L::left_heel, L::right_heel, L::left_foot_index, L::right_foot_index})
+      frame->image[static_cast<std::size_t>(l)].visibility = 0.0f;
+  LandmarkFitResult plain;
+  ASSERT_TRUE((LandmarkFitJob{&target().rig, &landmarks, {}, &plain}.run()));
+  const FitErrors without = testing::fit_errors(target().rig, walk, plain, view, testing::kBuiltinUnitsPerMetre);
+  // The built-in walk's own PCA prior (it has seen these poses: this shows the prior is used, not how well it
+  // generalises; the evaluation on retargeted mocap does that without one).
+  const Character& c = target().character;
+  const TrainingClip clip{"walk", &c.skeleton, &c.clips.front()};
+  PosePriorOptions prior_options;
+  prior_options.kind = PoseModelKind::Pca;
+  const PosePrior pca = learn_pose_prior_from_clips(std::span(&clip, 1), prior_options);
+  const WeightedPosePrior weighted{&pca, 1.0};
+  const auto prior = make_style_prior(c.skeleton, &c.clips.front(), std::span(&weighted, 1));
+  LandmarkFitOptions options;
+  options.prior = prior.get();
+  LandmarkFitResult with_prior;
+  ASSERT_TRUE((LandmarkFitJob{&target().rig, &landmarks, options, &with_prior}.run()));
+  const FitErrors with = testing::fit_errors(target().rig, walk, with_prior, view, testing::kBuiltinUnitsPerMetre);
+  print("builtin walk from the side, COCO-17 keypoints", without);
+  print("the same with the walk's PCA prior", with);
+  EXPECT_EQ(without.fitted, static_cast<int>(walk.size()));
+  EXPECT_LT(without.pa_mpjpe, 150.0);
+  EXPECT_LT(with.pa_mpjpe, 0.8 * without.pa_mpjpe);
+}
+
+TEST(LandmarkFit, FramesWithNoPersonStayMissing) {
+  const std::vector<Pose> walk = builtin_walk();
+  const SyntheticView view = orbit_view(target().rig, hips_centre(walk), 0.0, 350.0);
+  for (bool world : {true, false}) {
+    LandmarkSequence landmarks = synthetic_landmarks(target().rig, walk, 30.0, view, {}, 100.0, world);
+    for (std::size_t f : {0u, 20u, 21u, 22u}) landmarks.frames[f].reset();
+    // A frame whose landmarks are all unseen gives no targets: missing too, not invented.
+    for (ImageLandmark& l : landmarks.frames[30]->image) l.visibility = 0.0f;
+    if (world) landmarks.frames[30]->world.reset();
+    LandmarkFitResult fit;
+    ASSERT_TRUE((LandmarkFitJob{&target().rig, &landmarks, {}, &fit}.run()));
+    ASSERT_EQ(fit.poses.size(), walk.size());
+    for (std::size_t f = 0; f < walk.size(); ++f) {
+      const bool missing = f == 0 || f == 20 || f == 21 || f == 22 || f == 30;
+      EXPECT_EQ(fit.poses[f].has_value(), !missing) << f;
+      EXPECT_EQ(fit.frames[f].found, !missing) << f;
+      if (!missing) {
+        EXPECT_EQ(fit.frames[f].world, world) << f;
+        EXPECT_LT(fit.frames[f].reprojection_error, 10.0) << f;
+      }
+    }
+    // The keys (what write_motion_file takes) are the fitted frames only, at their times.
+    ASSERT_EQ(fit.keys.keys.size(), walk.size() - 5);
+    EXPECT_DOUBLE_EQ(fit.keys.keys.front().time, 1.0 / 30.0);
+    EXPECT_EQ(validate_pose_keys(fit.keys, target().character.skeleton.joint_count()), "");
+  }
+}
+
+TEST(LandmarkFit, RefusesBadInputAndRigsWithoutLimbs) {
+  const std::vector<Pose> walk = builtin_walk();
+  const SyntheticView view = orbit_view(target().rig, hips_centre(walk), 0.0, 350.0);
+  const LandmarkSequence good = synthetic_landmarks(target().rig, std::span(walk).first(5), 30.0, view, {}, 100.0);
+  LandmarkFitResult fit;
+  EXPECT_TRUE((LandmarkFitJob{&target().rig, &good, {}, &fit}.validate()));
+  LandmarkSequence bad = good;
+  bad.frames[3]->time = bad.frames[2]->time;  // times must increase
+  EXPECT_FALSE((LandmarkFitJob{&target().rig, &bad, {}, &fit}.run()));
+  bad = good;
+  bad.frames[1]->image[5].x = std::nanf("");
+  EXPECT_FALSE((LandmarkFitJob{&target().rig, &bad, {}, &fit}.validate()));
+  bad = good;
+  (*bad.frames[1]->world)[3].y() = std::numeric_limits<float>::infinity();
+  EXPECT_FALSE((LandmarkFitJob{&target().rig, &bad, {}, &fit}.validate()));
+  bad = good;
+  bad.width = 0;
+  EXPECT_FALSE((LandmarkFitJob{&target().rig, &bad, {}, &fit}.validate()));
+  LandmarkFitOptions options;
+  options.vertical_fov_degrees = 0.0;
+  EXPECT_FALSE((LandmarkFitJob{&target().rig, &good, options, &fit}.validate()));
+  EXPECT_FALSE((LandmarkFitJob{&target().rig, &good, {}, nullptr}.validate()));
+
+  HumanoidMap no_forearm = target().reference.detection.map;
+  no_forearm.roles[static_cast<int>(HumanoidRole::LeftForearm)].clear();
+  const Character& c = target().character;
+  try {
+    build_landmark_fit_rig(c.skeleton, c.layout(), no_forearm, target().reference.pose);
+    ADD_FAILURE() << "a rig without a left forearm was taken";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("left_forearm"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace marionette

@@ -19,6 +19,8 @@ option(MARIONETTE_TESTS "Build the unit tests" ON)
 option(MARIONETTE_BENCH "Build the Google Benchmark binaries" ON)
 set(MARIONETTE_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Shared real-world test data (BVH, glTF, FBX, COLLADA); tests skip when absent")
+set(MARIONETTE_MODELS_DIR "$ENV{HOME}/.cache/marionette/models/mediapipe-pose-0.5.1675469404" CACHE PATH
+    "MediaPipe Pose's models (scripts/fetch_models.sh); the pose estimator's tests skip when absent")
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)

@@ -15,6 +15,10 @@ endfunction()
 #                          animation, ik -> retarget        (retarget: humanoid maps, motion between skeletons)
 #                                       -> motion_matching  (mocap databases, their search, the controller)
 #                                       -> pose_prior       (poses learned from mocap: PCA, GPLVM; style IK)
+#   nn -> pose_estimation (with capture, media)             neural networks: .tflite models run by XNNPACK or
+#                                                           by plain reference code; MediaPipe Pose's detector,
+#                                                           landmark model and tracking (InputError from io's
+#                                                           header only: nn stands on XNNPACK and FlatBuffers)
 #   -> io                                                   format-independent reading and writing: files,
 #                                                           text and JSON cursors, InputError, the mesh every
 #                                                           importer ends with, joint-limits and humanoid-map
@@ -76,11 +80,31 @@ marionette_library(capture SOURCES marionette/capture/landmarks.cpp
                    DEPS marionette::pose_prior marionette::retarget marionette::ik fmt::fmt)
 
 find_package(nlohmann_json 3 REQUIRED)
+# TensorFlow Lite models (nn/tflite.fbs, a subset of TFLite's schema) read by FlatBuffers code generated into the
+# build folder; XNNPACK and pthreadpool (Debian's libxnnpack-dev, libpthreadpool-dev) run them.
+find_package(FlatBuffers REQUIRED)
+set(MARIONETTE_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set(tflite_schema ${CMAKE_CURRENT_SOURCE_DIR}/marionette/nn/tflite.fbs)
+set(tflite_header ${MARIONETTE_GENERATED_DIR}/marionette/nn/tflite_generated.h)
+add_custom_command(OUTPUT ${tflite_header}
+                   COMMAND flatbuffers::flatc --cpp --gen-object-api --scoped-enums -o ${MARIONETTE_GENERATED_DIR}/marionette/nn
+                           ${tflite_schema}
+                   DEPENDS ${tflite_schema} flatbuffers::flatc
+                   COMMENT "flatc: tflite.fbs")
+find_library(XNNPACK_LIBRARY XNNPACK REQUIRED)
+find_library(PTHREADPOOL_LIBRARY pthreadpool REQUIRED)
+marionette_library(nn SOURCES marionette/nn/model.cpp marionette/nn/reference.cpp marionette/nn/tflite_reader.cpp
+                   marionette/nn/xnnpack_runtime.cpp ${tflite_header}
+                   DEPS fmt::fmt flatbuffers::flatbuffers ${XNNPACK_LIBRARY} ${PTHREADPOOL_LIBRARY})
+target_include_directories(marionette_nn SYSTEM PUBLIC ${MARIONETTE_GENERATED_DIR})
+# MediaPipe Pose: the person detector, the landmark model on the rotated crop, tracking between frames.
+marionette_library(pose_estimation SOURCES marionette/pose_estimation/pose_detector.cpp
+                   marionette/pose_estimation/pose_landmarker.cpp marionette/pose_estimation/image_crop.cpp
+                   marionette/pose_estimation/pose_estimator.cpp marionette/pose_estimation/model_file.cpp
+                   DEPS marionette::nn marionette::capture Eigen3::Eigen fmt::fmt)
 # The .mmdb payload's FlatBuffers code, generated into the build folder as
 # "marionette/io/motion_database_generated.h", with the object API (tests build payloads that break one rule
 # with it). A SYSTEM include: generated code is not held to our warnings.
-find_package(FlatBuffers REQUIRED)
-set(MARIONETTE_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(mmdb_schema ${CMAKE_CURRENT_SOURCE_DIR}/marionette/io/motion_database.fbs)
 set(mmdb_header ${MARIONETTE_GENERATED_DIR}/marionette/io/motion_database_generated.h)
 add_custom_command(OUTPUT ${mmdb_header}

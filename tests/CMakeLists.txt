@@ -5,6 +5,7 @@ add_library(marionette_test_support INTERFACE)
 target_include_directories(marionette_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(marionette_test_support INTERFACE
   MARIONETTE_DATA_DIR="${MARIONETTE_DATA_DIR}"
+  MARIONETTE_MODELS_DIR="${MARIONETTE_MODELS_DIR}"
   MARIONETTE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_link_libraries(marionette_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
@@ -44,3 +45,5 @@ add_subdirectory(ik)
 add_subdirectory(retarget)
 add_subdirectory(motion_matching)
 add_subdirectory(pose_prior)
+add_subdirectory(nn)
+add_subdirectory(pose_estimation)

@@ -1,0 +1,56 @@
+#pragma once
+// MediaPipe Pose (BlazePose GHUM) on images and video frames: the person detector on the first frame and
+// whenever the person is lost, otherwise the crop the previous frame's landmarks give; 33 landmarks in the
+// image's pixels with visibility, 33 world landmarks in metres, the presence score. One person, MediaPipe's
+// tracking; no smoothing between frames (fitting does that). Models: scripts/fetch_models.sh.
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "marionette/capture/landmarks.hpp"
+#include "marionette/media/image.hpp"
+
+namespace marionette {
+
+enum class PoseModel { lite, full, heavy };
+std::string_view pose_model_name(PoseModel model);  // "lite", "full", "heavy": MediaPipe's names
+std::optional<PoseModel> parse_pose_model(std::string_view name);
+
+// $MARIONETTE_MODELS/mediapipe-pose-0.5.1675469404, else ~/.cache/marionette/models/mediapipe-pose-0.5.1675469404:
+// where scripts/fetch_models.sh puts the models.
+std::filesystem::path default_pose_models_dir();
+
+struct PoseEstimatorOptions {
+  PoseModel model = PoseModel::full;
+  int threads = 2;
+  std::filesystem::path models_dir = default_pose_models_dir();
+  float min_detection_score = 0.5f;  // MediaPipe's min_detection_confidence
+  float min_presence_score = 0.5f;   // MediaPipe's min_tracking_confidence: below it the person is lost
+};
+
+class PoseEstimator {
+ public:
+  // Loads the detector and the landmark model: InputError for a missing or damaged file (a missing one's
+  // message says to run scripts/fetch_models.sh).
+  static PoseEstimator load(const PoseEstimatorOptions& options = {});
+  ~PoseEstimator();
+  PoseEstimator(PoseEstimator&&) noexcept;
+  PoseEstimator& operator=(PoseEstimator&&) noexcept;
+
+  // The landmarks of the one person in the frame, or nothing where none is found. Frames of one video in
+  // order: each after the first starts from the previous one's landmarks.
+  std::optional<LandmarkFrame> estimate(const RgbImage& image, double time);
+  // Forgets the previous frame: the next estimate runs the detector.
+  void reset();
+
+  const PoseEstimatorOptions& options() const;
+
+ private:
+  struct Impl;
+  explicit PoseEstimator(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace marionette

@@ -17,3 +17,4 @@ marionette_fuzzer(humanoid_map marionette::io marionette::character marionette::
 marionette_fuzzer(match_script marionette::io)   # headless motion-matching input (match run --input)
 marionette_fuzzer(motion_database marionette::io)  # motion-matching databases (.mmdb)
 marionette_fuzzer(pose_prior marionette::io)  # pose priors (PRIOR.json, ik --prior)
+marionette_fuzzer(tflite marionette::nn)  # TensorFlow Lite models (.tflite), run by the reference code

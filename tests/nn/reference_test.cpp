@@ -126,5 +126,19 @@ TEST(Reference, SparseIndicesOutOfRangeAreRefused) {
   }
 }
 
+TEST(Reference, SparseSegmentsBeyondTheIndicesAreRefused) {
+  // Found by fuzz_tflite: a middle segment past the index array, the last one right.
+  ModelBuilder b;
+  const int sparse = b.constant({2, 3}, std::vector<float>{1, 2, 3});
+  b.model().tensors[sparse].sparsity = Sparsity{{0, 1}, {{true, 2, {}, {}}, {false, 0, {0, 10, 3}, {0, 2, 1}}}};
+  b.output(b.op(make(OpType::densify), {sparse}, {2, 3}));
+  try {
+    check_model(b.model());
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "test: tensor 0: sparsity: dimension 1's segments decrease at 1");
+  }
+}
+
 }  // namespace
 }  // namespace marionette::nn

@@ -299,10 +299,11 @@ std::vector<std::int64_t> sparse_positions(const Tensor& tensor, const std::stri
                          positions.size() + 1));
       if (dim.segments.front() != 0 || static_cast<std::size_t>(dim.segments.back()) != dim.indices.size())
         fail(fmt::format("sparsity: dimension {}'s segments do not span its {} indices", level, dim.indices.size()));
-      next.reserve(dim.indices.size());
-      for (std::size_t r = 0; r < positions.size(); ++r) {
+      for (std::size_t r = 0; r + 1 < dim.segments.size(); ++r)
         if (dim.segments[r] > dim.segments[r + 1])
           fail(fmt::format("sparsity: dimension {}'s segments decrease at {}", level, r));
+      next.reserve(dim.indices.size());
+      for (std::size_t r = 0; r < positions.size(); ++r) {
         for (int k = dim.segments[r]; k < dim.segments[r + 1]; ++k) {
           const int i = dim.indices[k];
           if (i < 0 || i >= extent)

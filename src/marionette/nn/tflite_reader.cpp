@@ -85,6 +85,7 @@ std::vector<int> ints(const flatbuffers::Vector<T>* v) {
 }
 
 std::vector<int> index_vector(fb::SparseIndexVector type, const void* value, const std::string& where) {
+  if (!value) type = fb::SparseIndexVector::NONE;  // a type without its table
   switch (type) {
     case fb::SparseIndexVector::Int32Vector: return ints(static_cast<const fb::Int32Vector*>(value)->values());
     case fb::SparseIndexVector::Uint16Vector: return ints(static_cast<const fb::Uint16Vector*>(value)->values());

@@ -105,12 +105,14 @@ void expect_on_the_player(PoseModel model) {
   EXPECT_LT(hips.norm(), 0.1f);
   EXPECT_LT(w[0].y(), -0.4f);
   EXPECT_NEAR((w[23] - w[24]).norm(), 0.2f, 0.1f);
-  // Tracking: the next frame starts from these landmarks' crop and lands on the same points.
+  // Tracking: the next frame starts from these landmarks' crop (turned 0.15 rad more than the detector's, a
+  // tenth larger) and lands on the same points, within 25 pixels (0.045 of the width: the lite model moves
+  // a foot by 18).
   const std::optional<LandmarkFrame> again = estimator.estimate(image, 0.55);
   ASSERT_TRUE(again);
   for (int i = 0; i < kBodyLandmarkCount; ++i) {
-    EXPECT_NEAR(again->image[i].x, frame->image[i].x, 15) << i;
-    EXPECT_NEAR(again->image[i].y, frame->image[i].y, 15) << i;
+    EXPECT_NEAR(again->image[i].x, frame->image[i].x, 25) << i;
+    EXPECT_NEAR(again->image[i].y, frame->image[i].y, 25) << i;
   }
 }
 

@@ -18,7 +18,7 @@ TEST(DecodeLandmarks, ProjectsThroughTheRotatedCrop) {
   std::copy(std::begin(right), std::end(right), raw.begin() + 5);
   world[3] = 0.3f, world[4] = 0.1f, world[5] = -0.2f;  // landmark 1
   const Roi roi{{300, 200}, 100, 100, std::numbers::pi_v<float> / 2};
-  const LandmarkResult r = decode_landmarks(raw, world, 0.75f, roi);
+  const LandmarkResult r = decode_landmarks(raw, {}, world, 0.75f, roi);
   EXPECT_EQ(r.presence, 0.75f);
   EXPECT_NEAR(r.image[0].position.x(), 300, 1e-4f);
   EXPECT_NEAR(r.image[0].position.y(), 200, 1e-4f);
@@ -32,6 +32,27 @@ TEST(DecodeLandmarks, ProjectsThroughTheRotatedCrop) {
   EXPECT_NEAR(r.world[1].x(), -0.1f, 1e-6f);
   EXPECT_NEAR(r.world[1].y(), 0.3f, 1e-6f);
   EXPECT_FLOAT_EQ(r.world[1].z(), -0.2f);
+}
+
+TEST(RefineFromHeatmap, WeightedMeanAroundTheLandmarkWhereConfident) {
+  std::vector<float> landmarks(kModelLandmarks * 5, 0.0f);
+  landmarks[0] = 10.5f / 64, landmarks[1] = 20.5f / 64;           // landmark 0 in cell (10, 20)
+  landmarks[5] = 40.5f / 64, landmarks[6] = 40.5f / 64;           // landmark 1: no confident cell near it
+  landmarks[10] = 1.5f, landmarks[11] = 0.5f;                     // landmark 2 outside: kept
+  std::vector<float> heatmap(64 * 64 * kModelLandmarks, -20.0f);  // sigmoid ~0 everywhere
+  const auto cell = [&](int row, int column, int landmark) -> float& {
+    return heatmap[(static_cast<std::size_t>(row) * 64 + column) * kModelLandmarks + landmark];
+  };
+  cell(21, 12, 0) = 20.0f;  // confidence ~1, in landmark 0's 7 x 7 window
+  cell(22, 13, 0) = 0.0f;   // confidence 0.5
+  cell(41, 41, 1) = -1.0f;  // 0.27: below 0.5
+  cell(20, 10, 2) = 20.0f;
+  std::vector<float> refined = landmarks;
+  refine_from_heatmap(refined, heatmap, 64, 64);
+  EXPECT_NEAR(refined[0], (12 * 1.0f + 13 * 0.5f) / 1.5f / 64, 1e-4f);
+  EXPECT_NEAR(refined[1], (21 * 1.0f + 22 * 0.5f) / 1.5f / 64, 1e-4f);
+  EXPECT_EQ(refined[5], landmarks[5]);
+  EXPECT_EQ(refined[10], landmarks[10]);
 }
 
 TEST(DecodeLandmarks, TrackingRoiFromTheAuxiliaryLandmarks) {

@@ -21,14 +21,14 @@ float anchor_scale(float min_scale, float max_scale, std::size_t index, std::siz
   return min_scale + (max_scale - min_scale) * static_cast<float>(index) / static_cast<float>(count - 1);
 }
 
-float sigmoid(float x) { return 1.0f / (1.0f + std::exp(-x)); }
-
 float normalize_radians(float angle) {
   constexpr float two_pi = 2 * std::numbers::pi_v<float>;
   return angle - two_pi * std::floor((angle + std::numbers::pi_v<float>) / two_pi);
 }
 
 }  // namespace
+
+float sigmoid(float x) { return 1.0f / (1.0f + std::exp(-x)); }
 
 std::vector<Anchor> ssd_anchors(const SsdAnchorOptions& o) {
   std::vector<Anchor> anchors;

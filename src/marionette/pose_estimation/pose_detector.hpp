@@ -54,6 +54,9 @@ std::vector<Detection> weighted_non_max_suppression(std::vector<Detection> detec
 
 float intersection_over_union(const Detection& a, const Detection& b);
 
+// The logistic function: the models' logits (scores, visibility, presence, heatmaps) to probabilities.
+float sigmoid(float x);
+
 // MediaPipe's AlignmentPointsRectsCalculator + RectTransformationCalculator: a square centred on `start`,
 // 2 |end - start| wide times `scale`, turned so that start -> end points up. Points in image pixels.
 Roi alignment_roi(const Eigen::Vector2f& start, const Eigen::Vector2f& end, float scale);

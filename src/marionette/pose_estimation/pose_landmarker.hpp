@@ -1,8 +1,9 @@
 #pragma once
 // MediaPipe Pose's landmark model (pose_landmark_lite|full|heavy.tflite, 256x256): the region of interest
 // cropped (rotated, bilinear, edges replicated, RGB in [0, 1]), the model run for its landmarks, presence score
-// and world landmarks (its segmentation mask and heatmap are not computed), and the 39 landmarks decoded and
-// projected back into the image (MediaPipe's TensorsToLandmarks, LandmarkProjection, WorldLandmarkProjection).
+// heatmap and world landmarks (its segmentation mask is not computed), and the 39 landmarks decoded,
+// refined by the heatmap and projected back into the image (MediaPipe's TensorsToLandmarks,
+// RefineLandmarksFromHeatmap, LandmarkProjection, WorldLandmarkProjection).
 #include <Eigen/Core>
 #include <array>
 #include <filesystem>
@@ -29,10 +30,16 @@ struct LandmarkResult {
   std::array<Eigen::Vector3f, kModelLandmarks> world{};  // metres, hips at the origin, the crop's rotation undone
 };
 
+// The heatmap's refinement (MediaPipe's RefineLandmarksFromHeatmapCalculator, kernel 7): each landmark's x
+// and y (normalised to the model's input) become the sigmoid-weighted mean position of the heatmap's 7 x 7
+// cells around it, where the most confident of them reaches `min_confidence`. `heatmap` is H x W x 39.
+void refine_from_heatmap(std::span<float> landmarks, std::span<const float> heatmap, int height, int width,
+                         int kernel = 7, float min_confidence = 0.5f);
+
 // Decodes the model's outputs: `landmarks` 39 x (x, y, z, visibility, presence) in the 256x256 input's pixels,
-// `world` 39 x (x, y, z), for a crop taken at `roi`.
-LandmarkResult decode_landmarks(std::span<const float> landmarks, std::span<const float> world, float presence,
-                                const Roi& roi, int input_size = 256);
+// refined by `heatmap` (64 x 64 x 39; none where empty), `world` 39 x (x, y, z), for a crop taken at `roi`.
+LandmarkResult decode_landmarks(std::span<const float> landmarks, std::span<const float> heatmap,
+                                std::span<const float> world, float presence, const Roi& roi, int input_size = 256);
 
 class PoseLandmarker {
  public:
@@ -45,7 +52,7 @@ class PoseLandmarker {
 
  private:
   nn::XnnpackRuntime runtime_;
-  std::size_t landmarks_ = 0, presence_ = 0, world_ = 0;  // the outputs' positions in the model
+  std::size_t landmarks_ = 0, presence_ = 0, heatmap_ = 0, world_ = 0;  // the outputs' positions in the model
 };
 
 }  // namespace marionette::pose

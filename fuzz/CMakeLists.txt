@@ -18,3 +18,4 @@ marionette_fuzzer(match_script marionette::io)   # headless motion-matching inpu
 marionette_fuzzer(motion_database marionette::io)  # motion-matching databases (.mmdb)
 marionette_fuzzer(pose_prior marionette::io)  # pose priors (PRIOR.json, ik --prior)
 marionette_fuzzer(keypoints marionette::io)  # COCO, OpenPose and landmarks files (capture --keypoints)
+marionette_fuzzer(tflite marionette::nn)  # TensorFlow Lite models (.tflite), run by the reference code

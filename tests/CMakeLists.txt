@@ -6,6 +6,7 @@ target_include_directories(marionette_test_support INTERFACE ${CMAKE_CURRENT_SOU
 target_compile_definitions(marionette_test_support INTERFACE
   MARIONETTE_DATA_DIR="${MARIONETTE_DATA_DIR}"
   MARIONETTE_MEDIA_DIR="${MARIONETTE_MEDIA_DIR}"
+  MARIONETTE_MODELS_DIR="${MARIONETTE_MODELS_DIR}"
   MARIONETTE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_link_libraries(marionette_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
@@ -47,3 +48,5 @@ add_subdirectory(retarget)
 add_subdirectory(motion_matching)
 add_subdirectory(pose_prior)
 add_subdirectory(capture)
+add_subdirectory(nn)
+add_subdirectory(pose_estimation)

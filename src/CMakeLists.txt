@@ -180,8 +180,9 @@ marionette_library(render SOURCES marionette/render/gl.cpp marionette/render/con
                    marionette/render/offscreen.cpp marionette/render/timers.cpp
                    DEPS marionette::playback marionette::io marionette::media PkgConfig::EPOXY PkgConfig::STB glfw)
 marionette_library(app SOURCES app/app.cpp app/controls.cpp app/files.cpp app/gui.cpp app/ik_tool.cpp app/timeline.cpp
-                   app/play_mode.cpp app/retarget_panel.cpp
+                   app/play_mode.cpp app/retarget_panel.cpp app/capture_panel.cpp
                    DEPS marionette::render marionette::project marionette::ik marionette::motion_matching marionette::pose_prior
+                        marionette::capture marionette::pose_estimation marionette::media
                         PkgConfig::IMGUI glfw
                         nlohmann_json::nlohmann_json)
 

@@ -287,6 +287,7 @@ void upload_shown_character(AppState& state, Renderer& renderer, Uploaded& uploa
 void draw_frame(AppState& state, Renderer& renderer, SceneView& scene, GLFWwindow* window, GuiContext& context,
                 double seconds) {
   glfwGetWindowSize(window, &context.width, &context.height);
+  poll_capture(state);
   const int panel = state.show_gui ? std::min(kPanelWidth, context.width / 2) : 0;
   // The scene: right of the panel, above the timeline strip (as tall as it was last frame).
   const int strip = state.show_gui && state.character ? std::min(state.timeline.strip_height, context.height / 2) : 0;
@@ -338,6 +339,8 @@ void run_app(const AppOptions& options) {
   if (!options.match.empty()) load_play_database(state, options.match);
   for (const std::string& prior : options.priors) ik_load_prior(state, prior);
   if (options.play) toggle_play_mode(state);
+  if (!options.video.empty()) open_capture_video(state, options.video);
+  if (options.capture) start_capture(state);
 
   std::string title;
   double last = glfwGetTime();
@@ -360,6 +363,7 @@ void run_app(const AppOptions& options) {
     if (options.quit_after > 0.0 && now - start >= options.quit_after) break;
   }
   if (options.quit_after > 0.0) {
+    if (options.capture) wait_for_capture(state);  // what was captured, not how far it got in the time
     const double seconds = glfwGetTime() - start;
     nlohmann::ordered_json out = {
         {"view", view_name(state.draw.view)},
@@ -379,6 +383,13 @@ void run_app(const AppOptions& options) {
                      {"character", play_character_name(p.shown)},
                      {"style", p.database->styles.empty() ? "" : p.database->styles[p.style]}};
     }
+    if (const CapturePanel& c = state.capture; c.video || !c.error.empty())
+      out["capture"] = {{"video", c.video ? c.video->path : ""},
+                        {"frames", c.video ? c.video->frames.size() : 0},
+                        {"captured", c.landmarks ? c.landmarks->frames.size() : 0},
+                        {"running", c.work != nullptr},
+                        {"keys", state.timeline.clip.keys.size()},
+                        {"error", c.error}};
     if (const RetargetPanel& r = state.retarget; r.source)
       out["retarget"] = {{"clip_file", r.source->source}, {"playing", retarget_playing(state)}, {"error", r.error}};
     fmt::print("{}\n", out.dump());

@@ -18,6 +18,8 @@ struct AppOptions {
   bool play = false;                // start in play mode (with `match`)
   std::string clip_file;            // a clip file played on `file` through the humanoid maps (the Retarget panel)
   std::vector<std::string> priors;  // pose priors (PRIOR.json) for style IK; the last one is chosen
+  std::string video;                // a video for the Capture panel, or none
+  bool capture = false;             // capture it at once (with `video`)
 };
 
 // No window could be opened: no display, or no OpenGL 3.3 there. The message is one line.

@@ -9,6 +9,7 @@
 #include "app/controls.hpp"
 #include "app/files.hpp"
 #include "app/play_mode.hpp"
+#include "app/capture_panel.hpp"
 #include "app/retarget_panel.hpp"
 
 namespace marionette::app {
@@ -178,6 +179,8 @@ void main_panel(AppState& state, const GuiContext& context) {
     if (ImGui::CollapsingHeader("Inverse kinematics")) ik_section(state);
     if (ImGui::CollapsingHeader("Retarget", state.retarget.source ? ImGuiTreeNodeFlags_DefaultOpen : 0))
       retarget_section(state);
+    if (ImGui::CollapsingHeader("Capture", state.capture.video ? ImGuiTreeNodeFlags_DefaultOpen : 0))
+      capture_section(state);
   }
   ImGui::Separator();
   if (ImGui::Button(state.show_help ? "Hide help (H)" : "Help (H)")) state.show_help = !state.show_help;
@@ -291,6 +294,7 @@ void draw_gui(AppState& state, const GuiContext& context) {
   main_panel(state, context);
   stats_overlay(state, context);
   status_bar(state);
+  capture_video_window(state);
   if (state.show_help) help_window(state);
   if (state.show_browser) browser_window(state);
 }

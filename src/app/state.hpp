@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "app/capture_panel.hpp"
 #include "app/files.hpp"
 #include "app/timeline.hpp"
 #include "app/ik_tool.hpp"
@@ -39,6 +40,7 @@ struct AppState {
   IkTool ik;               // right-drag inverse kinematics, pins and joint limits
   PlayMode play;           // key 6: a motion-matching character steered by the keyboard or a gamepad
   RetargetPanel retarget;  // a clip file played on the character through the humanoid maps
+  CapturePanel capture;    // a video beside the character, captured onto the timeline
   // Bumped whenever the character drawn may have changed (a file opened, play mode's character): the
   // renderer uploads the one shown again.
   int character_generation = 0;

@@ -3,6 +3,7 @@
 // marionette/io/errors.hpp.
 #include <filesystem>
 #include <initializer_list>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -15,6 +16,8 @@
 
 #include "marionette/animation/keys.hpp"
 #include "marionette/animation/raw_track_clip.hpp"
+#include "marionette/pose_prior/pose_prior.hpp"
+#include "marionette/pose_prior/style_prior.hpp"
 #include "marionette/project/document.hpp"
 
 namespace marionette {
@@ -42,6 +45,7 @@ void add_ik_command(CLI::App& app);
 void add_retarget_command(CLI::App& app);
 void add_match_command(CLI::App& app);
 void add_prior_command(CLI::App& app);
+void add_capture_command(CLI::App& app);
 // The --weights option of `match run` and `bench match`: parse_feature_weights of `text` (the defaults where
 // empty), UsageError otherwise.
 FeatureWeights weights_option(const std::string& text);
@@ -115,6 +119,14 @@ class ProgressBar {
   int last_tenth_ = -1;
   double started_, last_drawn_ = -1;
 };
+
+// A prior from PRIOR.json bound to the character (make_style_prior), with the prior it owns; none for an
+// empty path. InputError for a file that does not read or does not bind to the character.
+struct LoadedPrior {
+  PosePrior prior;
+  std::unique_ptr<StylePrior> style;
+};
+std::unique_ptr<LoadedPrior> load_prior(const std::string& path, const Character& c);
 
 // The median of timing samples (the upper one of an even count; 0 for none).
 double median(std::vector<double> samples);

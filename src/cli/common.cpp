@@ -18,6 +18,7 @@
 #include "marionette/bvh/bvh.hpp"
 #include "marionette/gltf/gltf_writer.hpp"
 #include "marionette/io/input_error.hpp"
+#include "marionette/io/pose_prior_file.hpp"
 #include "marionette/project/clip_file.hpp"
 
 namespace marionette::cli {
@@ -149,6 +150,19 @@ void ProgressBar::update(std::size_t done) {
 
 void ProgressBar::finish() {
   if (terminal_) fmt::print(stderr, "\n");
+}
+
+std::unique_ptr<LoadedPrior> load_prior(const std::string& path, const Character& c) {
+  if (path.empty()) return nullptr;
+  auto loaded = std::make_unique<LoadedPrior>();
+  loaded->prior = read_pose_prior(path);
+  const WeightedPosePrior parts[] = {{&loaded->prior, 1.0}};
+  try {
+    loaded->style = make_style_prior(c.skeleton, c.clips.empty() ? nullptr : &c.clips.front(), parts);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(fmt::format("{}: {}", path, e.what()));
+  }
+  return loaded;
 }
 
 double median(std::vector<double> samples) {

@@ -47,24 +47,6 @@ struct IkCommandOptions {
   std::string out;
 };
 
-// A prior from PRIOR.json bound to the character (make_style_prior), with the prior it owns.
-struct LoadedPrior {
-  PosePrior prior;
-  std::unique_ptr<StylePrior> style;
-};
-std::unique_ptr<LoadedPrior> load_prior(const std::string& path, const Character& c) {
-  if (path.empty()) return nullptr;
-  auto loaded = std::make_unique<LoadedPrior>();
-  loaded->prior = read_pose_prior(path);
-  const WeightedPosePrior parts[] = {{&loaded->prior, 1.0}};
-  try {
-    loaded->style = make_style_prior(c.skeleton, c.clips.empty() ? nullptr : &c.clips.front(), parts);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(fmt::format("{}: {}", path, e.what()));
-  }
-  return loaded;
-}
-
 int find_joint(const Skeleton& s, const std::string& name, std::string_view option) {
   const std::optional<int> j = s.find(name);
   if (!j) throw UsageError(fmt::format("{}: no joint named \"{}\" (marionette info FILE lists them)", option, name));

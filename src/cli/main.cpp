@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   cli::add_retarget_command(app);
   cli::add_match_command(app);
   cli::add_prior_command(app);
+  cli::add_capture_command(app);
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) cli::run_default_view();

@@ -24,13 +24,16 @@ struct ViewOptions {
   std::vector<std::string> priors;
   bool play = false;
   std::string clip_file;
+  std::string video;
+  bool capture = false;
 };
 
 void run_view(const ViewOptions& o) {
   const auto [width, height] = parse_size(o.size);
   try {
     if (o.play && o.match.empty()) throw UsageError("--play needs a motion database: --match DB.mmdb");
-    app::run_app({o.file, width, height, kViewNames.at(o.view), o.quit_after, o.match, o.play, o.clip_file, o.priors});
+    app::run_app({o.file, width, height, kViewNames.at(o.view), o.quit_after, o.match, o.play, o.clip_file, o.priors,
+                  o.video, o.capture});
   } catch (const app::WindowError& e) {
     throw UsageError(e.what());
   }
@@ -52,6 +55,9 @@ void add_view_command(CLI::App& app) {
   cmd->add_flag("--play", o->play, "start in play mode (with --match)");
   cmd->add_option("--clip-file", o->clip_file,
                   "play this file's clip on FILE through the humanoid maps, live (the Retarget panel)");
+  cmd->add_option("--video", o->video,
+                  "a video, image or folder of images for the Capture panel, shown beside the character");
+  cmd->add_flag("--capture", o->capture, "capture --video onto the timeline at once");
   cmd->add_option("--prior", o->priors, "pose priors (PRIOR.json) for style IK: right-drag joints in a style");
   cmd->callback([o] { run_view(*o); });
 }

@@ -1,0 +1,317 @@
+// `marionette capture INPUT --out OUT.bvh|OUT.glb`: a video, an image or a folder of images (or another
+// estimator's keypoints) to a clip on a humanoid character: MediaPipe Pose's landmarks per frame
+// (pose_estimation/), fitted onto the character (capture/landmark_fit), optionally drawn over the frames.
+// `marionette bench capture INPUT`: the same path timed stage by stage.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "marionette/capture/landmark_fit.hpp"
+#include "marionette/capture/pose_error.hpp"
+#include "marionette/io/humanoid_map_file.hpp"
+#include "marionette/io/input_error.hpp"
+#include "marionette/io/keypoints_file.hpp"
+#include "marionette/media/drawing.hpp"
+#include "marionette/media/frame_source.hpp"
+#include "marionette/media/image_file.hpp"
+#include "marionette/pose_estimation/pose_estimator.hpp"
+#include "marionette/skeleton/local_to_model.hpp"
+
+namespace marionette::cli {
+namespace {
+
+struct CaptureOptions {
+  std::string input, keypoints, format, model = "full", to = "builtin:", map, out, landmarks, overlay, prior;
+  std::string truth, models_dir;
+  double prior_weight = 1.0, fov = kDefaultVerticalFovDegrees, fps = 30.0;
+  std::string size;  // for keypoints without an input: WxH
+  int threads = 2;
+  bool no_filter = false, no_foot_lock = false, image_only = false;
+};
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+FrameSourceOptions frame_options(const CaptureOptions& o) {
+  FrameSourceOptions f;
+  f.image_fps = o.fps;
+  return f;
+}
+
+PoseModel model_option(const std::string& name) {
+  const std::optional<PoseModel> m = parse_pose_model(name);
+  if (!m) throw UsageError(fmt::format("--model: expected lite, full or heavy, found \"{}\"", name));
+  return *m;
+}
+
+PoseEstimatorOptions estimator_options(const CaptureOptions& o) {
+  PoseEstimatorOptions e;
+  e.model = model_option(o.model);
+  e.threads = o.threads;
+  if (!o.models_dir.empty()) e.models_dir = o.models_dir;
+  return e;
+}
+
+// Per-stage seconds of the estimator's pass over the input.
+struct EstimateTimes {
+  double decode = 0, estimate = 0;
+};
+
+// MediaPipe's landmarks of every frame of the input, with a progress bar.
+LandmarkSequence estimate_landmarks(const CaptureOptions& o, EstimateTimes& times) {
+  PoseEstimator estimator = PoseEstimator::load(estimator_options(o));
+  const std::unique_ptr<FrameSource> source = open_frame_source(o.input, frame_options(o));
+  const FrameSourceInfo& info = source->info();
+  LandmarkSequence sequence;
+  sequence.width = info.width;
+  sequence.height = info.height;
+  sequence.fps = info.fps > 0 ? info.fps : o.fps;
+  sequence.model = o.model;
+  ProgressBar progress("capture", static_cast<std::size_t>(info.frame_count.value_or(0)), "frames");
+  VideoFrame frame;
+  for (;;) {
+    auto start = std::chrono::steady_clock::now();
+    if (!source->next(frame)) break;
+    times.decode += seconds_since(start);
+    start = std::chrono::steady_clock::now();
+    sequence.frames.push_back(estimator.estimate(frame.image, frame.time));
+    times.estimate += seconds_since(start);
+    progress.update(sequence.frames.size());
+  }
+  progress.finish();
+  return sequence;
+}
+
+LandmarkSequence read_keypoint_landmarks(const CaptureOptions& o) {
+  KeypointsOptions k;
+  if (!o.format.empty()) {
+    k.format = parse_keypoints_format(o.format);
+    if (!k.format)
+      throw UsageError(fmt::format("--format: expected coco, openpose or mediapipe, found \"{}\"", o.format));
+  }
+  k.fps = o.fps;
+  if (!o.input.empty()) {
+    const FrameSourceInfo info = open_frame_source(o.input, frame_options(o))->info();
+    k.width = info.width;
+    k.height = info.height;
+    if (info.fps > 0) k.fps = info.fps;
+  } else if (!o.size.empty()) {
+    std::tie(k.width, k.height) = parse_size(o.size);
+  }
+  LandmarkSequence sequence = read_keypoints(o.keypoints, k);
+  if (sequence.width <= 0 || sequence.height <= 0)
+    throw UsageError(
+        fmt::format("{}: the keypoints do not give the image's size: give INPUT (the video they came "
+                    "from) or --size WxH",
+                    o.keypoints));
+  return sequence;
+}
+
+// The clip's frames as ranges [first, last] of frames without a person.
+nlohmann::ordered_json missing_ranges(const LandmarkFitResult& fit) {
+  nlohmann::ordered_json ranges = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < fit.frames.size(); ++i) {
+    if (fit.frames[i].found) continue;
+    std::size_t j = i;
+    while (j + 1 < fit.frames.size() && !fit.frames[j + 1].found) ++j;
+    ranges.push_back({i, j});
+    i = j;
+  }
+  return ranges;
+}
+
+// Where the fitted skeleton's joints fall in the image: model space back to the camera, then projected.
+std::vector<Eigen::Vector2f> project_joints(const Skeleton& skeleton, const Pose& pose, const LandmarkFitResult& fit,
+                                            const PinholeCamera& camera) {
+  std::vector<Transform> model(static_cast<std::size_t>(skeleton.joint_count()));
+  LocalToModelJob{.skeleton = &skeleton, .pose = &pose, .root = Transform::Identity(), .output = model}.run();
+  const Transform camera_from_model = fit.model_from_camera.inverse();
+  std::vector<Eigen::Vector2f> points;
+  points.reserve(model.size());
+  for (const Transform& t : model) {
+    const Eigen::Vector3d c = camera_from_model * t.translation();
+    points.push_back(c.z() > 1e-6 ? Eigen::Vector2f(camera.project(c).cast<float>())
+                                  : Eigen::Vector2f::Constant(std::numeric_limits<float>::quiet_NaN()));
+  }
+  return points;
+}
+
+// Each input frame with its landmarks and the fitted skeleton drawn over it, numbered by frame.
+void write_overlays(const CaptureOptions& o, const Skeleton& skeleton, const LandmarkSequence& landmarks,
+                    const LandmarkFitResult& fit) {
+  const std::unique_ptr<FrameSource> source = open_frame_source(o.input, frame_options(o));
+  const PinholeCamera camera{landmarks.width, landmarks.height, o.fov};
+  ProgressBar progress("capture: overlay", landmarks.frames.size(), "frames");
+  VideoFrame frame;
+  for (std::size_t i = 0; i < landmarks.frames.size() && source->next(frame); ++i) {
+    if (fit.poses[i]) {
+      const std::vector<Eigen::Vector2f> points = project_joints(skeleton, *fit.poses[i], fit, camera);
+      draw_bones(frame.image, points, skeleton.parents(), Rgb{255, 255, 255}, 3.0f, 4.0f);
+    }
+    if (landmarks.frames[i]) draw_landmarks(frame.image, *landmarks.frames[i]);
+    write_png(sequence_path(o.overlay, static_cast<int>(i)), frame.image);
+    progress.update(i + 1);
+  }
+  progress.finish();
+}
+
+// --truth: the fitted limb joints against a clip of the true motion on the target, frame by frame at the
+// input's rate: the mean PA-MPJPE (each frame aligned by a similarity transform first, as pose estimation
+// reports it) in the target's units.
+nlohmann::ordered_json truth_error(const CaptureOptions& o, const LandmarkFitRig& rig, const LandmarkFitResult& fit,
+                                   double fps) {
+  const Character truth = load_for_command(o.to, o.truth);
+  if (truth.clips.empty()) throw InputError(fmt::format("{}: expected a clip, found none", o.truth));
+  const ClipPlayer player(truth.skeleton, truth.clips.front());
+  Pose pose(truth.skeleton.joint_count());
+  std::vector<double> errors;
+  for (std::size_t i = 0; i < fit.poses.size(); ++i) {
+    if (!fit.poses[i] || !player.sample(static_cast<double>(i) / fps, WrapMode::Clamp, pose)) continue;
+    errors.push_back(
+        procrustes_aligned_mpjpe(limb_joint_positions(rig, *fit.poses[i]), limb_joint_positions(rig, pose)));
+  }
+  double sum = 0;
+  for (double e : errors) sum += e;
+  return {{"clip", o.truth},
+          {"frames", errors.size()},
+          {"pa_mpjpe", errors.empty() ? 0.0 : sum / static_cast<double>(errors.size())},
+          {"pa_mpjpe_median", median(errors)}};
+}
+
+void run_capture(const CaptureOptions& o) {
+  require_extension("--out", o.out, {".bvh", ".glb"});
+  if (!o.landmarks.empty()) require_extension("--landmarks", o.landmarks, {".json"});
+  if (o.input.empty() && o.keypoints.empty()) throw UsageError("capture: expected INPUT, or --keypoints FILE");
+  if (!o.overlay.empty()) {
+    if (o.input.empty()) throw UsageError("--overlay: draws on INPUT's frames: give INPUT");
+    if (number_field(o.overlay).begin == std::string::npos)
+      throw UsageError(
+          fmt::format("--overlay: expected a %04d in the name for the frame number, found \"{}\"", o.overlay));
+  }
+  if (!(o.fps > 0 && o.fps <= 1000))
+    throw UsageError(fmt::format("--fps: expected a rate in (0, 1000], found {}", o.fps));
+  if (!(o.fov > 1 && o.fov < 179))
+    throw UsageError(fmt::format("--fov: expected degrees in (1, 179), found {}", o.fov));
+  if (o.keypoints.empty()) model_option(o.model);  // a bad --model is a usage error before any work
+
+  const Character target = load_for_command(o.to);
+  const MappedHumanoid mapped = map_humanoid(target.skeleton, target.clips.empty() ? nullptr : &target.clips.front(),
+                                             std::nullopt, o.map, target.source);
+  const std::unique_ptr<LoadedPrior> prior = load_prior(o.prior, target);
+
+  EstimateTimes times;
+  const auto started = std::chrono::steady_clock::now();
+  const LandmarkSequence landmarks = o.keypoints.empty() ? estimate_landmarks(o, times) : read_keypoint_landmarks(o);
+  if (!o.landmarks.empty()) write_landmarks(o.landmarks, landmarks);
+
+  LandmarkFitRig rig;
+  try {
+    rig = build_landmark_fit_rig(target.skeleton, target.layout(), mapped.map, mapped.reference.pose);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(fmt::format("{}: {}", target.source, e.what()));
+  }
+  LandmarkFitResult fit;
+  LandmarkFitJob job{.rig = &rig, .landmarks = &landmarks, .options = {}, .output = &fit};
+  job.options.input = o.image_only ? LandmarkInput::Image : LandmarkInput::Automatic;
+  job.options.filter = !o.no_filter;
+  job.options.vertical_fov_degrees = o.fov;
+  job.options.prior = prior ? prior->style.get() : nullptr;
+  job.options.prior_weight = o.prior_weight;
+  job.options.lock_feet = !o.no_foot_lock;
+  const auto fit_started = std::chrono::steady_clock::now();
+  if (!job.run())
+    throw InputError(fmt::format("{}: the landmarks cannot be fitted (sizes, times or values out of range)",
+                                 o.keypoints.empty() ? o.input : o.keypoints));
+  const double fit_seconds = seconds_since(fit_started);
+  const std::size_t found = static_cast<std::size_t>(
+      std::count_if(fit.frames.begin(), fit.frames.end(), [](const LandmarkFitFrameInfo& f) { return f.found; }));
+  if (found == 0)
+    throw InputError(fmt::format("{}: expected a person in some frame, found none in {} frames",
+                                 o.keypoints.empty() ? o.input : o.keypoints, landmarks.frames.size()));
+  const int written = write_motion_file(o.out, target, fit.keys, landmarks.fps, TrackInterpolation::Linear);
+  if (!o.overlay.empty()) write_overlays(o, target.skeleton, landmarks, fit);
+
+  nlohmann::ordered_json summary;
+  summary["out"] = o.out;
+  summary["input"] = o.keypoints.empty() ? o.input : o.keypoints;
+  summary["model"] = landmarks.model;
+  summary["size"] = {landmarks.width, landmarks.height};
+  summary["fps"] = landmarks.fps;
+  summary["frames"] = landmarks.frames.size();
+  summary["frames_with_person"] = found;
+  summary["frames_written"] = written;
+  summary["missing"] = missing_ranges(fit);
+  double residual = 0, reprojection = 0;
+  int contacts = 0;
+  for (const LandmarkFitFrameInfo& f : fit.frames) {
+    if (!f.found) continue;
+    residual += f.residual;
+    reprojection += f.reprojection_error;
+    contacts += f.contacts[0] + f.contacts[1];
+  }
+  summary["mean_residual"] = residual / static_cast<double>(found);
+  summary["mean_reprojection_px"] = reprojection / static_cast<double>(found);
+  summary["foot_contact_frames"] = contacts;
+  const double n = static_cast<double>(std::max<std::size_t>(landmarks.frames.size(), 1));
+  summary["ms_per_frame"] = {
+      {"decode", 1e3 * times.decode / n}, {"estimate", 1e3 * times.estimate / n}, {"fit", 1e3 * fit_seconds / n}};
+  summary["seconds"] = seconds_since(started);
+  if (!o.landmarks.empty()) summary["landmarks"] = o.landmarks;
+  if (!o.truth.empty()) summary["truth"] = truth_error(o, rig, fit, landmarks.fps);
+  print_json(summary);
+}
+
+void add_capture_options(CLI::App& cmd, CaptureOptions& o) {
+  cmd.add_option("--model", o.model, "the landmark model: lite, full (default) or heavy (MediaPipe Pose's)");
+  cmd.add_option("--threads", o.threads, "threads for inference (default 2)")->check(CLI::Range(1, 64));
+  cmd.add_option(
+      "--models", o.models_dir,
+      "the models' folder (default $MARIONETTE_MODELS/mediapipe-pose-..., or ~/.cache/marionette/models/..., "
+      "where scripts/fetch_models.sh puts them)");
+  cmd.add_option("--fps", o.fps,
+                 "frames per second of a folder of images, or of keypoints without a video (default 30)");
+}
+
+}  // namespace
+
+void add_capture_command(CLI::App& app) {
+  auto o = std::make_shared<CaptureOptions>();
+  auto* cmd = app.add_subcommand("capture",
+                                 "Markerless capture: a video, an image or a folder of images (or keypoints) to a clip "
+                                 "on a humanoid");
+  cmd->add_option("INPUT", o->input, "a video (any FFmpeg reads), an image (.jpg, .png, .bmp) or a folder of images");
+  cmd->add_option("--keypoints", o->keypoints,
+                  "another estimator's keypoints instead of ours: COCO-17 results JSON, OpenPose BODY_25 JSON (a file "
+                  "or a folder of them) or a landmarks file of ours");
+  cmd->add_option("--format", o->format,
+                  "the keypoints' format: coco, openpose or mediapipe (default: from the content)");
+  cmd->add_option("--size", o->size, "WxH of the images the keypoints came from, without INPUT");
+  add_capture_options(*cmd, *o);
+  cmd->add_option("--to", o->to, "the humanoid to animate: any character file, or builtin: (default)");
+  cmd->add_option("--map", o->map, "the target's humanoid map (default: found, or FILE.humanoid.json beside it)");
+  cmd->add_option("--prior", o->prior, "a pose prior (PRIOR.json from `prior learn`) the fit follows (default none)");
+  cmd->add_option("--prior-weight", o->prior_weight, "the prior's weight (default 1)")->check(CLI::Range(0.0, 1e6));
+  cmd->add_option("--fov", o->fov, "the camera's vertical field of view in degrees (default 55)");
+  cmd->add_flag("--no-filter", o->no_filter, "no One Euro filter on the landmarks");
+  cmd->add_flag("--no-foot-lock", o->no_foot_lock, "feet not locked during contacts");
+  cmd->add_flag("--image-only", o->image_only, "fit the image landmarks alone, ignoring world landmarks");
+  cmd->add_option("--landmarks", o->landmarks, "also write the landmarks, OUT.json (MediaPipe's 33 per frame)");
+  cmd->add_option("--overlay", o->overlay,
+                  "also draw the landmarks and the fitted skeleton on each frame: OUT_%04d.png");
+  cmd->add_option(
+      "--truth", o->truth,
+      "a clip of the true motion (on --to or retargeted onto it): prints the limb joints' PA-MPJPE against it");
+  cmd->add_option("--out", o->out, "OUT.bvh or OUT.glb, written atomically")->required();
+  cmd->callback([o] { run_capture(*o); });
+}
+
+}  // namespace marionette::cli

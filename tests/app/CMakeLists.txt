@@ -14,3 +14,5 @@ marionette_test(timeline_test SOURCES timeline_test.cpp DEPS marionette::app)
 marionette_test(play_mode_test SOURCES play_mode_test.cpp DEPS marionette::app)
 # The Retarget panel driven without a window: a clip file played on the character live, a role changed, the preset saved.
 marionette_test(retarget_panel_test SOURCES retarget_panel_test.cpp DEPS marionette::app)
+# The Capture panel without a window: a photo captured on the worker thread onto the timeline.
+marionette_test(capture_panel_test SOURCES capture_panel_test.cpp DEPS marionette::app)

@@ -4,7 +4,8 @@
 // results become XNNPACK's static weights; operations no graph output needs are dropped (a landmark model's
 // segmentation mask and heatmap when only the landmarks are asked for). XNNPACK of 2022 has no
 // concatenation: the operations it lacks run as plain code between XNNPACK segments, scheduled so that each
-// XNNPACK segment is as long as the graph allows (the detector: one segment, then its two concatenations).
+// XNNPACK segment is as long as the graph allows (the detector: one segment, then its two concatenations,
+// which with their copies in and out cost 0.03 to 0.5 ms of its 12.9 ms a frame on one Zen 5 core at load 8).
 #include <memory>
 #include <span>
 #include <vector>

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
 
 #include "marionette/io/input_error.hpp"
 #include "model_builder.hpp"
@@ -123,6 +124,29 @@ TEST(Reference, SparseIndicesOutOfRangeAreRefused) {
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "test: tensor 0: sparsity: dimension 1: index 3 outside 0..2");
+  }
+}
+
+TEST(Reference, PoolingWindowsLargerThanTheInput) {
+  // Found by fuzz_tflite (a window of 10^9 took minutes): the window is clipped to the input, and bounded.
+  ModelBuilder b;
+  const int x = b.input({1, 3, 3, 1});
+  Operation pool = make(OpType::max_pool_2d);
+  pool.padding = Padding::same;
+  pool.filter_h = pool.filter_w = 250;
+  b.output(b.op(pool, {x}, {1, 3, 3, 1}));
+  EXPECT_EQ(run(b.model(), {{1, 2, 3, 4, 9, 5, 6, 7, 8}}), std::vector<float>(9, 9.0f));
+  for (const auto& [h, stride, message] :
+       {std::tuple{300, 1, "test: operator 0 (MAX_POOL_2D): pooling window 300x250 is above 65536 cells"},
+        {250, 1 << 21, "test: operator 0 (MAX_POOL_2D): stride_h 2097152 is above 1048576"}}) {
+    b.model().operations[0].filter_h = h;
+    b.model().operations[0].stride_h = stride;
+    try {
+      check_model(b.model());
+      ADD_FAILURE() << "no error for " << h;
+    } catch (const InputError& e) {
+      EXPECT_STREQ(e.what(), message);
+    }
   }
 }
 

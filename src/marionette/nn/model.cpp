@@ -84,6 +84,13 @@ void check_window(const OperationCheck& c, const Operation& op, int kernel_h, in
   c.positive(op.dilation_w, "dilation_w");
   c.positive(kernel_h, "the window's height");
   c.positive(kernel_w, "the window's width");
+  // Bounds far above any real model's, so that the runtimes' pixel arithmetic stays within int.
+  constexpr std::int64_t kMaxWindow = 1 << 20;
+  for (const auto& [value, what] : {std::pair{std::int64_t{op.stride_h}, "stride_h"},
+                                    {op.stride_w, "stride_w"},
+                                    {(std::int64_t{kernel_h} - 1) * op.dilation_h + 1, "the dilated window's height"},
+                                    {(std::int64_t{kernel_w} - 1) * op.dilation_w + 1, "the dilated window's width"}})
+    if (value > kMaxWindow) c.fail(fmt::format("{} {} is above {}", what, value, kMaxWindow));
   const int out_h = window_output_size(in[1], kernel_h, op.stride_h, op.dilation_h, op.padding);
   const int out_w = window_output_size(in[2], kernel_w, op.stride_w, op.dilation_w, op.padding);
   if (out_h < 1 || out_w < 1) c.fail(fmt::format("the window is larger than the input {}", format_shape(in)));
@@ -147,6 +154,9 @@ void check_operation(const Model& model, const Operation& op, std::size_t index)
       c.arity(1, 1, 1);
       const Shape& in = c.input_rank(0, DataType::float32, 4).shape;
       if (op.dilation_h != 1 || op.dilation_w != 1) c.fail("pooling has no dilation");
+      // XNNPACK keeps a pointer per window cell and output pixel: a hostile window would ask for terabytes.
+      if (std::int64_t{op.filter_h} * op.filter_w > (1 << 16))
+        c.fail(fmt::format("pooling window {}x{} is above 65536 cells", op.filter_h, op.filter_w));
       check_window(c, op, op.filter_h, op.filter_w, in, in[3]);
       return;
     }

@@ -103,13 +103,13 @@ void max_pool(const Model& m, const Operation& op, std::vector<TensorData>& v) {
     for (int oy = 0; oy < out[1]; ++oy)
       for (int ox = 0; ox < out[2]; ++ox)
         for (int c = 0; c < c_count; ++c) {
+          // The window clipped to the input: padding never wins, and a window far larger than the input
+          // costs no more than the input.
+          const int y0 = oy * op.stride_h - pad_top, x0 = ox * op.stride_w - pad_left;
           float best = -std::numeric_limits<float>::infinity();
-          for (int fy = 0; fy < op.filter_h; ++fy)
-            for (int fx = 0; fx < op.filter_w; ++fx) {
-              const int iy = oy * op.stride_h - pad_top + fy, ix = ox * op.stride_w - pad_left + fx;
-              if (iy < 0 || iy >= in[1] || ix < 0 || ix >= in[2]) continue;  // padding never wins
+          for (int iy = std::max(y0, 0); iy < std::min(y0 + op.filter_h, in[1]); ++iy)
+            for (int ix = std::max(x0, 0); ix < std::min(x0 + op.filter_w, in[2]); ++ix)
               best = std::max(best, x[((static_cast<std::size_t>(n) * in[1] + iy) * in[2] + ix) * c_count + c]);
-            }
           y[((static_cast<std::size_t>(n) * out[1] + oy) * out[2] + ox) * c_count + c] = activate(best, op.activation);
         }
 }

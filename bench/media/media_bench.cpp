@@ -120,8 +120,14 @@ void BM_DecodeVtest(benchmark::State& state) { decode(state, kVtest, 0, 0); }
 void BM_DecodeVtestTo640x480(benchmark::State& state) { decode(state, kVtest, 640, 480); }
 void BM_DecodeVtestTo256x192(benchmark::State& state) { decode(state, kVtest, 256, 192); }
 void BM_Decode640x480H264(benchmark::State& state) {
-  static const std::filesystem::path clip = std::filesystem::is_regular_file(kVtest) ? make_640x480_clip() : kVtest;
-  decode(state, clip, 0, 0);
+  // Made once, removed at exit.
+  static const struct Clip {
+    std::filesystem::path path = std::filesystem::is_regular_file(kVtest) ? make_640x480_clip() : kVtest;
+    ~Clip() {
+      if (path != kVtest) std::filesystem::remove(path);
+    }
+  } clip;
+  decode(state, clip.path, 0, 0);
 }
 
 BENCHMARK(BM_DecodeVtest)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);

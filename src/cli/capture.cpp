@@ -33,7 +33,7 @@ struct CaptureOptions {
   std::string truth, models_dir;
   double prior_weight = 1.0, fov = kDefaultVerticalFovDegrees, fps = 30.0;
   std::string size;  // for keypoints without an input: WxH
-  int threads = 2;
+  int threads = 0;   // PoseEstimatorOptions's choice
   bool no_filter = false, no_foot_lock = false, image_only = false;
 };
 
@@ -272,7 +272,9 @@ void run_capture(const CaptureOptions& o) {
 
 void add_capture_options(CLI::App& cmd, CaptureOptions& o) {
   cmd.add_option("--model", o.model, "the landmark model: lite, full (default) or heavy (MediaPipe Pose's)");
-  cmd.add_option("--threads", o.threads, "threads for inference (default 2)")->check(CLI::Range(1, 64));
+  cmd.add_option("--threads", o.threads,
+                 "threads for inference (default 1 for lite and full, 2 for heavy: the fastest on two cores)")
+      ->check(CLI::Range(1, 64));
   cmd.add_option(
       "--models", o.models_dir,
       "the models' folder (default $MARIONETTE_MODELS/mediapipe-pose-..., or ~/.cache/marionette/models/..., "
@@ -281,7 +283,75 @@ void add_capture_options(CLI::App& cmd, CaptureOptions& o) {
                  "frames per second of a folder of images, or of keypoints without a video (default 30)");
 }
 
+struct BenchCaptureOptions {
+  CaptureOptions capture;
+  std::string size;  // frames scaled to WxH as they are decoded (a video's only)
+  int frames = 150, repeat = 3;
+};
+
+// The whole path, timed: per frame decode and estimate (medians over every frame of every run), the fit of each
+// run's frames (per frame), and the end-to-end rate those add up to.
+void run_bench_capture(const BenchCaptureOptions& o) {
+  PoseEstimator estimator = PoseEstimator::load(estimator_options(o.capture));
+  FrameSourceOptions source_options = frame_options(o.capture);
+  if (!o.size.empty()) std::tie(source_options.video.width, source_options.video.height) = parse_size(o.size);
+  const Character target = load_for_command(o.capture.to);
+  const MappedHumanoid mapped = map_humanoid(target.skeleton, target.clips.empty() ? nullptr : &target.clips.front(),
+                                             std::nullopt, "", target.source);
+  const LandmarkFitRig rig =
+      build_landmark_fit_rig(target.skeleton, target.layout(), mapped.map, mapped.reference.pose);
+  std::vector<double> decode, estimate, fit, found;
+  int width = 0, height = 0;
+  for (int run = 0; run < o.repeat; ++run) {
+    estimator.reset();
+    const std::unique_ptr<FrameSource> source = open_frame_source(o.capture.input, source_options);
+    LandmarkSequence sequence;
+    sequence.width = width = source->info().width;
+    sequence.height = height = source->info().height;
+    sequence.fps = source->info().fps > 0 ? source->info().fps : o.capture.fps;
+    VideoFrame frame;
+    while (static_cast<int>(sequence.frames.size()) < o.frames) {
+      auto start = std::chrono::steady_clock::now();
+      if (!source->next(frame)) break;
+      decode.push_back(1e3 * seconds_since(start));
+      start = std::chrono::steady_clock::now();
+      sequence.frames.push_back(estimator.estimate(frame.image, frame.time));
+      estimate.push_back(1e3 * seconds_since(start));
+    }
+    if (sequence.frames.empty()) throw InputError(fmt::format("{}: expected frames, found none", o.capture.input));
+    LandmarkFitResult result;
+    const auto start = std::chrono::steady_clock::now();
+    LandmarkFitJob{.rig = &rig, .landmarks = &sequence, .options = {}, .output = &result}.run();
+    fit.push_back(1e3 * seconds_since(start) / static_cast<double>(sequence.frames.size()));
+    found.push_back(static_cast<double>(std::count_if(result.frames.begin(), result.frames.end(),
+                                                      [](const LandmarkFitFrameInfo& f) { return f.found; })));
+  }
+  const double per_frame = median(decode) + median(estimate) + median(fit);
+  print_json(
+      {{"input", o.capture.input},
+       {"size", {width, height}},
+       {"model", o.capture.model},
+       {"threads", o.capture.threads},
+       {"frames", decode.size() / static_cast<std::size_t>(o.repeat)},
+       {"frames_with_person", median(found)},
+       {"median_ms_per_frame", {{"decode", median(decode)}, {"estimate", median(estimate)}, {"fit", median(fit)}}},
+       {"frames_per_second", 1e3 / per_frame}});
+}
+
 }  // namespace
+
+void add_bench_capture_command(CLI::App& app) {
+  auto o = std::make_shared<BenchCaptureOptions>();
+  auto* cmd = app.get_subcommand("bench")->add_subcommand(
+      "capture", "The capture path per frame: decode, track + infer, fit; medians and the end-to-end frames/s");
+  cmd->add_option("INPUT", o->capture.input, "a video, an image or a folder of images")->required();
+  add_capture_options(*cmd, o->capture);
+  cmd->add_option("--size", o->size, "scale a video's frames to WxH as they are decoded (640x480, say)");
+  cmd->add_option("--frames", o->frames, "frames per run (default 150)")->check(CLI::Range(1, 100000));
+  cmd->add_option("--repeat", o->repeat, "runs (default 3)")->check(CLI::Range(1, 100));
+  cmd->add_option("--to", o->capture.to, "the humanoid fitted (default builtin:)");
+  cmd->callback([o] { run_bench_capture(*o); });
+}
 
 void add_capture_command(CLI::App& app) {
   auto o = std::make_shared<CaptureOptions>();

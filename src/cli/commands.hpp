@@ -46,6 +46,7 @@ void add_retarget_command(CLI::App& app);
 void add_match_command(CLI::App& app);
 void add_prior_command(CLI::App& app);
 void add_capture_command(CLI::App& app);
+void add_bench_capture_command(CLI::App& app);  // `bench capture`, after add_bench_command
 // The --weights option of `match run` and `bench match`: parse_feature_weights of `text` (the defaults where
 // empty), UsageError otherwise.
 FeatureWeights weights_option(const std::string& text);

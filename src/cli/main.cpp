@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   cli::add_match_command(app);
   cli::add_prior_command(app);
   cli::add_capture_command(app);
+  cli::add_bench_capture_command(app);
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) cli::run_default_view();

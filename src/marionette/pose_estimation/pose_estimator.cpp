@@ -38,8 +38,12 @@ struct PoseEstimator::Impl {
 
   explicit Impl(const PoseEstimatorOptions& o)
       : options(o),
-        detector(o.models_dir / "pose_detection.tflite", o.threads),
-        landmarker(o.models_dir / ("pose_landmark_" + std::string(pose_model_name(o.model)) + ".tflite"), o.threads) {}
+        detector(o.models_dir / "pose_detection.tflite", threads(o)),
+        landmarker(o.models_dir / ("pose_landmark_" + std::string(pose_model_name(o.model)) + ".tflite"), threads(o)) {}
+
+  static int threads(const PoseEstimatorOptions& o) {
+    return o.threads > 0 ? o.threads : o.model == PoseModel::heavy ? 2 : 1;
+  }
 };
 
 PoseEstimator PoseEstimator::load(const PoseEstimatorOptions& options) {

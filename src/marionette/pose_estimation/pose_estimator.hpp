@@ -24,7 +24,10 @@ std::filesystem::path default_pose_models_dir();
 
 struct PoseEstimatorOptions {
   PoseModel model = PoseModel::full;
-  int threads = 2;
+  // Inference threads; 0: one for lite and full, two for heavy. Measured on two shared cores (marionette bench
+  // capture): lite and full ran faster on one thread, since XNNPACK's pool waits at every operator for a
+  // worker that other work keeps off the CPU; heavy's larger operators gain from two (37 -> 21 ms).
+  int threads = 0;
   std::filesystem::path models_dir = default_pose_models_dir();
   float min_detection_score = 0.5f;  // MediaPipe's min_detection_confidence
   float min_presence_score = 0.5f;   // MediaPipe's min_tracking_confidence: below it the person is lost

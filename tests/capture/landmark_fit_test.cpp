@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "capture_fixture.hpp"
+#include "marionette/bvh/bvh.hpp"
 #include "marionette/pose_prior/learn_pose_prior.hpp"
 #include "marionette/pose_prior/style_prior.hpp"
 
@@ -225,6 +226,11 @@ TEST(LandmarkFit, FramesWithNoPersonStayMissing) {
     ASSERT_EQ(fit.keys.keys.size(), walk.size() - 5);
     EXPECT_DOUBLE_EQ(fit.keys.keys.front().time, 1.0 / 30.0);
     EXPECT_EQ(validate_pose_keys(fit.keys, target().character.skeleton.joint_count()), "");
+    // As `marionette retarget` writes its keys as BVH (write_motion_file): every frame to the last one fitted.
+    const Skeleton& s = target().character.skeleton;
+    const ChannelClip bvh =
+        keys_to_channel_clip(s, fit.keys, bvh_export_layout(s, target().character.layout(), fit.keys), 30.0);
+    EXPECT_EQ(bvh.frame_count, static_cast<int>(walk.size()));
   }
 }
 

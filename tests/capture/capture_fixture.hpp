@@ -46,16 +46,19 @@ inline std::vector<Eigen::Vector3d> in_camera(const Transform& camera_from, std:
   return points;
 }
 
-// The limb joints of each fitted frame against the truth, in the camera's frame.
+// The limb joints of each fitted frame against the truth, in the camera's frame. `fitted_rig`: the rig the fit
+// was onto where it is not the truth's (the same joints, other lengths).
 inline FitErrors fit_errors(const LandmarkFitRig& rig, std::span<const Pose> truth, const LandmarkFitResult& fit,
-                            const SyntheticView& view, double units_per_metre) {
+                            const SyntheticView& view, double units_per_metre,
+                            const LandmarkFitRig* fitted_rig = nullptr) {
   const Transform camera = camera_from_model(rig, view);
   const Transform fit_camera = fit.model_from_camera.inverse();
   FitErrors e;
   const double to_mm = 1000.0 / units_per_metre;
   for (std::size_t f = 0; f < truth.size() && f < fit.poses.size(); ++f) {
     if (!fit.poses[f]) continue;
-    std::vector<Eigen::Vector3d> got = in_camera(fit_camera, limb_joint_positions(rig, *fit.poses[f]));
+    std::vector<Eigen::Vector3d> got =
+        in_camera(fit_camera, limb_joint_positions(fitted_rig != nullptr ? *fitted_rig : rig, *fit.poses[f]));
     std::vector<Eigen::Vector3d> want = in_camera(camera, limb_joint_positions(rig, truth[f]));
     // kLimbRoles: the upper legs are 6 and 7.
     const Eigen::Vector3d got_hips = (got[6] + got[7]) / 2.0, want_hips = (want[6] + want[7]) / 2.0;

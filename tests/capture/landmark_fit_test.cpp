@@ -234,6 +234,65 @@ TEST(LandmarkFit, FramesWithNoPersonStayMissing) {
   }
 }
 
+// A person with longer upper arms and shorter shins than the rig: the rig sized to the clip's median lengths
+// has them, and fits the person better than the rig as it is.
+TEST(LandmarkFit, RigSizedToTheClipsMedianLengths) {
+  const Character& c = target().character;
+  const LandmarkFitRig& rig = target().rig;
+  const std::vector<Pose> walk = builtin_walk();
+  // The person: the built-in skeleton with upper arms 1.15 and lower legs 0.9 times as long.
+  const std::array<std::pair<int, double>, 4> scaled = {
+      {{rig.forearms[0], 1.15}, {rig.forearms[1], 1.15}, {rig.feet[0], 0.9}, {rig.feet[1], 0.9}}};
+  Skeleton person;
+  for (Joint j : c.skeleton.joints()) {
+    for (auto [joint, factor] : scaled)
+      if (person.joint_count() == joint) j.offset *= factor;
+    person.add_joint(std::move(j));
+  }
+  for (const EndSite& e : c.skeleton.end_sites()) person.add_end_site(e);
+  Pose person_reference = target().reference.pose;
+  std::vector<Pose> person_walk = walk;
+  for (auto [joint, factor] : scaled) {
+    person_reference.translations[static_cast<std::size_t>(joint)] *= factor;
+    for (Pose& p : person_walk) p.translations[static_cast<std::size_t>(joint)] *= factor;
+  }
+  const LandmarkFitRig person_rig = build_landmark_fit_rig(person, c.layout(), rig.map, person_reference);
+  const SyntheticView view = orbit_view(rig, hips_centre(walk), 20.0, 350.0);
+  const SyntheticNoise noise{.world_offset_metres = 0.0,
+                             .world_jitter_metres = 0.01,
+                             .image_offset_pixels = 0.0,
+                             .image_jitter_pixels = 1.0,
+                             .seed = 3};
+  const LandmarkSequence landmarks = synthetic_landmarks(person_rig, person_walk, 30.0, view, noise, 100.0);
+
+  const SizedRig sized = size_rig_to_landmarks(rig, landmarks, 100.0);
+  const LandmarkFitRig sized_rig = build_landmark_fit_rig(sized.skeleton, c.layout(), rig.map, sized.reference);
+  const auto length = [](const LandmarkFitRig& r, int from, int to) {
+    return (r.reference_positions[static_cast<std::size_t>(to)] - r.reference_positions[static_cast<std::size_t>(from)])
+        .norm();
+  };
+  for (int side = 0; side < 2; ++side) {
+    EXPECT_NEAR(length(sized_rig, sized_rig.upper_arms[side], sized_rig.forearms[side]),
+                length(person_rig, person_rig.upper_arms[side], person_rig.forearms[side]), 0.6);
+    EXPECT_NEAR(length(sized_rig, sized_rig.lower_legs[side], sized_rig.feet[side]),
+                length(person_rig, person_rig.lower_legs[side], person_rig.feet[side]), 0.6);
+    EXPECT_NEAR(length(sized_rig, sized_rig.forearms[side], sized_rig.hands[side]),
+                length(person_rig, person_rig.forearms[side], person_rig.hands[side]), 0.6);
+  }
+  // Fitted onto the sized rig and onto the rig as it is, against the person's joints (same joints, same order).
+  const auto error = [&](const LandmarkFitRig& onto) {
+    LandmarkFitResult fit;
+    LandmarkFitJob{&onto, &landmarks, {}, &fit}.run();
+    return testing::fit_errors(person_rig, person_walk, fit, view, testing::kBuiltinUnitsPerMetre, &onto);
+  };
+  const FitErrors as_is = error(rig), resized = error(sized_rig);
+  print("a person with longer arms, shorter shins: onto the built-in character", as_is);
+  print("the same onto the built-in character sized to the clip", resized);
+  EXPECT_LT(resized.mpjpe, as_is.mpjpe);
+  EXPECT_THROW((void)size_rig_to_landmarks(rig, synthetic_landmarks(rig, walk, 30.0, view, {}, 100.0, false), 100.0),
+               std::invalid_argument);
+}
+
 TEST(LandmarkFit, RefusesBadInputAndRigsWithoutLimbs) {
   const std::vector<Pose> walk = builtin_walk();
   const SyntheticView view = orbit_view(target().rig, hips_centre(walk), 0.0, 350.0);

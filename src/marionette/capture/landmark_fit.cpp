@@ -638,6 +638,59 @@ LandmarkFitRig build_landmark_fit_rig(const Skeleton& skeleton, const ChannelLay
   return rig;
 }
 
+SizedRig size_rig_to_landmarks(const LandmarkFitRig& rig, const LandmarkSequence& landmarks,
+                               double rig_units_per_metre) {
+  const Skeleton& s = *rig.skeleton;
+  struct Bone {
+    std::array<int, 2> from, to;
+    std::array<L, 2> landmark_from, landmark_to;
+  };
+  const std::array<Bone, 4> bones = {{
+      {rig.upper_arms, rig.forearms, {L::left_shoulder, L::right_shoulder}, {L::left_elbow, L::right_elbow}},
+      {rig.forearms, rig.hands, {L::left_elbow, L::right_elbow}, {L::left_wrist, L::right_wrist}},
+      {rig.upper_legs, rig.lower_legs, {L::left_hip, L::right_hip}, {L::left_knee, L::right_knee}},
+      {rig.lower_legs, rig.feet, {L::left_knee, L::right_knee}, {L::left_ankle, L::right_ankle}},
+  }};
+  std::vector<Joint> joints(s.joints().begin(), s.joints().end());
+  Pose reference = rig.reference;
+  for (const Bone& bone : bones) {
+    double length = 0.0;
+    for (int side = 0; side < 2; ++side) {
+      std::vector<double> lengths;
+      for (const auto& frame : landmarks.frames)
+        if (frame && frame->world)
+          lengths.push_back(
+              ((*frame->world)[at(bone.landmark_to[side])] - (*frame->world)[at(bone.landmark_from[side])])
+                  .cast<double>()
+                  .norm());
+      if (lengths.empty()) throw std::invalid_argument("sizing a rig: expected world landmarks, found none");
+      const auto middle = lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2);
+      std::nth_element(lengths.begin(), middle, lengths.end());
+      length += *middle * rig_units_per_metre / 2.0;
+    }
+    for (int side = 0; side < 2; ++side) {
+      const int from = bone.from[side], to = bone.to[side];
+      const double now = (rig.reference_positions[static_cast<std::size_t>(to)] -
+                          rig.reference_positions[static_cast<std::size_t>(from)])
+                             .norm();
+      if (!(now > 0.0) || !(length > 0.0) || !std::isfinite(length))
+        throw std::invalid_argument("sizing a rig: a limb bone has no length");
+      int above = to;
+      while (above >= 0 && above != from) above = s.joint(above).parent;
+      if (above != from) throw std::invalid_argument("sizing a rig: a limb's joints are not one chain");
+      for (int j = to; j != from; j = s.joint(j).parent) {
+        joints[static_cast<std::size_t>(j)].offset *= length / now;
+        reference.translations[static_cast<std::size_t>(j)] *= length / now;
+      }
+    }
+  }
+  SizedRig out;
+  for (Joint& j : joints) out.skeleton.add_joint(std::move(j));
+  for (const EndSite& e : s.end_sites()) out.skeleton.add_end_site(e);
+  out.reference = std::move(reference);
+  return out;
+}
+
 std::vector<Eigen::Vector3d> limb_joint_positions(const LandmarkFitRig& rig, const Pose& pose) {
   std::vector<Transform> model;
   model_transforms(*rig.skeleton, pose, model);

@@ -153,6 +153,19 @@ struct LandmarkFitJob {
   bool run() const;
 };
 
+// A rig sized to the person instead (the clip's median lengths): the target's skeleton and reference pose with the
+// upper and lower arms and legs scaled, both sides alike, to the median over the clip's frames of the world
+// landmarks' shoulder-elbow, elbow-wrist, hip-knee and knee-ankle distances (the mean of the two sides), times
+// `rig_units_per_metre`; every joint on the path from a bone's first joint to its last (twist joints too) is
+// scaled by the same factor. Build a LandmarkFitRig on the result (which must outlive it) to fit with those
+// lengths. Throws std::invalid_argument where no frame has world landmarks or the rig's bone has no length.
+struct SizedRig {
+  Skeleton skeleton;
+  Pose reference;
+};
+SizedRig size_rig_to_landmarks(const LandmarkFitRig& rig, const LandmarkSequence& landmarks,
+                               double rig_units_per_metre);
+
 // The model-space positions of the rig's limb joints (rig.limb_joints order) in `pose`.
 std::vector<Eigen::Vector3d> limb_joint_positions(const LandmarkFitRig& rig, const Pose& pose);
 

@@ -1,7 +1,9 @@
 // Landmarks fitted onto the built-in character: synthetic landmarks of its own walk (the truth known), from world
 // landmarks and from 2D points alone; missing frames; the root's motion; bad input.
 #include <cmath>
+#include <array>
 #include <cstdio>
+#include <span>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -11,6 +13,7 @@
 
 #include "capture_fixture.hpp"
 #include "marionette/bvh/bvh.hpp"
+#include "support/sanitizer.hpp"
 #include "marionette/pose_prior/learn_pose_prior.hpp"
 #include "marionette/pose_prior/style_prior.hpp"
 
@@ -27,9 +30,13 @@ const BuiltinTarget& target() {
   return t;
 }
 
-// The first `frames` frames of the built-in walk (67 in all), at 30 fps: short, so that the suite stays fast under
-// sanitizers.
-std::vector<Pose> builtin_walk(std::size_t frames = 40) {
+// The first `frames` frames of the built-in walk (67 in all), at 30 fps: short, shorter still under
+// AddressSanitizer, so that the suite stays fast there.
+constexpr std::size_t kWalkFrames = testing::kAddressSanitizer ? 24 : 40;
+// World landmarks, then 2D only (the slower fit: world landmarks alone under AddressSanitizer).
+constexpr std::array<bool, 2> kAllInputs = {true, false};
+constexpr std::span<const bool> kInputs(kAllInputs.data(), testing::kAddressSanitizer ? 1 : 2);
+std::vector<Pose> builtin_walk(std::size_t frames = kWalkFrames) {
   const Character& c = target().character;
   std::vector<Pose> poses = clip_poses(c.skeleton, c.clips.front(), 30.0);
   poses.resize(std::min(poses.size(), frames));
@@ -75,7 +82,7 @@ TEST(LandmarkFit, ExactLandmarksGiveTheWalkBack) {
 }
 
 TEST(LandmarkFit, NoisyLandmarksOfAWalkMovingForward) {
-  const std::vector<Pose> walk = walking_forward();  // 40 frames: 1.6 m
+  const std::vector<Pose> walk = walking_forward();
   const SyntheticView view = orbit_view(target().rig, hips_centre(walk), 45.0, 450.0);
   const SyntheticNoise noise{.world_offset_metres = 0.015,
                              .world_jitter_metres = 0.01,
@@ -124,29 +131,29 @@ double joint_jitter(const LandmarkFitResult& fit, std::size_t from) {
 // one frame.
 TEST(LandmarkFit, FilterLowersJointJitterAndLagsAStepAtMostOneFrame) {
   const std::vector<Pose> walk = builtin_walk();
-  const std::vector<Pose> still(60, walk[10]);
+  const std::vector<Pose> still(45, walk[10]);
   const SyntheticView view = orbit_view(target().rig, hips_centre(still), 30.0, 350.0);
   const SyntheticNoise noise{.world_offset_metres = 0.0,
                              .world_jitter_metres = 0.01,
                              .image_offset_pixels = 0.0,
                              .image_jitter_pixels = 1.5,
                              .seed = 9};
-  for (bool world : {true, false}) {
+  for (bool world : kInputs) {
     LandmarkFitOptions options;
     options.lock_feet = false;  // the filter's effect alone
     LandmarkFitResult filtered, raw;
     testing::fit_synthetic(target().rig, still, view, noise, world, options, &filtered);
     options.filter = false;
     testing::fit_synthetic(target().rig, still, view, noise, world, options, &raw);
-    const double ratio = joint_jitter(raw, 30) / joint_jitter(filtered, 30);
+    const double ratio = joint_jitter(raw, 15) / joint_jitter(filtered, 15);
     std::printf("figure: still pose, %s: joints' jitter %.2f cm a frame unfiltered, %.2fx lower filtered\n",
-                world ? "world landmarks" : "2D only", joint_jitter(raw, 30), ratio);
+                world ? "world landmarks" : "2D only", joint_jitter(raw, 15), ratio);
     EXPECT_GE(ratio, 3.0) << world;
   }
   std::vector<Pose> step = still;
   const Eigen::Vector3d sideways = 20.0 * target().rig.body.col(0);
-  for (std::size_t f = 40; f < step.size(); ++f) step[f].translations[0] += sideways;
-  for (bool world : {true, false}) {
+  for (std::size_t f = 30; f < step.size(); ++f) step[f].translations[0] += sideways;
+  for (bool world : kInputs) {
     LandmarkFitResult fit;
     testing::fit_synthetic(target().rig, step, view, {}, world, {}, &fit);
     const auto hips = [&](std::size_t f) {
@@ -155,10 +162,10 @@ TEST(LandmarkFit, FilterLowersJointJitterAndLagsAStepAtMostOneFrame) {
     };
     const Transform camera = camera_from_model(target().rig, view);
     const Eigen::Vector3d direction = (camera.linear() * sideways).normalized();
-    const double before = hips(39).dot(direction), after = hips(59).dot(direction);
-    int lag = 20;
-    for (std::size_t f = 40; f < step.size() && lag == 20; ++f)
-      if (hips(f).dot(direction) - before >= (after - before) / 2.0) lag = static_cast<int>(f) - 40;
+    const double before = hips(29).dot(direction), after = hips(44).dot(direction);
+    int lag = 15;
+    for (std::size_t f = 30; f < step.size() && lag == 15; ++f)
+      if (hips(f).dot(direction) - before >= (after - before) / 2.0) lag = static_cast<int>(f) - 30;
     std::printf("figure: a 20 cm step, %s: the fitted hips pass half of it %d frames after it\n",
                 world ? "world landmarks" : "2D only", lag);
     EXPECT_LE(lag, 1) << world;
@@ -204,17 +211,17 @@ TEST(LandmarkFit, CocoKeypointsAndAPosePrior) {
 TEST(LandmarkFit, FramesWithNoPersonStayMissing) {
   const std::vector<Pose> walk = builtin_walk();
   const SyntheticView view = orbit_view(target().rig, hips_centre(walk), 0.0, 350.0);
-  for (bool world : {true, false}) {
+  for (bool world : kInputs) {
     LandmarkSequence landmarks = synthetic_landmarks(target().rig, walk, 30.0, view, {}, 100.0, world);
-    for (std::size_t f : {0u, 20u, 21u, 22u}) landmarks.frames[f].reset();
+    for (std::size_t f : {0u, 10u, 11u, 12u}) landmarks.frames[f].reset();
     // A frame whose landmarks are all unseen gives no targets: missing too, not invented.
-    for (ImageLandmark& l : landmarks.frames[30]->image) l.visibility = 0.0f;
-    if (world) landmarks.frames[30]->world.reset();
+    for (ImageLandmark& l : landmarks.frames[20]->image) l.visibility = 0.0f;
+    if (world) landmarks.frames[20]->world.reset();
     LandmarkFitResult fit;
     ASSERT_TRUE((LandmarkFitJob{&target().rig, &landmarks, {}, &fit}.run()));
     ASSERT_EQ(fit.poses.size(), walk.size());
     for (std::size_t f = 0; f < walk.size(); ++f) {
-      const bool missing = f == 0 || f == 20 || f == 21 || f == 22 || f == 30;
+      const bool missing = f == 0 || f == 10 || f == 11 || f == 12 || f == 20;
       EXPECT_EQ(fit.poses[f].has_value(), !missing) << f;
       EXPECT_EQ(fit.frames[f].found, !missing) << f;
       if (!missing) {

@@ -4,7 +4,9 @@
 // offset per landmark, 1.5 cm in the world and 2 px in the image, and jitter every frame, 1 cm and 1.5 px, on a
 // 640x480 image), seen by cameras 4 m away, then fitted back. Prints the table of MPJPE (hip-centred) and
 // PA-MPJPE over the 12 limb joints, in mm, and the hips' position error, for world landmarks and for 2D only.
+#include <array>
 #include <cstdio>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -12,6 +14,7 @@
 
 #include "capture_fixture.hpp"
 #include "marionette/retarget/retarget_clip.hpp"
+#include "support/sanitizer.hpp"
 #include "support/shared_data.hpp"
 
 namespace marionette {
@@ -33,11 +36,14 @@ std::vector<Pose> retargeted(const std::string& file, double from_seconds, int f
   const RetargetRig rig =
       build_retarget_rig({&source.skeleton, &from.detection.map, &from.pose, source.layout()},
                          {&t.character.skeleton, &t.reference.detection.map, &t.reference.pose, t.character.layout()});
-  const RetargetedFrames baked = retarget_clip(rig, source.clips.front(), {.fps = 30.0});
+  // The frames wanted only, feet planted as retarget_clip plants them.
+  RetargetPlayer player(rig, source.clips.front(), {.fps = 30.0});
   std::vector<Pose> poses;
-  const auto first = static_cast<std::size_t>(from_seconds * 30.0);
-  for (std::size_t f = first; f < baked.keys.keys.size() && poses.size() < static_cast<std::size_t>(frames); ++f)
-    poses.push_back(baked.keys.keys[f].pose);
+  for (int f = static_cast<int>(from_seconds * 30.0);
+       f < player.frame_count() && static_cast<int>(poses.size()) < frames; ++f) {
+    poses.emplace_back(t.character.skeleton.joint_count());
+    player.sample(f / 30.0, poses.back());
+  }
   return poses;
 }
 
@@ -49,6 +55,11 @@ Eigen::Vector3d mean_hips(const std::vector<Pose>& poses) {
   }
   return sum / static_cast<double>(poses.size());
 }
+
+// 1.5 s a clip from two cameras; under AddressSanitizer 1 s from one, so that the suite stays fast there.
+constexpr int kFrames = testing::kAddressSanitizer ? 30 : 45;
+constexpr std::array<double, 2> kAllYaws = {0.0, 60.0};
+constexpr std::span<const double> kYaws(kAllYaws.data(), testing::kAddressSanitizer ? 1 : 2);
 
 TEST(CaptureEvaluation, SyntheticLandmarksOfRetargetedMocap) {
   MARIONETTE_REQUIRE_SHARED_DATA();
@@ -68,16 +79,16 @@ TEST(CaptureEvaluation, SyntheticLandmarksOfRetargetedMocap) {
   int count = 0;
   for (const Case& c : {Case{"Bandai walk", "bvh/bandai-locomotion/dataset-2_walk_normal_001.bvh", 1.0},
                         Case{"CMU 01_01", "bvh/cmu/01_01.bvh", 4.0}}) {
-    const std::vector<Pose> truth = retargeted(c.file, c.from_seconds, 45);
-    ASSERT_EQ(truth.size(), 45u) << c.name;
-    for (double yaw : {0.0, 60.0}) {
+    const std::vector<Pose> truth = retargeted(c.file, c.from_seconds, kFrames);
+    ASSERT_EQ(truth.size(), static_cast<std::size_t>(kFrames)) << c.name;
+    for (double yaw : kYaws) {
       const SyntheticView view = testing::orbit_view(target().rig, mean_hips(truth), yaw, 400.0);
       const FitErrors world = testing::fit_synthetic(target().rig, truth, view, noise, true, {});
       const FitErrors image = testing::fit_synthetic(target().rig, truth, view, noise, false, {});
       std::printf("figure: | %s | %.0f deg | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f |\n", c.name, yaw, world.mpjpe,
                   world.pa_mpjpe, world.root, image.mpjpe, image.pa_mpjpe, image.root);
-      EXPECT_EQ(world.fitted, 45);
-      EXPECT_EQ(image.fitted, 45);
+      EXPECT_EQ(world.fitted, kFrames);
+      EXPECT_EQ(image.fitted, kFrames);
       // The goal on renders of the built-in character is 50 mm; with known landmarks and this noise
       // (about 31 mm per landmark in 3D) the world fit must be well under it.
       EXPECT_LT(world.pa_mpjpe, 40.0) << c.name << " " << yaw;
@@ -98,7 +109,8 @@ TEST(CaptureEvaluation, SyntheticLandmarksOfRetargetedMocap) {
 // Contacts found on the fitted Bandai walk and the locked feet holding still during them.
 TEST(CaptureEvaluation, FeetLockedDuringContacts) {
   MARIONETTE_REQUIRE_SHARED_DATA();
-  const std::vector<Pose> truth = retargeted("bvh/bandai-locomotion/dataset-2_walk_normal_001.bvh", 0.5, 75);
+  const std::vector<Pose> truth =
+      retargeted("bvh/bandai-locomotion/dataset-2_walk_normal_001.bvh", 0.5, testing::kAddressSanitizer ? 50 : 75);
   const SyntheticView view = testing::orbit_view(target().rig, mean_hips(truth), 70.0, 450.0);
   const SyntheticNoise noise{.world_offset_metres = 0.015,
                              .world_jitter_metres = 0.01,

@@ -12,13 +12,16 @@ namespace marionette {
 
 // The defaults meet issue 14's goal at 30 frames a second (tests/capture/one_euro_filter_test.cpp): on a still
 // landmark with white noise of 1 cm (metres; image landmarks are filtered in image heights, where 1 cm is
-// about 1/170 of a person who fills the frame's height) the frame-to-frame jitter falls 5x (3.9x at 2 cm); after
-// a step of 2 cm or more the output passes half the step at the step's frame or the next one (a lag of at most
-// one frame; none from 10 cm up).
+// about 1/170 of a person who fills the frame's height) the frame-to-frame jitter falls 4.6x (3.3x at 2 cm);
+// after a step of 2 cm or more the output passes half the step at the step's frame or the next one (a lag of at
+// most one frame; none from 10 cm up). A signal moving steadily at 0.35 units a second (a walk across a 4 m
+// view) trails by 18 ms. Of the settings that meet the goal, these had the lowest fitting error on the
+// synthetic walks (min_cutoff 1 Hz, beta 5, d_cutoff 2 Hz trailed by 35 ms: 2.3 mm more PA-MPJPE, hips 2.5 cm
+// further off).
 struct OneEuroParameters {
-  double min_cutoff = 1.0;  // Hz: the cutoff of a still signal
-  double beta = 5.0;        // Hz per (unit / second): how much speed raises the cutoff
-  double d_cutoff = 2.0;    // Hz: the cutoff of the speed estimate
+  double min_cutoff = 0.7;  // Hz: the cutoff of a still signal
+  double beta = 15.0;       // Hz per (unit / second): how much speed raises the cutoff
+  double d_cutoff = 1.0;    // Hz: the cutoff of the speed estimate
 
   // All finite and positive (beta may be 0).
   bool valid() const;

@@ -1,7 +1,9 @@
 // Landmarks fitted onto the built-in character: synthetic landmarks of its own walk (the truth known), from world
 // landmarks and from 2D points alone; missing frames; the root's motion; bad input.
 #include <cmath>
+#include <array>
 #include <cstdio>
+#include <span>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -10,6 +12,8 @@
 #include <gtest/gtest.h>
 
 #include "capture_fixture.hpp"
+#include "marionette/bvh/bvh.hpp"
+#include "support/sanitizer.hpp"
 #include "marionette/pose_prior/learn_pose_prior.hpp"
 #include "marionette/pose_prior/style_prior.hpp"
 
@@ -26,9 +30,13 @@ const BuiltinTarget& target() {
   return t;
 }
 
-// The first `frames` frames of the built-in walk (67 in all), at 30 fps: short, so that the suite stays fast under
-// sanitizers.
-std::vector<Pose> builtin_walk(std::size_t frames = 40) {
+// The first `frames` frames of the built-in walk (67 in all), at 30 fps: short, shorter still under
+// AddressSanitizer, so that the suite stays fast there.
+constexpr std::size_t kWalkFrames = testing::kAddressSanitizer ? 24 : 40;
+// World landmarks, then 2D only (the slower fit: world landmarks alone under AddressSanitizer).
+constexpr std::array<bool, 2> kAllInputs = {true, false};
+constexpr std::span<const bool> kInputs(kAllInputs.data(), testing::kAddressSanitizer ? 1 : 2);
+std::vector<Pose> builtin_walk(std::size_t frames = kWalkFrames) {
   const Character& c = target().character;
   std::vector<Pose> poses = clip_poses(c.skeleton, c.clips.front(), 30.0);
   poses.resize(std::min(poses.size(), frames));
@@ -74,7 +82,7 @@ TEST(LandmarkFit, ExactLandmarksGiveTheWalkBack) {
 }
 
 TEST(LandmarkFit, NoisyLandmarksOfAWalkMovingForward) {
-  const std::vector<Pose> walk = walking_forward();  // 40 frames: 1.6 m
+  const std::vector<Pose> walk = walking_forward();
   const SyntheticView view = orbit_view(target().rig, hips_centre(walk), 45.0, 450.0);
   const SyntheticNoise noise{.world_offset_metres = 0.015,
                              .world_jitter_metres = 0.01,
@@ -123,29 +131,29 @@ double joint_jitter(const LandmarkFitResult& fit, std::size_t from) {
 // one frame.
 TEST(LandmarkFit, FilterLowersJointJitterAndLagsAStepAtMostOneFrame) {
   const std::vector<Pose> walk = builtin_walk();
-  const std::vector<Pose> still(60, walk[10]);
+  const std::vector<Pose> still(45, walk[10]);
   const SyntheticView view = orbit_view(target().rig, hips_centre(still), 30.0, 350.0);
   const SyntheticNoise noise{.world_offset_metres = 0.0,
                              .world_jitter_metres = 0.01,
                              .image_offset_pixels = 0.0,
                              .image_jitter_pixels = 1.5,
                              .seed = 9};
-  for (bool world : {true, false}) {
+  for (bool world : kInputs) {
     LandmarkFitOptions options;
     options.lock_feet = false;  // the filter's effect alone
     LandmarkFitResult filtered, raw;
     testing::fit_synthetic(target().rig, still, view, noise, world, options, &filtered);
     options.filter = false;
     testing::fit_synthetic(target().rig, still, view, noise, world, options, &raw);
-    const double ratio = joint_jitter(raw, 30) / joint_jitter(filtered, 30);
+    const double ratio = joint_jitter(raw, 15) / joint_jitter(filtered, 15);
     std::printf("figure: still pose, %s: joints' jitter %.2f cm a frame unfiltered, %.2fx lower filtered\n",
-                world ? "world landmarks" : "2D only", joint_jitter(raw, 30), ratio);
+                world ? "world landmarks" : "2D only", joint_jitter(raw, 15), ratio);
     EXPECT_GE(ratio, 3.0) << world;
   }
   std::vector<Pose> step = still;
   const Eigen::Vector3d sideways = 20.0 * target().rig.body.col(0);
-  for (std::size_t f = 40; f < step.size(); ++f) step[f].translations[0] += sideways;
-  for (bool world : {true, false}) {
+  for (std::size_t f = 30; f < step.size(); ++f) step[f].translations[0] += sideways;
+  for (bool world : kInputs) {
     LandmarkFitResult fit;
     testing::fit_synthetic(target().rig, step, view, {}, world, {}, &fit);
     const auto hips = [&](std::size_t f) {
@@ -154,10 +162,10 @@ TEST(LandmarkFit, FilterLowersJointJitterAndLagsAStepAtMostOneFrame) {
     };
     const Transform camera = camera_from_model(target().rig, view);
     const Eigen::Vector3d direction = (camera.linear() * sideways).normalized();
-    const double before = hips(39).dot(direction), after = hips(59).dot(direction);
-    int lag = 20;
-    for (std::size_t f = 40; f < step.size() && lag == 20; ++f)
-      if (hips(f).dot(direction) - before >= (after - before) / 2.0) lag = static_cast<int>(f) - 40;
+    const double before = hips(29).dot(direction), after = hips(44).dot(direction);
+    int lag = 15;
+    for (std::size_t f = 30; f < step.size() && lag == 15; ++f)
+      if (hips(f).dot(direction) - before >= (after - before) / 2.0) lag = static_cast<int>(f) - 30;
     std::printf("figure: a 20 cm step, %s: the fitted hips pass half of it %d frames after it\n",
                 world ? "world landmarks" : "2D only", lag);
     EXPECT_LE(lag, 1) << world;
@@ -203,17 +211,17 @@ TEST(LandmarkFit, CocoKeypointsAndAPosePrior) {
 TEST(LandmarkFit, FramesWithNoPersonStayMissing) {
   const std::vector<Pose> walk = builtin_walk();
   const SyntheticView view = orbit_view(target().rig, hips_centre(walk), 0.0, 350.0);
-  for (bool world : {true, false}) {
+  for (bool world : kInputs) {
     LandmarkSequence landmarks = synthetic_landmarks(target().rig, walk, 30.0, view, {}, 100.0, world);
-    for (std::size_t f : {0u, 20u, 21u, 22u}) landmarks.frames[f].reset();
+    for (std::size_t f : {0u, 10u, 11u, 12u}) landmarks.frames[f].reset();
     // A frame whose landmarks are all unseen gives no targets: missing too, not invented.
-    for (ImageLandmark& l : landmarks.frames[30]->image) l.visibility = 0.0f;
-    if (world) landmarks.frames[30]->world.reset();
+    for (ImageLandmark& l : landmarks.frames[20]->image) l.visibility = 0.0f;
+    if (world) landmarks.frames[20]->world.reset();
     LandmarkFitResult fit;
     ASSERT_TRUE((LandmarkFitJob{&target().rig, &landmarks, {}, &fit}.run()));
     ASSERT_EQ(fit.poses.size(), walk.size());
     for (std::size_t f = 0; f < walk.size(); ++f) {
-      const bool missing = f == 0 || f == 20 || f == 21 || f == 22 || f == 30;
+      const bool missing = f == 0 || f == 10 || f == 11 || f == 12 || f == 20;
       EXPECT_EQ(fit.poses[f].has_value(), !missing) << f;
       EXPECT_EQ(fit.frames[f].found, !missing) << f;
       if (!missing) {
@@ -225,7 +233,71 @@ TEST(LandmarkFit, FramesWithNoPersonStayMissing) {
     ASSERT_EQ(fit.keys.keys.size(), walk.size() - 5);
     EXPECT_DOUBLE_EQ(fit.keys.keys.front().time, 1.0 / 30.0);
     EXPECT_EQ(validate_pose_keys(fit.keys, target().character.skeleton.joint_count()), "");
+    // As `marionette retarget` writes its keys as BVH (write_motion_file): every frame to the last one fitted.
+    const Skeleton& s = target().character.skeleton;
+    const ChannelClip bvh =
+        keys_to_channel_clip(s, fit.keys, bvh_export_layout(s, target().character.layout(), fit.keys), 30.0);
+    EXPECT_EQ(bvh.frame_count, static_cast<int>(walk.size()));
   }
+}
+
+// A person with longer upper arms and shorter shins than the rig: the rig sized to the clip's median lengths
+// has them, and fits the person better than the rig as it is.
+TEST(LandmarkFit, RigSizedToTheClipsMedianLengths) {
+  const Character& c = target().character;
+  const LandmarkFitRig& rig = target().rig;
+  const std::vector<Pose> walk = builtin_walk();
+  // The person: the built-in skeleton with upper arms 1.15 and lower legs 0.9 times as long.
+  const std::array<std::pair<int, double>, 4> scaled = {
+      {{rig.forearms[0], 1.15}, {rig.forearms[1], 1.15}, {rig.feet[0], 0.9}, {rig.feet[1], 0.9}}};
+  Skeleton person;
+  for (Joint j : c.skeleton.joints()) {
+    for (auto [joint, factor] : scaled)
+      if (person.joint_count() == joint) j.offset *= factor;
+    person.add_joint(std::move(j));
+  }
+  for (const EndSite& e : c.skeleton.end_sites()) person.add_end_site(e);
+  Pose person_reference = target().reference.pose;
+  std::vector<Pose> person_walk = walk;
+  for (auto [joint, factor] : scaled) {
+    person_reference.translations[static_cast<std::size_t>(joint)] *= factor;
+    for (Pose& p : person_walk) p.translations[static_cast<std::size_t>(joint)] *= factor;
+  }
+  const LandmarkFitRig person_rig = build_landmark_fit_rig(person, c.layout(), rig.map, person_reference);
+  const SyntheticView view = orbit_view(rig, hips_centre(walk), 20.0, 350.0);
+  const SyntheticNoise noise{.world_offset_metres = 0.0,
+                             .world_jitter_metres = 0.01,
+                             .image_offset_pixels = 0.0,
+                             .image_jitter_pixels = 1.0,
+                             .seed = 3};
+  const LandmarkSequence landmarks = synthetic_landmarks(person_rig, person_walk, 30.0, view, noise, 100.0);
+
+  const SizedRig sized = size_rig_to_landmarks(rig, landmarks, 100.0);
+  const LandmarkFitRig sized_rig = build_landmark_fit_rig(sized.skeleton, c.layout(), rig.map, sized.reference);
+  const auto length = [](const LandmarkFitRig& r, int from, int to) {
+    return (r.reference_positions[static_cast<std::size_t>(to)] - r.reference_positions[static_cast<std::size_t>(from)])
+        .norm();
+  };
+  for (int side = 0; side < 2; ++side) {
+    EXPECT_NEAR(length(sized_rig, sized_rig.upper_arms[side], sized_rig.forearms[side]),
+                length(person_rig, person_rig.upper_arms[side], person_rig.forearms[side]), 0.6);
+    EXPECT_NEAR(length(sized_rig, sized_rig.lower_legs[side], sized_rig.feet[side]),
+                length(person_rig, person_rig.lower_legs[side], person_rig.feet[side]), 0.6);
+    EXPECT_NEAR(length(sized_rig, sized_rig.forearms[side], sized_rig.hands[side]),
+                length(person_rig, person_rig.forearms[side], person_rig.hands[side]), 0.6);
+  }
+  // Fitted onto the sized rig and onto the rig as it is, against the person's joints (same joints, same order).
+  const auto error = [&](const LandmarkFitRig& onto) {
+    LandmarkFitResult fit;
+    LandmarkFitJob{&onto, &landmarks, {}, &fit}.run();
+    return testing::fit_errors(person_rig, person_walk, fit, view, testing::kBuiltinUnitsPerMetre, &onto);
+  };
+  const FitErrors as_is = error(rig), resized = error(sized_rig);
+  print("a person with longer arms, shorter shins: onto the built-in character", as_is);
+  print("the same onto the built-in character sized to the clip", resized);
+  EXPECT_LT(resized.mpjpe, as_is.mpjpe);
+  EXPECT_THROW((void)size_rig_to_landmarks(rig, synthetic_landmarks(rig, walk, 30.0, view, {}, 100.0, false), 100.0),
+               std::invalid_argument);
 }
 
 TEST(LandmarkFit, RefusesBadInputAndRigsWithoutLimbs) {

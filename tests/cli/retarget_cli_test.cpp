@@ -195,6 +195,19 @@ TEST(ClipFile, AClipOfAnotherSkeletonIsRetargetedThroughTheMaps) {
   EXPECT_EQ(json::parse(run({"info", glb, "--json"}).out)["clips"].size(), 1u);
 }
 
+// A run's reference (its first frame) leans forward: the path stays on the ground all the same, the hips at
+// their height while they run several metres (it once climbed 6 cm a frame, the run's path tilted by the lean).
+TEST(ClipFile, ARunStaysOnTheGround) {
+  MARIONETTE_REQUIRE_SHARED_DATA();
+  const std::string run_clip = data("bvh/bandai-locomotion/dataset-2_run_normal_001.bvh");
+  const Result posed = run({"pose", "builtin:", "--clip-file", run_clip, "--frames", "0,30,60"});
+  ASSERT_EQ(posed.code, exit_code::kDone) << posed.err;
+  const json got = json::parse(posed.out);
+  const auto hips = [&](const char* frame, int axis) { return got["frames"][frame][0][axis].get<double>(); };
+  EXPECT_GT(std::hypot(hips("60", 0) - hips("0", 0), hips("60", 2) - hips("0", 2)), 300.0);
+  for (const char* frame : {"30", "60"}) EXPECT_NEAR(hips(frame, 1), hips("0", 1), 15.0) << frame;
+}
+
 TEST(ClipFile, OneRigStaysByNameAndANonHumanoidWithoutNamesInCommonIsRefused) {
   MARIONETTE_REQUIRE_SHARED_DATA();
   const Result same = run({"info", data("skinned/other/ozz_pab/arnaud.fbx"), "--clip-file",

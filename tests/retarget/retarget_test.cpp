@@ -166,14 +166,16 @@ TEST_P(RetargetPair, PlantedFeetSlideNoMoreThanTheSourcesAndTouchDownTogether) {
     EXPECT_LE(target_slide / frames, source_slide / frames + 0.005) << "side " << side << ", " << frames << " frames";
     std::printf("figure: side %d, %d contact frames, sliding %.5f leg lengths/s, source %.5f\n", side, frames,
                 target_slide / frames, source_slide / frames);
-    // The target's own contacts, found the same way, differ only next to a source touch-down or lift-off.
+    // The target's own contacts, found the same way, differ only within two frames of a source touch-down or
+    // lift-off (where the feet's height and speed cross the thresholds a frame apart).
     std::vector<Eigen::Vector3d> feet;
     for (const auto& model : r.target) feet.push_back(model[target_foot].translation());
     const std::vector<char> target_contact = foot_contacts(feet, r.rig.target_up, r.rig.target_leg_length, r.fps);
     for (std::size_t f = 0; f < contact.size(); ++f) {
       if (target_contact[f] == contact[f]) continue;
-      const bool near_change =
-          (f > 0 && contact[f - 1] != contact[f]) || (f + 1 < contact.size() && contact[f + 1] != contact[f]);
+      bool near_change = false;
+      for (std::size_t g = f > 2 ? f - 2 : 0; g + 1 < contact.size() && g < f + 2; ++g)
+        near_change = near_change || contact[g] != contact[g + 1];
       EXPECT_TRUE(near_change) << "side " << side << ", frame " << f;
     }
   }

@@ -147,6 +147,28 @@ void check_side(const RetargetSkeleton& side, const char* which) {
     throw std::invalid_argument(fmt::format("retarget: the {} map misses {}", which, fmt::join(missing, ", ")));
 }
 
+// A rig's vertical: the model axis nearest its body's up in the reference. A reference that leans (a run's
+// first frame, Bandai's reference) still stands on the ground, and a Z-up file stays Z-up.
+Eigen::Vector3d nearest_axis(const Eigen::Vector3d& v) {
+  Eigen::Index i = 0;
+  v.cwiseAbs().maxCoeff(&i);
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+  axis[i] = v[i] < 0 ? -1.0 : 1.0;
+  return axis;
+}
+
+// The turn that takes the source's ground onto the target's: its vertical onto the target's, then about that
+// vertical its facing (the body's forward, flattened) onto the target's.
+Eigen::Quaterniond ground_rotation(const Eigen::Vector3d& source_forward, const Eigen::Vector3d& source_up,
+                                   const Eigen::Vector3d& target_forward, const Eigen::Vector3d& target_up) {
+  const Eigen::Quaterniond up = Eigen::Quaterniond::FromTwoVectors(source_up, target_up);
+  Eigen::Vector3d from = up * source_forward, to = target_forward;
+  from -= from.dot(target_up) * target_up;
+  to -= to.dot(target_up) * target_up;
+  if (from.norm() < 1e-9 || to.norm() < 1e-9) return up;
+  return Eigen::AngleAxisd(std::atan2(from.cross(to).dot(target_up), from.dot(to)), target_up) * up;
+}
+
 }  // namespace
 
 RetargetRig build_retarget_rig(const RetargetSkeleton& source_side, const RetargetSkeleton& target_side) {
@@ -201,8 +223,10 @@ RetargetRig build_retarget_rig(const RetargetSkeleton& source_side, const Retarg
   rig.target_hips = target.map.joint(R::Hips);
   rig.source_hips_reference = source.at(rig.source_hips);
   rig.target_hips_reference = target.at(rig.target_hips);
-  rig.source_up = source.body_frame().col(1);
-  rig.target_up = target.body_frame().col(1);
+  rig.source_up = nearest_axis(source.body_frame().col(1));
+  rig.target_up = nearest_axis(target.body_frame().col(1));
+  rig.ground_target_from_source =
+      ground_rotation(source.body_frame().col(2), rig.source_up, target.body_frame().col(2), rig.target_up);
   rig.source_leg_length = source.leg_length();
   rig.target_leg_length = target.leg_length();
   rig.leg_ratio = rig.source_leg_length > 0.0 ? rig.target_leg_length / rig.source_leg_length : 1.0;
@@ -259,8 +283,8 @@ bool RetargetJob::run() const {
     w.target_world[j] = parent_world * output->rotations[j];
     const Transform parent_model = parent < 0 ? Transform::Identity() : w.target_model[parent];
     if (j == rig->target_hips) {
-      const Eigen::Vector3d moved =
-          rig->target_from_source * (w.source_model[rig->source_hips].translation() - rig->source_hips_reference);
+      const Eigen::Vector3d moved = rig->ground_target_from_source *
+                                    (w.source_model[rig->source_hips].translation() - rig->source_hips_reference);
       output->translations[j] = parent_model.inverse() * (rig->target_hips_reference + rig->leg_ratio * moved);
     }
     Transform local = Transform::Identity();

@@ -68,10 +68,14 @@ struct RetargetRig {
   // Per source joint: the inverse of its world rotation in the source reference.
   std::vector<Eigen::Quaterniond> source_reference_inverse;
   Eigen::Quaterniond target_from_source = Eigen::Quaterniond::Identity();  // G^-1
+  // Root motion's turn: G^-1 with the lean taken out, so that a path on the source's ground stays on the
+  // target's (the body frames' up leans with the reference pose).
+  Eigen::Quaterniond ground_target_from_source = Eigen::Quaterniond::Identity();
   int source_hips = -1, target_hips = -1;
   Eigen::Vector3d source_hips_reference = Eigen::Vector3d::Zero();  // world position in the reference
   Eigen::Vector3d target_hips_reference = Eigen::Vector3d::Zero();
-  Eigen::Vector3d source_up = Eigen::Vector3d::UnitY(), target_up = Eigen::Vector3d::UnitY();  // body frames' up
+  // The rigs' verticals: the model axes nearest the body frames' up.
+  Eigen::Vector3d source_up = Eigen::Vector3d::UnitY(), target_up = Eigen::Vector3d::UnitY();
   double leg_ratio = 1.0;  // target leg length / source leg length
   double source_leg_length = 0.0, target_leg_length = 0.0;
   Pose target_rest;

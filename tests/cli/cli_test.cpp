@@ -172,10 +172,10 @@ TEST(Cli, OutOfMemoryIsAnInternalError) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit allows";
 #else
-  // 200 million vertices, gigabytes of them, in 96 MiB of address space (enough to start): the mesh fails to
-  // grow soon.
+  // 200 million vertices, gigabytes of them, in 256 MiB of address space (enough to start with FFmpeg's
+  // libraries mapped, for capture): the mesh fails to grow soon.
   const Result r = testing::run_marionette({"bench", "skin", "--synthetic", "200000000", "--seconds", "0"},
-                                           {.timeout_s = 60, .max_address_space = rlim_t{96} << 20});
+                                           {.timeout_s = 60, .max_address_space = rlim_t{256} << 20});
   EXPECT_EQ(r.code, exit_code::kInternalError) << r.err;
   EXPECT_EQ(r.err.rfind("marionette: internal error (out of memory, or a bug: please report it): ", 0), 0u) << r.err;
   EXPECT_TRUE(r.out.empty());

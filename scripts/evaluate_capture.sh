@@ -28,7 +28,8 @@ for clip in "${clips[@]}"; do
     mkdir -p "$work/$name"
     "$marionette" render builtin: --clip-file "$clip" --frames "0:$((frames * step - 1)):$step" --yaw "$yaw" --pitch "$pitch" \
       --size 640x480 --out "$work/$name/f_%04d.png" >/dev/null 2>&1
-    summary=$("$marionette" capture "$work/$name" --fps "$fps" --model "$model" --truth "$clip" --out "$work/$name.bvh" \
+    # --fov: the renderer's camera (OrbitCamera::fov_y, 0.6 rad).
+    summary=$("$marionette" capture "$work/$name" --fps "$fps" --fov 34.38 --model "$model" --truth "$clip" --out "$work/$name.bvh" \
       2>/dev/null)
     echo "| $(basename "$clip" .bvh) | $yaw, $pitch | $(echo "$summary" | field "f\"{d['frames_with_person']}/{d['frames']}\"") |" \
       "$(echo "$summary" | field "round(10 * d['truth']['pa_mpjpe'], 1)") |" \

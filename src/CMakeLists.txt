@@ -15,6 +15,7 @@ endfunction()
 #                          animation, ik -> retarget        (retarget: humanoid maps, motion between skeletons)
 #                                       -> motion_matching  (mocap databases, their search, the controller)
 #                                       -> pose_prior       (poses learned from mocap: PCA, GPLVM; style IK)
+#                          pose_prior, retarget -> capture (body landmarks; fitting them onto a skeleton)
 #   nn -> pose_estimation (with capture, media)             neural networks: .tflite models run by XNNPACK or
 #                                                           by plain reference code; MediaPipe Pose's detector,
 #                                                           landmark model and tracking (InputError from io's

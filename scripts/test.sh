@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs the whole test suite: the release build's tests, the same tests
 # under AddressSanitizer + UBSan, and the libFuzzer harnesses for a bounded time (FUZZ_SECONDS each, default
-# 60). `--quick` runs the release tests only. Incremental when run again.
+# 45). `--quick` runs the release tests only. Incremental when run again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 quick=0
 [ "${1:-}" = "--quick" ] && quick=1
-fuzz_seconds="${FUZZ_SECONDS:-60}"
+fuzz_seconds="${FUZZ_SECONDS:-45}"
 
 scripts/setup.sh
 

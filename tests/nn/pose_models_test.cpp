@@ -47,11 +47,11 @@ constexpr float kTolerance = 1e-3f;
 TEST(PoseModels, DetectorOnXnnpackMatchesTheReference) { expect_close("pose_detection.tflite", kTolerance); }
 TEST(PoseModels, LiteLandmarksOnXnnpackMatchTheReference) { expect_close("pose_landmark_lite.tflite", kTolerance); }
 TEST(PoseModels, FullLandmarksOnXnnpackMatchTheReference) {
-  if (marionette::testing::kSanitized) GTEST_SKIP() << "the reference run is too slow under AddressSanitizer";
+  if (marionette::testing::kAddressSanitizer) GTEST_SKIP() << "the reference run is too slow under AddressSanitizer";
   expect_close("pose_landmark_full.tflite", kTolerance);
 }
 TEST(PoseModels, HeavyLandmarksOnXnnpackMatchTheReference) {
-  if (marionette::testing::kSanitized) GTEST_SKIP() << "the reference run is too slow under AddressSanitizer";
+  if (marionette::testing::kAddressSanitizer) GTEST_SKIP() << "the reference run is too slow under AddressSanitizer";
   expect_close("pose_landmark_heavy.tflite", kTolerance);
 }
 

@@ -120,7 +120,7 @@ TEST(PoseEstimator, LiteOnThePlayer) { expect_on_the_player(PoseModel::lite); }
 TEST(PoseEstimator, FullOnThePlayer) { expect_on_the_player(PoseModel::full); }
 TEST(PoseEstimator, HeavyOnThePlayer) {
   // Reading the 27.7 MB model takes 1.7 s under AddressSanitizer: lite and full stand for it there.
-  if (marionette::testing::kSanitized) GTEST_SKIP() << "too slow under AddressSanitizer";
+  if (marionette::testing::kAddressSanitizer) GTEST_SKIP() << "too slow under AddressSanitizer";
   expect_on_the_player(PoseModel::heavy);
 }
 

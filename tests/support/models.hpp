@@ -5,25 +5,13 @@
 #include <filesystem>
 #include <string>
 
+#include "support/sanitizer.hpp"
 #include "support/shared_data.hpp"
 
 namespace marionette::testing {
 
 inline std::filesystem::path models_dir() { return MARIONETTE_MODELS_DIR; }
 inline std::filesystem::path model_file(const std::string& name) { return models_dir() / name; }
-
-// True under AddressSanitizer, where the reference runs of the big models would take too long.
-#if defined(__SANITIZE_ADDRESS__)
-inline constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-inline constexpr bool kSanitized = true;
-#else
-inline constexpr bool kSanitized = false;
-#endif
-#else
-inline constexpr bool kSanitized = false;
-#endif
 
 }  // namespace marionette::testing
 

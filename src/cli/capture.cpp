@@ -35,6 +35,7 @@ struct CaptureOptions {
   std::string size;  // for keypoints without an input: WxH
   int threads = 0;   // PoseEstimatorOptions's choice
   bool no_filter = false, no_foot_lock = false, image_only = false;
+  double person_lengths = 0;  // > 0: the rig's units per metre, for a rig with the person's limb lengths
 };
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -167,17 +168,19 @@ void write_overlays(const CaptureOptions& o, const Skeleton& skeleton, const Lan
 // --truth: the fitted limb joints against a clip of the true motion on the target, frame by frame at the
 // input's rate: the mean PA-MPJPE (each frame aligned by a similarity transform first, as pose estimation
 // reports it) in the target's units.
-nlohmann::ordered_json truth_error(const CaptureOptions& o, const LandmarkFitRig& rig, const LandmarkFitResult& fit,
-                                   double fps) {
+nlohmann::ordered_json truth_error(const CaptureOptions& o, const LandmarkFitRig& rig, const Pose& reference,
+                                   const LandmarkFitResult& fit, double fps) {
   const Character truth = load_for_command(o.to, o.truth);
   if (truth.clips.empty()) throw InputError(fmt::format("{}: expected a clip, found none", o.truth));
   const ClipPlayer player(truth.skeleton, truth.clips.front());
+  // The truth on the target as loaded (the fit's rig may be sized to the person).
+  const LandmarkFitRig truth_rig = build_landmark_fit_rig(truth.skeleton, truth.layout(), rig.map, reference);
   Pose pose(truth.skeleton.joint_count());
   std::vector<double> errors;
   for (std::size_t i = 0; i < fit.poses.size(); ++i) {
     if (!fit.poses[i] || !player.sample(static_cast<double>(i) / fps, WrapMode::Clamp, pose)) continue;
     errors.push_back(
-        procrustes_aligned_mpjpe(limb_joint_positions(rig, *fit.poses[i]), limb_joint_positions(rig, pose)));
+        procrustes_aligned_mpjpe(limb_joint_positions(rig, *fit.poses[i]), limb_joint_positions(truth_rig, pose)));
   }
   double sum = 0;
   for (double e : errors) sum += e;
@@ -203,7 +206,7 @@ void run_capture(const CaptureOptions& o) {
     throw UsageError(fmt::format("--fov: expected degrees in (1, 179), found {}", o.fov));
   if (o.keypoints.empty()) model_option(o.model);  // a bad --model is a usage error before any work
 
-  const Character target = load_for_command(o.to);
+  Character target = load_for_command(o.to);
   const MappedHumanoid mapped = map_humanoid(target.skeleton, target.clips.empty() ? nullptr : &target.clips.front(),
                                              std::nullopt, o.map, target.source);
   const std::unique_ptr<LoadedPrior> prior = load_prior(o.prior, target);
@@ -216,6 +219,14 @@ void run_capture(const CaptureOptions& o) {
   LandmarkFitRig rig;
   try {
     rig = build_landmark_fit_rig(target.skeleton, target.layout(), mapped.map, mapped.reference.pose);
+    if (o.person_lengths > 0) {
+      // A new rig for the person: the target's with the clip's median limb lengths. Its skin, bound to the old
+      // lengths, is left out.
+      SizedRig sized = size_rig_to_landmarks(rig, landmarks, o.person_lengths);
+      target.skeleton = std::move(sized.skeleton);
+      target.meshes.clear();
+      rig = build_landmark_fit_rig(target.skeleton, target.layout(), mapped.map, sized.reference);
+    }
   } catch (const std::invalid_argument& e) {
     throw InputError(fmt::format("{}: {}", target.source, e.what()));
   }
@@ -266,7 +277,7 @@ void run_capture(const CaptureOptions& o) {
       {"decode", 1e3 * times.decode / n}, {"estimate", 1e3 * times.estimate / n}, {"fit", 1e3 * fit_seconds / n}};
   summary["seconds"] = seconds_since(started);
   if (!o.landmarks.empty()) summary["landmarks"] = o.landmarks;
-  if (!o.truth.empty()) summary["truth"] = truth_error(o, rig, fit, landmarks.fps);
+  if (!o.truth.empty()) summary["truth"] = truth_error(o, rig, mapped.reference.pose, fit, landmarks.fps);
   print_json(summary);
 }
 
@@ -374,6 +385,10 @@ void add_capture_command(CLI::App& app) {
   cmd->add_flag("--no-filter", o->no_filter, "no One Euro filter on the landmarks");
   cmd->add_flag("--no-foot-lock", o->no_foot_lock, "feet not locked during contacts");
   cmd->add_flag("--image-only", o->image_only, "fit the image landmarks alone, ignoring world landmarks");
+  cmd->add_option("--person-lengths", o->person_lengths,
+                  "U: a rig for the person, --to's with its arms and legs the clip's median lengths (U: the rig's "
+                  "units per metre, 100 for builtin:); written without its skin")
+      ->check(CLI::Range(1e-6, 1e6));
   cmd->add_option("--landmarks", o->landmarks, "also write the landmarks, OUT.json (MediaPipe's 33 per frame)");
   cmd->add_option("--overlay", o->overlay,
                   "also draw the landmarks and the fitted skeleton on each frame: OUT_%04d.png");

@@ -1,5 +1,6 @@
 // `marionette capture` as a user runs it: a photo to a clip on the built-in character (with its landmarks and an
 // overlay), the landmarks file read back as keypoints, other estimators' keypoints, and bad input.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -46,6 +47,23 @@ TEST(CaptureCli, APhotoBecomesAPoseWithItsLandmarksAndOverlay) {
   EXPECT_EQ(json::parse(again.out)["frames_with_person"], 1);
   std::ifstream a(dir / "pose.bvh"), b(dir / "again.bvh");
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(a), {}), std::string(std::istreambuf_iterator<char>(b), {}));
+}
+
+// A rig for the person: the built-in skeleton with the photo's limb lengths, another height than builtin:'s.
+TEST(CaptureCli, ARigCanTakeThePersonsLengths) {
+  MARIONETTE_REQUIRE_MODELS();
+  MARIONETTE_REQUIRE_MEDIA();
+  testing::TempDir dir;
+  const std::string out = (dir / "sized.bvh").string();
+  const Result r = run(
+      {"capture", testing::media("messi5.jpg").string(), "--model", "lite", "--person-lengths", "100", "--out", out});
+  ASSERT_EQ(r.code, exit_code::kDone) << r.err;
+  const Result sized = run({"info", out, "--json"}), builtin = run({"info", "builtin:", "--json"});
+  ASSERT_EQ(sized.code, exit_code::kDone) << sized.err;
+  const double a = json::parse(sized.out)["height"].get<double>(), b = json::parse(builtin.out)["height"].get<double>();
+  EXPECT_GT(std::abs(a - b), 1.0) << a << " against " << b;
+  EXPECT_GT(a, 100.0);  // still a person's height in centimetres
+  EXPECT_LT(a, 250.0);
 }
 
 TEST(CaptureCli, CocoKeypointsNeedTheImageSize) {

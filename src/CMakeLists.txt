@@ -104,11 +104,6 @@ marionette_library(nn SOURCES marionette/nn/model.cpp marionette/nn/reference.cp
                    marionette/nn/xnnpack_runtime.cpp ${tflite_header}
                    DEPS fmt::fmt flatbuffers::flatbuffers ${XNNPACK_LIBRARY} ${PTHREADPOOL_LIBRARY})
 target_include_directories(marionette_nn SYSTEM PUBLIC ${MARIONETTE_GENERATED_DIR})
-# MediaPipe Pose: the person detector, the landmark model on the rotated crop, tracking between frames.
-marionette_library(pose_estimation SOURCES marionette/pose_estimation/pose_detector.cpp
-                   marionette/pose_estimation/pose_landmarker.cpp marionette/pose_estimation/image_crop.cpp
-                   marionette/pose_estimation/pose_estimator.cpp marionette/pose_estimation/model_file.cpp
-                   DEPS marionette::nn marionette::capture Eigen3::Eigen fmt::fmt)
 # The .mmdb payload's FlatBuffers code, generated into the build folder as
 # "marionette/io/motion_database_generated.h", with the object API (tests build payloads that break one rule
 # with it). A SYSTEM include: generated code is not held to our warnings.
@@ -161,6 +156,11 @@ marionette_library(media SOURCES marionette/media/image_file.cpp marionette/medi
                    marionette/media/frame_source.cpp marionette/media/drawing.cpp
                    DEPS marionette::io fmt::fmt)
 target_link_libraries(marionette_media PRIVATE PkgConfig::LIBAV PkgConfig::STB)
+# MediaPipe Pose: the person detector, the landmark model on the rotated crop, tracking between frames.
+marionette_library(pose_estimation SOURCES marionette/pose_estimation/pose_detector.cpp
+                   marionette/pose_estimation/pose_landmarker.cpp marionette/pose_estimation/image_crop.cpp
+                   marionette/pose_estimation/pose_estimator.cpp marionette/pose_estimation/model_file.cpp
+                   DEPS marionette::nn marionette::capture marionette::media Eigen3::Eigen fmt::fmt)
 
 marionette_library(character SOURCES marionette/character/character.cpp marionette/character/builtin.cpp
                    marionette/character/builtin_skin.cpp

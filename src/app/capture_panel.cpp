@@ -41,17 +41,10 @@ void estimate_all(CaptureWork& work, std::string path, PoseEstimatorOptions opti
     FrameSourceOptions source_options;
     source_options.image_fps = image_fps;
     const std::unique_ptr<FrameSource> source = open_frame_source(path, source_options);
-    const FrameSourceInfo& info = source->info();
-    work.landmarks.width = info.width;
-    work.landmarks.height = info.height;
-    work.landmarks.fps = info.fps > 0 ? info.fps : image_fps;
-    work.landmarks.model = std::string(pose_model_name(options.model));
-    VideoFrame frame;
-    while (!work.cancel && static_cast<int>(work.landmarks.frames.size()) < kMaxCaptureVideoFrames &&
-           source->next(frame)) {
-      work.landmarks.frames.push_back(estimator.estimate(frame.image, frame.time));
-      ++work.done;
-    }
+    work.landmarks = estimate_frames(estimator, *source, image_fps, kMaxCaptureVideoFrames, [&](std::size_t) {
+                       ++work.done;
+                       return !work.cancel;
+                     }).landmarks;
   } catch (const std::exception& e) {
     work.error = e.what();
   }
@@ -81,7 +74,7 @@ void fit_onto_character(AppState& state, const LandmarkSequence& landmarks) {
     p.error = fmt::format("capture: {}", e.what());
     return;
   }
-  const auto found = std::count_if(fit.frames.begin(), fit.frames.end(), [](const auto& f) { return f.found; });
+  const std::size_t found = fit.keys.keys.size();  // a key per frame fitted
   if (found == 0) {
     p.error = fmt::format("capture: no person found in {} frames", landmarks.frames.size());
     return;

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <numeric>
 #include <optional>
 #include <string>
 #include <vector>
@@ -62,34 +63,27 @@ PoseEstimatorOptions estimator_options(const CaptureOptions& o) {
   return e;
 }
 
-// Per-stage seconds of the estimator's pass over the input.
-struct EstimateTimes {
-  double decode = 0, estimate = 0;
-};
-
 // MediaPipe's landmarks of every frame of the input, with a progress bar.
-LandmarkSequence estimate_landmarks(const CaptureOptions& o, EstimateTimes& times) {
+LandmarkPass estimate_landmarks(const CaptureOptions& o) {
   PoseEstimator estimator = PoseEstimator::load(estimator_options(o));
   const std::unique_ptr<FrameSource> source = open_frame_source(o.input, frame_options(o));
-  const FrameSourceInfo& info = source->info();
-  LandmarkSequence sequence;
-  sequence.width = info.width;
-  sequence.height = info.height;
-  sequence.fps = info.fps > 0 ? info.fps : o.fps;
-  sequence.model = o.model;
-  ProgressBar progress("capture", static_cast<std::size_t>(info.frame_count.value_or(0)), "frames");
-  VideoFrame frame;
-  for (;;) {
-    auto start = std::chrono::steady_clock::now();
-    if (!source->next(frame)) break;
-    times.decode += seconds_since(start);
-    start = std::chrono::steady_clock::now();
-    sequence.frames.push_back(estimator.estimate(frame.image, frame.time));
-    times.estimate += seconds_since(start);
-    progress.update(sequence.frames.size());
-  }
+  ProgressBar progress("capture", static_cast<std::size_t>(source->info().frame_count.value_or(0)), "frames");
+  LandmarkPass pass = estimate_frames(estimator, *source, o.fps, kMaxKeypointFrames, [&](std::size_t done) {
+    progress.update(done);
+    return true;
+  });
   progress.finish();
-  return sequence;
+  return pass;
+}
+
+// TARGET's rig for fitting, through its humanoid map; InputError for one without arms and legs.
+LandmarkFitRig fit_rig(const Skeleton& skeleton, const Character& target, const HumanoidMap& map,
+                       const Pose& reference) {
+  try {
+    return build_landmark_fit_rig(skeleton, target.layout(), map, reference);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(fmt::format("{}: {}", target.source, e.what()));
+  }
 }
 
 LandmarkSequence read_keypoint_landmarks(const CaptureOptions& o) {
@@ -211,24 +205,28 @@ void run_capture(const CaptureOptions& o) {
                                              std::nullopt, o.map, target.source);
   const std::unique_ptr<LoadedPrior> prior = load_prior(o.prior, target);
 
-  EstimateTimes times;
   const auto started = std::chrono::steady_clock::now();
-  const LandmarkSequence landmarks = o.keypoints.empty() ? estimate_landmarks(o, times) : read_keypoint_landmarks(o);
+  LandmarkPass pass;
+  if (o.keypoints.empty())
+    pass = estimate_landmarks(o);
+  else
+    pass.landmarks = read_keypoint_landmarks(o);
+  const LandmarkSequence& landmarks = pass.landmarks;
   if (!o.landmarks.empty()) write_landmarks(o.landmarks, landmarks);
 
-  LandmarkFitRig rig;
-  try {
-    rig = build_landmark_fit_rig(target.skeleton, target.layout(), mapped.map, mapped.reference.pose);
-    if (o.person_lengths > 0) {
-      // A new rig for the person: the target's with the clip's median limb lengths. Its skin, bound to the old
-      // lengths, is left out.
-      SizedRig sized = size_rig_to_landmarks(rig, landmarks, o.person_lengths);
-      target.skeleton = std::move(sized.skeleton);
-      target.meshes.clear();
-      rig = build_landmark_fit_rig(target.skeleton, target.layout(), mapped.map, sized.reference);
+  LandmarkFitRig rig = fit_rig(target.skeleton, target, mapped.map, mapped.reference.pose);
+  if (o.person_lengths > 0) {
+    // A new rig for the person: the target's with the clip's median limb lengths. Its skin, bound to the old
+    // lengths, is left out.
+    SizedRig sized;
+    try {
+      sized = size_rig_to_landmarks(rig, landmarks, o.person_lengths);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(fmt::format("{}: {}", o.keypoints.empty() ? o.input : o.keypoints, e.what()));
     }
-  } catch (const std::invalid_argument& e) {
-    throw InputError(fmt::format("{}: {}", target.source, e.what()));
+    target.skeleton = std::move(sized.skeleton);
+    target.meshes.clear();
+    rig = fit_rig(target.skeleton, target, mapped.map, sized.reference);
   }
   LandmarkFitResult fit;
   LandmarkFitJob job{.rig = &rig, .landmarks = &landmarks, .options = {}, .output = &fit};
@@ -243,8 +241,7 @@ void run_capture(const CaptureOptions& o) {
     throw InputError(fmt::format("{}: the landmarks cannot be fitted (sizes, times or values out of range)",
                                  o.keypoints.empty() ? o.input : o.keypoints));
   const double fit_seconds = seconds_since(fit_started);
-  const std::size_t found = static_cast<std::size_t>(
-      std::count_if(fit.frames.begin(), fit.frames.end(), [](const LandmarkFitFrameInfo& f) { return f.found; }));
+  const std::size_t found = fit.keys.keys.size();  // a key per frame fitted
   if (found == 0)
     throw InputError(fmt::format("{}: expected a person in some frame, found none in {} frames",
                                  o.keypoints.empty() ? o.input : o.keypoints, landmarks.frames.size()));
@@ -273,8 +270,9 @@ void run_capture(const CaptureOptions& o) {
   summary["mean_reprojection_px"] = reprojection / static_cast<double>(found);
   summary["foot_contact_frames"] = contacts;
   const double n = static_cast<double>(std::max<std::size_t>(landmarks.frames.size(), 1));
+  const auto total = [](const std::vector<double>& ms) { return std::accumulate(ms.begin(), ms.end(), 0.0); };
   summary["ms_per_frame"] = {
-      {"decode", 1e3 * times.decode / n}, {"estimate", 1e3 * times.estimate / n}, {"fit", 1e3 * fit_seconds / n}};
+      {"decode", total(pass.decode_ms) / n}, {"estimate", total(pass.estimate_ms) / n}, {"fit", 1e3 * fit_seconds / n}};
   summary["seconds"] = seconds_since(started);
   if (!o.landmarks.empty()) summary["landmarks"] = o.landmarks;
   if (!o.truth.empty()) summary["truth"] = truth_error(o, rig, mapped.reference.pose, fit, landmarks.fps);
@@ -309,40 +307,31 @@ void run_bench_capture(const BenchCaptureOptions& o) {
   const Character target = load_for_command(o.capture.to);
   const MappedHumanoid mapped = map_humanoid(target.skeleton, target.clips.empty() ? nullptr : &target.clips.front(),
                                              std::nullopt, "", target.source);
-  const LandmarkFitRig rig =
-      build_landmark_fit_rig(target.skeleton, target.layout(), mapped.map, mapped.reference.pose);
+  const LandmarkFitRig rig = fit_rig(target.skeleton, target, mapped.map, mapped.reference.pose);
   std::vector<double> decode, estimate, fit, found;
   int width = 0, height = 0;
   for (int run = 0; run < o.repeat; ++run) {
-    estimator.reset();
     const std::unique_ptr<FrameSource> source = open_frame_source(o.capture.input, source_options);
-    LandmarkSequence sequence;
-    sequence.width = width = source->info().width;
-    sequence.height = height = source->info().height;
-    sequence.fps = source->info().fps > 0 ? source->info().fps : o.capture.fps;
-    VideoFrame frame;
-    while (static_cast<int>(sequence.frames.size()) < o.frames) {
-      auto start = std::chrono::steady_clock::now();
-      if (!source->next(frame)) break;
-      decode.push_back(1e3 * seconds_since(start));
-      start = std::chrono::steady_clock::now();
-      sequence.frames.push_back(estimator.estimate(frame.image, frame.time));
-      estimate.push_back(1e3 * seconds_since(start));
-    }
-    if (sequence.frames.empty()) throw InputError(fmt::format("{}: expected frames, found none", o.capture.input));
+    const LandmarkPass pass = estimate_frames(estimator, *source, o.capture.fps, static_cast<std::size_t>(o.frames));
+    if (pass.landmarks.frames.empty())
+      throw InputError(fmt::format("{}: expected frames, found none", o.capture.input));
+    width = pass.landmarks.width;
+    height = pass.landmarks.height;
+    decode.insert(decode.end(), pass.decode_ms.begin(), pass.decode_ms.end());
+    estimate.insert(estimate.end(), pass.estimate_ms.begin(), pass.estimate_ms.end());
     LandmarkFitResult result;
     const auto start = std::chrono::steady_clock::now();
-    LandmarkFitJob{.rig = &rig, .landmarks = &sequence, .options = {}, .output = &result}.run();
-    fit.push_back(1e3 * seconds_since(start) / static_cast<double>(sequence.frames.size()));
-    found.push_back(static_cast<double>(std::count_if(result.frames.begin(), result.frames.end(),
-                                                      [](const LandmarkFitFrameInfo& f) { return f.found; })));
+    LandmarkFitJob{.rig = &rig, .landmarks = &pass.landmarks, .options = {}, .output = &result}.run();
+    fit.push_back(1e3 * seconds_since(start) / static_cast<double>(pass.landmarks.frames.size()));
+    found.push_back(static_cast<double>(result.keys.keys.size()));
   }
   const double per_frame = median(decode) + median(estimate) + median(fit);
   print_json(
       {{"input", o.capture.input},
        {"size", {width, height}},
        {"model", o.capture.model},
-       {"threads", o.capture.threads},
+       {"threads", o.capture.threads > 0 ? nlohmann::ordered_json(o.capture.threads)
+                                         : nlohmann::ordered_json("default: 1 for lite and full, 2 for heavy")},
        {"frames", decode.size() / static_cast<std::size_t>(o.repeat)},
        {"frames_with_person", median(found)},
        {"median_ms_per_frame", {{"decode", median(decode)}, {"estimate", median(estimate)}, {"fit", median(fit)}}},

@@ -106,7 +106,8 @@ NumberField number_field(const std::string& pattern);
 std::string sequence_path(const std::string& pattern, int index);
 
 // Progress of long work on stderr: "capture: [=========>          ] 120/300 frames, 24.8/s, 7 s left", redrawn in
-// place on a terminal; elsewhere (a log, a pipe) a line at every tenth of the work. finish() ends the line.
+// place on a terminal; elsewhere (a log, a pipe) a line at every tenth of the work. A total of 0 (unknown) shows
+// the count and the rate (elsewhere every 100). finish() ends the line.
 class ProgressBar {
  public:
   ProgressBar(std::string label, std::size_t total, std::string unit);

@@ -130,6 +130,16 @@ void ProgressBar::update(std::size_t done) {
   const double now = seconds_now(), elapsed = now - started_;
   const double fraction = total_ > 0 ? std::min(1.0, static_cast<double>(done) / static_cast<double>(total_)) : 1.0;
   const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
+  if (total_ == 0) {  // a video whose container does not say how long it is: the count and the rate alone
+    if (terminal_ ? now - last_drawn_ < 0.1 : done % 100 != 0) return;
+    last_drawn_ = now;
+    const std::string line = fmt::format("{}: {} {}, {:.1f}/s", label_, done, unit_, rate);
+    if (terminal_)
+      fmt::print(stderr, "\r{}\x1b[K", line);
+    else
+      fmt::print(stderr, "{}\n", line);
+    return;
+  }
   if (terminal_) {
     if (now - last_drawn_ < 0.1 && done < total_) return;  // redrawing faster than the eye is wasted output
     last_drawn_ = now;

@@ -1,6 +1,9 @@
 #include "marionette/pose_estimation/pose_estimator.hpp"
 
+#include <chrono>
 #include <cstdlib>
+
+#include "marionette/media/frame_source.hpp"
 
 #include "marionette/pose_estimation/pose_detector.hpp"
 #include "marionette/pose_estimation/pose_landmarker.hpp"
@@ -83,6 +86,32 @@ std::optional<LandmarkFrame> PoseEstimator::estimate(const RgbImage& image, doub
   }
   frame.world = world;
   return frame;
+}
+
+LandmarkPass estimate_frames(PoseEstimator& estimator, FrameSource& source, double fps, std::size_t max_frames,
+                             const std::function<bool(std::size_t)>& progress) {
+  using Clock = std::chrono::steady_clock;
+  const auto ms_since = [](Clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+  };
+  estimator.reset();
+  LandmarkPass pass;
+  const FrameSourceInfo& info = source.info();
+  pass.landmarks.width = info.width;
+  pass.landmarks.height = info.height;
+  pass.landmarks.fps = info.fps > 0 ? info.fps : fps;
+  pass.landmarks.model = std::string(pose_model_name(estimator.options().model));
+  VideoFrame frame;
+  while (pass.landmarks.frames.size() < max_frames) {
+    auto start = Clock::now();
+    if (!source.next(frame)) break;
+    pass.decode_ms.push_back(ms_since(start));
+    start = Clock::now();
+    pass.landmarks.frames.push_back(estimator.estimate(frame.image, frame.time));
+    pass.estimate_ms.push_back(ms_since(start));
+    if (progress && !progress(pass.landmarks.frames.size())) break;
+  }
+  return pass;
 }
 
 }  // namespace marionette

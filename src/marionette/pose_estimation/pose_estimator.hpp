@@ -3,14 +3,21 @@
 // whenever the person is lost, otherwise the crop the previous frame's landmarks give; 33 landmarks in the
 // image's pixels with visibility, 33 world landmarks in metres, the presence score. One person, MediaPipe's
 // tracking; no smoothing between frames (fitting does that). Models: scripts/fetch_models.sh.
+#include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "marionette/capture/landmarks.hpp"
 #include "marionette/media/image.hpp"
+
+namespace marionette {
+class FrameSource;  // media/frame_source.hpp
+}  // namespace marionette
 
 namespace marionette {
 
@@ -55,5 +62,17 @@ class PoseEstimator {
   explicit PoseEstimator(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
+
+// One pass of an estimator over a source's frames (the capture command, its benchmark and the app's Capture
+// panel): the landmarks, and per frame the milliseconds spent decoding and estimating.
+struct LandmarkPass {
+  LandmarkSequence landmarks;  // the source's size; its rate, or `fps` where it does not say; the model's name
+  std::vector<double> decode_ms, estimate_ms;
+};
+// The source's frames, at most `max_frames`, through `estimator` from a fresh start (reset() first), in order.
+// `progress(frames done)` after each frame; returning false stops there. InputError for a frame that does not
+// decode.
+LandmarkPass estimate_frames(PoseEstimator& estimator, FrameSource& source, double fps, std::size_t max_frames,
+                             const std::function<bool(std::size_t)>& progress = {});
 
 }  // namespace marionette

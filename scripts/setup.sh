@@ -16,9 +16,8 @@ packages=(
   # L-BFGS(-B) for learning the pose prior (header-only, Eigen)
   liblbfgspp-dev
   # markerless capture: XNNPACK runs the pose estimator's networks (read from .tflite files with FlatBuffers);
-  # FFmpeg's libraries decode video; npm fetches the models (below; Debian's npm where the
-  # machine has no node of its own); opencv-doc has real test media
-  # (messi5.jpg, vtest.avi)
+  # FFmpeg's libraries decode video; opencv-doc has real test media (messi5.jpg, vtest.avi); npm fetches the
+  # models (fetch_models.sh, below; Debian's npm where the machine has no node of its own)
   libxnnpack-dev libpthreadpool-dev libavformat-dev libavcodec-dev libavutil-dev libswscale-dev opencv-doc
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -114,10 +114,9 @@ void open_capture_video(AppState& state, const std::string& path) {
       video.frames.push_back(scaled_to_width(frame.image, kCaptureThumbnailWidth));
     }
     if (video.frames.empty()) throw std::runtime_error(fmt::format("{}: expected frames, found none", path));
-    // A scaled video's frames are smaller than the input the landmarks are in: the source says its own size.
-    const std::unique_ptr<FrameSource> whole = open_frame_source(path);
-    video.width = whole->info().width;
-    video.height = whole->info().height;
+    // A scaled video's frames are smaller than the input the landmarks are in.
+    video.width = source->info().source_width;
+    video.height = source->info().source_height;
     p.video = std::move(video);
     p.message = fmt::format("{} frames at {:.3g} frames/s{}", p.video->frames.size(), p.video->fps,
                             p.video->truncated ? fmt::format(" (the first {} only)", kMaxCaptureVideoFrames) : "");

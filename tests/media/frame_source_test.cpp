@@ -82,6 +82,15 @@ TEST(FrameSource, OpensAnImageOrAVideo) {
   EXPECT_EQ(video->info().width, 768);
   EXPECT_EQ(video->info().height, 576);
   EXPECT_EQ(video->info().fps, 10.0);
+  EXPECT_EQ(image->info().source_width, 548);
+  // Scaled as it is decoded, a video still says its own size.
+  FrameSourceOptions half;
+  half.video.width = 384;
+  const auto scaled = open_frame_source(media("vtest.avi"), half);
+  EXPECT_EQ(scaled->info().width, 384);
+  EXPECT_EQ(scaled->info().height, 288);
+  EXPECT_EQ(scaled->info().source_width, 768);
+  EXPECT_EQ(scaled->info().source_height, 576);
   ASSERT_TRUE(video->next(frame));
   ASSERT_TRUE(video->next(frame));
   EXPECT_EQ(frame.index, 1);

@@ -24,6 +24,8 @@ class VideoSource final : public FrameSource {
     info_.kind = FrameSourceInfo::Kind::video;
     info_.width = reader_.output_width();
     info_.height = reader_.output_height();
+    info_.source_width = reader_.info().width;
+    info_.source_height = reader_.info().height;
     info_.fps = reader_.info().fps;
     info_.frame_count = reader_.info().frame_count;
   }
@@ -43,6 +45,8 @@ class ImageSource final : public FrameSource {
     info_.kind = kind;
     info_.width = first_.width;
     info_.height = first_.height;
+    info_.source_width = first_.width;
+    info_.source_height = first_.height;
     info_.fps = fps;
     info_.frame_count = static_cast<std::int64_t>(files_.size());
   }

@@ -19,6 +19,7 @@ struct FrameSourceInfo {
   enum class Kind { video, image, image_folder };
   Kind kind = Kind::video;
   int width = 0, height = 0;                // every frame's size
+  int source_width = 0, source_height = 0;  // the input's own (a video's before scaling)
   double fps = 0;                           // a video's (0 where it does not say), else image_fps
   std::optional<std::int64_t> frame_count;  // exact for images, the container's word for a video
 };

@@ -255,20 +255,25 @@ PlayControls read_play_controls(GLFWwindow* window, bool keyboard) {
   for (int j = GLFW_JOYSTICK_1; j <= GLFW_JOYSTICK_LAST; ++j) {
     GLFWgamepadstate pad;
     if (glfwJoystickIsGamepad(j) != GLFW_TRUE || glfwGetGamepadState(j, &pad) != GLFW_TRUE) continue;
-    c.gamepad = glfwGetGamepadName(j);
-    const Eigen::Vector2d left = dead_zone(pad.axes[GLFW_GAMEPAD_AXIS_LEFT_X], -pad.axes[GLFW_GAMEPAD_AXIS_LEFT_Y]);
-    const Eigen::Vector2d right = dead_zone(pad.axes[GLFW_GAMEPAD_AXIS_RIGHT_X], pad.axes[GLFW_GAMEPAD_AXIS_RIGHT_Y]);
-    if (left.squaredNorm() > 0.0) c.move = left;
-    if (right.squaredNorm() > 0.0) c.orbit = right;
-    // Triggers rest at -1 and read +1 fully pressed: past halfway counts.
-    c.run = c.run || pad.axes[GLFW_GAMEPAD_AXIS_RIGHT_TRIGGER] > 0.0f;
-    c.strafe = c.strafe || pad.axes[GLFW_GAMEPAD_AXIS_LEFT_TRIGGER] > 0.0f;
-    c.dash = c.dash || pad.buttons[GLFW_GAMEPAD_BUTTON_B] == GLFW_PRESS;
-    c.cycle_style = c.cycle_style || pad.buttons[GLFW_GAMEPAD_BUTTON_Y] == GLFW_PRESS;
+    add_gamepad(pad, glfwGetGamepadName(j), c);
     break;
   }
   if (c.move.norm() > 1.0) c.move.normalize();
   return c;
+}
+
+void add_gamepad(const GLFWgamepadstate& pad, const char* name, PlayControls& c) {
+  c.gamepad = name;
+  // GLFW's sticks read +y down.
+  const Eigen::Vector2d left = dead_zone(pad.axes[GLFW_GAMEPAD_AXIS_LEFT_X], -pad.axes[GLFW_GAMEPAD_AXIS_LEFT_Y]);
+  const Eigen::Vector2d right = dead_zone(pad.axes[GLFW_GAMEPAD_AXIS_RIGHT_X], pad.axes[GLFW_GAMEPAD_AXIS_RIGHT_Y]);
+  if (left.squaredNorm() > 0.0) c.move = left;
+  if (right.squaredNorm() > 0.0) c.orbit = right;
+  // Triggers rest at -1 and read +1 fully pressed: past halfway counts.
+  c.run = c.run || pad.axes[GLFW_GAMEPAD_AXIS_RIGHT_TRIGGER] > 0.0f;
+  c.strafe = c.strafe || pad.axes[GLFW_GAMEPAD_AXIS_LEFT_TRIGGER] > 0.0f;
+  c.dash = c.dash || pad.buttons[GLFW_GAMEPAD_BUTTON_B] == GLFW_PRESS;
+  c.cycle_style = c.cycle_style || pad.buttons[GLFW_GAMEPAD_BUTTON_Y] == GLFW_PRESS;
 }
 
 bool is_play_key(int key) {

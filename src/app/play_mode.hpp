@@ -16,6 +16,7 @@
 #include "marionette/retarget/retarget_job.hpp"
 
 struct GLFWwindow;
+struct GLFWgamepadstate;
 
 namespace marionette::app {
 
@@ -82,6 +83,9 @@ AnimatedCharacter* shown_character(AppState& state);
 
 // The keyboard and the first gamepad, as play mode reads them (held keys are polled).
 PlayControls read_play_controls(GLFWwindow* window, bool keyboard);
+// A gamepad's state onto the keyboard's controls: the left stick moves (outside a dead zone), the right
+// orbits, the right trigger runs, the left strafes, B dashes, Y cycles the style.
+void add_gamepad(const GLFWgamepadstate& pad, const char* name, PlayControls& controls);
 // Keys that play mode takes from the shortcuts while active.
 bool is_play_key(int key);
 // One update of `seconds` (clamped to 1/20 s): the controls made camera-relative, the camera orbited, the

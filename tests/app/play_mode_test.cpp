@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -112,6 +114,38 @@ TEST(PlayMode, NewWeightsRebuildTheSearchAndTheCharacterWalksOn) {
   for (int frame = 0; frame < 60; ++frame) update_play_mode(state, forward, 1.0 / 60.0);
   EXPECT_GT(state.play.state.searches, searches);
   EXPECT_GT((play_world_root(state) - start).norm(), 0.5);
+}
+
+TEST(PlayMode, GamepadSticksTriggersAndButtons) {
+  // A pad at rest (triggers read -1) leaves the keyboard's controls as they are.
+  GLFWgamepadstate pad{};
+  pad.axes[GLFW_GAMEPAD_AXIS_LEFT_TRIGGER] = pad.axes[GLFW_GAMEPAD_AXIS_RIGHT_TRIGGER] = -1.0f;
+  pad.axes[GLFW_GAMEPAD_AXIS_LEFT_X] = 0.1f;  // inside the dead zone
+  PlayControls keys;
+  keys.move = {0.0, 1.0};
+  PlayControls c = keys;
+  add_gamepad(pad, "pad", c);
+  EXPECT_EQ(c.move, keys.move);
+  EXPECT_FALSE(c.run || c.strafe || c.dash || c.cycle_style);
+  EXPECT_STREQ(c.gamepad, "pad");
+  // The left stick pushed up and right (GLFW's y reads down), the right stick left, both triggers, B and Y.
+  pad.axes[GLFW_GAMEPAD_AXIS_LEFT_X] = 0.6f;
+  pad.axes[GLFW_GAMEPAD_AXIS_LEFT_Y] = -0.8f;
+  pad.axes[GLFW_GAMEPAD_AXIS_RIGHT_X] = -1.0f;
+  pad.axes[GLFW_GAMEPAD_AXIS_LEFT_TRIGGER] = pad.axes[GLFW_GAMEPAD_AXIS_RIGHT_TRIGGER] = 1.0f;
+  pad.buttons[GLFW_GAMEPAD_BUTTON_B] = pad.buttons[GLFW_GAMEPAD_BUTTON_Y] = GLFW_PRESS;
+  c = PlayControls{};
+  add_gamepad(pad, "pad", c);
+  EXPECT_NEAR(c.move.x(), 0.6, 1e-6);
+  EXPECT_NEAR(c.move.y(), 0.8, 1e-6);
+  EXPECT_LT(c.orbit.x(), -0.99);
+  EXPECT_TRUE(c.run && c.strafe && c.dash && c.cycle_style);
+  // Half a stick's travel past the dead zone moves at that fraction.
+  pad.axes[GLFW_GAMEPAD_AXIS_LEFT_X] = 0.0f;
+  pad.axes[GLFW_GAMEPAD_AXIS_LEFT_Y] = -0.575f;
+  c = PlayControls{};
+  add_gamepad(pad, "pad", c);
+  EXPECT_NEAR(c.move.y(), 0.5, 1e-6);
 }
 
 TEST(PlayMode, NeedsADatabaseAndSaysWhyOne) {

@@ -83,6 +83,7 @@ TEST(MatchingCharacter, TourOnTheBandaiDatabase) {
   std::printf("foot sliding %.2f cm/s locked, %.2f unlocked; heading error median %.1f deg over %zu changes\n",
               r.foot_sliding_cm_per_s, r.foot_sliding_unlocked_cm_per_s, r.heading_error_median_degrees,
               r.heading_errors_degrees.size());
+  for (double e : r.heading_errors_degrees) std::printf("  heading %.1f deg off the stick 1 s after a change\n", e);
   for (const MatchingReport::GaitSpeed& s : r.speeds)
     std::printf("  %s: %.1f of %.1f cm/s (%.0f%%)\n", std::string(gait_name(s.gait)).c_str(), s.reached, s.expected,
                 100.0 * s.reached / s.expected);
@@ -93,11 +94,7 @@ TEST(MatchingCharacter, TourOnTheBandaiDatabase) {
   EXPECT_LE(r.foot_sliding_cm_per_s, 1.0);
   EXPECT_LE(r.heading_error_median_degrees, 15.0);
   for (const MatchingReport::GaitSpeed& s : r.speeds) {
-    // Side steps fall short (72-74%): Bandai's walk-left and walk-right move 18 degrees off the body's facing
-    // (33 over all styles), so with the facing held they cannot go sideways, and clip ends get matched
-    // (see the README's figures). Stepping back reaches 95%.
-    const bool side = s.gait == Gait::SideLeft || s.gait == Gait::SideRight;
-    EXPECT_GE(s.reached, (side ? 0.7 : 0.8) * s.expected) << gait_name(s.gait);
+    EXPECT_GE(s.reached, 0.8 * s.expected) << gait_name(s.gait);
     EXPECT_LE(s.reached, 1.2 * s.expected) << gait_name(s.gait);
   }
   for (double s : r.stop_seconds) {
@@ -105,6 +102,32 @@ TEST(MatchingCharacter, TourOnTheBandaiDatabase) {
     EXPECT_LE(s, 1.5);
   }
   EXPECT_EQ(r.pops, 0);
+
+  // Strafing with the facing held at +z: stepping back keeps it; stepping left (Bandai's side steps walk
+  // towards the side) turns the body as the side steps do, and goes the stick's way.
+  MatchingState state = start_matching(matching, Eigen::Vector3d::Zero(), 0.0);
+  MatchingOutput output;
+  const MatchingOptions options;
+  const auto strafe = [&](Eigen::Vector2d stick, double seconds) {
+    MatchingInput in;
+    in.stick = stick;
+    in.strafe = true;
+    in.strafe_facing = 0.0;
+    Eigen::Vector3d from = state.root_position;
+    for (int f = 0; f < static_cast<int>(seconds * 60.0); ++f) {
+      if (f == static_cast<int>((seconds - 1.0) * 60.0)) from = state.root_position;
+      ASSERT_TRUE((MatchingUpdateJob{&matching, &options, in, 1.0 / 60.0, &state, &output}.run()));
+    }
+    const Eigen::Vector3d moved = state.root_position - from;
+    EXPECT_LT(std::abs(wrapped_angle(std::atan2(moved.x(), moved.z()) - std::atan2(stick.x(), stick.y()))),
+              20.0 * kDegreesToRadians);
+  };
+  strafe({0.0, -1.0}, 3.0);
+  EXPECT_LT(std::abs(state.root_facing), 25.0 * kDegreesToRadians);
+  strafe({1.0, 0.0}, 3.0);
+  const double side_facing = 0.5 * kPi - matching.motion(Gait::SideLeft, 0).direction;
+  EXPECT_GT(side_facing, 45.0 * kDegreesToRadians);  // the side steps face the way they go, more or less
+  EXPECT_LT(std::abs(wrapped_angle(state.root_facing - side_facing)), 25.0 * kDegreesToRadians);
 }
 
 }  // namespace

@@ -169,7 +169,7 @@ TEST_F(BandaiDatabase, TrajectoryFeaturesPointWhereTheClipGoes) {
   const float* x = &db->raw_features[static_cast<std::size_t>(f) * kFeatureCount];
   const int p = feature_group_begin(FeatureGroup::TrajectoryPosition),
             d = feature_group_begin(FeatureGroup::TrajectoryDirection);
-  const double speed = db->gait_speeds()[0][static_cast<int>(Gait::Walk)];
+  const double speed = db->gait_motions()[0][static_cast<int>(Gait::Walk)].speed;
   EXPECT_GT(speed, 80.0);  // cm/s
   EXPECT_LT(speed, 200.0);
   EXPECT_GT(x[p + 5], 0.6 * speed);             // forward (z) at 1 s
@@ -181,6 +181,20 @@ TEST_F(BandaiDatabase, TrajectoryFeaturesPointWhereTheClipGoes) {
   // Feature deviations are positive and the database's features finite.
   for (float v : db->feature_deviation) EXPECT_GT(v, 0.0f);
   for (float v : db->raw_features) ASSERT_TRUE(std::isfinite(v));
+}
+
+TEST_F(BandaiDatabase, GaitsMoveTheWayTheirNamesSay) {
+  // Walks go ahead, back steps back; Bandai's side steps walk towards their side with the body turned most
+  // of the way there, and the mirror's the other way.
+  const std::array<GaitMotion, kGaitCount> m = db->gait_motions()[0];
+  EXPECT_LT(std::abs(m[static_cast<int>(Gait::Walk)].direction), 10.0 * kDegreesToRadians);
+  EXPECT_GT(std::abs(m[static_cast<int>(Gait::Back)].direction), 160.0 * kDegreesToRadians);
+  const double left = m[static_cast<int>(Gait::SideLeft)].direction,
+               right = m[static_cast<int>(Gait::SideRight)].direction;
+  EXPECT_GT(left, 0.0);
+  EXPECT_LT(left, 45.0 * kDegreesToRadians);
+  EXPECT_NEAR(right, -left, 1e-6);
+  EXPECT_GT(m[static_cast<int>(Gait::SideLeft)].speed, 0.5 * m[static_cast<int>(Gait::Walk)].speed);
 }
 
 TEST_F(BandaiDatabase, TurnLeftMirrorsToTurnRight) {

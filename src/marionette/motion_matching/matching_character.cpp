@@ -71,23 +71,31 @@ void joint_velocities(const MotionDatabase& db, int frame, int joint, Vector3d& 
   linear = (db_translation(db, b, joint) - db_translation(db, a, joint)) * db.fps;
 }
 
-// Strafing along `local` (the stick in the facing's frame: +z ahead, +x left): the gait that steps that way.
-std::uint32_t strafe_gaits(const Vector3d& local, Gait forward) {
-  if (std::abs(local.z()) >= std::abs(local.x()))
-    return local.z() >= 0.0 ? gait_bit(forward) | gait_bit(Gait::Walk) : gait_bit(Gait::Back);
-  return gait_bit(local.x() > 0.0 ? Gait::SideLeft : Gait::SideRight);
+// Strafing along `local` (the stick in the held facing's frame: +z ahead, +x left): the gait that steps that
+// way, and the gaits the search may use for it.
+Gait strafe_gait(const Vector3d& local, Gait forward) {
+  if (std::abs(local.z()) >= std::abs(local.x())) return local.z() >= 0.0 ? forward : Gait::Back;
+  return local.x() > 0.0 ? Gait::SideLeft : Gait::SideRight;
 }
+
+std::uint32_t strafe_gaits(Gait stepping) {
+  return stepping == Gait::Back || stepping == Gait::SideLeft || stepping == Gait::SideRight
+             ? gait_bit(stepping)
+             : gait_bit(stepping) | gait_bit(Gait::Walk);
+}
+
+// The fraction of a leg's full length the locking IK straightens it to.
+constexpr double kLegExtension = 0.999;
 
 }  // namespace
 
-double MatchingDatabase::speed(Gait gait, int style) const {
-  if (style < 0 || style >= static_cast<int>(speeds.size())) style = 0;
-  const double own = speeds[style][static_cast<int>(gait)];
-  if (own > 0.0) return own;
-  // A gait the whole database lacks: dash falls back to run, run to walk.
-  if (gait == Gait::Dash) return speed(Gait::Run, style);
-  if (gait == Gait::Run) return speed(Gait::Walk, style);
-  return speeds[style][static_cast<int>(Gait::Walk)];
+const GaitMotion& MatchingDatabase::motion(Gait gait, int style) const {
+  if (style < 0 || style >= static_cast<int>(motions.size())) style = 0;
+  const GaitMotion& own = motions[style][static_cast<int>(gait)];
+  if (own.speed > 0.0) return own;
+  if (gait == Gait::Dash) return motion(Gait::Run, style);
+  if (gait == Gait::Run) return motion(Gait::Walk, style);
+  return motions[style][static_cast<int>(Gait::Walk)];
 }
 
 MatchingDatabase prepare_matching_database(const MotionDatabase& db, const FeatureWeights& weights) {
@@ -98,7 +106,7 @@ MatchingDatabase prepare_matching_database(const MotionDatabase& db, const Featu
   out.index = build_search_index(db, out.features);
   out.has_standing =
       std::any_of(db.ranges.begin(), db.ranges.end(), [](const MotionRange& r) { return r.gait == Gait::Stand; });
-  out.speeds = db.gait_speeds();
+  out.motions = db.gait_motions();
   return out;
 }
 
@@ -145,14 +153,20 @@ bool MatchingUpdateJob::run() const {
   const Vector3d direction = moving ? Vector3d(input.stick.x(), 0.0, input.stick.y()).normalized() : Vector3d::Zero();
   const Gait gait = input.dash ? Gait::Dash : input.run ? Gait::Run : Gait::Walk;
   double speed = database->speed(gait, style);
+  Gait stepping = gait;
   if (input.strafe) {
-    if (input.strafe_facing) s.desired_facing = *input.strafe_facing;
-    // Forward at the gait's speed, backward and sideways at the back and side steps' (an ellipse between).
-    const Vector3d local = heading(s.desired_facing).conjugate() * direction;
-    const double forward = local.z() >= 0.0 ? speed : database->speed(Gait::Back, style);
-    const double side = 0.5 * (database->speed(Gait::SideLeft, style) + database->speed(Gait::SideRight, style));
-    if (moving && forward > 0.0 && side > 0.0)
-      speed = 1.0 / std::sqrt(std::pow(local.z() / forward, 2) + std::pow(local.x() / side, 2));
+    if (input.strafe_facing)
+      s.strafe_facing = *input.strafe_facing;
+    else if (!s.last_input.strafe)
+      s.strafe_facing = s.desired_facing;
+    // The gait that steps the stick's way relative to the facing held, at its speed, the body turned as that
+    // gait's clips turn it from the way they go.
+    stepping = strafe_gait(heading(s.strafe_facing).conjugate() * direction, gait);
+    if (moving) {
+      const GaitMotion& motion = database->motion(stepping, style);
+      speed = motion.speed;
+      s.desired_facing = wrapped_angle(std::atan2(direction.x(), direction.z()) - motion.direction);
+    }
   } else if (moving) {
     s.desired_facing = std::atan2(direction.x(), direction.z());
   }
@@ -176,6 +190,17 @@ bool MatchingUpdateJob::run() const {
     // joints below are inertialized.
     s.root_position += heading(s.root_facing) * velocity * dt;
     s.root_facing = wrapped_angle(s.root_facing + turn * dt);
+    // Moving, the root turns towards the facing wanted where the clips do not (no side step turns, no start
+    // turns), at most `adjustment_turn_rate` at the walk's speed and slower below it: a body turns as it
+    // steps, and the locked feet keep their place.
+    if (moving && o.adjustment_halflife > 0.0) {
+      const double pace = std::min(1.0, velocity.norm() / database->speed(Gait::Walk, style));
+      const double limit = o.adjustment_turn_rate * pace * dt,
+                   adjust = std::clamp(
+                       wrapped_angle(s.desired_facing - s.root_facing) * (1.0 - std::exp2(-dt / o.adjustment_halflife)),
+                       -limit, limit);
+      s.root_facing = wrapped_angle(s.root_facing + adjust);
+    }
   }
   const MotionRange* range = &db.range_of(frame);
   s.frame += dt * db.fps;
@@ -230,7 +255,7 @@ bool MatchingUpdateJob::run() const {
     if (!moving && database->has_standing)
       query.gaits = gait_bit(Gait::Stand);
     else if (input.strafe)
-      query.gaits = strafe_gaits(heading(s.desired_facing).conjugate() * direction, gait);
+      query.gaits = strafe_gaits(stepping);
     else
       query.gaits = gait_bit(Gait::Stand) | gait_bit(Gait::Walk) | gait_bit(Gait::Run) | gait_bit(Gait::Dash);
     // Moving: the style's frames. Stopping: any style's (standing material may exist in one style only).
@@ -333,22 +358,22 @@ bool MatchingUpdateJob::run() const {
   const std::array<int, 2> lower = {db.map.joint(HumanoidRole::LeftLowerLeg),
                                     db.map.joint(HumanoidRole::RightLowerLeg)};
   const std::array<int, 2> feet = {db.map.joint(HumanoidRole::LeftFoot), db.map.joint(HumanoidRole::RightFoot)};
+  std::array<std::array<Quaterniond, 3>, 2> animated;
   for (int side = 0; side < 2; ++side) {
     MatchingState::Foot& foot = s.feet[side];
     output->unlocked_feet[side] = output->model[feet[side]].translation();
     foot.contact = (db.contacts[frame] >> side & 1) != 0;
     if (!o.foot_locking) continue;
     const std::array<int, 3> leg = {upper[side], lower[side], feet[side]};
-    std::array<Quaterniond, 3> animated;
     bool offset = false;
     for (int k = 0; k < 3; ++k) {
-      animated[k] = out.rotations[leg[k]];
+      animated[side][k] = out.rotations[leg[k]];
       decay_offset(foot.release_offsets[k], foot.release_velocities[k], o.foot_release_halflife, dt);
       offset |= foot.release_offsets[k].squaredNorm() > 1e-16;
     }
     if (offset) {
       for (int k = 0; k < 3; ++k)
-        out.rotations[leg[k]] = (from_rotation_vector(foot.release_offsets[k]) * animated[k]).normalized();
+        out.rotations[leg[k]] = (from_rotation_vector(foot.release_offsets[k]) * animated[side][k]).normalized();
       LocalToModelJob{&db.skeleton, &out, Transform::Identity(), output->model}.run();
     }
     const Vector3d shown = output->model[feet[side]].translation();
@@ -363,13 +388,43 @@ bool MatchingUpdateJob::run() const {
     // the body's motion forces.
     const double reach = o.unlock_distance * db.leg_length, lag = (shown - foot.lock_position).norm();
     if (lag > reach) foot.lock_position = shown + (foot.lock_position - shown) * (reach / lag);
-    if ((foot.lock_position - shown).norm() >= 1e-6 * db.leg_length) {
+  }
+  if (!o.foot_locking) return true;
+  // The hips lowered as far as a locked foot needs to be within the straight leg's reach (or it would slide
+  // along with them), at most `max_hips_drop`, and raised back smoothly.
+  double drop = 0.0;
+  for (int side = 0; side < 2; ++side) {
+    if (!s.feet[side].locked) continue;
+    const Vector3d hip = output->model[upper[side]].translation(), knee = output->model[lower[side]].translation();
+    const double length =
+        kLegExtension * ((knee - hip).norm() + (output->model[feet[side]].translation() - knee).norm());
+    const Vector3d to_lock = s.feet[side].lock_position - hip;
+    const double across = std::hypot(to_lock.x(), to_lock.z());
+    const double below = across < length ? std::sqrt(length * length - across * across) : 0.0;
+    drop = std::max(drop, -below - to_lock.y());
+  }
+  drop = std::min(drop, o.max_hips_drop * db.leg_length);
+  s.hips_drop = drop > s.hips_drop ? std::min(drop, s.hips_drop + o.hips_drop_rate * db.leg_length * dt)
+                                   : std::max(drop, s.hips_drop * std::exp2(-dt / o.foot_release_halflife));
+  const int hips = db.map.joint(HumanoidRole::Hips);
+  if (s.hips_drop > 1e-6 * db.leg_length && hips >= 0) {
+    const int parent = db.skeleton.joint(hips).parent;
+    const Vector3d down(0.0, -s.hips_drop, 0.0);
+    out.translations[hips] += parent < 0 ? down : Vector3d(output->model[parent].linear().inverse() * down);
+    LocalToModelJob{&db.skeleton, &out, Transform::Identity(), output->model}.run();
+  }
+  for (int side = 0; side < 2; ++side) {
+    MatchingState::Foot& foot = s.feet[side];
+    if (!foot.locked) continue;
+    const std::array<int, 3> leg = {upper[side], lower[side], feet[side]};
+    if ((foot.lock_position - output->model[feet[side]].translation()).norm() >= 1e-6 * db.leg_length) {
       TwoBoneIkJob ik;
       ik.skeleton = &db.skeleton;
       ik.root = upper[side];
       ik.mid = lower[side];
       ik.tip = feet[side];
       ik.target = foot.lock_position;
+      ik.max_extension = kLegExtension;
       ik.pose = &out;
       ik.model = output->model;
       ik.run();  // a leg with joints between its roles is not locked (validate() fails)
@@ -378,7 +433,7 @@ bool MatchingUpdateJob::run() const {
       // Released: shown locked this once more, then the leg eases back to the animation.
       foot.locked = false;
       for (int k = 0; k < 3; ++k) {
-        foot.release_offsets[k] = rotation_vector(out.rotations[leg[k]] * animated[k].conjugate());
+        foot.release_offsets[k] = rotation_vector(out.rotations[leg[k]] * animated[side][k].conjugate());
         foot.release_velocities[k].setZero();
       }
     }

@@ -8,8 +8,10 @@
 //     translation, with their velocities) is kept and decays by a spring, so nothing pops;
 //  4. the animated root follows the database's root motion; the simulated root is drawn to it (so the feet
 //     need not slide to follow the controller), and it is kept within `clamp_radius` of the simulated root;
-//  5. foot locking: a foot stays where its contact began (two-bone IK on the leg), dragged only when the
-//     animated foot gets too far from it, and is released smoothly when the contact ends.
+//     where the clips do not turn it the way wanted, it turns there itself, at a walking body's rate;
+//  5. foot locking: a foot stays where its contact began (two-bone IK on the leg, the hips lowered a little
+//     where the lock is out of reach), dragged only when the animated foot gets too far from it, and is
+//     released smoothly when the contact ends.
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -29,7 +31,9 @@ namespace marionette {
 struct MatchingInput {
   Eigen::Vector2d stick = Eigen::Vector2d::Zero();  // desired direction on the ground (world x, z), length 0..1
   bool run = false, dash = false;
-  bool strafe = false;  // facing held while moving any way: back and side steps
+  // Facing held while moving any way: ahead, back steps and side steps. The body turns from the facing held
+  // as far as the gait that steps the stick's way needs (Bandai's side steps face the way they go).
+  bool strafe = false;
   // While strafing: the facing to hold (radians about +Y from +Z; the camera's heading in the app), or none
   // to hold the one the character wanted when the strafe began.
   std::optional<double> strafe_facing;
@@ -48,9 +52,15 @@ struct MatchingOptions {
   double inertialization_halflife = 0.1;
   double synchronization_halflife = 0.05;  // the simulated root drawn to the animated one
   double clamp_radius = 0.25;              // leg lengths the animated root may be from the simulated one
+  double adjustment_halflife = 0.2;        // the animated root turned towards the facing wanted (0: never)
+  double adjustment_turn_rate = 2.0;       // radians a second at most, at the walk's speed
   bool foot_locking = true;
   double unlock_distance = 0.6;  // leg lengths a locked foot may lag its animated position
   double foot_release_halflife = 0.1;
+  // The hips lowered (at most this many leg lengths, at most `hips_drop_rate` leg lengths a second) so that
+  // a locked foot stays within the leg's reach rather than slide with it.
+  double max_hips_drop = 0.05;
+  double hips_drop_rate = 0.25;
   // A sharp change of input searches at once: the desired velocity turning by more than this (m/s-like
   // units: a fraction of the walk speed) or a toggle of strafe, gait or style.
   double sharp_change = 0.5;
@@ -62,6 +72,7 @@ struct MatchingState {
   VelocitySpring simulation;
   HeadingSpring simulation_facing;
   double desired_facing = 0.0;
+  double strafe_facing = 0.0;  // the facing held while strafing (the body turns from it as the gait needs)
   Eigen::Vector3d desired_velocity = Eigen::Vector3d::Zero();
   // The predicted trajectory (world): positions and facings at kTrajectorySeconds.
   std::array<Eigen::Vector3d, 3> predicted_positions{}, predicted_directions{};
@@ -74,6 +85,7 @@ struct MatchingState {
   // Inertialization offsets per joint: rotation (scaled angle axis) and translation, with velocities.
   std::vector<Eigen::Vector3d> rotation_offsets, rotation_offset_velocities;
   std::vector<Eigen::Vector3d> translation_offsets, translation_offset_velocities;
+  double hips_drop = 0.0;  // how far the hips are lowered for the locked feet (units)
 
   // Search bookkeeping.
   double since_search = 1e9;
@@ -108,11 +120,14 @@ struct MatchingDatabase {
   std::vector<float> features;  // normalised
   MotionSearchIndex index;
   FeatureWeights weights;
-  // Per style and gait: the database's median speed (units/s), the style's own where it has that gait.
-  std::vector<std::array<double, kGaitCount>> speeds;
+  // Per style and gait: how the database moves (median speed in units/s, direction), the style's own where
+  // it has that gait.
+  std::vector<std::array<GaitMotion, kGaitCount>> motions;
   bool has_standing = false;  // frames tagged Stand
 
-  double speed(Gait gait, int style) const;
+  // A gait the whole database lacks moves as the one it falls back on: dash as run, run as walk.
+  const GaitMotion& motion(Gait gait, int style) const;
+  double speed(Gait gait, int style) const { return motion(gait, style).speed; }
 };
 MatchingDatabase prepare_matching_database(const MotionDatabase& db, const FeatureWeights& weights);
 

@@ -60,7 +60,7 @@ MatchingRun run_matching(const MatchingDatabase& database, const MatchingOptions
   std::vector<Eigen::Vector3d> roots(n);
   std::array<std::vector<Eigen::Vector3d>, 2> shown, animated;
   std::vector<std::array<bool, 2>> contacts(n);
-  std::vector<double> desired_speeds(n), state_facings(n);
+  std::vector<double> desired_speeds(n), strafe_facings(n);
   run.poses.reserve(n);
   for (int f = 0; f < n; ++f) {
     MatchingUpdateJob{&database, &options, inputs[f], 1.0 / fps, &state, &output}.run();
@@ -68,7 +68,7 @@ MatchingRun run_matching(const MatchingDatabase& database, const MatchingOptions
     run.poses.push_back(output.pose);
     roots[f] = state.root_position;
     desired_speeds[f] = state.desired_velocity.norm();
-    state_facings[f] = state.desired_facing;
+    strafe_facings[f] = state.strafe_facing;
     const std::array<int, 2> feet = {db.map.joint(HumanoidRole::LeftFoot), db.map.joint(HumanoidRole::RightFoot)};
     for (int side = 0; side < 2; ++side) {
       shown[side].push_back(output.model[feet[side]].translation());
@@ -141,7 +141,7 @@ MatchingRun run_matching(const MatchingDatabase& database, const MatchingOptions
       // Strafing, the gait is the one the stick asks for relative to the facing held.
       Gait gait = gait_of(in);
       if (in.strafe) {
-        const double facing = state_facings[begin + second];
+        const double facing = strafe_facings[begin + second];
         const Eigen::Vector2d forward(std::sin(facing), std::cos(facing));
         const Eigen::Vector2d stick = in.stick.normalized();
         const double ahead = stick.dot(forward), side = stick.x() * forward.y() - stick.y() * forward.x();  // + left

@@ -416,26 +416,39 @@ Pose database_reference_pose(const MotionDatabase& db) {
   return pose;
 }
 
-std::vector<std::array<double, kGaitCount>> MotionDatabase::gait_speeds() const {
-  // Each frame's speed into its style's and gait's list and its gait's.
-  std::vector<std::array<std::vector<double>, kGaitCount>> own(styles.size());
-  std::array<std::vector<double>, kGaitCount> every;
+std::vector<std::array<GaitMotion, kGaitCount>> MotionDatabase::gait_motions() const {
+  // Each frame's speed into its style's and gait's list and its gait's; its step in the facing's frame into
+  // their sums (a direction weighted by speed).
+  struct Frames {
+    std::vector<double> speeds;
+    Eigen::Vector2d step = Eigen::Vector2d::Zero();  // x (left), z (ahead)
+  };
+  std::vector<std::array<Frames, kGaitCount>> own(styles.size());
+  std::array<Frames, kGaitCount> every;
   for (const MotionRange& r : ranges)
     for (int f = r.begin + 1; f < r.end; ++f) {
-      const double speed = (root_positions[f] - root_positions[f - 1]).cast<double>().norm() * fps;
-      own[static_cast<std::size_t>(r.style)][static_cast<int>(r.gait)].push_back(speed);
-      every[static_cast<int>(r.gait)].push_back(speed);
+      const Eigen::Vector3d step = (root_positions[f] - root_positions[f - 1]).cast<double>();
+      const Eigen::Vector3d local = root_facings[f - 1].cast<double>().conjugate() * step;
+      for (Frames* frames :
+           {&own[static_cast<std::size_t>(r.style)][static_cast<int>(r.gait)], &every[static_cast<int>(r.gait)]}) {
+        frames->speeds.push_back(step.norm() * fps);
+        frames->step += Eigen::Vector2d(local.x(), local.z());
+      }
     }
-  const auto median = [](std::vector<double>& v) {
-    if (v.empty()) return 0.0;
+  const auto motion = [](Frames& frames) {
+    GaitMotion m;
+    std::vector<double>& v = frames.speeds;
+    if (v.empty()) return m;
     std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-    return v[v.size() / 2];
+    m.speed = v[v.size() / 2];
+    m.direction = std::atan2(frames.step.x(), frames.step.y());
+    return m;
   };
-  std::array<double, kGaitCount> fallback{};
-  for (int g = 0; g < kGaitCount; ++g) fallback[g] = median(every[g]);
-  std::vector<std::array<double, kGaitCount>> out(styles.size());
+  std::array<GaitMotion, kGaitCount> fallback{};
+  for (int g = 0; g < kGaitCount; ++g) fallback[g] = motion(every[g]);
+  std::vector<std::array<GaitMotion, kGaitCount>> out(styles.size());
   for (std::size_t s = 0; s < styles.size(); ++s)
-    for (int g = 0; g < kGaitCount; ++g) out[s][g] = own[s][g].empty() ? fallback[g] : median(own[s][g]);
+    for (int g = 0; g < kGaitCount; ++g) out[s][g] = own[s][g].speeds.empty() ? fallback[g] : motion(own[s][g]);
   return out;
 }
 

@@ -69,6 +69,13 @@ struct MotionRange {
   bool mirrored = false;
 };
 
+struct GaitMotion {
+  double speed = 0.0;  // median, units per second
+  // The mean direction of motion relative to the facing (radians about +Y from +Z, + to the left): about 0
+  // for walks, pi for back steps; Bandai's side steps walk towards the side with the body turned that way.
+  double direction = 0.0;
+};
+
 struct MotionDatabase {
   Skeleton skeleton;
   HumanoidMap map;
@@ -96,10 +103,9 @@ struct MotionDatabase {
   int joint_count() const { return skeleton.joint_count(); }
   // The range a frame belongs to.
   const MotionRange& range_of(int frame) const;
-  // Per style and gait, the median speed of the ground frame over the frames of that gait in that style
-  // (over every style's where the style has none), in units per second; 0 where the database has no frames
-  // of the gait. One pass over the database.
-  std::vector<std::array<double, kGaitCount>> gait_speeds() const;
+  // Per style and gait, how the ground frame moves over the frames of that gait in that style (over every
+  // style's where the style has none); zero where the database has no frames of the gait. One pass.
+  std::vector<std::array<GaitMotion, kGaitCount>> gait_motions() const;
   int find_style(std::string_view name) const;  // -1 when absent
 };
 

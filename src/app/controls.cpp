@@ -17,7 +17,7 @@ const auto kControlList = std::to_array<Control>({
     {"6", "play mode on / off (a motion database loaded: --match, the Play panel)"},
     {"Play: W A S D", "move, relative to the camera (gamepad: left stick)"},
     {"Play: Shift / Space", "run / dash, while held (gamepad: right trigger / B)"},
-    {"Play: E", "strafe, facing the camera's way, while held (gamepad: left trigger)"},
+    {"Play: E", "strafe, facing the camera's way (side steps turn as the clips do), while held (gamepad: left trigger)"},
     {"Play: T", "next style (gamepad: Y)"},
     {"Play: arrow keys", "orbit the camera (gamepad: right stick)"},
     {"Q / W, click", "select the previous / next joint, or the joint clicked"},

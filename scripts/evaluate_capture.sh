@@ -20,8 +20,12 @@ field() { python3 -c "import json,sys; d=json.load(sys.stdin); print($1)"; }
 echo "| clip | camera (yaw, pitch) | frames with a person | PA-MPJPE mm (mean) | median | ms per frame (estimate + fit) |"
 echo "|---|---|---|---|---|---|"
 for clip in "${clips[@]}"; do
-  # About 30 frames a second whatever the clip's rate (CMU's is 120): every step-th frame.
-  read -r step fps < <(python3 -c "import re,sys; r = 1 / float(re.search(r'Frame Time:\s*([0-9.eE+-]+)', open(sys.argv[1]).read()).group(1)); s = max(1, round(r / 30)); print(s, r / s)" "$clip")
+  # About 30 frames a second whatever the clip's rate (CMU's is 120). A clip retargeted onto builtin: is
+  # keyframed, and render --frames counts a keyframed clip's frames at 30 a second (kKeyframedClipFps): every
+  # frame then. A clip of the rig's own channels counts its own frames: every step-th of them.
+  read -r step fps < <("$marionette" info builtin: --clip-file "$clip" --json 2>/dev/null | python3 -c "import json, re, sys
+if json.load(sys.stdin)['clips'][0]['keyframed']: print(1, 30.0); sys.exit()
+r = 1 / float(re.search(r'Frame Time:\s*([0-9.eE+-]+)', open(sys.argv[1]).read()).group(1)); s = max(1, round(r / 30)); print(s, r / s)" "$clip")
   for camera in "${cameras[@]}"; do
     read -r yaw pitch <<<"$camera"
     name="$(basename "$clip" .bvh)_${yaw}_${pitch}"

@@ -114,6 +114,61 @@ TEST(LandmarkFit, SeenFromBehind) {
   EXPECT_LT(image.pa_mpjpe, 150.0);
 }
 
+// The mean distance (mm) of limb joint `joint` (kLimbRoles' order) from the truth over frames [from, end), in
+// the camera's frame.
+double joint_error(const LandmarkFitResult& fit, std::span<const Pose> truth, const SyntheticView& view, int joint,
+                   std::size_t from) {
+  const Transform camera = camera_from_model(target().rig, view);
+  const Transform fit_camera = fit.model_from_camera.inverse();
+  double sum = 0.0;
+  int count = 0;
+  for (std::size_t f = from; f < truth.size(); ++f, ++count)
+    sum += (fit_camera * limb_joint_positions(target().rig, *fit.poses[f])[static_cast<std::size_t>(joint)] -
+            camera * limb_joint_positions(target().rig, truth[f])[static_cast<std::size_t>(joint)])
+               .norm();
+  return 1000.0 / testing::kBuiltinUnitsPerMetre * sum / count;
+}
+
+// A hand the image stops showing still follows its world landmarks, not the last frame that showed it.
+TEST(LandmarkFit, HiddenJointsFollowTheirWorldLandmarks) {
+  const std::vector<Pose> walk = builtin_walk();
+  const SyntheticView view = orbit_view(target().rig, hips_centre(walk), 20.0, 350.0);
+  LandmarkSequence landmarks = synthetic_landmarks(target().rig, walk, 30.0, view, {}, testing::kBuiltinUnitsPerMetre);
+  using L = BodyLandmark;
+  for (std::size_t f = 4; f < landmarks.frames.size(); ++f)
+    for (L l : {L::left_elbow, L::left_wrist})
+      landmarks.frames[f]->image[static_cast<std::size_t>(l)].visibility = 0.1f;
+  LandmarkFitOptions options;
+  options.filter = false;
+  LandmarkFitResult fit;
+  ASSERT_TRUE((LandmarkFitJob{&target().rig, &landmarks, options, &fit}.run()));
+  const double hand = joint_error(fit, walk, view, 4, 4);  // kLimbRoles: the left hand
+  std::printf("figure: the left hand hidden from frame 4 on, exact world landmarks: %.1f mm from the truth\n", hand);
+  EXPECT_LT(hand, 15.0);
+}
+
+// Seen joints move half way across the image onto their pixels' rays (image_weight): with exact image landmarks
+// and world landmarks off by a few centimetres, the fit comes closer to the truth than on the world landmarks
+// alone.
+TEST(LandmarkFit, SeenJointsMoveTowardsTheirImageRays) {
+  const std::vector<Pose> walk = builtin_walk();
+  const SyntheticView view = orbit_view(target().rig, hips_centre(walk), 45.0, 350.0);
+  const SyntheticNoise noise{.world_offset_metres = 0.04, .world_jitter_metres = 0.0, .seed = 7};
+  LandmarkFitOptions world_only;
+  world_only.image_weight = 0.0;
+  const FitErrors without = fit_synthetic(target().rig, walk, view, noise, true, world_only);
+  const FitErrors with = fit_synthetic(target().rig, walk, view, noise, true, {});
+  print("builtin walk, world landmarks off by 4 cm, exact image landmarks: world alone", without);
+  print("the same, half way onto the image rays", with);
+  EXPECT_LT(with.mpjpe, 0.9 * without.mpjpe);
+  const LandmarkSequence landmarks =
+      synthetic_landmarks(target().rig, walk, 30.0, view, noise, testing::kBuiltinUnitsPerMetre);
+  LandmarkFitOptions bad;
+  bad.image_weight = 1.5;
+  LandmarkFitResult fit;
+  EXPECT_FALSE((LandmarkFitJob{&target().rig, &landmarks, bad, &fit}.run()));
+}
+
 // The fitted joints' frame-to-frame change (RMS over the limb joints, rig units), from frame `from` on.
 double joint_jitter(const LandmarkFitResult& fit, std::size_t from) {
   double sum = 0.0;

@@ -183,11 +183,21 @@ class Fitter {
       pixels_.emplace_back(image.x, image.y);
       weights_.push_back(image.visibility);
     }
-    if (const auto t = fit_translation(camera_, points_, pixels_, weights_)) translation = *t;
+    const std::optional<Eigen::Vector3d> fitted = fit_translation(camera_, points_, pixels_, weights_);
+    if (fitted) translation = *fitted;
     to_model(metres_to_rig * translation);  // the hips' centre sets the offset at the first frame
-    for (int i = 0; i < kBodyLandmarkCount; ++i)
-      landmarks_[static_cast<std::size_t>(i)] =
-          to_model(metres_to_rig * ((*frame.world)[static_cast<std::size_t>(i)].cast<double>() + translation));
+    for (int i = 0; i < kBodyLandmarkCount; ++i) {
+      const ImageLandmark& image = frame.image[static_cast<std::size_t>(i)];
+      Eigen::Vector3d p = (*frame.world)[static_cast<std::size_t>(i)].cast<double>() + translation;
+      // A seen joint part of the way onto its pixel's ray, at the depth the world landmark gives (see
+      // image_weight).
+      if (fitted && rig_.landmark_joint[static_cast<std::size_t>(i)] >= 0 && p.z() > 0.0 &&
+          image.visibility >= options_.min_visibility) {
+        const Eigen::Vector3d ray = camera_.ray(image.x, image.y);
+        p += options_.image_weight * (ray * (p.z() / ray.z()) - p);
+      }
+      landmarks_[static_cast<std::size_t>(i)] = to_model(metres_to_rig * p);
+    }
   }
 
   // The targets with the rig's bone lengths from landmarks_ (see the header).
@@ -230,11 +240,13 @@ class Fitter {
     if (visible(L::left_ear) || visible(L::right_ear) || visible(L::nose))
       add(rig_.head, chest_base + (r(rig_.head) - ref_shoulder_mid).norm() * direction(ears - shoulder_mid, ref_up),
           0.5);
-    // Out along each limb: the landmark bone's direction, the rig's length.
+    // Out along each limb: the landmark bone's direction, the rig's length. A joint the image does not show
+    // still gets its target: the world landmarks are the model's estimate of the whole body, and without a
+    // target a hidden hand or foot would stay where the last frame that showed it left it.
     const auto limb = [&](int from_joint, int to_joint, const Eigen::Vector3d& from, L a, L b) {
       const Eigen::Vector3d fallback = direction(r(to_joint) - r(from_joint), -ref_up);
       const Eigen::Vector3d to = from + (r(to_joint) - r(from_joint)).norm() * direction(p[at(b)] - p[at(a)], fallback);
-      if (visible(b)) add(to_joint, to, 1.0);
+      add(to_joint, to, 1.0);
       return to;
     };
     constexpr std::array<std::array<L, 4>, 2> arms = {
@@ -703,9 +715,10 @@ bool LandmarkFitJob::validate() const {
   if (rig == nullptr || rig->skeleton == nullptr || landmarks == nullptr || output == nullptr) return false;
   const LandmarkFitOptions& o = options;
   if (!o.filter_parameters.valid() || !std::isfinite(o.min_visibility) || !(o.vertical_fov_degrees > 1.0) ||
-      !(o.vertical_fov_degrees < 179.0) || !(o.prior_weight >= 0.0) || !std::isfinite(o.prior_weight) ||
-      !(o.smoothness_radians >= 0.0) || !std::isfinite(o.smoothness_radians) || o.prior_iterations < 0 ||
-      o.ik_iterations < 0 || !(o.tolerance >= 0.0) || !std::isfinite(o.tolerance) || o.image_rounds < 1)
+      !(o.vertical_fov_degrees < 179.0) || !(o.image_weight >= 0.0) || !(o.image_weight <= 1.0) ||
+      !(o.prior_weight >= 0.0) || !std::isfinite(o.prior_weight) || !(o.smoothness_radians >= 0.0) ||
+      !std::isfinite(o.smoothness_radians) || o.prior_iterations < 0 || o.ik_iterations < 0 || !(o.tolerance >= 0.0) ||
+      !std::isfinite(o.tolerance) || o.image_rounds < 1)
     return false;
   if (o.limits != nullptr && o.limits->joints.size() != static_cast<std::size_t>(rig->skeleton->joint_count()))
     return false;

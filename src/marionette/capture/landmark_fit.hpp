@@ -13,10 +13,12 @@
 //    -z): model = B (diag(1, -1, -1) s p_camera) + o, B the rig's body frame (left, up, forward) in its
 //    reference, s metres to rig units, o the placement below.
 //  - World landmarks (metres): s = the rig's leg length over the person's (the median over the clip). The
-//    targets keep each landmark bone's direction with the rig's length: elbow = shoulder + |upper arm|
-//    dir(elbow - shoulder) and so on out from the pelvis. The camera-space translation t of the hip-centred
-//    world landmarks is the linear least-squares fit of (world + t) projected onto the image landmarks, so the
-//    root moves as the person does in front of the camera, not only hip-centred.
+//    camera-space translation t of the hip-centred world landmarks is the linear least-squares fit of
+//    (world + t) projected onto the image landmarks, so the root moves as the person does in front of the
+//    camera, not only hip-centred; each seen limb landmark then moves part of the way (image_weight) onto its
+//    pixel's ray at its depth. The targets keep each landmark bone's direction with the rig's length: elbow =
+//    shoulder + |upper arm| dir(elbow - shoulder) and so on out from the pelvis, for hidden joints too (the
+//    world landmarks are the estimator's guess of the whole body).
 //  - 2D-only landmarks (COCO-17, OpenPose): each landmark's camera ray through a pinhole camera; rounds of
 //    "move the body along the rays (the translation minimising the joints' squared distances to their rays,
 //    a 3 x 3 linear solve), each target the point of its ray nearest the joint, IK" from the previous frame's
@@ -106,10 +108,16 @@ struct LandmarkFitOptions {
   LandmarkInput input = LandmarkInput::Automatic;
   bool filter = true;  // the One Euro filter on the landmarks before fitting
   OneEuroParameters filter_parameters;
-  // Landmarks less visible than this give no target (world landmarks of the torso always do: MediaPipe gives
-  // them whatever it sees).
+  // Landmarks less visible than this give no 2D target, no ray and no share in the camera translation (the
+  // world landmarks of the torso and limbs give targets whatever the visibility: MediaPipe gives them for the
+  // whole body).
   float min_visibility = 0.5f;
   double vertical_fov_degrees = kDefaultVerticalFovDegrees;
+  // World landmarks: how far each seen joint's landmark moves across the image onto its pixel's ray (at the
+  // depth the world landmark gives), from 0 (the world landmark as it is) to 1 (onto the ray). Across the image
+  // MediaPipe's image landmarks and its world landmarks err about alike (renders of the built-in character, full
+  // model: 9 and 12 px from the truth; its depth is far worse): 0.5 trusts the two alike.
+  double image_weight = 0.5;
   const IkPosePrior* prior = nullptr;  // e.g. make_style_prior(...) with the built-in walk; optional
   double prior_weight = 1.0;
   const JointLimits* limits = nullptr;  // one per joint, optional

@@ -21,6 +21,7 @@ struct LearnOptions {
   std::string model = "gplvm", style, out;
   int latent = 3, active = 300, components = 0, iterations = 200;
   double fps = 30.0;
+  double min_noise = PosePriorOptions{}.minimum_noise;
 };
 
 void run_learn(const LearnOptions& o) {
@@ -51,6 +52,7 @@ void run_learn(const LearnOptions& o) {
   options.active = o.active;
   options.components = o.components;
   options.iterations = o.iterations;
+  options.minimum_noise = o.min_noise;
   options.fps = o.fps;
   options.style = o.style;
   int reported = 0;
@@ -98,10 +100,15 @@ void add_prior_command(CLI::App& app) {
   learn->add_option("--model", o->model, "pca or gplvm (default gplvm)")->check(CLI::IsMember({"pca", "gplvm"}));
   learn->add_option("--latent", o->latent, "GPLVM latent dimensions (default 3)")->check(CLI::Range(1, 6));
   learn->add_option("--active", o->active, "GPLVM active set: poses kept (default 300)")->check(CLI::Range(8, 4096));
-  learn->add_option("--components", o->components, "PCA components (default 0: 95% of the variance)")
+  learn->add_option("--components", o->components, "PCA components (default 0: 99% of the variance)")
       ->check(CLI::Range(0, 100000));
   learn->add_option("--iterations", o->iterations, "GPLVM L-BFGS iterations (default 200)")
       ->check(CLI::Range(0, 100000));
+  learn
+      ->add_option(
+          "--min-noise", o->min_noise,
+          fmt::format("GPLVM: the noise variance's floor, outputs at unit deviation (default {})", o->min_noise))
+      ->check(CLI::Range(1e-4, 1.0));
   learn->add_option("--fps", o->fps, "the rate clips are sampled at (default 30)");
   learn->add_option("--style", o->style, "only the files of this style (from their names), and the prior's name");
   learn->add_option("--out", o->out, "the prior, .json, written atomically")->required();

@@ -81,6 +81,10 @@ TEST_F(PriorCli, BadInputIsRefusedWithItsPlace) {
   EXPECT_EQ(r.code, exit_code::kBadUsage);
   EXPECT_NE(r.err.find("--frames: expected frames within"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "x.bvh"));
+  r = run({"prior", "learn", "builtin:", "--min-noise", "2", "--out", (dir / "x.json").string()});
+  EXPECT_EQ(r.code, exit_code::kBadUsage);
+  EXPECT_NE(r.err.find("--min-noise"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
 }
 
 }  // namespace

@@ -122,10 +122,13 @@ TEST_F(BandaiPrior, MissingMarkersErrorFallsByFortyPercent) {
 
 TEST_F(BandaiPrior, ItsOwnStyleFitsBetterThanAnother) {
   const Style old_style = load_style("old"), proud = load_style("proud");
-  const PosePrior own = learn(old_style, PoseModelKind::Gplvm, "old");
-  const PosePrior other = learn(proud, PoseModelKind::Gplvm, "proud");
   const int frames = 90;
-  EXPECT_LT(missing_markers_error(old_style, &own, frames), missing_markers_error(old_style, &other, frames));
+  for (PoseModelKind kind : {PoseModelKind::Pca, PoseModelKind::Gplvm}) {
+    const PosePrior own = learn(old_style, kind, "old");
+    const PosePrior other = learn(proud, kind, "proud");
+    EXPECT_LT(missing_markers_error(old_style, &own, frames), missing_markers_error(old_style, &other, frames))
+        << own.kind();
+  }
 }
 
 }  // namespace

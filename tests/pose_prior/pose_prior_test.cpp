@@ -1,6 +1,7 @@
 #include "marionette/pose_prior/pose_prior.hpp"
 
 #include <random>
+#include <variant>
 
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
@@ -119,6 +120,28 @@ TEST(PosePrior, RefusesBadOptions) {
   options.latent = 2;
   EXPECT_THROW(learn_pose_prior(b.layout, b.walk_features().topRows(1), options), std::invalid_argument);
   EXPECT_THROW(learn_pose_prior(b.layout, b.walk_features().leftCols(3), options), std::invalid_argument);
+  for (double noise : {0.0, 1e-5, 1.5}) {
+    options.minimum_noise = noise;
+    EXPECT_THROW(learn_pose_prior(b.layout, b.walk_features(), options), std::invalid_argument) << noise;
+  }
+}
+
+TEST(PosePrior, GplvmNoiseStaysAtOrAboveItsFloor) {
+  // The built-in walk is one smooth cycle: learned freely, the GP explains almost all of it.
+  const BuiltinPrior b;
+  PosePriorOptions options;
+  options.latent = 2;
+  options.active = 40;
+  options.iterations = 60;
+  for (double floor : {1e-3, 0.3}) {
+    options.minimum_noise = floor;
+    const PosePrior prior = learn_pose_prior(b.layout, b.walk_features(), options);
+    const double noise = std::get<GplvmPoseModel>(prior.model).kernel.noise_variance;
+    EXPECT_GE(noise, floor * (1.0 - 1e-9));
+    if (floor > 0.1) {
+      EXPECT_NEAR(noise, floor, 1e-6 * floor);
+    }
+  }
 }
 
 }  // namespace

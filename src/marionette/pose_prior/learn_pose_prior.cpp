@@ -14,9 +14,6 @@ namespace marionette {
 namespace {
 
 constexpr double kLowestLogParameter = -9.0, kHighestLogParameter = 5.0;
-// The noise variance's floor, on outputs of unit deviation: without it a GP that fits its active set exactly
-// makes every other pose infinitely unlikely, and IK's steps tiny.
-constexpr double kLowestLogNoise = -6.9;  // 1e-3
 
 GaussianPoseModel learn_pca(const Eigen::MatrixXd& y, int components) {
   GaussianPoseModel m;
@@ -32,7 +29,7 @@ GaussianPoseModel learn_pca(const Eigen::MatrixXd& y, int components) {
   if (k <= 0) {
     const double total = values.sum();
     double held = 0.0;
-    for (k = 0; k < d - 1 && held < 0.95 * total; ++k) held += values(k);
+    for (k = 0; k < d - 1 && held < kPcaVarianceHeld * total; ++k) held += values(k);
   }
   k = std::clamp<Eigen::Index>(k, 1, std::max<Eigen::Index>(d - 1, 1));
   m.components = vectors.leftCols(k);
@@ -146,6 +143,8 @@ PosePrior learn_pose_prior(const PoseFeatureLayout& layout, const Eigen::MatrixX
   }
   const int q = options.latent;
   if (q < 1 || q > 6) throw std::invalid_argument("the latent dimensions must be 1 to 6");
+  if (!(options.minimum_noise >= 1e-4 && options.minimum_noise <= 1.0))
+    throw std::invalid_argument("the minimum noise variance must be 1e-4 to 1");
   if (options.active < q + 2)
     throw std::invalid_argument(fmt::format("the active set must hold at least {} poses", q + 2));
   if (features.rows() < q + 2) throw std::invalid_argument(fmt::format("a GPLVM needs at least {} poses", q + 2));
@@ -175,11 +174,12 @@ PosePrior learn_pose_prior(const PoseFeatureLayout& layout, const Eigen::MatrixX
   const Eigen::Index p = count * q;
   Eigen::VectorXd v(p + 4), lower(p + 4), upper(p + 4);
   for (Eigen::Index i = 0; i < count; ++i) v.segment(i * q, q) = latent.row(i).transpose();
-  v.tail(4) << std::log(1.0), std::log(1.0), std::log(0.1), std::log(0.05);
+  const double lowest_log_noise = std::log(options.minimum_noise);
+  v.tail(4) << std::log(1.0), std::log(1.0), std::log(0.1), std::max(std::log(0.05), lowest_log_noise);
   lower.setConstant(-std::numeric_limits<double>::infinity());
   upper.setConstant(std::numeric_limits<double>::infinity());
   lower.tail(4).setConstant(kLowestLogParameter);
-  lower(p + 3) = kLowestLogNoise;
+  lower(p + 3) = lowest_log_noise;
   upper.tail(4).setConstant(kHighestLogParameter);
 
   // The best point seen: the line search may throw after progress was made.

@@ -1,6 +1,6 @@
 #pragma once
 // Learning a pose prior from the features of training poses (one row per frame).
-//  - PCA: the sample mean and covariance's eigenvectors; k components (by default as many as hold 95% of the
+//  - PCA: the sample mean and covariance's eigenvectors; k components (by default as many as hold 99% of the
 //    variance) and the mean of the other eigenvalues as the residual variance.
 //  - GPLVM: outputs scaled by 1 / their deviation (at least kMinimumDeviation, so near-constant dimensions
 //    do not dominate); an active set of M poses spread over the data by farthest-point sampling; latent points
@@ -8,7 +8,7 @@
 //    parameters learned together by L-BFGS-B (LBFGSpp) on the GP's negative log-likelihood
 //      D/2 ln|K| + 1/2 tr(K^-1 Y' Y'^T) + 1/2 sum |x_i|^2 + ln a + ln g - ln s^2,
 //    the last three the paper's weak priors on the kernel parameters, which are kept within [e^-9, e^5]
-//    (the noise variance at least 1e-3).
+//    (the noise variance at least PosePriorOptions::minimum_noise).
 #include <functional>
 #include <span>
 #include <string>
@@ -25,9 +25,14 @@ enum class PoseModelKind { Pca, Gplvm };
 
 struct PosePriorOptions {
   PoseModelKind kind = PoseModelKind::Gplvm;
-  int components = 0;  // PCA: 0 = enough for 95% of the variance
+  int components = 0;  // PCA: 0 = enough for kPcaVarianceHeld of the variance
   int latent = 3;      // GPLVM: latent dimensions, 1 to 6
   int active = 300;    // GPLVM: active set size (at most the frames)
+  // GPLVM: the noise variance's floor, on outputs of unit deviation. Learned freely, the noise falls to what
+  // fits the 300 active poses (1e-3 to 1e-2 on a Bandai style), and the -log p of a held-out walk, further
+  // off the 3-D manifold than that, holds the body to the nearest training poses. Chosen among 1e-3 to 1 with
+  // walk_001 held out (never the README's walk_002): 0.6 cut the error of missing markers by a third.
+  double minimum_noise = 0.6;
   int iterations = 200;
   double fps = 30.0;  // the rate clips are sampled at
   std::string style;
@@ -35,6 +40,9 @@ struct PosePriorOptions {
 };
 
 inline constexpr double kMinimumDeviation = 0.02;
+// PCA's default components hold this share of the variance: the Bandai styles' 99% (16 to 28 components of 64)
+// fitted held-out walks a little better than 95% (8 to 16) and told a style from another more often.
+inline constexpr double kPcaVarianceHeld = 0.99;
 
 // The poses of a clip at `fps` from its start to its end (every frame at the clip's own rate for BVH).
 std::vector<Pose> clip_poses(const Skeleton& skeleton, const Clip& clip, double fps);

@@ -2,7 +2,8 @@
 # Missing markers on the Bandai styles (../shared/data/bvh/bandai-styles): per style, priors learned on its
 # clips but walk_002, then walk_002 solved from its hips, head, hands and feet alone, without a prior, with the
 # style's PCA and GPLVM priors, and with the PCA and GPLVM of another style ("normal"; "proud" for normal itself).
-# Prints the README's table: MPJPE (cm, the body's 21 joints, the mean over all frames) and ms per frame.
+# Prints the README's table: MPJPE (cm, the body's 21 joints, the mean over all frames) and ms per frame, then
+# the mean of each column over the styles.
 # Usage: scripts/evaluate_style_ik.sh [BUILD_DIR]   (default build/release)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -37,4 +38,7 @@ for style in $styles; do
   pca_cross=$(solve --prior "$work/$other.pca.json" | field mpjpe)
   cross=$(solve --prior "$work/$other.gplvm.json" | field mpjpe)
   echo "| $style | $none | $pca | $pca_cross ($other) | $gplvm | $cross ($other) | $ms |"
+  echo "$none $pca $pca_cross $gplvm $cross" >>"$work/figures"
 done
+python3 -c "import sys; rows = [list(map(float, l.split())) for l in open(sys.argv[1])]
+print('| mean | ' + ' | '.join(str(round(sum(c) / len(c), 2)) for c in zip(*rows)) + ' | |')" "$work/figures"

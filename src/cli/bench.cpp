@@ -263,8 +263,9 @@ void bench_match(const std::string& file, const std::string& weights_text) {
                                 {"frames", db.frame_count()},
                                 {"weights", format_feature_weights(weights)},
                                 {"searches", queries.size()}};
-  for (const auto& [name, method] :
+  for (const auto& [name, search] :
        {std::pair{"boxes_us", SearchMethod::Boxes}, std::pair{"brute_us", SearchMethod::BruteForce}}) {
+    const SearchMethod method = search;  // a lambda may not capture a structured binding before C++20's fix
     // Each query's time is the median of a few runs, so that the 99th percentile is of the slow queries rather
     // than of the moments the machine was busy elsewhere.
     std::vector<double> times;

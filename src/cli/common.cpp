@@ -17,6 +17,7 @@
 #include "marionette/animation/bake.hpp"
 #include "marionette/bvh/bvh.hpp"
 #include "marionette/gltf/gltf_writer.hpp"
+#include "marionette/io/file.hpp"
 #include "marionette/io/input_error.hpp"
 #include "marionette/io/pose_prior_file.hpp"
 #include "marionette/project/clip_file.hpp"
@@ -114,6 +115,8 @@ std::string sequence_path(const std::string& pattern, int index) {
 }
 
 namespace {
+constexpr std::size_t kMaxFolderClips = 100'000;  // a folder of clips to read, at most
+
 double seconds_now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -191,13 +194,9 @@ std::vector<std::filesystem::path> clip_files(const std::vector<std::string>& in
   for (const std::string& input : inputs) {
     std::error_code error;
     if (std::filesystem::is_directory(input, error)) {
-      std::vector<std::filesystem::path> found;
-      for (const auto& entry : std::filesystem::directory_iterator(input, error))
-        if (entry.is_regular_file(error) && is_character_spec(entry.path().string())) found.push_back(entry.path());
-      if (error) throw InputError(fmt::format("{}: cannot list the folder: {}", input, error.message()));
-      std::sort(found.begin(), found.end());
-      if (found.empty())
-        throw InputError(fmt::format("{}: expected a folder with clip files (.bvh, .glb, ...), found none", input));
+      const std::vector<std::filesystem::path> found = list_folder(
+          input, [](const std::filesystem::path& file) { return is_character_spec(file.string()); }, kMaxFolderClips,
+          "clip files", "a folder with clip files (.bvh, .glb, ...)");
       files.insert(files.end(), found.begin(), found.end());
     } else {
       files.emplace_back(input);

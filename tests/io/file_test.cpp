@@ -55,6 +55,27 @@ TEST(ReadFile, RefusesWhatIsNoRegularFileWithoutOpeningIt) {
   EXPECT_EQ(describe_non_regular_file(dir / "missing"), "");
 }
 
+TEST(ListFolder, KeepsTheRegularFilesWantedSortedAndBoundsTheCount) {
+  const TempDir dir;
+  for (const char* name : {"c.png", "a.png", "b.txt"}) write_file_atomically(dir / name, "x");
+  fs::create_directory(dir / "d.png");  // a folder is no file, whatever its name
+  ASSERT_EQ(::mkfifo((dir / "e.png").c_str(), 0600), 0);
+  const auto png = [](const fs::path& p) { return p.extension() == ".png"; };
+  EXPECT_EQ(list_folder(dir.path(), png, 10, "images", "images"),
+            (std::vector<fs::path>{dir / "a.png", dir / "c.png"}));
+  EXPECT_EQ(error_of<InputError>([&] { list_folder(dir.path(), png, 1, "images", "images"); }),
+            dir.path().string() + ": expected at most 1 images, found more");
+  EXPECT_EQ(error_of<InputError>([&] {
+              list_folder(
+                  dir.path(), [](const fs::path&) { return false; }, 10, "clips", "clip files");
+            }),
+            dir.path().string() + ": expected clip files, found none");
+  EXPECT_NE(error_of<InputError>([&] {
+              list_folder(dir / "missing", png, 10, "images", "images");
+            }).find("missing: cannot list the folder: "),
+            std::string::npos);
+}
+
 TEST(ReadFile, TheSizeLimitIsCheckedBeforeReading) {
   const TempDir dir;
   write_file_atomically(dir / "a.txt", std::string(100, 'a'));

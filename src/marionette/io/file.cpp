@@ -177,6 +177,24 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   }
 }
 
+std::vector<std::filesystem::path> list_folder(const std::filesystem::path& folder,
+                                               const std::function<bool(const std::filesystem::path&)>& wanted,
+                                               std::size_t max_files, std::string_view counted, std::string_view what) {
+  std::vector<std::filesystem::path> files;
+  std::error_code error;
+  for (std::filesystem::directory_iterator it(folder, error), end; !error && it != end; it.increment(error)) {
+    std::error_code entry_error;  // an entry that vanished or cannot be read is no file to keep
+    if (!it->is_regular_file(entry_error) || !wanted(it->path())) continue;
+    files.push_back(it->path());
+    if (files.size() > max_files)
+      throw InputError(fmt::format("{}: expected at most {} {}, found more", folder.string(), max_files, counted));
+  }
+  if (error) throw InputError(fmt::format("{}: cannot list the folder: {}", folder.string(), error.message()));
+  if (files.empty()) throw InputError(fmt::format("{}: expected {}, found none", folder.string(), what));
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
 std::string lowercase_extension(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });

@@ -1,6 +1,7 @@
 #pragma once
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -34,6 +35,13 @@ std::string describe_non_regular_file(const std::filesystem::path& path);
 // temporary name ".NAME.XXXXXX" is shortened to fit NAME_MAX where NAME is long. A write past RLIMIT_FSIZE
 // fails with EFBIG where the program ignores SIGXFSZ (main does).
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
+
+// The regular files in `folder` that `wanted` keeps, sorted by path. InputError "FOLDER: cannot list the
+// folder: WHY", "FOLDER: expected at most MAX COUNTED, found more" past `max_files` (a listing is bounded like
+// any input) and "FOLDER: expected WHAT, found none".
+std::vector<std::filesystem::path> list_folder(const std::filesystem::path& folder,
+                                               const std::function<bool(const std::filesystem::path&)>& wanted,
+                                               std::size_t max_files, std::string_view counted, std::string_view what);
 
 // The path's extension in lower case (".fbx" for "walk.FBX"): how every reader here tells file kinds apart.
 std::string lowercase_extension(const std::filesystem::path& path);

@@ -289,43 +289,36 @@ void JsonCursor::expect(char c, std::string_view expected) {
   ++pos_;
 }
 
-void JsonCursor::enter_object(std::string_view expected) {
-  if (peek() != Kind::object) fail(expected);
+void JsonCursor::enter(Kind kind, std::string_view expected) {
+  if (peek() != kind) fail(expected);
   ++pos_;
   after_open_ = true;
 }
 
-bool JsonCursor::next_key(std::string& key) {
+bool JsonCursor::next_member(char close, std::string_view separator) {
   skip_space();
-  if (pos_ < text_.size() && text_[pos_] == '}') {
+  const bool first = after_open_;
+  after_open_ = false;
+  if (pos_ < text_.size() && text_[pos_] == close) {
     ++pos_;
-    after_open_ = false;
     return false;
   }
-  if (!after_open_) expect(',', "',' or '}'");
-  after_open_ = false;
+  if (!first) expect(',', separator);
+  return true;
+}
+
+void JsonCursor::enter_object(std::string_view expected) { enter(Kind::object, expected); }
+
+bool JsonCursor::next_key(std::string& key) {
+  if (!next_member('}', "',' or '}'")) return false;
   key = string("a key");
   expect(':', "':'");
   return true;
 }
 
-void JsonCursor::enter_array(std::string_view expected) {
-  if (peek() != Kind::array) fail(expected);
-  ++pos_;
-  after_open_ = true;
-}
+void JsonCursor::enter_array(std::string_view expected) { enter(Kind::array, expected); }
 
-bool JsonCursor::next_element() {
-  skip_space();
-  if (pos_ < text_.size() && text_[pos_] == ']') {
-    ++pos_;
-    after_open_ = false;
-    return false;
-  }
-  if (!after_open_) expect(',', "',' or ']'");
-  after_open_ = false;
-  return true;
-}
+bool JsonCursor::next_element() { return next_member(']', "',' or ']'"); }
 
 std::string_view JsonCursor::number_token(std::string_view expected) {
   skip_space();

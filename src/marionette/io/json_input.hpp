@@ -79,6 +79,9 @@ class JsonCursor {
  private:
   void skip_space();
   void expect(char c, std::string_view expected);
+  void enter(Kind kind, std::string_view expected);  // past '[' or '{'
+  // Past `close` (false), or past the ',' before the next member unless it is the first (true).
+  bool next_member(char close, std::string_view separator);
   std::string_view number_token(std::string_view expected);
   std::size_t end_of_value(std::size_t offset) const;
 

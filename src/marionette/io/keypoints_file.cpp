@@ -551,17 +551,13 @@ LandmarkSequence read_keypoints(const std::filesystem::path& path, const Keypoin
   if (options.format && *options.format != KeypointsFormat::openpose)
     throw InputError(fmt::format("{}: expected a {} keypoints file, found a folder (folders hold OpenPose frames)",
                                  path.string(), keypoints_format_name(*options.format)));
-  std::vector<std::filesystem::path> files;
-  for (std::filesystem::directory_iterator it(path, error), end; !error && it != end; it.increment(error)) {
-    const std::string name = it->path().filename().string();
-    if (name.size() > 15 && name.ends_with("_keypoints.json")) files.push_back(it->path());
-    if (files.size() > kMaxKeypointFrames)
-      throw InputError(fmt::format("{}: expected at most {} frames, found more", path.string(), kMaxKeypointFrames));
-  }
-  if (error) throw InputError(fmt::format("{}: cannot list the folder: {}", path.string(), error.message()));
-  if (files.empty())
-    throw InputError(fmt::format("{}: expected OpenPose frames (NAME_keypoints.json), found none", path.string()));
-  std::sort(files.begin(), files.end());
+  const std::vector<std::filesystem::path> files = list_folder(
+      path,
+      [](const std::filesystem::path& file) {
+        const std::string name = file.filename().string();
+        return name.size() > 15 && name.ends_with("_keypoints.json");
+      },
+      kMaxKeypointFrames, "frames", "OpenPose frames (NAME_keypoints.json)");
   LandmarkSequence out{options.width, options.height, options.fps, "openpose", {}};
   out.frames.reserve(files.size());
   for (const std::filesystem::path& file : files) {

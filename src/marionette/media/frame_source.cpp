@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "marionette/io/file.hpp"
 #include "marionette/io/input_error.hpp"
 #include "marionette/media/image_file.hpp"
 
@@ -83,17 +84,8 @@ std::unique_ptr<FrameSource> open_frame_source(const std::filesystem::path& path
       return std::make_unique<ImageSource>(std::vector{path}, FrameSourceInfo::Kind::image, options.image_fps);
     return std::make_unique<VideoSource>(path, options.video);
   }
-  std::vector<std::filesystem::path> files;
-  for (std::filesystem::directory_iterator it(path, error), end; !error && it != end; it.increment(error)) {
-    if (!is_image_path(it->path())) continue;
-    files.push_back(it->path());
-    if (files.size() > kMaxFolderImages)
-      throw InputError(fmt::format("{}: expected at most {} images, found more", path.string(), kMaxFolderImages));
-  }
-  if (error) throw InputError(fmt::format("{}: cannot list the folder: {}", path.string(), error.message()));
-  if (files.empty())
-    throw InputError(fmt::format("{}: expected images (.jpg, .jpeg, .png, .bmp), found none", path.string()));
-  std::sort(files.begin(), files.end());
+  std::vector<std::filesystem::path> files =
+      list_folder(path, is_image_path, kMaxFolderImages, "images", "images (.jpg, .jpeg, .png, .bmp)");
   return std::make_unique<ImageSource>(std::move(files), FrameSourceInfo::Kind::image_folder, options.image_fps);
 }
 

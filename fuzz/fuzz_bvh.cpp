@@ -4,8 +4,6 @@
 // ChannelAnimation that samples and poses.
 #include <bit>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -16,14 +14,11 @@
 #include "marionette/io/input_error.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
 
+#include "fuzz_bug.hpp"
+
 namespace {
 
 using namespace marionette;
-
-[[noreturn]] void bug(const char* what, const std::string& detail = "") {
-  std::fprintf(stderr, "fuzz_bvh: %s %s\n", what, detail.c_str());
-  std::abort();
-}
 
 bool same(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
 bool same(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -42,25 +37,26 @@ std::vector<EndSite> end_sites_by_parent(const Skeleton& s) {
 // `names_exact`: the writer wrote every name as it is (it replaces control characters and blanks at the ends,
 // with a warning, since the reader could not read them back).
 void check_equal(const BvhFile& a, const BvhFile& b, bool names_exact) {
-  if (a.skeleton.joint_count() != b.skeleton.joint_count()) bug("joint count changed on the round trip");
-  if (a.motion.layout != b.motion.layout) bug("channels changed on the round trip");
+  if (a.skeleton.joint_count() != b.skeleton.joint_count()) fuzz_bug("joint count changed on the round trip");
+  if (a.motion.layout != b.motion.layout) fuzz_bug("channels changed on the round trip");
   for (int j = 0; j < a.skeleton.joint_count(); ++j) {
     const Joint& x = a.skeleton.joint(j);
     const Joint& y = b.skeleton.joint(j);
     if ((names_exact && x.name != y.name) || x.parent != y.parent || !same(x.offset, y.offset))
-      bug("joint changed on the round trip:", x.name);
+      fuzz_bug("joint changed on the round trip:", x.name);
   }
   const std::vector<EndSite> ea = end_sites_by_parent(a.skeleton), eb = end_sites_by_parent(b.skeleton);
-  if (ea.size() != eb.size()) bug("end site count changed on the round trip");
+  if (ea.size() != eb.size()) fuzz_bug("end site count changed on the round trip");
   for (std::size_t i = 0; i < ea.size(); ++i)
-    if (ea[i].parent != eb[i].parent || !same(ea[i].offset, eb[i].offset)) bug("end site changed on the round trip");
+    if (ea[i].parent != eb[i].parent || !same(ea[i].offset, eb[i].offset))
+      fuzz_bug("end site changed on the round trip");
   const ChannelClip& m = a.motion;
   const ChannelClip& n = b.motion;
   if (m.frame_count != n.frame_count || m.channel_count() != n.channel_count() || !same(m.frame_time, n.frame_time) ||
       m.values.size() != n.values.size())
-    bug("motion header changed on the round trip");
+    fuzz_bug("motion header changed on the round trip");
   for (std::size_t i = 0; i < m.values.size(); ++i)
-    if (!same(m.values[i], n.values[i])) bug("motion value changed on the round trip");
+    if (!same(m.values[i], n.values[i])) fuzz_bug("motion value changed on the round trip");
 }
 
 }  // namespace
@@ -74,7 +70,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   const Skeleton& s = first.skeleton;
-  if (!first.motion.fits(s)) bug("the motion does not match the skeleton");
+  if (!first.motion.fits(s)) fuzz_bug("the motion does not match the skeleton");
 
   std::vector<std::string> write_warnings;
   const std::string written = format_bvh(s, first.motion, &write_warnings);
@@ -82,11 +78,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     second = parse_bvh(written, "written.bvh");
   } catch (const InputError& e) {
-    bug("the written text does not parse:", e.what());
+    fuzz_bug("the written text does not parse:", e.what());
   }
   check_equal(first, second, write_warnings.empty());
-  if (!second.warnings.empty()) bug("the written text reads with a warning:", second.warnings[0]);
-  if (format_bvh(second.skeleton, second.motion) != written) bug("writing the read-back text changes it");
+  if (!second.warnings.empty()) fuzz_bug("the written text reads with a warning:", second.warnings[0]);
+  if (format_bvh(second.skeleton, second.motion) != written) fuzz_bug("writing the read-back text changes it");
 
   // The runtime form, sampled between and at frames, and posed.
   if (first.motion.frame_count > 0) {
@@ -94,8 +90,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     Pose pose(s.joint_count());
     std::vector<Transform> model(s.joint_count());
     for (const double t : {0.0, 0.5 * first.motion.frame_time, first.motion.duration()}) {
-      if (!ChannelSamplingJob{&animation, t, WrapMode::Clamp, &pose}.run()) bug("sampling failed");
-      if (!LocalToModelJob{&s, &pose, Transform::Identity(), model}.run()) bug("posing failed");
+      if (!ChannelSamplingJob{&animation, t, WrapMode::Clamp, &pose}.run()) fuzz_bug("sampling failed");
+      if (!LocalToModelJob{&s, &pose, Transform::Identity(), model}.run()) fuzz_bug("posing failed");
     }
   }
   return 0;

@@ -3,8 +3,6 @@
 // InputError is the expected way to fail; anything else is a bug. What parses must be consistent: triangle
 // indices inside the vertices, one weight list per vertex with joints of the skeleton.
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -12,14 +10,11 @@
 #include "marionette/course/course_reader.hpp"
 #include "marionette/io/input_error.hpp"
 
+#include "fuzz_bug.hpp"
+
 namespace {
 
 using namespace marionette;
-
-[[noreturn]] void bug(const char* what) {
-  std::fprintf(stderr, "fuzz_course: %s\n", what);
-  std::abort();
-}
 
 Skeleton arm() {
   Skeleton s;
@@ -47,16 +42,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const CourseObj obj = parse_course_obj(obj_text, "fuzz.bvhobj");
     for (const auto& t : obj.triangles)
       for (const std::uint32_t v : t)
-        if (v >= obj.positions.size()) bug("a triangle index past the vertices");
+        if (v >= obj.positions.size()) fuzz_bug("a triangle index past the vertices");
     const std::vector<int> joints = parse_course_names(names_text, "fuzz.names", skeleton, "fuzz.bvh");
     for (const int j : joints)
-      if (j < 0 || j >= skeleton.joint_count()) bug("a name outside the skeleton");
+      if (j < 0 || j >= skeleton.joint_count()) fuzz_bug("a name outside the skeleton");
     const std::vector<std::vector<Influence>> weights =
         parse_course_weights(weights_text, "fuzz.weights", joints, obj.positions.size(), "fuzz.bvhobj");
-    if (weights.size() != obj.positions.size()) bug("not one weight list per vertex");
+    if (weights.size() != obj.positions.size()) fuzz_bug("not one weight list per vertex");
     for (const auto& list : weights)
       for (const Influence& i : list)
-        if (i.joint < 0 || i.joint >= skeleton.joint_count()) bug("a weight for a joint outside the skeleton");
+        if (i.joint < 0 || i.joint >= skeleton.joint_count()) fuzz_bug("a weight for a joint outside the skeleton");
   } catch (const InputError&) {
   }
   return 0;

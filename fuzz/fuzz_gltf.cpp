@@ -2,8 +2,6 @@
 // way to fail; anything else (a crash, another exception, a sanitizer report) is a bug. What parses must
 // be consistent: every mesh passes validation again, and every clip validates against the skeleton.
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -12,14 +10,7 @@
 #include "marionette/gltf/gltf_reader.hpp"
 #include "marionette/io/input_error.hpp"
 
-namespace {
-
-[[noreturn]] void bug(const char* what, const std::string& detail = "") {
-  std::fprintf(stderr, "fuzz_gltf: %s %s\n", what, detail.c_str());
-  std::abort();
-}
-
-}  // namespace
+#include "fuzz_bug.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace marionette;
@@ -36,11 +27,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (SkinnedMesh& mesh : file.meshes) {
     std::vector<std::string> warnings;
     if (const MeshProblem problem = validate_skinned_mesh(mesh, warnings))
-      bug("a parsed mesh does not validate:", *problem);
+      fuzz_bug("a parsed mesh does not validate:", *problem);
   }
   for (const RawTrackClip& clip : file.clips) {
     const std::string problem = validate_track_clip(clip, joints);
-    if (!problem.empty()) bug("a parsed clip does not validate:", problem);
+    if (!problem.empty()) fuzz_bug("a parsed clip does not validate:", problem);
   }
   return 0;
 }

@@ -3,8 +3,6 @@
 // valid map that formats and reads back to itself, and one with every core role must retarget the walk's
 // first frame without failing, however oddly its joints are placed.
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <string_view>
 
 #include "marionette/character/builtin.hpp"
@@ -12,14 +10,7 @@
 #include "marionette/io/input_error.hpp"
 #include "marionette/retarget/retarget_job.hpp"
 
-namespace {
-
-[[noreturn]] void bug(const char* what) {
-  std::fprintf(stderr, "fuzz_humanoid_map: %s\n", what);
-  std::abort();
-}
-
-}  // namespace
+#include "fuzz_bug.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace marionette;
@@ -30,16 +21,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   try {
     const HumanoidMap map = parse_humanoid_map(skeleton, text, "fuzz.humanoid.json");
-    if (!validate_humanoid_map(skeleton, map).empty()) bug("a map that parses but is not valid");
+    if (!validate_humanoid_map(skeleton, map).empty()) fuzz_bug("a map that parses but is not valid");
     if (parse_humanoid_map(skeleton, format_humanoid_map(skeleton, map), "again.json").roles != map.roles)
-      bug("a map that does not read back as written");
+      fuzz_bug("a map that does not read back as written");
     if (!map.missing_core_roles().empty()) return 0;
     const RetargetRig rig = build_retarget_rig({&skeleton, &detected, &rest}, {&skeleton, &map, &rest});
     Pose source(skeleton.joint_count()), out;
     ClipPlayer(skeleton, character.clips.front()).sample(0.3, WrapMode::Clamp, source);
     RetargetWorkspace workspace;
     const std::array<FootPlant, 2> plants{FootPlant{true, Eigen::Vector3d(10, 0, 5)}, FootPlant{}};
-    if (!RetargetJob{&rig, &source, plants, &workspace, &out}.run()) bug("the job refused buffers that fit");
+    if (!RetargetJob{&rig, &source, plants, &workspace, &out}.run()) fuzz_bug("the job refused buffers that fit");
   } catch (const InputError&) {
   }
   return 0;

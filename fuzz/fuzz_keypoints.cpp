@@ -3,8 +3,6 @@
 // anything else (a crash, another exception, a sanitizer report) is a bug. What reads must stay within the
 // limits, and a landmarks file must write back and read again to the same text.
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -12,12 +10,9 @@
 #include "marionette/io/input_error.hpp"
 #include "marionette/io/keypoints_file.hpp"
 
-namespace {
+#include "fuzz_bug.hpp"
 
-[[noreturn]] void bug(const char* what) {
-  std::fprintf(stderr, "fuzz_keypoints: %s\n", what);
-  std::abort();
-}
+namespace {
 
 // One input through one reader; `format` nullopt: the guess.
 void read(std::string_view text, std::optional<marionette::KeypointsFormat> format) {
@@ -30,12 +25,12 @@ void read(std::string_view text, std::optional<marionette::KeypointsFormat> form
   } catch (const InputError&) {
     return;
   }
-  if (sequence.frames.size() > kMaxKeypointFrames) bug("too many frames");
+  if (sequence.frames.size() > kMaxKeypointFrames) fuzz_bug("too many frames");
   for (const auto& frame : sequence.frames) {
     if (!frame) continue;
-    if (!(frame->score >= 0 && frame->score <= 1)) bug("a score outside [0, 1]");
+    if (!(frame->score >= 0 && frame->score <= 1)) fuzz_bug("a score outside [0, 1]");
     for (const ImageLandmark& l : frame->image)
-      if (!(l.visibility >= 0 && l.visibility <= 1)) bug("a visibility outside [0, 1]");
+      if (!(l.visibility >= 0 && l.visibility <= 1)) fuzz_bug("a visibility outside [0, 1]");
   }
   if (sequence.model == "coco" || sequence.model == "openpose") return;
   // Ours: what was read writes, and reads back to the same text.
@@ -43,9 +38,9 @@ void read(std::string_view text, std::optional<marionette::KeypointsFormat> form
   options.format = KeypointsFormat::mediapipe;
   try {
     if (format_landmarks(parse_keypoints(written, "written.json", options)) != written)
-      bug("a round trip changed the file");
+      fuzz_bug("a round trip changed the file");
   } catch (const InputError&) {
-    bug("what was written does not read");
+    fuzz_bug("what was written does not read");
   }
 }
 

@@ -3,22 +3,13 @@
 // is a bug. What parses must be consistent: one entry per joint, and every enabled axis finite with min <= max.
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <string_view>
 
 #include "marionette/character/builtin.hpp"
 #include "marionette/io/joint_limits_file.hpp"
 #include "marionette/io/input_error.hpp"
 
-namespace {
-
-[[noreturn]] void bug(const char* what) {
-  std::fprintf(stderr, "fuzz_limits: %s\n", what);
-  std::abort();
-}
-
-}  // namespace
+#include "fuzz_bug.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace marionette;
@@ -27,12 +18,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   try {
     const JointLimits limits = parse_joint_limits(skeleton, character.layout(), text, "fuzz.limits.json");
-    if (limits.joints.size() != static_cast<std::size_t>(skeleton.joint_count())) bug("not one entry per joint");
+    if (limits.joints.size() != static_cast<std::size_t>(skeleton.joint_count())) fuzz_bug("not one entry per joint");
     for (const auto& axes : limits.joints)
       for (const AxisLimit& axis : axes)
         if (axis.enabled && !(std::isfinite(axis.min_degrees) && std::isfinite(axis.max_degrees) &&
                               axis.min_degrees <= axis.max_degrees))
-          bug("an enabled axis without finite bounds in order");
+          fuzz_bug("an enabled axis without finite bounds in order");
   } catch (const InputError&) {
   }
   return 0;

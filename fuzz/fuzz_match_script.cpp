@@ -3,42 +3,33 @@
 // key_at must find the key that holds at any time.
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <string_view>
 
 #include "marionette/io/input_error.hpp"
 #include "marionette/io/match_script_file.hpp"
 
-namespace {
-
-[[noreturn]] void bug(const char* what) {
-  std::fprintf(stderr, "fuzz_match_script: %s\n", what);
-  std::abort();
-}
-
-}  // namespace
+#include "fuzz_bug.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace marionette;
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   try {
     const MatchScript script = parse_match_script(text, "fuzz.json");
-    if (!(script.fps > 0 && script.fps <= kMaxMatchScriptFps)) bug("fps outside (0, 240]");
-    if (!(script.duration > 0 && script.duration <= kMaxMatchScriptDuration)) bug("duration outside (0, 3600]");
-    if (script.fps * script.duration > kMaxMatchScriptFrames) bug("too many frames");
-    if (script.keys.empty() || script.keys.size() > kMaxMatchScriptKeys) bug("a key count outside the limits");
+    if (!(script.fps > 0 && script.fps <= kMaxMatchScriptFps)) fuzz_bug("fps outside (0, 240]");
+    if (!(script.duration > 0 && script.duration <= kMaxMatchScriptDuration)) fuzz_bug("duration outside (0, 3600]");
+    if (script.fps * script.duration > kMaxMatchScriptFrames) fuzz_bug("too many frames");
+    if (script.keys.empty() || script.keys.size() > kMaxMatchScriptKeys) fuzz_bug("a key count outside the limits");
     double previous = 0;
     for (const MatchScriptKey& key : script.keys) {
-      if (!(key.time >= previous && key.time <= script.duration)) bug("a key time out of order or range");
+      if (!(key.time >= previous && key.time <= script.duration)) fuzz_bug("a key time out of order or range");
       if (!std::isfinite(key.stick.x()) || !std::isfinite(key.stick.y()) || key.stick.norm() > 1 + kMatchStickTolerance)
-        bug("a stick longer than 1");
-      if (key.style.empty() || key.style.size() > kMaxMatchStyleBytes) bug("a style name outside the limits");
+        fuzz_bug("a stick longer than 1");
+      if (key.style.empty() || key.style.size() > kMaxMatchStyleBytes) fuzz_bug("a style name outside the limits");
       previous = key.time;
-      if (key_at(script, key.time).time != key.time) bug("key_at misses the key that starts at its time");
+      if (key_at(script, key.time).time != key.time) fuzz_bug("key_at misses the key that starts at its time");
     }
-    if (&key_at(script, -1.0) != &script.keys.front()) bug("key_at before the first key is not the first");
-    if (&key_at(script, script.duration) != &script.keys.back()) bug("key_at at the end is not the last key");
+    if (&key_at(script, -1.0) != &script.keys.front()) fuzz_bug("key_at before the first key is not the first");
+    if (&key_at(script, script.duration) != &script.keys.back()) fuzz_bug("key_at at the end is not the last key");
   } catch (const InputError&) {
   }
   return 0;

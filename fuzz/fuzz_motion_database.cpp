@@ -4,20 +4,15 @@
 // checksum recomputed for the bytes after the header: that reaches the FlatBuffers verifier and the checks of
 // every invariant.
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <string_view>
 
 #include "marionette/io/input_error.hpp"
 #include "marionette/io/motion_database_file.hpp"
 
-namespace {
+#include "fuzz_bug.hpp"
 
-[[noreturn]] void bug(const char* what) {
-  std::fprintf(stderr, "fuzz_motion_database: %s\n", what);
-  std::abort();
-}
+namespace {
 
 void parse(std::string_view bytes) {
   using namespace marionette;
@@ -25,7 +20,7 @@ void parse(std::string_view bytes) {
     const MotionDatabase db = parse_motion_database(bytes, "fuzz.mmdb");
     const std::string again = format_motion_database(db);
     if (format_motion_database(parse_motion_database(again, "again.mmdb")) != again)
-      bug("a database that does not read back as written");
+      fuzz_bug("a database that does not read back as written");
   } catch (const InputError&) {
   }
 }

@@ -3,8 +3,6 @@
 // std::invalid_argument the CLI turns into an input error) and give a finite cost at its own mean.
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <numeric>
 #include <stdexcept>
 #include <string_view>
@@ -13,14 +11,7 @@
 #include "marionette/io/input_error.hpp"
 #include "marionette/io/pose_prior_file.hpp"
 
-namespace {
-
-[[noreturn]] void bug(const char* what) {
-  std::fprintf(stderr, "fuzz_pose_prior: %s\n", what);
-  std::abort();
-}
-
-}  // namespace
+#include "fuzz_bug.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace marionette;
@@ -32,14 +23,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   const int d = prior.layout.dimensions();
-  if (prior.layout.joints.size() > static_cast<std::size_t>(kMaxPriorJoints)) bug("too many joints");
+  if (prior.layout.joints.size() > static_cast<std::size_t>(kMaxPriorJoints)) fuzz_bug("too many joints");
   std::vector<int> present(static_cast<std::size_t>(d));
   std::iota(present.begin(), present.end(), 0);
   // Binding a GPLVM costs M^3 by design (the kernel matrix's factorisation): the harness binds small ones only.
   if (const auto* g = std::get_if<GplvmPoseModel>(&prior.model); g != nullptr && g->latent.rows() > 256) return 0;
   try {
     const BoundPoseModel model(prior, present);
-    if (model.dimensions() != d) bug("the bound model has other dimensions");
+    if (model.dimensions() != d) fuzz_bug("the bound model has other dimensions");
     const Eigen::VectorXd mean = std::holds_alternative<GaussianPoseModel>(prior.model)
                                      ? std::get<GaussianPoseModel>(prior.model).mean
                                      : std::get<GplvmPoseModel>(prior.model).mean;
@@ -47,8 +38,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     Eigen::VectorXd gradient;
     Eigen::MatrixXd hessian;
     const double cost = model.negative_log_likelihood(mean, latent, &gradient, &hessian);
-    if (std::isnan(cost)) bug("a NaN cost at the mean");
-    if (gradient.size() != d + model.latent_dimensions()) bug("a gradient of the wrong size");
+    if (std::isnan(cost)) fuzz_bug("a NaN cost at the mean");
+    if (gradient.size() != d + model.latent_dimensions()) fuzz_bug("a gradient of the wrong size");
   } catch (const std::invalid_argument&) {
     // A singular kernel or covariance: refused, as the CLI does.
   }

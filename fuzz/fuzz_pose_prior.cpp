@@ -35,20 +35,24 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (prior.layout.joints.size() > static_cast<std::size_t>(kMaxPriorJoints)) bug("too many joints");
   std::vector<int> present(static_cast<std::size_t>(d));
   std::iota(present.begin(), present.end(), 0);
-  // Binding a GPLVM costs M^3 by design (the kernel matrix's factorisation): the harness binds small ones only.
-  if (const auto* g = std::get_if<GplvmPoseModel>(&prior.model); g != nullptr && g->latent.rows() > 256) return 0;
+  // Binding a GPLVM costs M^3 per part by design (the kernel matrix's factorisation): the harness binds small
+  // ones only.
+  if (const auto* g = std::get_if<GplvmPoseModel>(&prior.model))
+    for (const GplvmPart& part : g->parts)
+      if (part.latent.rows() > 256) return 0;
   try {
     const BoundPoseModel model(prior, present);
     if (model.dimensions() != d) bug("the bound model has other dimensions");
     const Eigen::VectorXd mean = std::holds_alternative<GaussianPoseModel>(prior.model)
                                      ? std::get<GaussianPoseModel>(prior.model).mean
-                                     : std::get<GplvmPoseModel>(prior.model).mean;
+                                     : std::get<GplvmPoseModel>(prior.model).mean(d);
     const Eigen::VectorXd latent = model.start_latent(mean);
     Eigen::VectorXd gradient;
     Eigen::MatrixXd hessian;
     const double cost = model.negative_log_likelihood(mean, latent, &gradient, &hessian);
     if (std::isnan(cost)) bug("a NaN cost at the mean");
     if (gradient.size() != d + model.latent_dimensions()) bug("a gradient of the wrong size");
+    if (model.latent_dimensions() != prior.latent_dimensions()) bug("the bound model lost a part");
   } catch (const std::invalid_argument&) {
     // A singular kernel or covariance: refused, as the CLI does.
   }

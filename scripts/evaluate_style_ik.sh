@@ -5,6 +5,9 @@
 # Prints the README's table: MPJPE (cm, the body's 21 joints, the mean over all frames) and ms per frame, then
 # the mean of each column over the styles.
 # Usage: scripts/evaluate_style_ik.sh [BUILD_DIR]   (default build/release)
+# FOLD=validation holds out walk_001 instead (priors learned without it, solved from walk_002's first frame),
+# FOLD=validation-both also leaves walk_002 out of training: the folds defaults are chosen on, so that walk_002
+# stays unseen. GPLVM_OPTIONS (e.g. "--parts whole") go to every GPLVM's `prior learn`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 marionette="${1:-build/release}/marionette"
@@ -12,21 +15,30 @@ data="${MARIONETTE_DATA_DIR:-../shared/data}/bvh/bandai-styles"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 styles=$(ls "$data" | sed -n 's/^dataset-1_walk_\(.*\)_002\.bvh$/\1/p')
+fold="${FOLD:-test}"
+case "$fold" in
+  test) held=002 start_take=001 unseen=002 ;;
+  validation) held=001 start_take=002 unseen=001 ;;
+  validation-both) held=001 start_take=002 unseen='00[12]' ;;
+  *) echo "FOLD must be test, validation or validation-both, found $fold" >&2; exit 2 ;;
+esac
 markers=Hips,Head,Hand_L,Hand_R,Foot_L,Foot_R
 field() { python3 -c "import json,sys; print(round(json.load(sys.stdin)['$1'], ${2:-2}))"; }
 for style in $styles; do
-  training=$(ls "$data"/dataset-1_*_"$style"_*.bvh | grep -v "_walk_${style}_002.bvh")
+  training=$(ls "$data"/dataset-1_*_"$style"_*.bvh | grep -v "_walk_${style}_${unseen}.bvh")
   for model in pca gplvm; do
+    options=""
+    [ "$model" = gplvm ] && options="${GPLVM_OPTIONS:-}"
     # shellcheck disable=SC2086
-    "$marionette" prior learn $training --model "$model" --style "$style" --out "$work/$style.$model.json" \
+    "$marionette" prior learn $training --model "$model" --style "$style" $options --out "$work/$style.$model.json" \
       >"$work/$style.$model.learn" 2>/dev/null
   done
 done
 echo "| style | no prior | PCA | PCA of another style | GPLVM | GPLVM of another style | GPLVM ms/frame |"
 echo "|---|---|---|---|---|---|---|"
 for style in $styles; do
-  clip="$data/dataset-1_walk_${style}_002.bvh"
-  start="$data/dataset-1_walk_${style}_001.bvh"  # the first frame starts from another clip's first frame
+  clip="$data/dataset-1_walk_${style}_${held}.bvh"
+  start="$data/dataset-1_walk_${style}_${start_take}.bvh"  # the first frame starts from another clip's first frame
   other=normal
   [ "$style" = normal ] && other=proud
   solve() { "$marionette" ik "$start" --effectors-from "$clip" --effectors "$markers" "$@" --out "$work/out.bvh"; }

@@ -18,7 +18,7 @@ namespace {
 
 struct LearnOptions {
   std::vector<std::string> inputs;
-  std::string model = "gplvm", style, out;
+  std::string model = "gplvm", parts = "limbs", style, out;
   int latent = 3, active = 300, components = 0, iterations = 200;
   double fps = 30.0;
   double min_noise = PosePriorOptions{}.minimum_noise;
@@ -49,6 +49,7 @@ void run_learn(const LearnOptions& o) {
   PosePriorOptions options;
   options.kind = o.model == "pca" ? PoseModelKind::Pca : PoseModelKind::Gplvm;
   options.latent = o.latent;
+  options.parts = o.parts == "whole" ? GplvmParts::Whole : GplvmParts::Limbs;
   options.active = o.active;
   options.components = o.components;
   options.iterations = o.iterations;
@@ -75,13 +76,18 @@ void run_learn(const LearnOptions& o) {
   summary["files"] = files.size();
   summary["frames"] = prior.training_frames;
   summary["features"] = prior.layout.dimensions();
-  if (const auto* g = std::get_if<GplvmPoseModel>(&prior.model)) {
-    summary["latent"] = g->latent.cols();
-    summary["active"] = g->latent.rows();
-    summary["kernel"] = {{"rbf_variance", g->kernel.rbf_variance},
-                         {"inverse_width", g->kernel.inverse_width},
-                         {"bias", g->kernel.bias},
-                         {"noise_variance", g->kernel.noise_variance}};
+  if (const auto* m = std::get_if<GplvmPoseModel>(&prior.model)) {
+    summary["parts"] = nlohmann::ordered_json::array();
+    for (const GplvmPart& g : m->parts)
+      summary["parts"].push_back({{"name", g.name},
+                                  {"features", g.features.size()},
+                                  {"latent", g.latent.cols()},
+                                  {"active", g.latent.rows()},
+                                  {"kernel",
+                                   {{"rbf_variance", g.kernel.rbf_variance},
+                                    {"inverse_width", g.kernel.inverse_width},
+                                    {"bias", g.kernel.bias},
+                                    {"noise_variance", g.kernel.noise_variance}}}});
   } else {
     summary["components"] = std::get<GaussianPoseModel>(prior.model).components.cols();
   }
@@ -98,8 +104,13 @@ void add_prior_command(CLI::App& app) {
   auto* learn = prior->add_subcommand("learn", "A pose prior (PRIOR.json) from clips and folders of clips on one rig");
   learn->add_option("CLIPS", o->inputs, "clip files (.bvh, .glb, ...) and folders of them")->required();
   learn->add_option("--model", o->model, "pca or gplvm (default gplvm)")->check(CLI::IsMember({"pca", "gplvm"}));
-  learn->add_option("--latent", o->latent, "GPLVM latent dimensions (default 3)")->check(CLI::Range(1, 6));
-  learn->add_option("--active", o->active, "GPLVM active set: poses kept (default 300)")->check(CLI::Range(8, 4096));
+  learn->add_option("--latent", o->latent, "GPLVM latent dimensions, per part (default 3)")->check(CLI::Range(1, 6));
+  learn->add_option("--active", o->active, "GPLVM active set: poses kept per part (default 300)")
+      ->check(CLI::Range(8, 4096));
+  learn
+      ->add_option("--parts", o->parts,
+                   "GPLVM: limbs (one per body part: legs with the hips, torso, each arm; the default) or whole")
+      ->check(CLI::IsMember({"limbs", "whole"}));
   learn->add_option("--components", o->components, "PCA components (default 0: 99% of the variance)")
       ->check(CLI::Range(0, 100000));
   learn->add_option("--iterations", o->iterations, "GPLVM L-BFGS iterations (default 200)")

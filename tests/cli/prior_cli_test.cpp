@@ -33,7 +33,11 @@ class PriorCli : public ::testing::Test {
     EXPECT_EQ(summary["model"], model);
     EXPECT_GT(summary["frames"].get<int>(), 30);
     if (model == "gplvm") {
-      EXPECT_NE(r.err.find("prior learn: gplvm step 40/40"), std::string::npos) << r.err;
+      // One GPLVM per body part, 40 steps each.
+      EXPECT_NE(r.err.find("prior learn: gplvm step 160/160"), std::string::npos) << r.err;
+      EXPECT_EQ(summary["parts"].size(), 4u);
+      EXPECT_EQ(summary["parts"][2]["name"], "left_arm");
+      EXPECT_EQ(summary["parts"][2]["active"], 40);
     }
     return out;
   }

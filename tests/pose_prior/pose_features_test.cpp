@@ -24,6 +24,40 @@ TEST(PoseFeatures, AreZeroAtTheReference) {
   EXPECT_GE(with_role, 16);
 }
 
+TEST(PoseFeatures, JointsGoToTheirBodyParts) {
+  const BuiltinPrior b;
+  // A thumb on the left hand and a tail on the hips, neither with a role: the hand's part and the legs'.
+  Skeleton s = b.character.skeleton;
+  Joint thumb = s.joint(*s.find("LeftHand"));
+  thumb.name = "LeftThumb";
+  thumb.parent = *s.find("LeftHand");
+  s.add_joint(thumb);
+  Joint tail = s.joint(*s.find("Spine"));
+  tail.name = "Tail";
+  tail.parent = *s.find("Hips");
+  tail.offset = -tail.offset;
+  s.add_joint(tail);
+  const Pose reference = rest_pose(s);
+  const PoseFeatureLayout layout = make_pose_feature_layout(s, reference, detect_humanoid_map(s, reference).map);
+  const auto part = [&](const char* name) {
+    for (const PoseFeatureJoint& j : layout.joints)
+      if (j.name == name) return j.part;
+    ADD_FAILURE() << name;
+    return BodyPart::Legs;
+  };
+  EXPECT_EQ(part("LeftThumb"), BodyPart::LeftArm);
+  EXPECT_FALSE(layout.joints.back().role.has_value());
+  EXPECT_EQ(part("Tail"), BodyPart::Legs);
+  EXPECT_EQ(part("LeftShoulder"), BodyPart::LeftArm);
+  EXPECT_EQ(part("RightHand"), BodyPart::RightArm);
+  EXPECT_EQ(part("Head"), BodyPart::Torso);
+  EXPECT_EQ(part("Spine1"), BodyPart::Torso);
+  EXPECT_EQ(part("RightToeBase"), BodyPart::Legs);
+  for (int p = 0; p < kBodyPartCount; ++p)
+    EXPECT_EQ(parse_body_part(body_part_name(static_cast<BodyPart>(p))), static_cast<BodyPart>(p));
+  EXPECT_FALSE(parse_body_part("tail").has_value());
+}
+
 TEST(PoseFeatures, IgnoreTheHeading) {
   const BuiltinPrior b;
   std::mt19937 random(3);

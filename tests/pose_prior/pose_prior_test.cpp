@@ -1,7 +1,9 @@
 #include "marionette/pose_prior/pose_prior.hpp"
 
+#include <algorithm>
 #include <random>
 #include <variant>
+#include <vector>
 
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
@@ -78,20 +80,73 @@ TEST(PosePrior, GaussianGradientMatchesCentralDifferences) {
 
 TEST(PosePrior, GplvmGradientMatchesCentralDifferences) {
   const BuiltinPrior b;
-  expect_consistent(b.learn(PoseModelKind::Gplvm, 30), b.walk_features());
+  for (GplvmParts parts : {GplvmParts::Limbs, GplvmParts::Whole})
+    expect_consistent(b.learn(PoseModelKind::Gplvm, 30, parts), b.walk_features());
+}
+
+TEST(PosePrior, GplvmLimbsPartitionTheFeatures) {
+  const BuiltinPrior b;
+  const PosePrior prior = b.learn(PoseModelKind::Gplvm, 5);
+  const auto& parts = std::get<GplvmPoseModel>(prior.model).parts;
+  ASSERT_EQ(parts.size(), 4u);
+  std::vector<int> count(static_cast<std::size_t>(b.layout.dimensions()), 0);
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    EXPECT_EQ(parts[p].name, body_part_name(static_cast<BodyPart>(p)));
+    EXPECT_EQ(parts[p].latent.cols(), 2);
+    EXPECT_TRUE(std::is_sorted(parts[p].features.begin(), parts[p].features.end()));
+    for (int f : parts[p].features) ++count[static_cast<std::size_t>(f)];
+  }
+  EXPECT_EQ(std::count(count.begin(), count.end(), 1), b.layout.dimensions());
+  // The hips' tilt and height go with the legs.
+  EXPECT_EQ(parts[0].features.back(), b.layout.dimensions() - 1);
+  EXPECT_EQ(prior.latent_dimensions(), 8);
+  EXPECT_EQ(BoundPoseModel(prior, b.binding.present).latent_dimensions(), 8);
+}
+
+// An arm moved far from the walk leaves the gradient of -log p over the legs' features and latent point as it
+// was: the legs keep their prior. One GPLVM for the whole body shares its latent point, and the arm pulls on it.
+TEST(PosePrior, GplvmPartsAreIndependent) {
+  const BuiltinPrior b;
+  const auto arm = static_cast<std::size_t>(*b.character.skeleton.find("LeftForeArm"));
+  Pose bent = b.walk[4];
+  bent.rotations[arm] = Eigen::Quaterniond(Eigen::AngleAxisd(1.8, Eigen::Vector3d::UnitX())) * bent.rotations[arm];
+  for (GplvmParts parts : {GplvmParts::Limbs, GplvmParts::Whole}) {
+    const PosePrior prior = b.learn(PoseModelKind::Gplvm, 30, parts);
+    const BoundPoseModel model(prior, b.binding.present);
+    Eigen::VectorXd f, g, gradient, moved;
+    pose_features(b.binding, b.walk[4], f);
+    pose_features(b.binding, bent, g);
+    const Eigen::VectorXd latent = model.start_latent(f);
+    model.negative_log_likelihood(f, latent, &gradient, nullptr);
+    model.negative_log_likelihood(g, latent, &moved, nullptr);
+    // The first part's latent point (the legs', or the whole body's), and with Limbs the legs' features.
+    double change = (moved.segment(f.size(), 2) - gradient.segment(f.size(), 2)).cwiseAbs().maxCoeff();
+    if (parts == GplvmParts::Limbs) {
+      for (int c : std::get<GplvmPoseModel>(prior.model).parts[0].features) change += std::abs(moved(c) - gradient(c));
+      EXPECT_LT(change, 1e-12);
+    } else {
+      EXPECT_GT(change, 1e-3);
+    }
+  }
 }
 
 TEST(PosePrior, LearningLowersTheGplvmObjective) {
   const BuiltinPrior b;
   const Eigen::MatrixXd features = b.walk_features();
-  std::vector<double> objective;
   PosePriorOptions options;
   options.latent = 2;
   options.active = 40;
   options.iterations = 40;
-  learn_pose_prior(b.layout, features, options, [&](int, int, double value) { objective.push_back(value); });
-  ASSERT_GE(objective.size(), 10u);
-  EXPECT_LT(objective.back(), objective.front() - 1.0);
+  // Each part's objective, step by step (steps 1 to 40 are the first part's, 41 to 80 the second's, ...).
+  std::vector<std::vector<double>> objective(kBodyPartCount);
+  learn_pose_prior(b.layout, features, options, [&](int step, int steps, double value) {
+    EXPECT_EQ(steps, kBodyPartCount * options.iterations);
+    objective[static_cast<std::size_t>((step - 1) / options.iterations)].push_back(value);
+  });
+  for (const std::vector<double>& part : objective) {
+    ASSERT_GE(part.size(), 10u);
+    EXPECT_LT(part.back(), part.front() - 1.0);
+  }
 }
 
 TEST(PosePrior, TrainingPosesAreMoreLikelyThanJitteredOnes) {
@@ -136,10 +191,12 @@ TEST(PosePrior, GplvmNoiseStaysAtOrAboveItsFloor) {
   for (double floor : {1e-3, 0.3}) {
     options.minimum_noise = floor;
     const PosePrior prior = learn_pose_prior(b.layout, b.walk_features(), options);
-    const double noise = std::get<GplvmPoseModel>(prior.model).kernel.noise_variance;
-    EXPECT_GE(noise, floor * (1.0 - 1e-9));
-    if (floor > 0.1) {
-      EXPECT_NEAR(noise, floor, 1e-6 * floor);
+    for (const GplvmPart& part : std::get<GplvmPoseModel>(prior.model).parts) {
+      const double noise = part.kernel.noise_variance;
+      EXPECT_GE(noise, floor * (1.0 - 1e-9)) << part.name;
+      if (floor > 0.1) {
+        EXPECT_NEAR(noise, floor, 1e-6 * floor) << part.name;
+      }
     }
   }
 }

@@ -19,9 +19,10 @@ struct BuiltinPrior {
   std::vector<Pose> walk = clip_poses(character.skeleton, character.clips.front(), 30.0);
 
   Eigen::MatrixXd walk_features() const { return pose_feature_rows(binding, walk); }
-  PosePrior learn(PoseModelKind kind, int iterations = 60) const {
+  PosePrior learn(PoseModelKind kind, int iterations = 60, GplvmParts parts = GplvmParts::Limbs) const {
     PosePriorOptions options;
     options.kind = kind;
+    options.parts = parts;
     options.latent = 2;
     options.active = 40;
     options.iterations = iterations;

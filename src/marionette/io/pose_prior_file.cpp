@@ -1,6 +1,9 @@
 #include "marionette/io/pose_prior_file.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
+#include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -55,6 +58,33 @@ struct Reader {
       out.row(static_cast<Eigen::Index>(i)) = numbers(value[i], fmt::format("{}[{}]", path, i), columns).transpose();
     return out;
   }
+  // A GPLVM part's numbers (version 1: the whole "gplvm" object) over `features`.
+  GplvmPart gplvm_part(const nlohmann::json& g, const std::string& path, std::string name,
+                       std::vector<int> features) const {
+    GplvmPart m;
+    m.name = std::move(name);
+    const std::size_t d = features.size();
+    m.features = std::move(features);
+    m.mean = numbers(r.field(g, path, "mean"), path + ".mean", d);
+    m.scales = numbers(r.field(g, path, "scales"), path + ".scales", d);
+    for (std::size_t i = 0; i < d; ++i)
+      if (!(m.scales(static_cast<Eigen::Index>(i)) > 0.0))
+        r.fail(fmt::format("{}.scales[{}]", path, i), "a number above 0", describe_json(g["scales"][i]));
+    const std::string k = path + ".kernel";
+    const nlohmann::json& kernel = r.field(g, path, "kernel");
+    m.kernel.rbf_variance = positive(r.field(kernel, k, "rbf_variance"), k + ".rbf_variance");
+    m.kernel.inverse_width = positive(r.field(kernel, k, "inverse_width"), k + ".inverse_width");
+    m.kernel.bias = positive(r.field(kernel, k, "bias"), k + ".bias");
+    m.kernel.noise_variance = positive(r.field(kernel, k, "noise_variance"), k + ".noise_variance");
+    const nlohmann::json& latent = array(r.field(g, path, "latent"), path + ".latent", 2, kMaxPriorActivePoses);
+    const nlohmann::json& first = latent[0];
+    const std::size_t q = first.is_array() ? first.size() : 0;
+    if (q < 1 || q > 6) r.fail(path + ".latent[0]", "an array of 1 to 6 numbers", describe_json(first));
+    m.latent = matrix(latent, path + ".latent", 2, kMaxPriorActivePoses, q);
+    const auto count = static_cast<std::size_t>(m.latent.rows());
+    m.outputs = matrix(r.field(g, path, "outputs"), path + ".outputs", count, count, d);
+    return m;
+  }
   Eigen::Quaterniond rotation(const nlohmann::json& value, const std::string& path) const {
     const Eigen::Vector4d q = r.numbers<4>(value, path);
     if (!(q.norm() > 0.5 && q.norm() < 2.0)) r.fail(path, "a unit quaternion [w, x, y, z]", describe_json(value));
@@ -74,6 +104,7 @@ std::string format_pose_prior(const PosePrior& prior) {
     layout["joints"].push_back({{"name", escape_bytes(j.name)},
                                 {"role", j.role ? json(std::string(humanoid_role_name(*j.role))) : json()},
                                 {"role_index", j.role_index},
+                                {"part", std::string(body_part_name(j.part))},
                                 {"reference_local", quaternion(j.reference_local)},
                                 {"reference_parent_world", quaternion(j.reference_parent_world)}});
   json out = {{"format", kFormat},
@@ -89,16 +120,20 @@ std::string format_pose_prior(const PosePrior& prior) {
                   {"variances", vector(m->variances)},
                   {"residual_variance", m->residual_variance}};
   } else {
-    const auto& g = std::get<GplvmPoseModel>(prior.model);
-    out["gplvm"] = {{"mean", vector(g.mean)},
-                    {"scales", vector(g.scales)},
-                    {"kernel",
-                     {{"rbf_variance", g.kernel.rbf_variance},
-                      {"inverse_width", g.kernel.inverse_width},
-                      {"bias", g.kernel.bias},
-                      {"noise_variance", g.kernel.noise_variance}}},
-                    {"latent", rows(g.latent)},
-                    {"outputs", rows(g.outputs)}};
+    json parts = json::array();
+    for (const GplvmPart& g : std::get<GplvmPoseModel>(prior.model).parts)
+      parts.push_back({{"name", g.name},
+                       {"features", g.features},
+                       {"mean", vector(g.mean)},
+                       {"scales", vector(g.scales)},
+                       {"kernel",
+                        {{"rbf_variance", g.kernel.rbf_variance},
+                         {"inverse_width", g.kernel.inverse_width},
+                         {"bias", g.kernel.bias},
+                         {"noise_variance", g.kernel.noise_variance}}},
+                       {"latent", rows(g.latent)},
+                       {"outputs", rows(g.outputs)}});
+    out["gplvm"] = {{"parts", parts}};
   }
   return out.dump(1) + "\n";
 }
@@ -111,9 +146,11 @@ PosePrior parse_pose_prior(std::string_view text, std::string_view file) {
   const nlohmann::json& format = r.field(root, "", "format");
   if (!format.is_string() || format.get<std::string>() != kFormat)
     r.fail("format", fmt::format("\"{}\"", kFormat), describe_json(format));
-  const nlohmann::json& version = r.field(root, "", "version");
-  if (!version.is_number_integer() || version.get<long long>() != kPosePriorFileVersion)
-    r.fail("version", fmt::format("{}", kPosePriorFileVersion), describe_json(version));
+  const nlohmann::json& version_field = r.field(root, "", "version");
+  if (!version_field.is_number_integer() || version_field.get<long long>() < 1 ||
+      version_field.get<long long>() > kPosePriorFileVersion)
+    r.fail("version", fmt::format("1 to {}", kPosePriorFileVersion), describe_json(version_field));
+  const auto version = static_cast<int>(version_field.get<long long>());
 
   PosePrior prior;
   const auto text_field = [&](const char* name) {
@@ -157,6 +194,15 @@ PosePrior parse_pose_prior(std::string_view text, std::string_view file) {
     if (!index.is_number_integer() || index.get<long long>() < 0 || index.get<long long>() >= kMaxPriorJoints)
       r.fail(path + ".role_index", fmt::format("an index from 0 to {}", kMaxPriorJoints - 1), describe_json(index));
     joint.role_index = static_cast<int>(index.get<long long>());
+    if (version >= 2) {
+      const auto part = parse_body_part(r.string(r.field(j, path, "part"), path + ".part"));
+      if (!part)
+        r.fail(path + ".part", "a body part (\"legs\", \"torso\", \"left_arm\" or \"right_arm\")",
+               describe_json(j["part"]));
+      joint.part = *part;
+    } else if (joint.role) {
+      joint.part = body_part_of_role(*joint.role);
+    }
     joint.reference_local = in.rotation(r.field(j, path, "reference_local"), path + ".reference_local");
     joint.reference_parent_world =
         in.rotation(r.field(j, path, "reference_parent_world"), path + ".reference_parent_world");
@@ -183,26 +229,42 @@ PosePrior parse_pose_prior(std::string_view text, std::string_view file) {
     prior.model = std::move(m);
   } else if (kind == "gplvm") {
     const nlohmann::json& g = r.field(root, "", "gplvm");
+    if (!g.is_object()) r.fail("gplvm", "an object", describe_json(g));
     GplvmPoseModel m;
-    m.mean = in.numbers(r.field(g, "gplvm", "mean"), "gplvm.mean", d);
-    m.scales = in.numbers(r.field(g, "gplvm", "scales"), "gplvm.scales", d);
-    for (std::size_t i = 0; i < d; ++i)
-      if (!(m.scales(static_cast<Eigen::Index>(i)) > 0.0))
-        r.fail(fmt::format("gplvm.scales[{}]", i), "a number above 0", describe_json(g["scales"][i]));
-    const nlohmann::json& kernel = r.field(g, "gplvm", "kernel");
-    m.kernel.rbf_variance = in.positive(r.field(kernel, "gplvm.kernel", "rbf_variance"), "gplvm.kernel.rbf_variance");
-    m.kernel.inverse_width =
-        in.positive(r.field(kernel, "gplvm.kernel", "inverse_width"), "gplvm.kernel.inverse_width");
-    m.kernel.bias = in.positive(r.field(kernel, "gplvm.kernel", "bias"), "gplvm.kernel.bias");
-    m.kernel.noise_variance =
-        in.positive(r.field(kernel, "gplvm.kernel", "noise_variance"), "gplvm.kernel.noise_variance");
-    const nlohmann::json& latent = in.array(r.field(g, "gplvm", "latent"), "gplvm.latent", 2, kMaxPriorActivePoses);
-    const nlohmann::json& first = latent[0];
-    const std::size_t q = first.is_array() ? first.size() : 0;
-    if (q < 1 || q > 6) r.fail("gplvm.latent[0]", "an array of 1 to 6 numbers", describe_json(first));
-    m.latent = in.matrix(latent, "gplvm.latent", 2, kMaxPriorActivePoses, q);
-    const auto count = static_cast<std::size_t>(m.latent.rows());
-    m.outputs = in.matrix(r.field(g, "gplvm", "outputs"), "gplvm.outputs", count, count, d);
+    if (version == 1) {
+      std::vector<int> every(d);
+      std::iota(every.begin(), every.end(), 0);
+      m.parts.push_back(in.gplvm_part(g, "gplvm", "body", std::move(every)));
+    } else {
+      const nlohmann::json& parts = in.array(r.field(g, "gplvm", "parts"), "gplvm.parts", 1, kMaxPriorParts);
+      // The parts' features partition the layout's: each once, ascending within a part.
+      std::vector<bool> seen(d, false);
+      for (std::size_t i = 0; i < parts.size(); ++i) {
+        const std::string path = fmt::format("gplvm.parts[{}]", i);
+        const nlohmann::json& part = parts[i];
+        if (!part.is_object()) r.fail(path, "an object", describe_json(part));
+        const auto name = unescape_bytes(r.string(r.field(part, path, "name"), path + ".name"));
+        if (!name) r.fail(path + ".name", "a name", describe_json(part["name"]));
+        const nlohmann::json& features = in.array(r.field(part, path, "features"), path + ".features", 1, d);
+        std::vector<int> columns;
+        for (std::size_t c = 0; c < features.size(); ++c) {
+          const nlohmann::json& f = features[c];
+          const std::string at = fmt::format("{}.features[{}]", path, c);
+          if (!f.is_number_integer() || f.get<long long>() < 0 || f.get<long long>() >= static_cast<long long>(d))
+            r.fail(at, fmt::format("a feature index from 0 to {}", d - 1), describe_json(f));
+          const auto column = static_cast<int>(f.get<long long>());
+          if ((!columns.empty() && column <= columns.back()) || seen[static_cast<std::size_t>(column)])
+            r.fail(at, "a feature no part has yet, above the part's last", describe_json(f));
+          seen[static_cast<std::size_t>(column)] = true;
+          columns.push_back(column);
+        }
+        m.parts.push_back(in.gplvm_part(part, path, *name, std::move(columns)));
+      }
+      const auto missing = std::find(seen.begin(), seen.end(), false);
+      if (missing != seen.end())
+        r.fail("gplvm.parts", "parts that hold every feature",
+               fmt::format("none with feature {}", missing - seen.begin()));
+    }
     prior.model = std::move(m);
   } else {
     r.fail("model", "\"pca\" or \"gplvm\"", describe_json(model));

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -57,6 +60,84 @@ std::vector<Eigen::Index> spread_subset(const Eigen::MatrixXd& y, Eigen::Index c
     }
   }
   return chosen;
+}
+
+// One GPLVM on `features` (a part's columns); `progress` gets the step and the objective.
+GplvmPart learn_gplvm_part(const Eigen::MatrixXd& features, const PosePriorOptions& options,
+                           const std::function<void(int step, double objective)>& progress) {
+  const int q = options.latent;
+  GplvmPart m;
+  m.mean = features.colwise().mean().transpose();
+  const Eigen::MatrixXd centred = features.rowwise() - m.mean.transpose();
+  const Eigen::VectorXd deviation =
+      (centred.colwise().squaredNorm() / static_cast<double>(features.rows() - 1)).cwiseSqrt().transpose();
+  m.scales = deviation.cwiseMax(kMinimumDeviation).cwiseInverse();
+  const Eigen::MatrixXd scaled = centred * m.scales.asDiagonal();
+  const Eigen::Index count = std::min<Eigen::Index>(options.active, features.rows());
+  const std::vector<Eigen::Index> subset = spread_subset(scaled, count);
+  m.outputs.resize(count, scaled.cols());
+  for (Eigen::Index i = 0; i < count; ++i) m.outputs.row(i) = scaled.row(subset[static_cast<std::size_t>(i)]);
+
+  // Latent points from PCA of the active set, each dimension at unit variance.
+  const Eigen::MatrixXd active_centred = m.outputs.rowwise() - m.outputs.colwise().mean();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(active_centred.transpose() * active_centred);
+  const Eigen::MatrixXd directions = eigen.eigenvectors().rowwise().reverse().leftCols(q);
+  Eigen::MatrixXd latent = active_centred * directions;
+  for (Eigen::Index c = 0; c < q; ++c) {
+    const double sd = std::sqrt(latent.col(c).squaredNorm() / static_cast<double>(count));
+    if (sd > 0.0) latent.col(c) /= sd;
+  }
+
+  const Eigen::Index p = count * q;
+  Eigen::VectorXd v(p + 4), lower(p + 4), upper(p + 4);
+  for (Eigen::Index i = 0; i < count; ++i) v.segment(i * q, q) = latent.row(i).transpose();
+  const double lowest_log_noise = std::log(options.minimum_noise);
+  v.tail(4) << std::log(1.0), std::log(1.0), std::log(0.1), std::max(std::log(0.05), lowest_log_noise);
+  lower.setConstant(-std::numeric_limits<double>::infinity());
+  upper.setConstant(std::numeric_limits<double>::infinity());
+  lower.tail(4).setConstant(kLowestLogParameter);
+  lower(p + 3) = lowest_log_noise;
+  upper.tail(4).setConstant(kHighestLogParameter);
+
+  // The best point seen: the line search may throw after progress was made.
+  Eigen::VectorXd best = v;
+  double best_value = std::numeric_limits<double>::infinity();
+  int evaluations = 0;
+  const auto objective = [&](const Eigen::VectorXd& x, Eigen::VectorXd& gradient) {
+    const double value = gplvm_training_objective(m.outputs, q, x, &gradient);
+    if (value < best_value) {
+      best_value = value;
+      best = x;
+    }
+    ++evaluations;
+    progress(std::min(evaluations, options.iterations), best_value);
+    return value;
+  };
+  if (options.iterations > 0) {
+    LBFGSpp::LBFGSBParam<double> param;
+    param.max_iterations = options.iterations;
+    param.epsilon = 1e-4;
+    param.max_linesearch = 40;
+    LBFGSpp::LBFGSBSolver<double> solver(param);
+    double fx = 0.0;
+    try {
+      solver.minimize(objective, v, fx, lower, upper);
+    } catch (const std::exception&) {
+      // A line search that cannot go further: the best point so far stands.
+    }
+  } else {
+    Eigen::VectorXd unused;
+    best_value = gplvm_training_objective(m.outputs, q, v, &unused);
+    best = v;
+  }
+  if (!std::isfinite(best_value)) throw std::invalid_argument("the GPLVM's kernel matrix is singular for these poses");
+  m.latent.resize(count, q);
+  for (Eigen::Index i = 0; i < count; ++i) m.latent.row(i) = best.segment(i * q, q).transpose();
+  m.kernel.rbf_variance = std::exp(best(p));
+  m.kernel.inverse_width = std::exp(best(p + 1));
+  m.kernel.bias = std::exp(best(p + 2));
+  m.kernel.noise_variance = std::exp(best(p + 3));
+  return m;
 }
 
 }  // namespace
@@ -150,76 +231,36 @@ PosePrior learn_pose_prior(const PoseFeatureLayout& layout, const Eigen::MatrixX
   if (features.rows() < q + 2) throw std::invalid_argument(fmt::format("a GPLVM needs at least {} poses", q + 2));
 
   GplvmPoseModel m;
-  m.mean = features.colwise().mean().transpose();
-  const Eigen::MatrixXd centred = features.rowwise() - m.mean.transpose();
-  const Eigen::VectorXd deviation =
-      (centred.colwise().squaredNorm() / static_cast<double>(features.rows() - 1)).cwiseSqrt().transpose();
-  m.scales = deviation.cwiseMax(kMinimumDeviation).cwiseInverse();
-  const Eigen::MatrixXd scaled = centred * m.scales.asDiagonal();
-  const Eigen::Index count = std::min<Eigen::Index>(options.active, features.rows());
-  const std::vector<Eigen::Index> subset = spread_subset(scaled, count);
-  m.outputs.resize(count, scaled.cols());
-  for (Eigen::Index i = 0; i < count; ++i) m.outputs.row(i) = scaled.row(subset[static_cast<std::size_t>(i)]);
-
-  // Latent points from PCA of the active set, each dimension at unit variance.
-  const Eigen::MatrixXd active_centred = m.outputs.rowwise() - m.outputs.colwise().mean();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(active_centred.transpose() * active_centred);
-  const Eigen::MatrixXd directions = eigen.eigenvectors().rowwise().reverse().leftCols(q);
-  Eigen::MatrixXd latent = active_centred * directions;
-  for (Eigen::Index c = 0; c < q; ++c) {
-    const double sd = std::sqrt(latent.col(c).squaredNorm() / static_cast<double>(count));
-    if (sd > 0.0) latent.col(c) /= sd;
-  }
-
-  const Eigen::Index p = count * q;
-  Eigen::VectorXd v(p + 4), lower(p + 4), upper(p + 4);
-  for (Eigen::Index i = 0; i < count; ++i) v.segment(i * q, q) = latent.row(i).transpose();
-  const double lowest_log_noise = std::log(options.minimum_noise);
-  v.tail(4) << std::log(1.0), std::log(1.0), std::log(0.1), std::max(std::log(0.05), lowest_log_noise);
-  lower.setConstant(-std::numeric_limits<double>::infinity());
-  upper.setConstant(std::numeric_limits<double>::infinity());
-  lower.tail(4).setConstant(kLowestLogParameter);
-  lower(p + 3) = lowest_log_noise;
-  upper.tail(4).setConstant(kHighestLogParameter);
-
-  // The best point seen: the line search may throw after progress was made.
-  Eigen::VectorXd best = v;
-  double best_value = std::numeric_limits<double>::infinity();
-  int evaluations = 0;
-  const auto objective = [&](const Eigen::VectorXd& x, Eigen::VectorXd& gradient) {
-    const double value = gplvm_training_objective(m.outputs, q, x, &gradient);
-    if (value < best_value) {
-      best_value = value;
-      best = x;
-    }
-    ++evaluations;
-    if (progress) progress(std::min(evaluations, options.iterations), options.iterations, best_value);
-    return value;
-  };
-  if (options.iterations > 0) {
-    LBFGSpp::LBFGSBParam<double> param;
-    param.max_iterations = options.iterations;
-    param.epsilon = 1e-4;
-    param.max_linesearch = 40;
-    LBFGSpp::LBFGSBSolver<double> solver(param);
-    double fx = 0.0;
-    try {
-      solver.minimize(objective, v, fx, lower, upper);
-    } catch (const std::exception&) {
-      // A line search that cannot go further: the best point so far stands.
-    }
+  // The parts' features: every feature, or each body part's joints' (the hips' four with the legs).
+  std::vector<std::pair<std::string, std::vector<int>>> groups;
+  if (options.parts == GplvmParts::Whole) {
+    groups.emplace_back("body", std::vector<int>(static_cast<std::size_t>(layout.dimensions())));
+    std::iota(groups.back().second.begin(), groups.back().second.end(), 0);
   } else {
-    Eigen::VectorXd unused;
-    best_value = gplvm_training_objective(m.outputs, q, v, &unused);
-    best = v;
+    for (int part = 0; part < kBodyPartCount; ++part) {
+      std::vector<int> columns;
+      for (std::size_t j = 0; j < layout.joints.size(); ++j)
+        if (static_cast<int>(layout.joints[j].part) == part)
+          for (int c = 0; c < 3; ++c) columns.push_back(3 * static_cast<int>(j) + c);
+      if (static_cast<BodyPart>(part) == BodyPart::Legs)
+        for (int c = 0; c < PoseFeatureLayout::kHipsFeatures; ++c)
+          columns.push_back(3 * static_cast<int>(layout.joints.size()) + c);
+      if (!columns.empty()) groups.emplace_back(body_part_name(static_cast<BodyPart>(part)), std::move(columns));
+    }
   }
-  if (!std::isfinite(best_value)) throw std::invalid_argument("the GPLVM's kernel matrix is singular for these poses");
-  m.latent.resize(count, q);
-  for (Eigen::Index i = 0; i < count; ++i) m.latent.row(i) = best.segment(i * q, q).transpose();
-  m.kernel.rbf_variance = std::exp(best(p));
-  m.kernel.inverse_width = std::exp(best(p + 1));
-  m.kernel.bias = std::exp(best(p + 2));
-  m.kernel.noise_variance = std::exp(best(p + 3));
+  const int steps = options.iterations * static_cast<int>(groups.size());
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    Eigen::MatrixXd columns(features.rows(), static_cast<Eigen::Index>(groups[g].second.size()));
+    for (std::size_t c = 0; c < groups[g].second.size(); ++c)
+      columns.col(static_cast<Eigen::Index>(c)) = features.col(groups[g].second[c]);
+    const int done = options.iterations * static_cast<int>(g);
+    GplvmPart part = learn_gplvm_part(columns, options, [&](int step, double objective) {
+      if (progress) progress(done + step, steps, objective);
+    });
+    part.name = groups[g].first;
+    part.features = std::move(groups[g].second);
+    m.parts.push_back(std::move(part));
+  }
   prior.model = std::move(m);
   return prior;
 }

@@ -8,7 +8,8 @@
 //    parameters learned together by L-BFGS-B (LBFGSpp) on the GP's negative log-likelihood
 //      D/2 ln|K| + 1/2 tr(K^-1 Y' Y'^T) + 1/2 sum |x_i|^2 + ln a + ln g - ln s^2,
 //    the last three the paper's weak priors on the kernel parameters, which are kept within [e^-9, e^5]
-//    (the noise variance at least PosePriorOptions::minimum_noise).
+//    (the noise variance at least PosePriorOptions::minimum_noise). With GplvmParts::Limbs, each body part of
+//    the layout (PoseFeatureJoint::part) is learned so, apart from the others, on its own features.
 #include <functional>
 #include <span>
 #include <string>
@@ -22,12 +23,15 @@
 namespace marionette {
 
 enum class PoseModelKind { Pca, Gplvm };
+// The GPLVM's parts: one over every feature, or one per body part (legs with the hips, torso, each arm).
+enum class GplvmParts { Whole, Limbs };
 
 struct PosePriorOptions {
   PoseModelKind kind = PoseModelKind::Gplvm;
   int components = 0;  // PCA: 0 = enough for kPcaVarianceHeld of the variance
   int latent = 3;      // GPLVM: latent dimensions, 1 to 6
-  int active = 300;    // GPLVM: active set size (at most the frames)
+  int active = 300;    // GPLVM: active set size (at most the frames), per part
+  GplvmParts parts = GplvmParts::Limbs;
   // GPLVM: the noise variance's floor, on outputs of unit deviation. Learned freely, the noise falls to what
   // fits the 300 active poses (1e-3 to 1e-2 on a Bandai style), and the -log p of a held-out walk, further
   // off the 3-D manifold than that, holds the body to the nearest training poses. Chosen among 1e-3 to 1 with
@@ -47,7 +51,7 @@ inline constexpr double kPcaVarianceHeld = 0.99;
 // The poses of a clip at `fps` from its start to its end (every frame at the clip's own rate for BVH).
 std::vector<Pose> clip_poses(const Skeleton& skeleton, const Clip& clip, double fps);
 
-// Called as learning goes: step done, steps in all, the objective.
+// Called as learning goes: step done, steps in all (over every GPLVM part), the objective (the part's).
 using PriorProgress = std::function<void(int step, int steps, double objective)>;
 
 // Throws std::invalid_argument for options out of range or fewer than 2 frames (GPLVM: more frames than latent

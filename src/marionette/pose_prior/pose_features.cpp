@@ -84,7 +84,34 @@ double distance(const std::vector<Transform>& model, int a, int b) {
   return (model[static_cast<std::size_t>(a)].translation() - model[static_cast<std::size_t>(b)].translation()).norm();
 }
 
+constexpr std::string_view kBodyPartNames[kBodyPartCount] = {"legs", "torso", "left_arm", "right_arm"};
+
 }  // namespace
+
+std::string_view body_part_name(BodyPart part) { return kBodyPartNames[static_cast<int>(part)]; }
+
+std::optional<BodyPart> parse_body_part(std::string_view name) {
+  for (int p = 0; p < kBodyPartCount; ++p)
+    if (kBodyPartNames[p] == name) return static_cast<BodyPart>(p);
+  return std::nullopt;
+}
+
+BodyPart body_part_of_role(HumanoidRole role) {
+  switch (role) {
+    case HumanoidRole::Spine:
+    case HumanoidRole::Neck:
+    case HumanoidRole::Head: return BodyPart::Torso;
+    case HumanoidRole::LeftShoulder:
+    case HumanoidRole::LeftUpperArm:
+    case HumanoidRole::LeftForearm:
+    case HumanoidRole::LeftHand: return BodyPart::LeftArm;
+    case HumanoidRole::RightShoulder:
+    case HumanoidRole::RightUpperArm:
+    case HumanoidRole::RightForearm:
+    case HumanoidRole::RightHand: return BodyPart::RightArm;
+    default: return BodyPart::Legs;
+  }
+}
 
 bool PoseFeatureBinding::covers(int joint) const {
   return std::find(joints.begin(), joints.end(), joint) != joints.end() ||
@@ -116,7 +143,9 @@ PoseFeatureLayout make_pose_feature_layout(const Skeleton& skeleton, const Pose&
   if (sides == 0 || !(legs > 0.0)) throw std::invalid_argument("a pose prior needs a skeleton with legs");
   layout.leg_length = legs / sides;
 
-  // Every joint below the hips, with its role where the map gives one.
+  // Every joint below the hips, with its role where the map gives one; parents come first, so a joint without
+  // a role finds its parent's part already set.
+  std::vector<BodyPart> part(static_cast<std::size_t>(skeleton.joint_count()), BodyPart::Legs);
   for (int j = 0; j < skeleton.joint_count(); ++j) {
     bool below = false;
     for (int a = skeleton.joint(j).parent; a >= 0 && !below; a = skeleton.joint(a).parent) below = a == hips;
@@ -130,6 +159,11 @@ PoseFeatureLayout make_pose_feature_layout(const Skeleton& skeleton, const Pose&
       joint.role = static_cast<HumanoidRole>(r);
       joint.role_index = static_cast<int>(found - chain.begin());
     }
+    const int parent = skeleton.joint(j).parent;
+    joint.part = joint.role       ? body_part_of_role(*joint.role)
+                 : parent == hips ? BodyPart::Legs
+                                  : part[static_cast<std::size_t>(parent)];
+    part[static_cast<std::size_t>(j)] = joint.part;
     joint.reference_local = reference.rotations[static_cast<std::size_t>(j)].normalized();
     joint.reference_parent_world = world_rotation[static_cast<std::size_t>(skeleton.joint(j).parent)];
     layout.joints.push_back(joint);

@@ -12,6 +12,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -23,10 +24,21 @@
 
 namespace marionette {
 
+// The body parts a GPLVM can model apart (pose_prior.hpp): the hips' features go with the legs; the torso is
+// the spine, neck and head; an arm starts at its shoulder.
+enum class BodyPart : int { Legs, Torso, LeftArm, RightArm };
+inline constexpr int kBodyPartCount = 4;
+std::string_view body_part_name(BodyPart part);  // "legs", "torso", "left_arm", "right_arm"
+std::optional<BodyPart> parse_body_part(std::string_view name);
+// A role's part (the hips': the legs').
+BodyPart body_part_of_role(HumanoidRole role);
+
 struct PoseFeatureJoint {
   std::string name;
   std::optional<HumanoidRole> role;
-  int role_index = 0;                         // place in a chain role (spine, neck) from the hips outwards
+  int role_index = 0;  // place in a chain role (spine, neck) from the hips outwards
+  // Its role's part; without a role its parent's (the legs' below the hips): a finger goes with its hand.
+  BodyPart part = BodyPart::Legs;
   Eigen::Quaterniond reference_local;         // L_j,ref on the layout's rig
   Eigen::Quaterniond reference_parent_world;  // W_parent,ref there
 };

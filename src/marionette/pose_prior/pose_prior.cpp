@@ -1,10 +1,12 @@
 #include "marionette/pose_prior/pose_prior.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
 #include <Eigen/LU>
+#include <fmt/format.h>
 
 namespace marionette {
 namespace {
@@ -21,14 +23,29 @@ double GplvmKernel::operator()(const Eigen::VectorXd& x, const Eigen::VectorXd& 
   return rbf_variance * std::exp(-0.5 * inverse_width * (x - y).squaredNorm()) + bias;
 }
 
+Eigen::VectorXd GplvmPoseModel::mean(int dimensions) const {
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(dimensions);
+  for (const GplvmPart& part : parts)
+    for (std::size_t i = 0; i < part.features.size(); ++i)
+      out(part.features[i]) = part.mean(static_cast<Eigen::Index>(i));
+  return out;
+}
+
+int GplvmPoseModel::latent_dimensions() const {
+  int q = 0;
+  for (const GplvmPart& part : parts) q += static_cast<int>(part.latent.cols());
+  return q;
+}
+
 int PosePrior::latent_dimensions() const {
   const auto* gplvm = std::get_if<GplvmPoseModel>(&model);
-  return gplvm == nullptr ? 0 : static_cast<int>(gplvm->latent.cols());
+  return gplvm == nullptr ? 0 : gplvm->latent_dimensions();
 }
 
 const char* PosePrior::kind() const { return std::holds_alternative<GplvmPoseModel>(model) ? "gplvm" : "pca"; }
 
-BoundPoseModel::BoundPoseModel(const PosePrior& prior, std::span<const int> present) {
+BoundPoseModel::BoundPoseModel(const PosePrior& prior, std::span<const int> present)
+    : dimensions_(static_cast<int>(present.size())) {
   if (const auto* gaussian = std::get_if<GaussianPoseModel>(&prior.model)) {
     const GaussianPoseModel& m = *gaussian;
     // S = U L U^T + r (I - U U^T); the marginal of the present rows is S's submatrix.
@@ -45,40 +62,58 @@ BoundPoseModel::BoundPoseModel(const PosePrior& prior, std::span<const int> pres
     precision_ = sub.ldlt().solve(Eigen::MatrixXd::Identity(n, n));
     return;
   }
-  const GplvmPoseModel& m = std::get<GplvmPoseModel>(prior.model);
   gplvm_ = true;
-  mean_ = select(m.mean, present);
-  scales_ = select(m.scales, present);
-  latent_ = m.latent;
-  kernel_ = m.kernel;
-  outputs_.resize(m.outputs.rows(), static_cast<Eigen::Index>(present.size()));
-  for (std::size_t i = 0; i < present.size(); ++i)
-    outputs_.col(static_cast<Eigen::Index>(i)) = m.outputs.col(present[i]);
-  const Eigen::Index count = latent_.rows();
-  Eigen::MatrixXd k(count, count);
-  for (Eigen::Index i = 0; i < count; ++i)
-    for (Eigen::Index j = 0; j < count; ++j)
-      k(i, j) =
-          kernel_(latent_.row(i).transpose(), latent_.row(j).transpose()) + (i == j ? kernel_.noise_variance : 0.0);
-  const Eigen::LLT<Eigen::MatrixXd> llt(k);
-  if (llt.info() != Eigen::Success) throw std::invalid_argument("the GPLVM's kernel matrix is singular");
-  kernel_inverse_ = llt.solve(Eigen::MatrixXd::Identity(count, count));
-  weights_ = kernel_inverse_ * outputs_;
+  for (const GplvmPart& source : std::get<GplvmPoseModel>(prior.model).parts) {
+    // The part's features the binding computes: their places in the bound vector and in the part.
+    Part part;
+    std::vector<int> columns;
+    for (std::size_t i = 0; i < source.features.size(); ++i) {
+      const auto found = std::find(present.begin(), present.end(), source.features[i]);
+      if (found == present.end()) continue;
+      part.rows.push_back(static_cast<int>(found - present.begin()));
+      columns.push_back(static_cast<int>(i));
+    }
+    if (part.rows.empty()) continue;
+    part.mean = select(source.mean, columns);
+    part.scales = select(source.scales, columns);
+    part.latent = source.latent;
+    part.kernel = source.kernel;
+    part.outputs.resize(source.outputs.rows(), static_cast<Eigen::Index>(columns.size()));
+    for (std::size_t i = 0; i < columns.size(); ++i)
+      part.outputs.col(static_cast<Eigen::Index>(i)) = source.outputs.col(columns[i]);
+    const Eigen::Index count = part.latent.rows();
+    Eigen::MatrixXd k(count, count);
+    for (Eigen::Index i = 0; i < count; ++i)
+      for (Eigen::Index j = 0; j < count; ++j)
+        k(i, j) = part.kernel(part.latent.row(i).transpose(), part.latent.row(j).transpose()) +
+                  (i == j ? part.kernel.noise_variance : 0.0);
+    const Eigen::LLT<Eigen::MatrixXd> llt(k);
+    if (llt.info() != Eigen::Success)
+      throw std::invalid_argument(fmt::format("the GPLVM's kernel matrix ({}) is singular", source.name));
+    part.kernel_inverse = llt.solve(Eigen::MatrixXd::Identity(count, count));
+    part.weights = part.kernel_inverse * part.outputs;
+    part.latent_offset = latent_size_;
+    latent_size_ += static_cast<int>(part.latent.cols());
+    parts_.push_back(std::move(part));
+  }
 }
 
 Eigen::VectorXd BoundPoseModel::start_latent(const Eigen::VectorXd& features) const {
-  if (!gplvm_) return {};
-  // The latent point of the active pose nearest in the scaled features (the GP's own cost would take M^2 work
-  // per candidate).
-  const Eigen::VectorXd scaled = scales_.cwiseProduct(features - mean_);
-  Eigen::Index nearest = 0;
-  (outputs_.rowwise() - scaled.transpose()).rowwise().squaredNorm().minCoeff(&nearest);
-  return latent_.row(nearest).transpose();
+  Eigen::VectorXd out(latent_size_);
+  // Per part, the latent point of the active pose nearest in the scaled features (the GP's own cost would take
+  // M^2 work per candidate).
+  for (const Part& part : parts_) {
+    const Eigen::VectorXd scaled = part.scales.cwiseProduct(select(features, part.rows) - part.mean);
+    Eigen::Index nearest = 0;
+    (part.outputs.rowwise() - scaled.transpose()).rowwise().squaredNorm().minCoeff(&nearest);
+    out.segment(part.latent_offset, part.latent.cols()) = part.latent.row(nearest).transpose();
+  }
+  return out;
 }
 
-double BoundPoseModel::negative_log_likelihood(const Eigen::VectorXd& y, const Eigen::VectorXd& x,
+double BoundPoseModel::negative_log_likelihood(const Eigen::VectorXd& y, const Eigen::VectorXd& latent,
                                                Eigen::VectorXd* gradient, Eigen::MatrixXd* hessian) const {
-  const Eigen::Index d = mean_.size();
+  const Eigen::Index d = dimensions_;
   if (!gplvm_) {
     const Eigen::VectorXd r = y - mean_;
     const Eigen::VectorXd pr = precision_ * r;
@@ -86,41 +121,53 @@ double BoundPoseModel::negative_log_likelihood(const Eigen::VectorXd& y, const E
     if (hessian != nullptr) *hessian = precision_;
     return 0.5 * r.dot(pr);
   }
-  const Eigen::Index count = latent_.rows(), q = latent_.cols();
-  Eigen::VectorXd k(count);
-  for (Eigen::Index i = 0; i < count; ++i)
-    k(i) =
-        kernel_.rbf_variance * std::exp(-0.5 * kernel_.inverse_width * (x - latent_.row(i).transpose()).squaredNorm());
-  const Eigen::VectorXd kb = k.array() + kernel_.bias;
-  const Eigen::VectorXd alpha = kernel_inverse_ * kb;  // K^-1 k(x)
-  const Eigen::VectorXd predicted = weights_.transpose() * kb;
-  const double variance =
-      std::max(kernel_.rbf_variance + kernel_.bias + kernel_.noise_variance - kb.dot(alpha), kernel_.noise_variance);
-  const Eigen::VectorXd residual = scales_.cwiseProduct(y - mean_) - predicted;
-  const double r2 = residual.squaredNorm();
-  const double value = 0.5 * r2 / variance + 0.5 * static_cast<double>(d) * std::log(variance) + 0.5 * x.squaredNorm();
-  if (gradient == nullptr && hessian == nullptr) return value;
+  if (gradient != nullptr) gradient->setZero(d + latent_size_);
+  if (hessian != nullptr) hessian->setZero(d + latent_size_, d + latent_size_);
+  double value = 0.0;
+  for (const Part& part : parts_) {
+    const GplvmKernel& kernel = part.kernel;
+    const Eigen::Index count = part.latent.rows(), q = part.latent.cols();
+    const auto dp = static_cast<Eigen::Index>(part.rows.size());
+    const Eigen::VectorXd x = latent.segment(part.latent_offset, q);
+    Eigen::VectorXd k(count);
+    for (Eigen::Index i = 0; i < count; ++i)
+      k(i) = kernel.rbf_variance *
+             std::exp(-0.5 * kernel.inverse_width * (x - part.latent.row(i).transpose()).squaredNorm());
+    const Eigen::VectorXd kb = k.array() + kernel.bias;
+    const Eigen::VectorXd alpha = part.kernel_inverse * kb;  // K^-1 k(x)
+    const Eigen::VectorXd predicted = part.weights.transpose() * kb;
+    const double variance =
+        std::max(kernel.rbf_variance + kernel.bias + kernel.noise_variance - kb.dot(alpha), kernel.noise_variance);
+    const Eigen::VectorXd residual = part.scales.cwiseProduct(select(y, part.rows) - part.mean) - predicted;
+    const double r2 = residual.squaredNorm();
+    value += 0.5 * r2 / variance + 0.5 * static_cast<double>(dp) * std::log(variance) + 0.5 * x.squaredNorm();
+    if (gradient == nullptr && hessian == nullptr) continue;
 
-  // dk/dx: row i is -g k_i (x - x_i)^T (the bias does not depend on x).
-  Eigen::MatrixXd dk(count, q);
-  for (Eigen::Index i = 0; i < count; ++i)
-    dk.row(i) = -kernel_.inverse_width * k(i) * (x - latent_.row(i).transpose()).transpose();
-  const Eigen::MatrixXd dpredicted = weights_.transpose() * dk;     // D x q
-  const Eigen::VectorXd dvariance = -2.0 * dk.transpose() * alpha;  // q
-  if (gradient != nullptr) {
-    gradient->resize(d + q);
-    gradient->head(d) = scales_.cwiseProduct(residual) / variance;
-    gradient->tail(q) = -dpredicted.transpose() * residual / variance +
-                        (0.5 * static_cast<double>(d) / variance - 0.5 * r2 / (variance * variance)) * dvariance + x;
-  }
-  if (hessian != nullptr) {
-    // Gauss-Newton on r = (y' - f(x)) / sqrt(v) (v held) and on x itself.
-    hessian->setZero(d + q, d + q);
-    hessian->topLeftCorner(d, d).diagonal() = scales_.cwiseAbs2() / variance;
-    hessian->topRightCorner(d, q) = scales_.asDiagonal() * dpredicted / -variance;
-    hessian->bottomLeftCorner(q, d) = hessian->topRightCorner(d, q).transpose();
-    hessian->bottomRightCorner(q, q) = dpredicted.transpose() * dpredicted / variance;
-    hessian->bottomRightCorner(q, q).diagonal().array() += 1.0;
+    // dk/dx: row i is -g k_i (x - x_i)^T (the bias does not depend on x).
+    Eigen::MatrixXd dk(count, q);
+    for (Eigen::Index i = 0; i < count; ++i)
+      dk.row(i) = -kernel.inverse_width * k(i) * (x - part.latent.row(i).transpose()).transpose();
+    const Eigen::MatrixXd dpredicted = part.weights.transpose() * dk;  // D_part x q
+    const Eigen::VectorXd dvariance = -2.0 * dk.transpose() * alpha;   // q
+    const Eigen::Index column = d + part.latent_offset;
+    if (gradient != nullptr) {
+      for (Eigen::Index i = 0; i < dp; ++i)
+        (*gradient)(part.rows[static_cast<std::size_t>(i)]) = part.scales(i) * residual(i) / variance;
+      gradient->segment(column, q) =
+          -dpredicted.transpose() * residual / variance +
+          (0.5 * static_cast<double>(dp) / variance - 0.5 * r2 / (variance * variance)) * dvariance + x;
+    }
+    if (hessian != nullptr) {
+      // Gauss-Newton on r = (y' - f(x)) / sqrt(v) (v held) and on x itself.
+      for (Eigen::Index i = 0; i < dp; ++i) {
+        const Eigen::Index row = part.rows[static_cast<std::size_t>(i)];
+        (*hessian)(row, row) = part.scales(i) * part.scales(i) / variance;
+        hessian->block(row, column, 1, q) = dpredicted.row(i) * (-part.scales(i) / variance);
+        hessian->block(column, row, q, 1) = hessian->block(row, column, 1, q).transpose();
+      }
+      hessian->block(column, column, q, q) = dpredicted.transpose() * dpredicted / variance;
+      hessian->block(column, column, q, q).diagonal().array() += 1.0;
+    }
   }
   return value;
 }

@@ -8,6 +8,10 @@
 //      -log p(y, x) = |y' - f(x)|^2 / (2 v(x)) + D/2 ln v(x) + 1/2 |x|^2,
 //    f(x) = Y'^T K^-1 k(x) the predicted pose and v(x) = k(x, x) - k(x)^T K^-1 k(x) its variance, so poses far
 //    from the training data cost more the further they are, and the latent point is found with the pose.
+//    By default one GPLVM per body part (legs with the hips, torso, each arm; a product of independent part
+//    models, the simplest form of Lawrence and Moore's hierarchical GPLVM), each with its own active set,
+//    kernel and latent point: -log p is the sum over the parts, and an arm far from every training pose raises
+//    its own part's variance, not the legs'.
 #include <span>
 #include <string>
 #include <variant>
@@ -35,11 +39,22 @@ struct GplvmKernel {
   double operator()(const Eigen::VectorXd& x, const Eigen::VectorXd& y) const;
 };
 
-struct GplvmPoseModel {
-  Eigen::VectorXd mean, scales;  // y' = scales o (y - mean)
+// One GPLVM over some of the layout's feature dimensions.
+struct GplvmPart {
+  std::string name;              // a BodyPart's name, or "body" for a model of every feature
+  std::vector<int> features;     // the layout's feature dimensions it models, ascending
+  Eigen::VectorXd mean, scales;  // y' = scales o (y - mean), per feature of the part
   Eigen::MatrixXd latent;        // M x q: the active set's latent points
-  Eigen::MatrixXd outputs;       // M x D: the active set's scaled poses y'
+  Eigen::MatrixXd outputs;       // M x D_part: the active set's scaled poses y'
   GplvmKernel kernel;
+};
+
+// Independent parts whose features partition the layout's.
+struct GplvmPoseModel {
+  std::vector<GplvmPart> parts;
+
+  Eigen::VectorXd mean(int dimensions) const;  // the parts' means, in the layout's order
+  int latent_dimensions() const;               // over all parts
 };
 
 struct PosePrior {
@@ -59,22 +74,28 @@ class BoundPoseModel {
  public:
   BoundPoseModel(const PosePrior& prior, std::span<const int> present);
 
-  int dimensions() const { return static_cast<int>(mean_.size()); }
-  int latent_dimensions() const { return static_cast<int>(latent_.cols()); }
-  // The latent point of the active pose nearest to `features` (none for the Gaussian).
+  int dimensions() const { return dimensions_; }
+  int latent_dimensions() const { return latent_size_; }
+  // Per GPLVM part, the latent point of its active pose nearest to `features` (none for the Gaussian).
   Eigen::VectorXd start_latent(const Eigen::VectorXd& features) const;
   // -log p(features, latent) up to a constant; gradient and Gauss-Newton Hessian over [features, latent].
   double negative_log_likelihood(const Eigen::VectorXd& features, const Eigen::VectorXd& latent,
                                  Eigen::VectorXd* gradient, Eigen::MatrixXd* hessian) const;
 
  private:
+  // A GPLVM part bound to the present features it models (parts with none are left out).
+  struct Part {
+    std::vector<int> rows;  // its features' places in the bound feature vector
+    Eigen::Index latent_offset = 0;
+    Eigen::VectorXd mean, scales;
+    Eigen::MatrixXd latent, outputs, kernel_inverse, weights;  // weights = K^-1 Y'
+    GplvmKernel kernel;
+  };
+  int dimensions_ = 0, latent_size_ = 0;
   bool gplvm_ = false;
-  Eigen::VectorXd mean_;
+  Eigen::VectorXd mean_;       // Gaussian
   Eigen::MatrixXd precision_;  // Gaussian: the marginal's inverse covariance
-  // GPLVM
-  Eigen::VectorXd scales_;
-  Eigen::MatrixXd latent_, outputs_, kernel_inverse_, weights_;  // weights = K^-1 Y'
-  GplvmKernel kernel_;
+  std::vector<Part> parts_;
 };
 
 }  // namespace marionette

@@ -32,7 +32,7 @@ struct Setup {
     reference = find_humanoid_reference(training.front().skeleton, &training.front().clips.front(), std::nullopt);
     frames = clip_poses(held_out.skeleton, held_out.clips.front(), 30.0);
   }
-  PosePrior learn(PoseModelKind kind, int active = 300) const {
+  PosePrior learn(PoseModelKind kind, int active = PosePriorOptions{}.active) const {
     PosePriorOptions options;
     options.kind = kind;
     options.active = active;
@@ -95,7 +95,7 @@ void BM_LearnGplvm(benchmark::State& state) {
   if (!std::filesystem::is_directory(kStyles)) return state.SkipWithError("shared data not found");
   for (auto _ : state) benchmark::DoNotOptimize(setup().learn(PoseModelKind::Gplvm, static_cast<int>(state.range(0))));
 }
-BENCHMARK(BM_LearnGplvm)->Arg(300)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_LearnGplvm)->Arg(PosePriorOptions{}.active)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 }  // namespace marionette

@@ -19,7 +19,7 @@ namespace {
 struct LearnOptions {
   std::vector<std::string> inputs;
   std::string model = "gplvm", parts = "limbs", style, out;
-  int latent = 3, active = 300, components = 0, iterations = 200;
+  int latent = 3, active = PosePriorOptions{}.active, components = 0, iterations = 200;
   double fps = 30.0;
   double min_noise = PosePriorOptions{}.minimum_noise;
 };
@@ -105,7 +105,7 @@ void add_prior_command(CLI::App& app) {
   learn->add_option("CLIPS", o->inputs, "clip files (.bvh, .glb, ...) and folders of them")->required();
   learn->add_option("--model", o->model, "pca or gplvm (default gplvm)")->check(CLI::IsMember({"pca", "gplvm"}));
   learn->add_option("--latent", o->latent, "GPLVM latent dimensions, per part (default 3)")->check(CLI::Range(1, 6));
-  learn->add_option("--active", o->active, "GPLVM active set: poses kept per part (default 300)")
+  learn->add_option("--active", o->active, fmt::format("GPLVM active set: poses kept per part (default {})", o->active))
       ->check(CLI::Range(8, 4096));
   learn
       ->add_option("--parts", o->parts,

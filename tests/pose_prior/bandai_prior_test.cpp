@@ -40,7 +40,6 @@ PosePrior learn(const Style& s, PoseModelKind kind, const std::string& name) {
   PosePriorOptions options;
   options.kind = kind;
   options.style = name;
-  options.active = 200;
   options.iterations = 100;
   return learn_pose_prior_from_clips(clips, options);
 }

@@ -30,13 +30,16 @@ struct PosePriorOptions {
   PoseModelKind kind = PoseModelKind::Gplvm;
   int components = 0;  // PCA: 0 = enough for kPcaVarianceHeld of the variance
   int latent = 3;      // GPLVM: latent dimensions, 1 to 6
-  int active = 300;    // GPLVM: active set size (at most the frames), per part
+  // GPLVM: the parts, their active set size (at most the frames) and the noise variance's floor, on outputs of
+  // unit deviation. Learned freely, the noise falls to what fits the active poses (1e-3 to 1e-2 on a Bandai
+  // style), and the -log p of a held-out walk, further off the 3-D manifold than that, holds the body to the
+  // nearest training poses. Chosen on the Bandai validation folds (walk_001 held out, with and without
+  // walk_002 in training; never the README's walk_002): one GPLVM at 300 poses and a floor of 0.6 (among 1e-3
+  // to 1) erred 1.05 and 1.22 cm; parts at 300 and 0.6 1.57 cm; parts at 300 and 1.0 0.97 and 1.14 cm; parts
+  // at 150 and 1.0 1.10 and 1.01 cm, as good, and within the 2 ms of an interactive solve (300 was not).
   GplvmParts parts = GplvmParts::Limbs;
-  // GPLVM: the noise variance's floor, on outputs of unit deviation. Learned freely, the noise falls to what
-  // fits the 300 active poses (1e-3 to 1e-2 on a Bandai style), and the -log p of a held-out walk, further
-  // off the 3-D manifold than that, holds the body to the nearest training poses. Chosen among 1e-3 to 1 with
-  // walk_001 held out (never the README's walk_002): 0.6 cut the error of missing markers by a third.
-  double minimum_noise = 0.6;
+  int active = 150;  // per part
+  double minimum_noise = 1.0;
   int iterations = 200;
   double fps = 30.0;  // the rate clips are sampled at
   std::string style;

@@ -8,7 +8,8 @@
 //    parameters learned together by L-BFGS-B (LBFGSpp) on the GP's negative log-likelihood
 //      D/2 ln|K| + 1/2 tr(K^-1 Y' Y'^T) + 1/2 sum |x_i|^2 + ln a + ln g - ln s^2,
 //    the last three the paper's weak priors on the kernel parameters, which are kept within [e^-9, e^5]
-//    (the noise variance at least PosePriorOptions::minimum_noise).
+//    (the noise variance at least PosePriorOptions::minimum_noise). With GplvmParts::Limbs, each body part of
+//    the layout (PoseFeatureJoint::part) is learned so, apart from the others, on its own features.
 #include <functional>
 #include <span>
 #include <string>
@@ -22,17 +23,23 @@
 namespace marionette {
 
 enum class PoseModelKind { Pca, Gplvm };
+// The GPLVM's parts: one over every feature, or one per body part (legs with the hips, torso, each arm).
+enum class GplvmParts { Whole, Limbs };
 
 struct PosePriorOptions {
   PoseModelKind kind = PoseModelKind::Gplvm;
   int components = 0;  // PCA: 0 = enough for kPcaVarianceHeld of the variance
   int latent = 3;      // GPLVM: latent dimensions, 1 to 6
-  int active = 300;    // GPLVM: active set size (at most the frames)
-  // GPLVM: the noise variance's floor, on outputs of unit deviation. Learned freely, the noise falls to what
-  // fits the 300 active poses (1e-3 to 1e-2 on a Bandai style), and the -log p of a held-out walk, further
-  // off the 3-D manifold than that, holds the body to the nearest training poses. Chosen among 1e-3 to 1 with
-  // walk_001 held out (never the README's walk_002): 0.6 cut the error of missing markers by a third.
-  double minimum_noise = 0.6;
+  // GPLVM: the parts, their active set size (at most the frames) and the noise variance's floor, on outputs of
+  // unit deviation. Learned freely, the noise falls to what fits the active poses (1e-3 to 1e-2 on a Bandai
+  // style), and the -log p of a held-out walk, further off the 3-D manifold than that, holds the body to the
+  // nearest training poses. Chosen on the Bandai validation folds (walk_001 held out, with and without
+  // walk_002 in training; never the README's walk_002): one GPLVM at 300 poses and a floor of 0.6 (among 1e-3
+  // to 1) erred 1.05 and 1.22 cm; parts at 300 and 0.6 1.57 cm; parts at 300 and 1.0 0.97 and 1.14 cm; parts
+  // at 150 and 1.0 1.10 and 1.01 cm, as good, and within the 2 ms of an interactive solve (300 was not).
+  GplvmParts parts = GplvmParts::Limbs;
+  int active = 150;  // per part
+  double minimum_noise = 1.0;
   int iterations = 200;
   double fps = 30.0;  // the rate clips are sampled at
   std::string style;
@@ -47,7 +54,7 @@ inline constexpr double kPcaVarianceHeld = 0.99;
 // The poses of a clip at `fps` from its start to its end (every frame at the clip's own rate for BVH).
 std::vector<Pose> clip_poses(const Skeleton& skeleton, const Clip& clip, double fps);
 
-// Called as learning goes: step done, steps in all, the objective.
+// Called as learning goes: step done, steps in all (over every GPLVM part), the objective (the part's).
 using PriorProgress = std::function<void(int step, int steps, double objective)>;
 
 // Throws std::invalid_argument for options out of range or fewer than 2 frames (GPLVM: more frames than latent

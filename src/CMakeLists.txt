@@ -82,7 +82,7 @@ marionette_library(pose_prior SOURCES marionette/pose_prior/pose_features.cpp ma
 # Markerless capture: body landmarks (MediaPipe's 33; other estimators' keypoints mapped onto them) and their
 # fitting onto a skeleton.
 marionette_library(capture SOURCES marionette/capture/landmarks.cpp marionette/capture/one_euro_filter.cpp
-                   marionette/capture/pose_error.cpp marionette/capture/landmark_fit.cpp
+                   marionette/capture/pose_error.cpp marionette/capture/limb_depth.cpp marionette/capture/landmark_fit.cpp
                    marionette/capture/synthetic_landmarks.cpp
                    DEPS marionette::pose_prior marionette::retarget marionette::ik fmt::fmt)
 

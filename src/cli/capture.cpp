@@ -35,7 +35,7 @@ struct CaptureOptions {
   double prior_weight = 1.0, fov = kDefaultVerticalFovDegrees, fps = 30.0;
   std::string size;  // for keypoints without an input: WxH
   int threads = 0;   // PoseEstimatorOptions's choice
-  bool no_filter = false, no_foot_lock = false, image_only = false;
+  bool no_filter = false, no_foot_lock = false, image_only = false, no_resolve = false;
   double person_lengths = 0;  // > 0: the rig's units per metre, for a rig with the person's limb lengths
 };
 
@@ -236,6 +236,7 @@ void run_capture(const CaptureOptions& o) {
   job.options.prior = prior ? prior->style.get() : nullptr;
   job.options.prior_weight = o.prior_weight;
   job.options.lock_feet = !o.no_foot_lock;
+  job.options.resolve_facing = job.options.resolve_depth = !o.no_resolve;
   const auto fit_started = std::chrono::steady_clock::now();
   if (!job.run())
     throw InputError(fmt::format("{}: the landmarks cannot be fitted (sizes, times or values out of range)",
@@ -373,6 +374,9 @@ void add_capture_command(CLI::App& app) {
   cmd->add_option("--fov", o->fov, "the camera's vertical field of view in degrees (default 55)");
   cmd->add_flag("--no-filter", o->no_filter, "no One Euro filter on the landmarks");
   cmd->add_flag("--no-foot-lock", o->no_foot_lock, "feet not locked during contacts");
+  cmd->add_flag("--no-resolve", o->no_resolve,
+                "world landmarks fitted as the estimator reads them: no choice of the body's front and back or of "
+                "the limbs' depths over the clip");
   cmd->add_flag("--image-only", o->image_only, "fit the image landmarks alone, ignoring world landmarks");
   cmd->add_option("--person-lengths", o->person_lengths,
                   "U: a rig for the person, --to's with its arms and legs the clip's median lengths (U: the rig's "

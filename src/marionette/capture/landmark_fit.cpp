@@ -219,7 +219,9 @@ class Fitter {
     pelvis_turn_ = pelvis * rig_.body.transpose();
     hips_target_ = hip_mid + pelvis_turn_ * (r(rig_.hips) - ref_hip_mid);
     add(rig_.hips, hips_target_, 1.0);
-    std::array<Eigen::Vector3d, 2> upper_legs, upper_arms;
+    auto& upper_legs = roots_[1];
+    auto& upper_arms = roots_[0];
+    pelvis_ = pelvis;
     for (int side = 0; side < 2; ++side) {
       upper_legs[side] = hip_mid + pelvis_turn_ * (r(rig_.upper_legs[side]) - ref_hip_mid);
       add(rig_.upper_legs[side], upper_legs[side], 1.0);
@@ -231,6 +233,7 @@ class Fitter {
         body_frame(p[at(L::left_shoulder)] - p[at(L::right_shoulder)], shoulder_mid - hip_mid);
     if (!finite(shoulders)) return;
     const Eigen::Matrix3d chest_turn = shoulders * rig_.chest_frame.transpose();
+    shoulders_ = shoulders;
     add(rig_.chest, chest_base + chest_turn * (r(rig_.chest) - ref_shoulder_mid), 1.0);
     for (int side = 0; side < 2; ++side) {
       upper_arms[side] = chest_base + chest_turn * (r(rig_.upper_arms[side]) - ref_shoulder_mid);
@@ -243,9 +246,13 @@ class Fitter {
     // Out along each limb: the landmark bone's direction, the rig's length. A joint the image does not show
     // still gets its target: the world landmarks are the model's estimate of the whole body, and without a
     // target a hidden hand or foot would stay where the last frame that showed it left it.
-    const auto limb = [&](int from_joint, int to_joint, const Eigen::Vector3d& from, L a, L b) {
+    // Where limb_depth chose the limb's reading, its segments' directions instead of the landmarks'.
+    const auto limb = [&](int from_joint, int to_joint, const Eigen::Vector3d& from, L a, L b, int index, int segment) {
       const Eigen::Vector3d fallback = direction(r(to_joint) - r(from_joint), -ref_up);
-      const Eigen::Vector3d to = from + (r(to_joint) - r(from_joint)).norm() * direction(p[at(b)] - p[at(a)], fallback);
+      const Eigen::Vector3d seen =
+          limb_directions_ ? (*limb_directions_)[static_cast<std::size_t>(index)][static_cast<std::size_t>(segment)]
+                           : Eigen::Vector3d(p[at(b)] - p[at(a)]);
+      const Eigen::Vector3d to = from + (r(to_joint) - r(from_joint)).norm() * direction(seen, fallback);
       add(to_joint, to, 1.0);
       return to;
     };
@@ -257,11 +264,13 @@ class Fitter {
          {L::right_hip, L::right_knee, L::right_ankle, L::right_foot_index}}};
     for (int side = 0; side < 2; ++side) {
       const auto& arm = arms[static_cast<std::size_t>(side)];
-      const Eigen::Vector3d elbow = limb(rig_.upper_arms[side], rig_.forearms[side], upper_arms[side], arm[0], arm[1]);
-      limb(rig_.forearms[side], rig_.hands[side], elbow, arm[1], arm[2]);
+      const Eigen::Vector3d elbow =
+          limb(rig_.upper_arms[side], rig_.forearms[side], upper_arms[side], arm[0], arm[1], side, 0);
+      limb(rig_.forearms[side], rig_.hands[side], elbow, arm[1], arm[2], side, 1);
       const auto& leg = legs[static_cast<std::size_t>(side)];
-      const Eigen::Vector3d knee = limb(rig_.upper_legs[side], rig_.lower_legs[side], upper_legs[side], leg[0], leg[1]);
-      const Eigen::Vector3d ankle = limb(rig_.lower_legs[side], rig_.feet[side], knee, leg[1], leg[2]);
+      const Eigen::Vector3d knee =
+          limb(rig_.upper_legs[side], rig_.lower_legs[side], upper_legs[side], leg[0], leg[1], 2 + side, 0);
+      const Eigen::Vector3d ankle = limb(rig_.lower_legs[side], rig_.feet[side], knee, leg[1], leg[2], 2 + side, 1);
       const int toes = rig_.toes[side];
       if (toes >= 0 && visible(leg[3])) {
         // foot_index is the toe tip: the rig's ankle-to-tip turns onto the landmarks' and carries the toes joint.
@@ -271,6 +280,55 @@ class Fitter {
           add(toes, ankle + Eigen::Quaterniond::FromTwoVectors(tip, seen) * (r(toes) - r(rig_.feet[side])), 0.5);
       }
     }
+  }
+
+  // The limbs of the last world_targets as limb_depth reads them (camera space): the roots placed with the
+  // torso, the rays of the middle and end joints' pixels, the world landmarks' depths, the rig's lengths.
+  LimbDepthFrame limb_views(const LandmarkFrame& frame) const {
+    constexpr std::array<std::array<L, 3>, kDepthLimbCount> limbs = {
+        {{L::left_shoulder, L::left_elbow, L::left_wrist},
+         {L::right_shoulder, L::right_elbow, L::right_wrist},
+         {L::left_hip, L::left_knee, L::left_ankle},
+         {L::right_hip, L::right_knee, L::right_ankle}}};
+    const Eigen::Matrix3d camera_from_model = model_from_camera_.transpose();
+    LimbDepthFrame out;
+    out.time = frame.time;
+    for (std::size_t l = 0; l < limbs.size(); ++l) {
+      const bool leg = l >= 2;
+      const std::size_t side = l % 2;
+      const std::array<int, 3> joints = leg ? std::array{rig_.upper_legs[side], rig_.lower_legs[side], rig_.feet[side]}
+                                            : std::array{rig_.upper_arms[side], rig_.forearms[side], rig_.hands[side]};
+      LimbView& v = out.limbs[l];
+      v.leg = leg;
+      v.root = to_camera(roots_[leg ? 1 : 0][side]);
+      v.torso = camera_from_model * (leg ? pelvis_ : shoulders_);
+      v.estimate[0] = to_camera(landmarks_[at(limbs[l][0])]);
+      for (std::size_t j = 0; j < 2; ++j) {
+        const ImageLandmark& image = frame.image[at(limbs[l][j + 1])];
+        v.rays[j] = camera_.ray(image.x, image.y);
+        v.estimate[j + 1] = to_camera(landmarks_[at(limbs[l][j + 1])]);
+        v.lengths[j] = (rig_.reference_positions[static_cast<std::size_t>(joints[j + 1])] -
+                        rig_.reference_positions[static_cast<std::size_t>(joints[j])])
+                           .norm();
+      }
+    }
+    return out;
+  }
+
+  // world_targets' limb directions until the next call: each segment the world landmarks' (as limb_views saw
+  // them) with its depth's sign where `choice` gives one; none: the landmarks' own.
+  void set_limb_choice(const LimbDepthFrame* views, const std::optional<LimbDepthChoice>& choice) {
+    limb_directions_.reset();
+    if (views == nullptr || !choice) return;
+    auto& d = limb_directions_.emplace();
+    for (std::size_t l = 0; l < kDepthLimbCount; ++l)
+      for (std::size_t j = 0; j < 2; ++j) {
+        const std::array<Eigen::Vector3d, 3>& e = views->limbs[l].estimate;
+        Eigen::Vector3d segment = e[j + 1] - e[j];
+        const int sign = choice->signs[l][j];
+        if (sign * segment.z() < 0.0) segment.z() = -segment.z();
+        d[l][j] = model_from_camera_ * segment;
+      }
   }
 
   // The reference pose with its hips turned by `turn` (model space) and moved so that `joint` is at `position`.
@@ -527,6 +585,10 @@ class Fitter {
   std::optional<double> depth_;
   std::vector<Transform> model_;
   Eigen::Matrix3d pelvis_turn_ = Eigen::Matrix3d::Identity();
+  // world_targets' torso (model space): the shoulders' and hips' joints (arms, legs; left, right) and frames.
+  std::array<std::array<Eigen::Vector3d, 2>, 2> roots_{};
+  Eigen::Matrix3d pelvis_ = Eigen::Matrix3d::Identity(), shoulders_ = Eigen::Matrix3d::Identity();
+  std::optional<std::array<std::array<Eigen::Vector3d, 2>, kDepthLimbCount>> limb_directions_;
   Eigen::Vector3d hips_target_ = Eigen::Vector3d::Zero();
   Pose start_;
   std::unique_ptr<IkWorkspace> workspace_;
@@ -743,10 +805,17 @@ bool LandmarkFitJob::run() const {
   if (!validate()) return false;
   const LandmarkFitRig& r = *rig;
   const Skeleton& s = *r.skeleton;
-  LandmarkSequence filtered;
+  LandmarkSequence facing, filtered;
   const LandmarkSequence* input = landmarks;
+  if (options.resolve_facing) {
+    const std::vector<char> mirrored = mirrored_frames(*landmarks, options.facing);
+    facing = *landmarks;
+    for (std::size_t f = 0; f < mirrored.size(); ++f)
+      if (mirrored[f]) facing.frames[f] = mirrored_landmarks(*facing.frames[f]);
+    input = &facing;
+  }
   if (options.filter) {
-    LandmarkFilterJob{landmarks, options.filter_parameters, options.min_visibility, &filtered}.run();
+    LandmarkFilterJob{input, options.filter_parameters, options.min_visibility, &filtered}.run();
     input = &filtered;
   }
   const std::size_t n = input->frames.size();
@@ -760,6 +829,21 @@ bool LandmarkFitJob::run() const {
 
   Fitter fitter(r, options, camera);
   Eigen::Vector3d translation(0.0, 0.0, 3.0);  // metres: where the camera sees the hips until a frame says
+  // Which way the limbs point in depth, chosen over the whole clip before any frame is fitted.
+  std::vector<std::optional<LimbDepthFrame>> views(n);
+  std::vector<std::optional<LimbDepthChoice>> choices(n);
+  if (options.resolve_depth && result.metres_to_rig > 0.0) {
+    Eigen::Vector3d moved = translation;
+    for (std::size_t f = 0; f < n; ++f) {
+      const auto& frame = input->frames[f];
+      if (!frame || !frame->world) continue;
+      fitter.world_landmarks(*frame, result.metres_to_rig, moved);
+      fitter.world_targets(*frame);
+      if (fitter.effector_count() < 4) continue;
+      views[f] = fitter.limb_views(*frame);
+    }
+    choices = resolve_limb_depths(views, r.leg_length, options.depth);
+  }
   const Pose* previous = nullptr;
   Pose pose = r.reference;
   for (std::size_t f = 0; f < n; ++f) {
@@ -774,6 +858,7 @@ bool LandmarkFitJob::run() const {
     const int ik_iterations = previous != nullptr ? options.ik_iterations : 100;
     if (world) {
       fitter.world_landmarks(*frame, result.metres_to_rig, translation);
+      fitter.set_limb_choice(views[f] ? &*views[f] : nullptr, choices[f]);
       fitter.world_targets(*frame);
       if (fitter.effector_count() < 4) {
         previous = nullptr;

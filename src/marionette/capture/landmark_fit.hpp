@@ -43,6 +43,7 @@
 
 #include "marionette/animation/keys.hpp"
 #include "marionette/capture/landmarks.hpp"
+#include "marionette/capture/limb_depth.hpp"
 #include "marionette/capture/one_euro_filter.hpp"
 #include "marionette/ik/ik_pose_prior.hpp"
 #include "marionette/ik/joint_limits.hpp"
@@ -118,6 +119,14 @@ struct LandmarkFitOptions {
   // MediaPipe's image landmarks and its world landmarks err about alike (renders of the built-in character, full
   // model: 9 and 12 px from the truth; its depth is far worse): 0.5 trusts the two alike.
   double image_weight = 0.5;
+  // World landmarks: each limb rebuilt from its joints' pixel rays and the rig's bone lengths, which way each
+  // segment points in depth chosen over the run of frames (limb_depth.hpp; with the prior where one is given),
+  // in place of the world landmarks' directions; false: the world landmarks' directions.
+  bool resolve_depth = true;
+  LimbDepthOptions depth;
+  // Each frame read facing the way its run's other frames face (mirrored_frames), before the filter.
+  bool resolve_facing = true;
+  BodyFacingOptions facing;
   const IkPosePrior* prior = nullptr;  // e.g. make_style_prior(...) with the built-in walk; optional
   double prior_weight = 1.0;
   const JointLimits* limits = nullptr;  // one per joint, optional

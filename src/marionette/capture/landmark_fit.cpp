@@ -302,11 +302,12 @@ class Fitter {
       v.leg = leg;
       v.root = to_camera(roots_[leg ? 1 : 0][side]);
       v.torso = camera_from_model * (leg ? pelvis_ : shoulders_);
-      v.estimate[0] = to_camera(landmarks_[at(limbs[l][0])]);
-      for (std::size_t j = 0; j < 2; ++j) {
-        const ImageLandmark& image = frame.image[at(limbs[l][j + 1])];
+      for (std::size_t j = 0; j < 3; ++j) {
+        const ImageLandmark& image = frame.image[at(limbs[l][j])];
         v.rays[j] = camera_.ray(image.x, image.y);
-        v.estimate[j + 1] = to_camera(landmarks_[at(limbs[l][j + 1])]);
+        v.estimate[j] = to_camera(landmarks_[at(limbs[l][j])]);
+      }
+      for (std::size_t j = 0; j < 2; ++j) {
         v.lengths[j] = (rig_.reference_positions[static_cast<std::size_t>(joints[j + 1])] -
                         rig_.reference_positions[static_cast<std::size_t>(joints[j])])
                            .norm();

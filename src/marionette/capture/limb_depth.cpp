@@ -16,18 +16,22 @@ Eigen::Vector3d unit(const Eigen::Vector3d& v, const Eigen::Vector3d& fallback) 
   return n > 1e-12 ? Eigen::Vector3d(v / n) : fallback;
 }
 
-// The two points of `ray` (unit, from the camera's centre) at `length` from `centre`, nearer first; where the
-// ray misses the sphere, twice the sphere's point nearest the ray.
-std::array<Eigen::Vector3d, 2> ray_sphere(const Eigen::Vector3d& ray, const Eigen::Vector3d& centre, double length) {
-  const double along = ray.dot(centre);
-  const Eigen::Vector3d nearest = along * ray;
-  const double squared = length * length - (centre - nearest).squaredNorm();
-  if (squared <= 0.0) {
-    const Eigen::Vector3d p = centre + length * unit(nearest - centre, ray);
+// A segment of `length` from `parent` to the joint seen along `child_ray`, the parent seen along `parent_ray`:
+// the two pixels' offset at the parent's depth across the image (scaled orthography), and the depth that
+// length leaves, towards the camera and away (the same twice where the offset is as long as the bone or
+// longer: the segment then lies across the image).
+std::array<Eigen::Vector3d, 2> segment_readings(const Eigen::Vector3d& parent, const Eigen::Vector3d& parent_ray,
+                                                const Eigen::Vector3d& child_ray, double length) {
+  const double depth = parent.z();
+  Eigen::Vector3d across = child_ray * (depth / child_ray.z()) - parent_ray * (depth / parent_ray.z());
+  across.z() = 0.0;
+  const double seen = across.norm();
+  if (seen >= length) {
+    const Eigen::Vector3d p = parent + length * unit(across, Eigen::Vector3d::UnitY());
     return {p, p};
   }
-  const double half = std::sqrt(squared);
-  return {std::max(along - half, 0.0) * ray, (along + half) * ray};
+  const double z = std::sqrt(length * length - seen * seen);
+  return {parent + across - Eigen::Vector3d(0.0, 0.0, z), parent + across + Eigen::Vector3d(0.0, 0.0, z)};
 }
 
 double unary_cost(const LimbView& view, const LimbReading& reading, double scale, const LimbDepthOptions& o) {
@@ -43,16 +47,11 @@ double unary_cost(const LimbView& view, const LimbReading& reading, double scale
     const Eigen::Vector3d u = unit(reading[0] - view.root, -up);
     const Eigen::Vector3d v = unit(reading[1] - reading[0], u);
     const Eigen::Vector3d bend = v - v.dot(u) * u;  // the end joint's way off the upper bone's line
-    double excess = 0.0, weight = 1.0;
-    if (view.leg) {
-      excess = bend.dot(forward) - o.hinge_tolerance;  // a knee flexes backwards
-    } else {
-      // An elbow flexes towards the front of the upper arm: the body's front carried by the arm's swing from
-      // hanging. Overhead the swing is ill-defined, so the term fades out as the arm rises above level.
-      const Eigen::Vector3d front = Eigen::Quaterniond::FromTwoVectors(-up, u) * forward;
-      excess = -bend.dot(front) - o.hinge_tolerance;
-      weight = std::clamp(0.5 - u.dot(up), 0.0, 1.0);
-    }
+    // The body's front carried by the upper bone's swing from hanging: a knee flexes away from it, an elbow
+    // towards it. Overhead the swing is ill-defined, so the term fades out as the bone rises above level.
+    const Eigen::Vector3d front = Eigen::Quaterniond::FromTwoVectors(-up, u) * forward;
+    const double excess = (view.leg ? bend.dot(front) : -bend.dot(front)) - o.hinge_tolerance;
+    const double weight = std::clamp(0.5 - u.dot(up), 0.0, 1.0);
     if (excess > 0.0) cost += 0.5 * weight * (excess / o.hinge_sigma) * (excess / o.hinge_sigma);
   }
   return cost;
@@ -106,6 +105,7 @@ void resolve_run(std::span<const std::optional<LimbDepthFrame>> frames, double s
       const LimbView& view = frames[f]->limbs[l];
       const LimbReading& r = readings[f][k];
       c.readings[l] = k;
+      c.joints[l] = r;
       // A segment's sign is a choice only where its two readings differ (the other reading flips that bit).
       const LimbReading& other_middle = readings[f][k ^ 1];
       const LimbReading& other_end = readings[f][k ^ 2];
@@ -120,9 +120,10 @@ void resolve_run(std::span<const std::optional<LimbDepthFrame>> frames, double s
 
 std::array<LimbReading, kLimbReadingCount> limb_readings(const LimbView& view) {
   std::array<LimbReading, kLimbReadingCount> out;
-  const std::array<Eigen::Vector3d, 2> middle = ray_sphere(view.rays[0], view.root, view.lengths[0]);
+  const std::array<Eigen::Vector3d, 2> middle =
+      segment_readings(view.root, view.rays[0], view.rays[1], view.lengths[0]);
   for (int m = 0; m < 2; ++m) {
-    const std::array<Eigen::Vector3d, 2> end = ray_sphere(view.rays[1], middle[m], view.lengths[1]);
+    const std::array<Eigen::Vector3d, 2> end = segment_readings(middle[m], view.rays[1], view.rays[2], view.lengths[1]);
     for (int e = 0; e < 2; ++e) out[static_cast<std::size_t>(m | (e << 1))] = {middle[m], end[e]};
   }
   return out;

@@ -1,16 +1,16 @@
 #pragma once
 // Depth ambiguities of one camera's view of a body, resolved over runs of frames by dynamic programming.
 //
-// The limbs. A bone of known length from a placed joint to a joint seen at a pixel ends on that pixel's ray at
-// one of two points, one nearer the camera than the other (the ray through the sphere of the bone's length about
-// the placed joint; where the ray misses it, the one point of the sphere nearest the ray, and no choice). The
-// image cannot tell the two apart, and MediaPipe's depth on a faceless body barely can. A limb (upper arm and
-// forearm, or thigh and shin) so has four readings a frame, chosen per limb over the run by a Viterbi with:
+// The limbs. A bone of known length whose two ends are seen at two pixels points towards the camera or away
+// from it by the depth its length leaves over its length across the image (the pixels' offset at the upper
+// joint's depth: scaled orthography; none where the offset is as long as the bone or longer). The image cannot
+// tell the two apart, and MediaPipe's depth on a faceless body barely can. A limb (upper arm and forearm, or
+// thigh and shin) so has four readings a frame, chosen per limb over the run by a Viterbi with:
 //  - the estimator's depth: each segment's change in depth against the estimator's, so that it decides where
 //    it is confident (a large change in depth) and costs the same for both readings where the limb lies across
 //    the image (the two readings close together);
-//  - anatomy: a knee bent forwards, or an elbow bent backwards (against the body's front carried by the upper
-//    arm's swing from hanging), costs by how far past straight it bends;
+//  - anatomy: a knee bent forwards or an elbow bent backwards (against the body's front carried by the upper
+//    bone's swing from hanging) costs by how far past straight it bends;
 //  - continuity: each joint's jump from the previous frame's reading (relative to the limb's root) over how far
 //    a joint moves in a frame; a limb passing through the image plane changes reading for free, since its two
 //    readings meet there.
@@ -32,8 +32,9 @@ inline constexpr int kLimbReadingCount = 4;  // bit 0: the middle joint's far po
 // One limb in one frame; camera space (x right, y down, z forward), one length unit throughout.
 struct LimbView {
   Eigen::Vector3d root = Eigen::Vector3d::Zero();  // the shoulder or hip joint, placed with the torso
-  // Unit rays through the middle (elbow, knee) and end (wrist, ankle) joints' pixels.
-  std::array<Eigen::Vector3d, 2> rays{Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ()};
+  // Unit rays through the root's (shoulder, hip), the middle (elbow, knee) and the end (wrist, ankle) joints'
+  // pixels.
+  std::array<Eigen::Vector3d, 3> rays{Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ()};
   // The estimator's root, middle and end joints (only their depths count).
   std::array<Eigen::Vector3d, 3> estimate{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   std::array<double, 2> lengths{0.0, 0.0};  // root to middle, middle to end
@@ -58,8 +59,8 @@ struct LimbDepthOptions {
   double estimate_sigma = 0.15;
   double speed_sigma = 2.0;
   // Hinges: bending the wrong way by more than the sine `hinge_tolerance` costs (excess / hinge_sigma)^2 / 2.
-  double hinge_tolerance = 0.15;
-  double hinge_sigma = 0.05;
+  double hinge_tolerance = 0.25;
+  double hinge_sigma = 0.1;
 };
 
 // Each frame's chosen reading per limb (an index into limb_readings) and its segments' depth signs: +1 away
@@ -67,6 +68,7 @@ struct LimbDepthOptions {
 struct LimbDepthChoice {
   std::array<int, kDepthLimbCount> readings{0, 0, 0, 0};
   std::array<std::array<int, 2>, kDepthLimbCount> signs{};
+  std::array<LimbReading, kDepthLimbCount> joints{};  // the chosen readings' joints
 };
 
 // Runs of consecutive present frames are solved independently; `scale` the body's size (leg length).

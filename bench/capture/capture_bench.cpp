@@ -2,6 +2,7 @@
 // of its walk moving forward (4 loops, 268 frames at 30 fps, noise as in tests/capture), seen 3.5 m away at 30
 // degrees, fitted whole by LandmarkFitJob (the One Euro filter, IK per frame, ground, contacts and locked feet),
 // from world landmarks and from 2D points alone, without a prior and with a PCA prior learned on the walk.
+// World landmarks include choosing the body's facing and the limbs' depth signs (limb_depth.hpp).
 #include <memory>
 #include <vector>
 
@@ -17,7 +18,7 @@ namespace {
 
 using namespace marionette;
 
-void Fit(benchmark::State& state, bool world, bool with_prior) {
+void Fit(benchmark::State& state, bool world, bool with_prior, bool resolve = true) {
   const Character character = builtin_character();
   const HumanoidReference reference =
       find_humanoid_reference(character.skeleton, &character.clips.front(), std::nullopt);
@@ -52,6 +53,7 @@ void Fit(benchmark::State& state, bool world, bool with_prior) {
   LandmarkFitOptions options;
   options.input = world ? LandmarkInput::Automatic : LandmarkInput::Image;
   if (with_prior) options.prior = prior.get();
+  options.resolve_facing = options.resolve_depth = resolve;
   LandmarkFitResult result;
   for (auto _ : state) {
     LandmarkFitJob{&rig, &landmarks, options, &result}.run();
@@ -67,5 +69,7 @@ void Fit(benchmark::State& state, bool world, bool with_prior) {
 
 BENCHMARK_CAPTURE(Fit, world_landmarks, true, false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(Fit, world_landmarks_pca_prior, true, true)->Unit(benchmark::kMillisecond);
+// The same without choosing the body's facing and the limbs' depth signs over the clip (capture --no-resolve).
+BENCHMARK_CAPTURE(Fit, world_landmarks_no_resolve, true, false, false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(Fit, image_2d_only, false, false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(Fit, image_2d_only_pca_prior, false, true)->Unit(benchmark::kMillisecond);

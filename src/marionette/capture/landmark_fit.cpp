@@ -246,7 +246,7 @@ class Fitter {
     // Out along each limb: the landmark bone's direction, the rig's length. A joint the image does not show
     // still gets its target: the world landmarks are the model's estimate of the whole body, and without a
     // target a hidden hand or foot would stay where the last frame that showed it left it.
-    // Where limb_depth chose the limb's reading, its segments' directions instead of the landmarks'.
+    // limb_directions_ (set_limb_choice), where set, in place of the landmarks' directions.
     const auto limb = [&](int from_joint, int to_joint, const Eigen::Vector3d& from, L a, L b, int index, int segment) {
       const Eigen::Vector3d fallback = direction(r(to_joint) - r(from_joint), -ref_up);
       const Eigen::Vector3d seen =
@@ -283,7 +283,7 @@ class Fitter {
   }
 
   // The limbs of the last world_targets as limb_depth reads them (camera space): the roots placed with the
-  // torso, the rays of the middle and end joints' pixels, the world landmarks' depths, the rig's lengths.
+  // torso, the rays of the root's, middle and end joints' pixels, the world landmarks, the rig's lengths.
   LimbDepthFrame limb_views(const LandmarkFrame& frame) const {
     constexpr std::array<std::array<L, 3>, kDepthLimbCount> limbs = {
         {{L::left_shoulder, L::left_elbow, L::left_wrist},

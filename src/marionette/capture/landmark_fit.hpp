@@ -16,9 +16,11 @@
 //    camera-space translation t of the hip-centred world landmarks is the linear least-squares fit of
 //    (world + t) projected onto the image landmarks, so the root moves as the person does in front of the
 //    camera, not only hip-centred; each seen limb landmark then moves part of the way (image_weight) onto its
-//    pixel's ray at its depth. The targets keep each landmark bone's direction with the rig's length: elbow =
-//    shoulder + |upper arm| dir(elbow - shoulder) and so on out from the pelvis, for hidden joints too (the
-//    world landmarks are the estimator's guess of the whole body).
+//    pixel's ray at its depth. Before any frame is fitted, frames read facing the wrong way are mirrored back
+//    and each limb segment's depth sign is chosen over the clip (limb_depth.hpp; LandmarkFitOptions'
+//    resolve_facing, resolve_depth). The targets keep each landmark bone's direction (with that sign) and take
+//    the rig's length: elbow = shoulder + |upper arm| dir(elbow - shoulder) and so on out from the pelvis, for
+//    hidden joints too (the world landmarks are the estimator's guess of the whole body).
 //  - 2D-only landmarks (COCO-17, OpenPose): each landmark's camera ray through a pinhole camera; rounds of
 //    "move the body along the rays (the translation minimising the joints' squared distances to their rays,
 //    a 3 x 3 linear solve), each target the point of its ray nearest the joint, IK" from the previous frame's
@@ -119,12 +121,12 @@ struct LandmarkFitOptions {
   // MediaPipe's image landmarks and its world landmarks err about alike (renders of the built-in character, full
   // model: 9 and 12 px from the truth; its depth is far worse): 0.5 trusts the two alike.
   double image_weight = 0.5;
-  // World landmarks: each limb rebuilt from its joints' pixel rays and the rig's bone lengths, which way each
-  // segment points in depth chosen over the run of frames (limb_depth.hpp; with the prior where one is given),
-  // in place of the world landmarks' directions; false: the world landmarks' directions.
+  // World landmarks: which way each limb segment points in depth (towards the camera or away), chosen over the
+  // run of frames (limb_depth.hpp: the estimator's depth, anatomy, continuity); the segments keep the world
+  // landmarks' directions but take the chosen sign. False: the world landmarks as they are.
   bool resolve_depth = true;
   LimbDepthOptions depth;
-  // Each frame read facing the way its run's other frames face (mirrored_frames), before the filter.
+  // Frames the estimator read facing the wrong way mirrored back (mirrored_frames), before the filter.
   bool resolve_facing = true;
   BodyFacingOptions facing;
   const IkPosePrior* prior = nullptr;  // e.g. make_style_prior(...) with the built-in walk; optional

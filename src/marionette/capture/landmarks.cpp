@@ -15,4 +15,12 @@ std::string_view body_landmark_name(int landmark) {
   return names[static_cast<std::size_t>(landmark)];
 }
 
+BodyLandmark other_side(BodyLandmark landmark) {
+  // MediaPipe's order: the nose, the left eye's three and the right eye's three, then left-right pairs.
+  const int i = static_cast<int>(landmark);
+  if (i == 0) return landmark;
+  if (i <= 6) return static_cast<BodyLandmark>(i <= 3 ? i + 3 : i - 3);
+  return static_cast<BodyLandmark>(i % 2 == 1 ? i + 1 : i - 1);
+}
+
 }  // namespace marionette

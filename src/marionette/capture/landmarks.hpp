@@ -52,6 +52,8 @@ inline constexpr int kBodyLandmarkCount = 33;
 
 // "left_shoulder" and so on; empty for an index out of range.
 std::string_view body_landmark_name(int landmark);
+// The same landmark on the person's other side (left_eye_inner: right_eye_inner); the nose is its own.
+BodyLandmark other_side(BodyLandmark landmark);
 
 struct ImageLandmark {
   float x = 0, y = 0;    // pixels of the input image, x right, y down

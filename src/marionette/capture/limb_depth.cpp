@@ -146,28 +146,11 @@ std::vector<std::optional<LimbDepthChoice>> resolve_limb_depths(std::span<const 
 }
 
 LandmarkFrame mirrored_landmarks(const LandmarkFrame& frame) {
-  // MediaPipe's order: each left landmark and its right counterpart.
-  constexpr std::array<std::array<int, 2>, 16> pairs = {{{1, 4},
-                                                         {2, 5},
-                                                         {3, 6},
-                                                         {7, 8},
-                                                         {9, 10},
-                                                         {11, 12},
-                                                         {13, 14},
-                                                         {15, 16},
-                                                         {17, 18},
-                                                         {19, 20},
-                                                         {21, 22},
-                                                         {23, 24},
-                                                         {25, 26},
-                                                         {27, 28},
-                                                         {29, 30},
-                                                         {31, 32}}};
   LandmarkFrame out = frame;
-  for (const auto& [left, right] : pairs) {
-    std::swap(out.image[static_cast<std::size_t>(left)], out.image[static_cast<std::size_t>(right)]);
-    if (out.world)
-      std::swap((*out.world)[static_cast<std::size_t>(left)], (*out.world)[static_cast<std::size_t>(right)]);
+  for (std::size_t i = 0; i < kBodyLandmarkCount; ++i) {
+    const auto other = static_cast<std::size_t>(other_side(static_cast<BodyLandmark>(i)));
+    out.image[i] = frame.image[other];
+    if (out.world) (*out.world)[i] = (*frame.world)[other];
   }
   for (ImageLandmark& l : out.image) l.z = -l.z;
   if (out.world)
@@ -180,10 +163,6 @@ std::vector<char> mirrored_frames(const LandmarkSequence& landmarks, const BodyF
   constexpr std::array<L, 12> limbs = {L::left_shoulder, L::right_shoulder, L::left_elbow, L::right_elbow,
                                        L::left_wrist,    L::right_wrist,    L::left_hip,   L::right_hip,
                                        L::left_knee,     L::right_knee,     L::left_ankle, L::right_ankle};
-  // Each landmark's counterpart on the other side: the mirrored reading's label for it.
-  const auto other = [](L l) {
-    return static_cast<L>(static_cast<int>(l) % 2 == 1 ? static_cast<int>(l) + 1 : static_cast<int>(l) - 1);
-  };
   const auto pixel = [](const LandmarkFrame& f, L l) {
     const ImageLandmark& p = f.image[static_cast<std::size_t>(l)];
     return Eigen::Vector2d(p.x, p.y);
@@ -211,7 +190,7 @@ std::vector<char> mirrored_frames(const LandmarkSequence& landmarks, const BodyF
       for (int a = 0; a < 2; ++a) {
         double jump = 0.0;
         for (L l : limbs)
-          jump += (pixel(*frame, b == 1 ? other(l) : l) - pixel(before, a == 1 ? other(l) : l)).squaredNorm();
+          jump += (pixel(*frame, b == 1 ? other_side(l) : l) - pixel(before, a == 1 ? other_side(l) : l)).squaredNorm();
         const double v = cost[f - 1][a] + 0.5 * jump / (sigma * sigma);
         if (v < best) {
           best = v;

@@ -164,5 +164,17 @@ TEST(Reference, SparseSegmentsBeyondTheIndicesAreRefused) {
   }
 }
 
+TEST(Reference, DensifyWithoutItsInputIsRefused) {
+  // Found by fuzz_tflite in CI: an absent input (-1) was indexed as tensor -1 before any check.
+  ModelBuilder b;
+  b.output(b.op(make(OpType::densify), {-1}, {2, 3}));
+  try {
+    check_model(b.model());
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "test: operator 0 (DENSIFY): input 0 is missing");
+  }
+}
+
 }  // namespace
 }  // namespace marionette::nn

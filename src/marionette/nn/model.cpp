@@ -162,6 +162,8 @@ void check_operation(const Model& model, const Operation& op, std::size_t index)
     }
     case OpType::densify: {
       c.arity(1, 1, 1);
+      // Its type is read before input() can check it: an absent input (-1) must fail here, not index tensor -1.
+      if (!c.present(0)) c.fail("input 0 is missing");
       const Tensor& in = model.tensors[op.inputs[0]];
       if (in.type == DataType::int32) c.fail("expected a FLOAT32 or FLOAT16 input, found INT32");
       c.constant(0, in.type);

@@ -1,4 +1,5 @@
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -38,19 +39,27 @@ struct Setup {
     options.active = active;
     return learn_pose_prior_from_clips(clips, options);
   }
+  // Learned once per process: Google Benchmark calls a benchmark several times while it sizes the run.
+  const PosePrior& learned(PoseModelKind kind, int active) {
+    std::unique_ptr<PosePrior>& prior = priors[{kind, active}];
+    if (!prior) prior = std::make_unique<PosePrior>(learn(kind, active));
+    return *prior;
+  }
+  std::map<std::pair<PoseModelKind, int>, std::unique_ptr<PosePrior>> priors;
 };
 
-const Setup& setup() {
-  static const Setup s;
+Setup& setup() {
+  static Setup s;
   return s;
 }
 
 // Frame f's hands and feet as targets, solved from frame f - 1 (the drag of an interactive session moves
-// about as far per solve).
+// about as far per solve). Arguments: the prior on (1) or off (0); the GPLVM's active poses per part.
 void solve_with_prior(benchmark::State& state, PoseModelKind kind) {
   if (!std::filesystem::is_directory(kStyles)) return state.SkipWithError("shared data not found");
-  const Setup& s = setup();
-  const PosePrior prior = s.learn(kind);
+  Setup& s = setup();
+  const PosePrior& prior =
+      s.learned(kind, state.range(1) > 0 ? static_cast<int>(state.range(1)) : PosePriorOptions{}.active);
   const WeightedPosePrior parts[] = {{&prior, 1.0}};
   const StylePrior style(s.held_out.skeleton, s.reference.pose, &s.reference.detection.map, parts);
   const Skeleton& skeleton = s.held_out.skeleton;
@@ -88,8 +97,13 @@ void solve_with_prior(benchmark::State& state, PoseModelKind kind) {
 
 void BM_StyleIk_Pca(benchmark::State& state) { solve_with_prior(state, PoseModelKind::Pca); }
 void BM_StyleIk_Gplvm(benchmark::State& state) { solve_with_prior(state, PoseModelKind::Gplvm); }
-BENCHMARK(BM_StyleIk_Pca)->Arg(1)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_StyleIk_Gplvm)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StyleIk_Pca)->Args({1, 0})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StyleIk_Gplvm)
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({1, 300})
+    ->ArgNames({"prior", "active"})
+    ->Unit(benchmark::kMicrosecond);
 
 void BM_LearnGplvm(benchmark::State& state) {
   if (!std::filesystem::is_directory(kStyles)) return state.SkipWithError("shared data not found");

@@ -5,6 +5,7 @@
 #include <variant>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
@@ -82,6 +83,50 @@ TEST(PosePrior, GplvmGradientMatchesCentralDifferences) {
   const BuiltinPrior b;
   for (GplvmParts parts : {GplvmParts::Limbs, GplvmParts::Whole})
     expect_consistent(b.learn(PoseModelKind::Gplvm, 30, parts), b.walk_features());
+}
+
+// -log p against the Gaussian process written out with an exact K^-1 (the model keeps only the kernel's
+// leading eigenvectors for the variance): sum over parts of |y' - f(x)|^2 / 2v + D/2 log v + |x|^2 / 2.
+TEST(PosePrior, GplvmLikelihoodIsTheGaussianProcesses) {
+  const BuiltinPrior b;
+  const PosePrior prior = b.learn(PoseModelKind::Gplvm);
+  const BoundPoseModel model(prior, b.binding.present);
+  const Eigen::MatrixXd features = b.walk_features();
+  std::mt19937 random(5);
+  std::normal_distribution<double> n(0.0, 0.1);
+  for (int trial = 0; trial < 8; ++trial) {
+    Eigen::VectorXd y = features.row(3 * trial).transpose();
+    for (Eigen::Index i = 0; i < y.size(); ++i) y(i) += n(random);
+    Eigen::VectorXd x = model.start_latent(y);
+    for (Eigen::Index i = 0; i < x.size(); ++i) x(i) += n(random);
+    double expected = 0.0;
+    Eigen::Index offset = 0;
+    for (const GplvmPart& part : std::get<GplvmPoseModel>(prior.model).parts) {
+      const Eigen::Index m = part.latent.rows(), q = part.latent.cols();
+      const Eigen::VectorXd xp = x.segment(offset, q);
+      offset += q;
+      Eigen::MatrixXd k(m, m);
+      Eigen::VectorXd kx(m);
+      for (Eigen::Index i = 0; i < m; ++i) {
+        kx(i) = part.kernel(xp, part.latent.row(i).transpose());
+        for (Eigen::Index j = 0; j < m; ++j)
+          k(i, j) = part.kernel(part.latent.row(i).transpose(), part.latent.row(j).transpose()) +
+                    (i == j ? part.kernel.noise_variance : 0.0);
+      }
+      const Eigen::LLT<Eigen::MatrixXd> llt(k);
+      const Eigen::VectorXd alpha = llt.solve(kx);
+      const double v = part.kernel(xp, xp) + part.kernel.noise_variance - kx.dot(alpha);
+      Eigen::VectorXd scaled(static_cast<Eigen::Index>(part.features.size()));
+      for (std::size_t i = 0; i < part.features.size(); ++i) {
+        const auto c = static_cast<Eigen::Index>(i);
+        scaled(c) = part.scales(c) * (y(part.features[i]) - part.mean(c));
+      }
+      const Eigen::VectorXd residual = scaled - part.outputs.transpose() * alpha;
+      expected += 0.5 * residual.squaredNorm() / v + 0.5 * static_cast<double>(scaled.size()) * std::log(v) +
+                  0.5 * xp.squaredNorm();
+    }
+    EXPECT_NEAR(model.negative_log_likelihood(y, x, nullptr, nullptr), expected, 1e-6 * (1 + std::abs(expected)));
+  }
 }
 
 TEST(PosePrior, GplvmLimbsPartitionTheFeatures) {

@@ -120,7 +120,7 @@ struct IkWorkspace {
   Pose prior_pose;
   Eigen::VectorXd latent, trial_latent, prior_gradient, normal_gradient, normal_step;
   Eigen::MatrixXd prior_hessian, normal_matrix, damped_matrix;
-  Eigen::LDLT<Eigen::MatrixXd> normal_solver;
+  Eigen::LLT<Eigen::MatrixXd> normal_solver;  // damped, so positive definite: Cholesky (a failure adds damping)
 };
 
 struct IkSolveJob {

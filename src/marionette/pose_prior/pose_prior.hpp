@@ -17,7 +17,6 @@
 #include <variant>
 #include <vector>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "marionette/pose_prior/pose_features.hpp"
@@ -88,7 +87,10 @@ class BoundPoseModel {
     std::vector<int> rows;  // its features' places in the bound feature vector
     Eigen::Index latent_offset = 0;
     Eigen::VectorXd mean, scales;
-    Eigen::MatrixXd latent, outputs, kernel_inverse, weights;  // weights = K^-1 Y'
+    Eigen::MatrixXd latent, outputs, weights;  // weights = K^-1 Y'
+    // K^-1 = (I - U diag(shrink) U^T) / s^2 over the noise-free kernel's leading eigenvectors U (see the .cpp).
+    Eigen::MatrixXd basis;
+    Eigen::VectorXd shrink;
     GplvmKernel kernel;
   };
   int dimensions_ = 0, latent_size_ = 0;

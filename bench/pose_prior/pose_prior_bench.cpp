@@ -54,7 +54,7 @@ Setup& setup() {
 }
 
 // Frame f's hands and feet as targets, solved from frame f - 1 (the drag of an interactive session moves
-// about as far per solve). Arguments: the prior on (1) or off (0); the GPLVM's active poses per part.
+// about as far per solve). Arguments: the prior on (1) or off (0); the GPLVM's active poses per part (0: the default).
 void solve_with_prior(benchmark::State& state, PoseModelKind kind) {
   if (!std::filesystem::is_directory(kStyles)) return state.SkipWithError("shared data not found");
   Setup& s = setup();
@@ -101,7 +101,7 @@ BENCHMARK(BM_StyleIk_Pca)->Args({1, 0})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StyleIk_Gplvm)
     ->Args({0, 0})
     ->Args({1, 0})
-    ->Args({1, 300})
+    ->Args({1, 150})
     ->ArgNames({"prior", "active"})
     ->Unit(benchmark::kMicrosecond);
 

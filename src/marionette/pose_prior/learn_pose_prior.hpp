@@ -35,10 +35,11 @@ struct PosePriorOptions {
   // style), and the -log p of a held-out walk, further off the 3-D manifold than that, holds the body to the
   // nearest training poses. Chosen on the Bandai validation folds (walk_001 held out, with and without
   // walk_002 in training; never the README's walk_002): one GPLVM at 300 poses and a floor of 0.6 (among 1e-3
-  // to 1) erred 1.05 and 1.22 cm; parts at 300 and 0.6 1.57 cm; parts at 300 and 1.0 0.97 and 1.14 cm; parts
-  // at 150 and 1.0 1.10 and 1.01 cm, as good, and within the 2 ms of an interactive solve (300 was not).
+  // to 1) erred 1.05 and 1.22 cm; parts at 300 and 0.6 1.57 cm; parts at 300 and 1.0 0.97 and 1.15 cm; parts
+  // at 150 and 1.0 1.10 and 1.01 cm, as good on average, but a style's own prior lost to another's 5 times in
+  // 30 at 150 and once at 300.
   GplvmParts parts = GplvmParts::Limbs;
-  int active = 150;  // per part
+  int active = 300;  // per part
   double minimum_noise = 1.0;
   int iterations = 200;
   double fps = 30.0;  // the rate clips are sampled at

@@ -241,10 +241,9 @@ PosePrior learn_pose_prior(const PoseFeatureLayout& layout, const Eigen::MatrixX
       std::vector<int> columns;
       for (std::size_t j = 0; j < layout.joints.size(); ++j)
         if (static_cast<int>(layout.joints[j].part) == part)
-          for (int c = 0; c < 3; ++c) columns.push_back(3 * static_cast<int>(j) + c);
+          for (int c = 0; c < 3; ++c) columns.push_back(PoseFeatureLayout::joint_feature(j, c));
       if (static_cast<BodyPart>(part) == BodyPart::Legs)
-        for (int c = 0; c < PoseFeatureLayout::kHipsFeatures; ++c)
-          columns.push_back(3 * static_cast<int>(layout.joints.size()) + c);
+        for (int c = 0; c < PoseFeatureLayout::kHipsFeatures; ++c) columns.push_back(layout.hips_feature(c));
       if (!columns.empty()) groups.emplace_back(body_part_name(static_cast<BodyPart>(part)), std::move(columns));
     }
   }

@@ -216,10 +216,9 @@ PoseFeatureBinding bind_pose_features(const PoseFeatureLayout& layout, const Ske
     b.pre.push_back(p);
     b.post.push_back(local.toRotationMatrix().transpose() * p.transpose());
     if (j >= 0)
-      for (int d = 0; d < 3; ++d) b.present.push_back(static_cast<int>(3 * k) + d);
+      for (int d = 0; d < 3; ++d) b.present.push_back(PoseFeatureLayout::joint_feature(k, d));
   }
-  for (int d = 0; d < PoseFeatureLayout::kHipsFeatures; ++d)
-    b.present.push_back(3 * static_cast<int>(layout.joints.size()) + d);
+  for (int d = 0; d < PoseFeatureLayout::kHipsFeatures; ++d) b.present.push_back(layout.hips_feature(d));
   return b;
 }
 

@@ -50,8 +50,11 @@ struct PoseFeatureLayout {
   double leg_length = 1.0;
   std::vector<PoseFeatureJoint> joints;
 
-  int dimensions() const { return 3 * static_cast<int>(joints.size()) + 4; }
-  static constexpr int kHipsFeatures = 4;  // tilt (3) and height, after the joints' features
+  // Where each feature sits: joint j's rotation vector (axis 0 to 2), then the hips' tilt (3) and height.
+  static int joint_feature(std::size_t joint, int axis) { return 3 * static_cast<int>(joint) + axis; }
+  int hips_feature(int i) const { return joint_feature(joints.size(), i); }
+  int dimensions() const { return hips_feature(kHipsFeatures); }
+  static constexpr int kHipsFeatures = 4;
 };
 
 // The layout of `skeleton` with its reference pose (see find_humanoid_reference) and map; the hips are the

@@ -96,7 +96,9 @@ BoundPoseModel::BoundPoseModel(const PosePrior& prior, std::span<const int> pres
       for (Eigen::Index j = 0; j < count; ++j)
         k(i, j) = part.kernel(part.latent.row(i).transpose(), part.latent.row(j).transpose());
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(k);
-    if (eigen.info() != Eigen::Success || !(noise > 0.0) || !(eigen.eigenvalues().minCoeff() + noise > 0.0))
+    // Singular to working precision (or not finite): K's condition number above 1e12. The variance divides by s^2.
+    if (eigen.info() != Eigen::Success || !(noise > 0.0) ||
+        !(eigen.eigenvalues().minCoeff() + noise > 1e-12 * (eigen.eigenvalues().maxCoeff() + noise)))
       throw std::invalid_argument(fmt::format("the GPLVM's kernel matrix ({}) is singular", source.name));
     const Eigen::MatrixXd& u = eigen.eigenvectors();
     const Eigen::VectorXd& l = eigen.eigenvalues();  // ascending

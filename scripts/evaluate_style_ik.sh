@@ -7,7 +7,8 @@
 # Usage: scripts/evaluate_style_ik.sh [BUILD_DIR]   (default build/release)
 # FOLD=validation holds out walk_001 instead (priors learned without it, solved from walk_002's first frame),
 # FOLD=validation-both also leaves walk_002 out of training: the folds defaults are chosen on, so that walk_002
-# stays unseen. GPLVM_OPTIONS (e.g. "--parts whole") go to every GPLVM's `prior learn`.
+# stays unseen. GPLVM_OPTIONS (e.g. "--parts whole") go to every GPLVM's `prior learn`, IK_OPTIONS (e.g.
+# "--prior-weight 2") to every `ik`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 marionette="${1:-build/release}/marionette"
@@ -41,7 +42,8 @@ for style in $styles; do
   start="$data/dataset-1_walk_${style}_${start_take}.bvh"  # the first frame starts from another clip's first frame
   other=normal
   [ "$style" = normal ] && other=proud
-  solve() { "$marionette" ik "$start" --effectors-from "$clip" --effectors "$markers" "$@" --out "$work/out.bvh"; }
+  # shellcheck disable=SC2086
+  solve() { "$marionette" ik "$start" --effectors-from "$clip" --effectors "$markers" ${IK_OPTIONS:-} "$@" --out "$work/out.bvh"; }
   none=$(solve | field mpjpe)
   pca=$(solve --prior "$work/$style.pca.json" | field mpjpe)
   gplvm_json=$(solve --prior "$work/$style.gplvm.json")

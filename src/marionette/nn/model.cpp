@@ -43,9 +43,13 @@ class OperationCheck {
     if (op_.outputs.size() != outputs) fail(fmt::format("expected {} outputs, found {}", outputs, op_.outputs.size()));
   }
   bool present(std::size_t input) const { return input < op_.inputs.size() && op_.inputs[input] >= 0; }
-  const Tensor& input(std::size_t i, DataType type) const {
+  // Input i of any type; an absent one (-1) fails.
+  const Tensor& present_input(std::size_t i) const {
     if (!present(i)) fail(fmt::format("input {} is missing", i));
-    const Tensor& t = model_.tensors[op_.inputs[i]];
+    return model_.tensors[op_.inputs[i]];
+  }
+  const Tensor& input(std::size_t i, DataType type) const {
+    const Tensor& t = present_input(i);
     if (t.type != type) fail(fmt::format("input {}: expected {}, found {}", i, type_name(type), type_name(t.type)));
     if (t.sparsity && op_.type != OpType::densify) fail(fmt::format("input {} is sparse", i));
     return t;
@@ -162,9 +166,7 @@ void check_operation(const Model& model, const Operation& op, std::size_t index)
     }
     case OpType::densify: {
       c.arity(1, 1, 1);
-      // Its type is read before input() can check it: an absent input (-1) must fail here, not index tensor -1.
-      if (!c.present(0)) c.fail("input 0 is missing");
-      const Tensor& in = model.tensors[op.inputs[0]];
+      const Tensor& in = c.present_input(0);  // FLOAT32 or FLOAT16, so input() cannot check its type
       if (in.type == DataType::int32) c.fail("expected a FLOAT32 or FLOAT16 input, found INT32");
       c.constant(0, in.type);
       if (!in.sparsity) c.fail("input 0 is not sparse");

@@ -16,6 +16,6 @@ marionette_fuzzer(limits marionette::io marionette::character)  # joint limits (
 marionette_fuzzer(humanoid_map marionette::io marionette::character marionette::retarget)  # humanoid maps (--map)
 marionette_fuzzer(match_script marionette::io)   # headless motion-matching input (match run --input)
 marionette_fuzzer(motion_database marionette::io)  # motion-matching databases (.mmdb)
-marionette_fuzzer(pose_prior marionette::io)  # pose priors (PRIOR.json, ik --prior)
+marionette_fuzzer(pose_prior marionette::io marionette::character)  # pose priors (PRIOR.json, ik --prior)
 marionette_fuzzer(keypoints marionette::io)  # COCO, OpenPose and landmarks files (capture --keypoints)
 marionette_fuzzer(tflite marionette::nn)  # TensorFlow Lite models (.tflite), run by the reference code

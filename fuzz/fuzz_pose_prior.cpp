@@ -1,6 +1,8 @@
 // parse_pose_prior on arbitrary bytes. InputError is the expected way to fail; anything else (a crash, another
 // exception, a sanitizer report) is a bug. What parses must bind (or be refused as singular, the one
-// std::invalid_argument the CLI turns into an input error) and give a finite cost at its own mean.
+// std::invalid_argument the CLI turns into an input error) and give a finite cost at its own mean. Its layout
+// must bind to the built-in skeleton (as a prior learned on another rig does) or be refused with
+// std::invalid_argument, and give finite features at the rest pose.
 #include <cmath>
 #include <cstdint>
 #include <numeric>
@@ -8,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "marionette/character/builtin.hpp"
 #include "marionette/io/input_error.hpp"
 #include "marionette/io/pose_prior_file.hpp"
 
@@ -21,6 +24,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     prior = parse_pose_prior(text, "fuzz.json");
   } catch (const InputError&) {
     return 0;
+  }
+  static const Character builtin = builtin_character();
+  static const Pose rest = rest_pose(builtin.skeleton);
+  static const HumanoidMap map = detect_humanoid_map(builtin.skeleton, rest).map;
+  try {
+    const PoseFeatureBinding binding = bind_pose_features(prior.layout, builtin.skeleton, rest, &map);
+    Eigen::VectorXd features;
+    pose_features(binding, rest, features);
+    if (!features.allFinite()) fuzz_bug("features that are not finite at the rest pose");
+  } catch (const std::invalid_argument&) {
+    // A layout without the geometry another rig needs.
   }
   const int d = prior.layout.dimensions();
   if (prior.layout.joints.size() > static_cast<std::size_t>(kMaxPriorJoints)) fuzz_bug("too many joints");

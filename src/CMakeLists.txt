@@ -65,7 +65,7 @@ marionette_library(ik SOURCES marionette/ik/ik_solve_job.cpp marionette/ik/joint
                    marionette/ik/ik_problems.cpp marionette/ik/two_bone_ik.cpp marionette/ik/effector_tracking.cpp
                    DEPS marionette::skeleton)
 # Retargeting between skeletons: humanoid maps found from topology and the rest pose, the per-frame job.
-marionette_library(retarget SOURCES marionette/retarget/humanoid_map.cpp marionette/retarget/retarget_job.cpp
+marionette_library(retarget SOURCES marionette/retarget/humanoid_map.cpp marionette/retarget/retarget_job.cpp marionette/retarget/reference_geometry.cpp
                    marionette/retarget/retarget_clip.cpp
                    DEPS marionette::animation marionette::ik fmt::fmt)
 # Motion matching: databases of mocap frames with features, their search, and the controller that plays them.

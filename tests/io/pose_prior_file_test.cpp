@@ -50,7 +50,11 @@ TEST(PosePriorFile, ReadsVersionOneFiles) {
   const PosePrior whole = learned(PoseModelKind::Gplvm, GplvmParts::Whole);
   nlohmann::ordered_json j = nlohmann::ordered_json::parse(format_pose_prior(whole));
   j["version"] = 1;
-  for (auto& joint : j["layout"]["joints"]) joint.erase("part");
+  j["layout"].erase("body_frame");
+  for (auto& joint : j["layout"]["joints"]) {
+    joint.erase("part");
+    joint.erase("reference_bone");
+  }
   nlohmann::ordered_json part = j["gplvm"]["parts"][0];
   part.erase("name");
   part.erase("features");
@@ -60,7 +64,12 @@ TEST(PosePriorFile, ReadsVersionOneFiles) {
   ASSERT_EQ(parts.size(), 1u);
   EXPECT_EQ(parts[0].name, "body");
   EXPECT_EQ(static_cast<int>(parts[0].features.size()), old.layout.dimensions());
-  EXPECT_EQ(format_pose_prior(old), format_pose_prior(whole));
+  // Without the reference geometry of version 3, which binds it to other rigs.
+  EXPECT_FALSE(old.layout.body_frame);
+  PosePrior expected = whole;
+  expected.layout.body_frame.reset();
+  for (PoseFeatureJoint& joint : expected.layout.joints) joint.reference_bone.reset();
+  EXPECT_EQ(format_pose_prior(old), format_pose_prior(expected));
   for (std::size_t i = 0; i < old.layout.joints.size(); ++i)
     if (old.layout.joints[i].role) {
       EXPECT_EQ(old.layout.joints[i].part, whole.layout.joints[i].part) << i;
@@ -72,8 +81,20 @@ TEST(PosePriorFile, RefusesBrokenFilesWithTheirPlace) {
   EXPECT_NE(error_of("[1]").find("p.json: $: expected a pose prior object"), std::string::npos);
   nlohmann::json j = nlohmann::json::parse(format_pose_prior(learned(PoseModelKind::Gplvm)));
   nlohmann::json k = j;
-  k["version"] = 3;
-  EXPECT_NE(error_of(k.dump()).find("version: expected 1 to 2, found 3"), std::string::npos) << error_of(k.dump());
+  k["version"] = 4;
+  EXPECT_NE(error_of(k.dump()).find("version: expected 1 to 3, found 4"), std::string::npos) << error_of(k.dump());
+  k = j;
+  k["layout"]["joints"][2]["reference_bone"] = {0.0, 0.0, 0.0};
+  EXPECT_NE(error_of(k.dump()).find("layout.joints[2].reference_bone: expected a unit vector"), std::string::npos)
+      << error_of(k.dump());
+  k = j;
+  k["layout"]["body_frame"]["up"] = k["layout"]["body_frame"]["left"];
+  EXPECT_NE(error_of(k.dump()).find("layout.body_frame: expected orthonormal left, up and forward"), std::string::npos)
+      << error_of(k.dump());
+  k = j;
+  k["layout"].erase("body_frame");
+  EXPECT_NE(error_of(k.dump()).find("layout: expected a field \"body_frame\""), std::string::npos)
+      << error_of(k.dump());
   k = j;
   k["gplvm"]["parts"][1]["outputs"].erase(0);
   EXPECT_NE(error_of(k.dump()).find("gplvm.parts[1].outputs: expected an array of"), std::string::npos)

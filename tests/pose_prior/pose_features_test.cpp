@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "marionette/math/transform.hpp"
+#include "marionette/retarget/retarget_job.hpp"
 #include "pose_prior/prior_fixture.hpp"
 
 namespace marionette {
@@ -125,6 +127,74 @@ TEST(PoseFeatures, BindToAnotherRigByRole) {
   ASSERT_LE(g.size(), f.size());
   ASSERT_GE(g.size(), 3 * 16 + 4);
   for (Eigen::Index i = 0; i < g.size(); ++i) EXPECT_NEAR(g(i), f(other.present[static_cast<std::size_t>(i)]), 1e-9);
+}
+
+// The built-in body as another rig: joints renamed, arms 40 degrees down in its rest pose, facing +x, and
+// every joint's frame turned by a twist of its own (rest rotation T_parent^-1 T_j, offsets T_parent^-1 offset).
+Skeleton another_rig(const Skeleton& builtin) {
+  const Eigen::Quaterniond facing(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitY()));
+  const auto twist = [](int j) {
+    return Eigen::Quaterniond(Eigen::AngleAxisd(0.3 * j + 0.2, Eigen::Vector3d(1, 2, 3).normalized()));
+  };
+  Skeleton out;
+  for (int j = 0; j < builtin.joint_count(); ++j) {
+    Joint joint = builtin.joint(j);
+    Eigen::Quaterniond rest = joint.rest_rotation;
+    if (joint.name == "LeftArm") rest = Eigen::AngleAxisd(-40.0 * kDegreesToRadians, Eigen::Vector3d::UnitZ()) * rest;
+    if (joint.name == "RightArm") rest = Eigen::AngleAxisd(40.0 * kDegreesToRadians, Eigen::Vector3d::UnitZ()) * rest;
+    if (joint.parent < 0) {
+      joint.rest_rotation = facing * rest * twist(j);
+      joint.offset = facing * joint.offset;
+    } else {
+      joint.rest_rotation = twist(joint.parent).inverse() * rest * twist(j);
+      joint.offset = twist(joint.parent).inverse() * joint.offset;
+    }
+    joint.name = "other_" + joint.name;
+    out.add_joint(joint);
+  }
+  for (EndSite site : builtin.end_sites()) {
+    site.offset = twist(site.parent).inverse() * site.offset;
+    out.add_end_site(site);
+  }
+  return out;
+}
+
+TEST(PoseFeatures, APoseRetargetedOntoAnotherRigHasTheSameFeatures) {
+  const BuiltinPrior b;
+  const Skeleton other = another_rig(b.character.skeleton);
+  const Pose other_rest = rest_pose(other);
+  const HumanoidMap other_map = detect_humanoid_map(other, other_rest).map;
+  ASSERT_TRUE(other_map.missing_core_roles().empty());
+  const PoseFeatureBinding bound = bind_pose_features(b.layout, other, other_rest, &other_map);
+  ASSERT_NE(bound.to_layout_axes.angularDistance(Eigen::Quaterniond::Identity()), 0.0);
+  const RetargetRig rig =
+      build_retarget_rig({&b.character.skeleton, &b.map, &b.reference}, {&other, &other_map, &other_rest});
+  RetargetWorkspace workspace;
+  Pose retargeted(other.joint_count());
+  std::mt19937 random(3);
+  for (int frame : {0, 7, 15, 22}) {
+    const Pose pose = testing::jitter(b.walk[static_cast<std::size_t>(frame)], 0.3, random);
+    ASSERT_TRUE((RetargetJob{&rig, &pose, {}, &workspace, &retargeted}.run()));
+    Eigen::VectorXd f, g;
+    pose_features(b.binding, pose, f);
+    pose_features(bound, retargeted, g);
+    ASSERT_EQ(g.size(), f.size());
+    for (Eigen::Index i = 0; i < g.size(); ++i) EXPECT_NEAR(g(i), f(i), 1e-9) << "frame " << frame << ", feature " << i;
+  }
+  // At its own rest pose, which stands with its arms down, the other rig's arms have turned from the layout's.
+  Eigen::VectorXd at_rest;
+  pose_features(bound, other_rest, at_rest);
+  EXPECT_GT(at_rest.cwiseAbs().maxCoeff(), 0.5);
+}
+
+TEST(PoseFeatures, AFileWithoutReferenceGeometryBindsToItsOwnRigOnly) {
+  BuiltinPrior b;
+  b.layout.body_frame.reset();
+  EXPECT_NO_THROW(bind_pose_features(b.layout, b.character.skeleton, b.reference, nullptr));
+  const Skeleton other = another_rig(b.character.skeleton);
+  const Pose other_rest = rest_pose(other);
+  const HumanoidMap other_map = detect_humanoid_map(other, other_rest).map;
+  EXPECT_THROW(bind_pose_features(b.layout, other, other_rest, &other_map), std::invalid_argument);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <vector>
 
 #include <fmt/format.h>
@@ -23,6 +24,7 @@ json vector(const Eigen::VectorXd& v) {
   for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(v(i));
   return out;
 }
+json direction(const std::optional<Eigen::Vector3d>& v) { return v ? json{v->x(), v->y(), v->z()} : json(); }
 json rows(const Eigen::MatrixXd& m) {
   json out = json::array();
   for (Eigen::Index i = 0; i < m.rows(); ++i) out.push_back(vector(m.row(i).transpose()));
@@ -85,6 +87,28 @@ struct Reader {
     m.outputs = matrix(r.field(g, path, "outputs"), path + ".outputs", count, count, d);
     return m;
   }
+  Eigen::Vector3d direction(const nlohmann::json& value, const std::string& path) const {
+    // Kept as written, so that a file reads back to the same text.
+    const Eigen::Vector3d v = r.numbers<3>(value, path);
+    if (!(std::abs(v.norm() - 1.0) < 1e-6)) r.fail(path, "a unit vector [x, y, z]", describe_json(value));
+    return v;
+  }
+  std::optional<Eigen::Vector3d> optional_direction(const nlohmann::json& value, const std::string& path) const {
+    if (value.is_null()) return std::nullopt;
+    return direction(value, path);
+  }
+  // Columns left, up, forward: orthonormal and right-handed (forward = left x up).
+  std::optional<Eigen::Matrix3d> body_frame(const nlohmann::json& value, const std::string& path) const {
+    if (value.is_null()) return std::nullopt;
+    if (!value.is_object()) r.fail(path, "an object or null", describe_json(value));
+    Eigen::Matrix3d frame;
+    frame << direction(r.field(value, path, "left"), path + ".left"),
+        direction(r.field(value, path, "up"), path + ".up"),
+        direction(r.field(value, path, "forward"), path + ".forward");
+    if (!(frame.transpose() * frame).isIdentity(1e-6) || !(frame.determinant() > 0.0))
+      r.fail(path, "orthonormal left, up and forward (forward = left x up)", "axes that are not");
+    return frame;
+  }
   Eigen::Quaterniond rotation(const nlohmann::json& value, const std::string& path) const {
     const Eigen::Vector4d q = r.numbers<4>(value, path);
     if (!(q.norm() > 0.5 && q.norm() < 2.0)) r.fail(path, "a unit quaternion [w, x, y, z]", describe_json(value));
@@ -99,14 +123,19 @@ std::string format_pose_prior(const PosePrior& prior) {
                  {"hips_reference_world", quaternion(prior.layout.hips_reference_world)},
                  {"hips_reference_height", prior.layout.hips_reference_height},
                  {"leg_length", prior.layout.leg_length},
+                 {"body_frame", json()},
                  {"joints", json::array()}};
+  if (const auto& frame = prior.layout.body_frame)
+    layout["body_frame"] = {
+        {"left", direction(frame->col(0))}, {"up", direction(frame->col(1))}, {"forward", direction(frame->col(2))}};
   for (const PoseFeatureJoint& j : prior.layout.joints)
     layout["joints"].push_back({{"name", escape_bytes(j.name)},
                                 {"role", j.role ? json(std::string(humanoid_role_name(*j.role))) : json()},
                                 {"role_index", j.role_index},
                                 {"part", std::string(body_part_name(j.part))},
                                 {"reference_local", quaternion(j.reference_local)},
-                                {"reference_parent_world", quaternion(j.reference_parent_world)}});
+                                {"reference_parent_world", quaternion(j.reference_parent_world)},
+                                {"reference_bone", direction(j.reference_bone)}});
   json out = {{"format", kFormat},
               {"version", kPosePriorFileVersion},
               {"model", prior.kind()},
@@ -175,6 +204,8 @@ PosePrior parse_pose_prior(std::string_view text, std::string_view file) {
   prior.layout.hips_reference_height =
       r.number(r.field(layout, "layout", "hips_reference_height"), "layout.hips_reference_height");
   prior.layout.leg_length = in.positive(r.field(layout, "layout", "leg_length"), "layout.leg_length");
+  if (version >= 3)
+    prior.layout.body_frame = in.body_frame(r.field(layout, "layout", "body_frame"), "layout.body_frame");
   const nlohmann::json& joints = in.array(r.field(layout, "layout", "joints"), "layout.joints", 0, kMaxPriorJoints);
   for (std::size_t i = 0; i < joints.size(); ++i) {
     const std::string path = fmt::format("layout.joints[{}]", i);
@@ -206,6 +237,8 @@ PosePrior parse_pose_prior(std::string_view text, std::string_view file) {
     joint.reference_local = in.rotation(r.field(j, path, "reference_local"), path + ".reference_local");
     joint.reference_parent_world =
         in.rotation(r.field(j, path, "reference_parent_world"), path + ".reference_parent_world");
+    if (version >= 3)
+      joint.reference_bone = in.optional_direction(r.field(j, path, "reference_bone"), path + ".reference_bone");
     prior.layout.joints.push_back(joint);
   }
   const auto d = static_cast<std::size_t>(prior.layout.dimensions());

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "marionette/retarget/reference_geometry.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
 
 namespace marionette {
@@ -58,7 +59,8 @@ HipsFrame hips_frame(const PoseFeatureBinding& b, const Pose& pose) {
 // Tilt (3) and height (1) of the hips.
 Eigen::Vector4d hips_features(const PoseFeatureBinding& b, const Pose& pose) {
   const HipsFrame frame = hips_frame(b, pose);
-  const Eigen::Quaterniond change = frame.rotation * b.hips_reference_world_inverse;
+  const Eigen::Quaterniond change =
+      b.to_layout_axes * (frame.rotation * b.hips_reference_world_inverse) * b.to_layout_axes.conjugate();
   const Eigen::Vector3d forward = change * Eigen::Vector3d::UnitZ();
   const double heading = std::atan2(forward.x(), forward.z());
   const Eigen::Quaterniond tilt = Eigen::AngleAxisd(-heading, Eigen::Vector3d::UnitY()) * change;
@@ -78,6 +80,25 @@ std::vector<Eigen::Quaterniond> world_rotations(const Skeleton& skeleton, const 
         (parent < 0 ? pose.rotations[i] : world[static_cast<std::size_t>(parent)] * pose.rotations[i]).normalized();
   }
   return world;
+}
+
+bool is_below(const Skeleton& skeleton, int joint, int ancestor) {
+  for (int a = skeleton.joint(joint).parent; a >= 0; a = skeleton.joint(a).parent)
+    if (a == ancestor) return true;
+  return false;
+}
+
+// Whether `skeleton` is the layout's rig: every layout joint by name below its hips, and no other joint there.
+bool is_layout_rig(const PoseFeatureLayout& layout, const Skeleton& skeleton) {
+  const std::optional<int> hips = skeleton.find(layout.hips);
+  if (!hips) return false;
+  for (const PoseFeatureJoint& joint : layout.joints) {
+    const std::optional<int> j = skeleton.find(joint.name);
+    if (!j || !is_below(skeleton, *j, *hips)) return false;
+  }
+  int below = 0;
+  for (int j = 0; j < skeleton.joint_count(); ++j) below += is_below(skeleton, j, *hips) ? 1 : 0;
+  return below == static_cast<int>(layout.joints.size());
 }
 
 double distance(const std::vector<Transform>& model, int a, int b) {
@@ -143,13 +164,18 @@ PoseFeatureLayout make_pose_feature_layout(const Skeleton& skeleton, const Pose&
   if (sides == 0 || !(legs > 0.0)) throw std::invalid_argument("a pose prior needs a skeleton with legs");
   layout.leg_length = legs / sides;
 
+  // What another rig aligns to when the prior binds to it; a map without its core roles binds to this rig only.
+  std::optional<ReferenceGeometry> geometry;
+  if (map.missing_core_roles().empty()) {
+    geometry.emplace(skeleton, map, reference);
+    layout.body_frame = geometry->body_frame();
+  }
+
   // Every joint below the hips, with its role where the map gives one; parents come first, so a joint without
   // a role finds its parent's part already set.
   std::vector<BodyPart> part(static_cast<std::size_t>(skeleton.joint_count()), BodyPart::Legs);
   for (int j = 0; j < skeleton.joint_count(); ++j) {
-    bool below = false;
-    for (int a = skeleton.joint(j).parent; a >= 0 && !below; a = skeleton.joint(a).parent) below = a == hips;
-    if (!below) continue;
+    if (!is_below(skeleton, j, hips)) continue;
     PoseFeatureJoint joint;
     joint.name = skeleton.joint(j).name;
     for (int r = 0; r < kHumanoidRoleCount; ++r) {
@@ -166,6 +192,8 @@ PoseFeatureLayout make_pose_feature_layout(const Skeleton& skeleton, const Pose&
     part[static_cast<std::size_t>(j)] = joint.part;
     joint.reference_local = reference.rotations[static_cast<std::size_t>(j)].normalized();
     joint.reference_parent_world = world_rotation[static_cast<std::size_t>(skeleton.joint(j).parent)];
+    if (geometry && joint.role)
+      joint.reference_bone = geometry->bone(*joint.role, static_cast<std::size_t>(joint.role_index));
     layout.joints.push_back(joint);
   }
   return layout;
@@ -175,51 +203,94 @@ PoseFeatureBinding bind_pose_features(const PoseFeatureLayout& layout, const Ske
                                       const HumanoidMap* map) {
   PoseFeatureBinding b;
   b.joint_count = skeleton.joint_count();
-  const auto by_role = [&](std::optional<HumanoidRole> role, int index) {
-    if (map == nullptr || !role) return -1;
-    const auto chain = map->chain(*role);
-    return index < static_cast<int>(chain.size()) ? chain[static_cast<std::size_t>(index)] : -1;
+  const auto add_joint = [&](std::size_t k, int j, const Eigen::Matrix3d& pre, const Eigen::Matrix3d& post) {
+    b.joints.push_back(j);
+    b.pre.push_back(pre);
+    b.post.push_back(post);
+    if (j >= 0)
+      for (int d = 0; d < 3; ++d) b.present.push_back(PoseFeatureLayout::joint_feature(k, d));
   };
-  // The target's own reference, for joints found by role.
-  const std::vector<Eigen::Quaterniond> world_rotation = world_rotations(skeleton, reference);
+  const auto finish = [&] {
+    for (int j = b.hips; j >= 0; j = skeleton.joint(j).parent) b.hips_chain.insert(b.hips_chain.begin(), j);
+    for (int d = 0; d < PoseFeatureLayout::kHipsFeatures; ++d) b.present.push_back(layout.hips_feature(d));
+    return b;
+  };
 
-  b.hips = skeleton.find(layout.hips).value_or(-1);
-  const bool same_rig = b.hips >= 0;
-  if (!same_rig) b.hips = by_role(HumanoidRole::Hips, 0);
-  if (b.hips < 0) throw std::invalid_argument(fmt::format("the skeleton has no hips (\"{}\" or by role)", layout.hips));
-  for (int j = b.hips; j >= 0; j = skeleton.joint(j).parent) b.hips_chain.insert(b.hips_chain.begin(), j);
-  if (same_rig) {
+  if (is_layout_rig(layout, skeleton)) {
+    b.hips = *skeleton.find(layout.hips);
     b.hips_reference_world_inverse = layout.hips_reference_world.inverse();
     b.hips_reference_height = layout.hips_reference_height;
     b.leg_length = layout.leg_length;
-  } else {
-    const PoseFeatureLayout own = make_pose_feature_layout(skeleton, reference, *map);
-    b.hips_reference_world_inverse = own.hips_reference_world.inverse();
-    b.hips_reference_height = own.hips_reference_height;
-    b.leg_length = own.leg_length;
+    for (std::size_t k = 0; k < layout.joints.size(); ++k) {
+      const PoseFeatureJoint& joint = layout.joints[k];
+      const Eigen::Matrix3d parent = joint.reference_parent_world.toRotationMatrix();
+      add_joint(k, *skeleton.find(joint.name), parent,
+                joint.reference_local.toRotationMatrix().transpose() * parent.transpose());
+    }
+    return finish();
   }
 
+  b.hips = map == nullptr ? -1 : map->joint(HumanoidRole::Hips);
+  if (b.hips < 0) throw std::invalid_argument(fmt::format("the skeleton has no hips (\"{}\" or by role)", layout.hips));
+  if (!map->missing_core_roles().empty())
+    throw std::invalid_argument("a pose prior binds to another rig through a humanoid map with every core role");
+  if (!layout.body_frame)
+    throw std::invalid_argument(
+        "the pose prior keeps no reference geometry (a file before version 3): learn it again to use it on "
+        "another rig");
+  const PoseFeatureLayout own = make_pose_feature_layout(skeleton, reference, *map);
+  b.hips_reference_world_inverse = own.hips_reference_world.inverse();
+  b.hips_reference_height = own.hips_reference_height;
+  b.leg_length = own.leg_length;
+
+  // The layout joint each skeleton joint stands for, by role.
+  const auto n = static_cast<std::size_t>(skeleton.joint_count());
+  std::vector<int> bound_to(n, -1), found(layout.joints.size(), -1);
   for (std::size_t k = 0; k < layout.joints.size(); ++k) {
     const PoseFeatureJoint& joint = layout.joints[k];
-    int j = same_rig ? skeleton.find(joint.name).value_or(-1) : -1;
-    Eigen::Quaterniond local = joint.reference_local, parent_world = joint.reference_parent_world;
-    if (j < 0) {
-      j = by_role(joint.role, joint.role_index);
-      if (j >= 0 && skeleton.joint(j).parent >= 0) {
-        local = reference.rotations[static_cast<std::size_t>(j)].normalized();
-        parent_world = world_rotation[static_cast<std::size_t>(skeleton.joint(j).parent)];
-      }
-    }
-    if (j >= 0 && skeleton.joint(j).parent < 0) j = -1;
-    b.joints.push_back(j);
-    const Eigen::Matrix3d p = parent_world.toRotationMatrix();
-    b.pre.push_back(p);
-    b.post.push_back(local.toRotationMatrix().transpose() * p.transpose());
-    if (j >= 0)
-      for (int d = 0; d < 3; ++d) b.present.push_back(PoseFeatureLayout::joint_feature(k, d));
+    if (!joint.role) continue;
+    const auto chain = map->chain(*joint.role);
+    if (joint.role_index >= static_cast<int>(chain.size())) continue;
+    const int j = chain[static_cast<std::size_t>(joint.role_index)];
+    if (skeleton.joint(j).parent < 0 || j == b.hips) continue;
+    found[k] = j;
+    bound_to[static_cast<std::size_t>(j)] = static_cast<int>(k);
   }
-  for (int d = 0; d < PoseFeatureLayout::kHipsFeatures; ++d) b.present.push_back(layout.hips_feature(d));
-  return b;
+  // This rig posed like the layout's reference, in its own axes: W_al = G^-1 A W_ref with G the turn onto the
+  // layout's body frame and A = (the shortest arc from the G-turned bone to the layout's) G, as retargeting
+  // aligns a target (retarget_job.hpp). Joints without a layout joint keep their reference rotation under
+  // their parent.
+  const ReferenceGeometry geometry(skeleton, *map, reference);
+  const Eigen::Quaterniond to_layout = body_frame_rotation(geometry.body_frame(), *layout.body_frame);
+  b.to_layout_axes = to_layout;
+  std::vector<Eigen::Quaterniond> aligned(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const int parent = skeleton.joint(static_cast<int>(j)).parent;
+    if (bound_to[j] < 0) {
+      aligned[j] = parent < 0 || static_cast<int>(j) == b.hips
+                       ? geometry.world[j]
+                       : (aligned[static_cast<std::size_t>(parent)] * reference.rotations[j]).normalized();
+      continue;
+    }
+    const PoseFeatureJoint& joint = layout.joints[static_cast<std::size_t>(bound_to[j])];
+    const std::optional<Eigen::Vector3d> bone = geometry.bone(*joint.role, static_cast<std::size_t>(joint.role_index));
+    Eigen::Quaterniond arc = Eigen::Quaterniond::Identity();
+    if (bone && joint.reference_bone)
+      arc = Eigen::Quaterniond::FromTwoVectors(to_layout * *bone, *joint.reference_bone);
+    aligned[j] = (to_layout.conjugate() * arc * to_layout * geometry.world[j]).normalized();
+  }
+  // f = log(G W_al,parent L W_al^-1 G^-1): the joint's change relative to its parent's, in the layout's axes.
+  for (std::size_t k = 0; k < layout.joints.size(); ++k) {
+    const int j = found[k];
+    if (j < 0) {
+      add_joint(k, -1, Eigen::Matrix3d::Identity(), Eigen::Matrix3d::Identity());
+      continue;
+    }
+    const auto parent = static_cast<std::size_t>(skeleton.joint(j).parent);
+    add_joint(k, j, (to_layout * aligned[parent]).toRotationMatrix(),
+              (aligned[static_cast<std::size_t>(j)].conjugate() * to_layout.conjugate()).toRotationMatrix());
+  }
+  return finish();
 }
 
 void pose_features(const PoseFeatureBinding& b, const Pose& pose, Eigen::VectorXd& out) {

@@ -7,8 +7,10 @@
 //    reference's with the heading taken out, so the prior does not care which way the body faces;
 //  - the hips' height above the reference's, over the leg length.
 // A layout names its joints and their humanoid roles and keeps the reference it was made with, so a model
-// learned on one rig scores poses of the same rig exactly and binds to another rig through the humanoid map
-// (there the target's own reference pose stands in: exact where the two reference poses agree).
+// learned on one rig scores poses of the same rig exactly. It binds to another rig through the humanoid map as
+// retargeting would carry the pose (retarget_job.hpp): the other rig posed like the layout's reference (each
+// mapped bone turned onto the layout's, the body frames aligned) is its zero, and its features are turned
+// into the layout's axes, so a pose and its retargeted copy have the same features.
 #include <optional>
 #include <span>
 #include <string>
@@ -41,6 +43,8 @@ struct PoseFeatureJoint {
   BodyPart part = BodyPart::Legs;
   Eigen::Quaterniond reference_local;         // L_j,ref on the layout's rig
   Eigen::Quaterniond reference_parent_world;  // W_parent,ref there
+  // Its role's bone there, a unit vector in model axes (ReferenceGeometry::bone); none without one.
+  std::optional<Eigen::Vector3d> reference_bone;
 };
 
 struct PoseFeatureLayout {
@@ -48,6 +52,9 @@ struct PoseFeatureLayout {
   Eigen::Quaterniond hips_reference_world = Eigen::Quaterniond::Identity();
   double hips_reference_height = 0.0;
   double leg_length = 1.0;
+  // The reference's body frame (ReferenceGeometry::body_frame); none in files before version 3, which then
+  // bind to their own rig only.
+  std::optional<Eigen::Matrix3d> body_frame;
   std::vector<PoseFeatureJoint> joints;
 
   // Where each feature sits: joint j's rotation vector (axis 0 to 2), then the hips' tilt (3) and height.
@@ -61,14 +68,18 @@ struct PoseFeatureLayout {
 // map's. Throws std::invalid_argument where the map has no hips or legs.
 PoseFeatureLayout make_pose_feature_layout(const Skeleton& skeleton, const Pose& reference, const HumanoidMap& map);
 
-// A layout bound to a skeleton: each layout joint found by name, else by its role in `map` (then the constants
-// come from `reference`, the skeleton's own reference pose). Joints found neither way are left out: `present`
-// lists the layout's feature dimensions the binding computes, in order.
+// A layout bound to a skeleton. The layout's own rig (every layout joint found by name, no other joint below
+// the hips) keeps the layout's constants. Another rig's joints are found by their roles in `map`, and the
+// constants come from `reference`, the skeleton's own reference pose, aligned to the layout's as the header
+// says. Joints found neither way are left out: `present` lists the layout's feature dimensions the binding
+// computes, in order.
 struct PoseFeatureBinding {
   int joint_count = 0;
   int hips = -1;
   std::vector<int> joints;                 // per layout joint: the skeleton's joint, or -1
   std::vector<Eigen::Matrix3d> pre, post;  // f_j = log(pre_j L_j post_j)
+  // The hips' change from the reference, in the layout's axes: G W W_ref^-1 G^-1 (G identity on its own rig).
+  Eigen::Quaterniond to_layout_axes = Eigen::Quaterniond::Identity();
   Eigen::Quaterniond hips_reference_world_inverse = Eigen::Quaterniond::Identity();
   double hips_reference_height = 0.0, leg_length = 1.0;
   std::vector<int> present;
@@ -78,7 +89,8 @@ struct PoseFeatureBinding {
   bool covers(int joint) const;
 };
 
-// Throws std::invalid_argument when the hips are found neither way.
+// Throws std::invalid_argument when the hips are found neither way, or on another rig when `map` misses a core
+// role or the layout has no body frame.
 PoseFeatureBinding bind_pose_features(const PoseFeatureLayout& layout, const Skeleton& skeleton, const Pose& reference,
                                       const HumanoidMap* map);
 

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "marionette/retarget/reference_geometry.hpp"
 #include "marionette/skeleton/local_to_model.hpp"
 
 namespace marionette {
@@ -22,112 +23,6 @@ void world_rotations(const Skeleton& s, const Pose& pose, std::vector<Eigen::Qua
     out[j] = parent < 0 ? pose.rotations[j] : out[parent] * pose.rotations[j];
   }
 }
-
-// One skeleton's reference: model transforms, world rotations and what the rig needs from its map.
-struct Reference {
-  const Skeleton& skeleton;
-  const HumanoidMap& map;
-  std::vector<Transform> model;
-  std::vector<Eigen::Quaterniond> world;
-
-  explicit Reference(const RetargetSkeleton& side)
-      : skeleton(*side.skeleton), map(*side.map), model(static_cast<std::size_t>(skeleton.joint_count())) {
-    const LocalToModelJob fk{side.skeleton, side.reference, Transform::Identity(), model};
-    if (!fk.run()) throw std::invalid_argument("retarget: a reference pose does not fit its skeleton");
-    world_rotations(skeleton, *side.reference, world);
-  }
-
-  Eigen::Vector3d at(int joint) const { return model[joint].translation(); }
-  Eigen::Vector3d at(R role) const { return at(map.joint(role)); }
-
-  // Where a joint's bone ends without a next role: its farthest end site, else its farthest child.
-  std::optional<Eigen::Vector3d> tip(int joint) const {
-    std::optional<Eigen::Vector3d> best;
-    const auto consider = [&](const Eigen::Vector3d& p) {
-      if ((p - at(joint)).norm() > 0.0 && (!best || (p - at(joint)).norm() > (*best - at(joint)).norm())) best = p;
-    };
-    for (const EndSite& site : skeleton.end_sites())
-      if (site.parent == joint) consider(model[joint] * site.offset);
-    if (best) return best;
-    for (int c = joint + 1; c < skeleton.joint_count(); ++c)
-      if (skeleton.joint(c).parent == joint) consider(at(c));
-    return best;
-  }
-
-  // The joint after chain element `index` of `role` along the body (see the header), or -1.
-  int next_joint(R role, std::size_t index) const {
-    const std::span<const int> chain = map.chain(role);
-    if (index + 1 < chain.size()) return chain[index + 1];
-    switch (role) {
-      case R::Spine: return map.has(R::Neck) ? map.chain(R::Neck).front() : map.joint(R::Head);
-      case R::Neck: return map.joint(R::Head);
-      default: break;
-    }
-    // Each limb's four roles (shoulder, upper, lower, hand; upper, lower, foot, toes) follow one another.
-    const int r = static_cast<int>(role), first_limb_role = static_cast<int>(R::LeftShoulder);
-    const int base = first_limb_role + (r - first_limb_role) / 4 * 4;
-    return r - base < 3 ? map.joint(static_cast<R>(r + 1)) : -1;
-  }
-
-  // The bone of chain element `index` of `role`, or none (the hips and head: the body frame aligns them).
-  std::optional<Eigen::Vector3d> bone(R role, std::size_t index) const {
-    if (role == R::Hips || role == R::Head) return std::nullopt;
-    const int joint = map.chain(role)[index];
-    const int next = next_joint(role, index);
-    const std::optional<Eigen::Vector3d> end = next >= 0 ? std::optional<Eigen::Vector3d>(at(next)) : tip(joint);
-    if (!end || (*end - at(joint)).norm() == 0.0) return std::nullopt;
-    return (*end - at(joint)).normalized();
-  }
-
-  // Columns left, up, forward: up from between the upper legs to the head (the hips joint may lie anywhere:
-  // Greenman's is behind the body), left from the right upper leg to the left one.
-  Eigen::Matrix3d body_frame() const {
-    const Eigen::Vector3d up = (at(R::Head) - (at(R::LeftUpperLeg) + at(R::RightUpperLeg)) / 2.0).normalized();
-    // Across the first pair of left and right joints that are apart (Greenman's upper legs are at one place).
-    Eigen::Vector3d left = Eigen::Vector3d::UnitX();
-    for (R role : {R::LeftUpperLeg, R::LeftLowerLeg, R::LeftUpperArm, R::LeftHand}) {
-      if (!map.has(role) || !map.has(sided(role, BodySide::Right))) continue;
-      const Eigen::Vector3d across = at(role) - at(sided(role, BodySide::Right));
-      if ((across - across.dot(up) * up).norm() > 1e-9 * across.norm() && across.norm() > 0.0) {
-        left = across;
-        break;
-      }
-    }
-    left = (left - left.dot(up) * up).normalized();
-    Eigen::Matrix3d frame;
-    frame << left, up, left.cross(up);
-    return frame;
-  }
-
-  // Upper leg to the leg's last mapped joint (or the lower leg's tip), the mean of both legs.
-  double leg_length() const {
-    double total = 0.0;
-    for (BodySide side : {BodySide::Left, BodySide::Right}) {
-      const int upper = map.joint(sided(R::LeftUpperLeg, side)), lower = map.joint(sided(R::LeftLowerLeg, side));
-      const int foot = map.joint(sided(R::LeftFoot, side));
-      total += (at(lower) - at(upper)).norm();
-      if (foot >= 0)
-        total += (at(foot) - at(lower)).norm();
-      else if (const auto end = tip(lower))
-        total += (*end - at(lower)).norm();
-    }
-    return total / 2.0;
-  }
-
-  // Upper arm to forearm to hand, the mean of the arms that map all three; 0 where none does.
-  double arm_length() const {
-    double total = 0.0;
-    int arms = 0;
-    for (BodySide side : {BodySide::Left, BodySide::Right}) {
-      const int upper = map.joint(sided(R::LeftUpperArm, side)), fore = map.joint(sided(R::LeftForearm, side));
-      const int hand = map.joint(sided(R::LeftHand, side));
-      if (upper < 0 || fore < 0 || hand < 0) continue;
-      total += (at(fore) - at(upper)).norm() + (at(hand) - at(fore)).norm();
-      ++arms;
-    }
-    return arms > 0 ? total / arms : 0.0;
-  }
-};
 
 // The world rotation of `joint` in `pose`, up its ancestors.
 Eigen::Quaterniond world_rotation(const Skeleton& s, const Pose& pose, int joint) {
@@ -174,14 +69,15 @@ Eigen::Quaterniond ground_rotation(const Eigen::Vector3d& source_forward, const 
 RetargetRig build_retarget_rig(const RetargetSkeleton& source_side, const RetargetSkeleton& target_side) {
   check_side(source_side, "source");
   check_side(target_side, "target");
-  const Reference source(source_side), target(target_side);
+  const ReferenceGeometry source(*source_side.skeleton, *source_side.map, *source_side.reference);
+  const ReferenceGeometry target(*target_side.skeleton, *target_side.map, *target_side.reference);
   RetargetRig rig;
   rig.source = source_side.skeleton;
   rig.target = target_side.skeleton;
   rig.target_layout = target_side.layout;
   rig.target_rest = rest_pose(*rig.target);
 
-  const Eigen::Quaterniond target_to_source(Eigen::Matrix3d(source.body_frame() * target.body_frame().transpose()));
+  const Eigen::Quaterniond target_to_source = body_frame_rotation(target.body_frame(), source.body_frame());
   rig.target_from_source = target_to_source.inverse();
   rig.source_reference_inverse.resize(source.world.size());
   for (std::size_t j = 0; j < source.world.size(); ++j) rig.source_reference_inverse[j] = source.world[j].inverse();
@@ -234,7 +130,7 @@ RetargetRig build_retarget_rig(const RetargetSkeleton& source_side, const Retarg
     const int i = static_cast<int>(side);
     rig.source_feet[i] = source.map.joint(sided(R::LeftFoot, side));
     rig.target_feet[i] = target.map.joint(sided(R::LeftFoot, side));
-    const auto arm = [&](const Reference& r) {
+    const auto arm = [&](const ReferenceGeometry& r) {
       return r.map.has(sided(R::LeftForearm, side))
                  ? std::pair(r.map.joint(sided(R::LeftUpperArm, side)), r.map.joint(sided(R::LeftHand, side)))
                  : std::pair(-1, -1);

@@ -72,15 +72,12 @@ TEST(PoseFeatures, IgnoreTheHeading) {
   EXPECT_LT((f - g).cwiseAbs().maxCoeff(), 1e-9);
 }
 
-TEST(PoseFeatures, JacobianMatchesCentralDifferences) {
-  const BuiltinPrior b;
-  const Skeleton& s = b.character.skeleton;
-  std::mt19937 random(5);
-  const Pose pose = testing::jitter(b.walk[3], 0.5, random);
+// The binding's analytic Jacobian at `pose` against central differences of its features.
+void expect_central_differences(const PoseFeatureBinding& binding, const Skeleton& s, const Pose& pose) {
   Eigen::VectorXd f;
-  pose_features(b.binding, pose, f);
+  pose_features(binding, pose, f);
   std::vector<FeatureJacobianBlock> blocks;
-  pose_feature_jacobian(b.binding, pose, f, blocks);
+  pose_feature_jacobian(binding, pose, f, blocks);
   // Dense: rows the features, columns [w_0 .. w_{n-1}, t].
   const int n = s.joint_count();
   Eigen::MatrixXd analytic = Eigen::MatrixXd::Zero(f.size(), 3 * n + 3);
@@ -99,11 +96,17 @@ TEST(PoseFeatures, JacobianMatchesCentralDifferences) {
             pose.rotations[static_cast<std::size_t>(v / 3)];
       else
         probe.translations[0](v - 3 * n) += sign * h;
-      pose_features(b.binding, probe, sign > 0 ? plus : minus);
+      pose_features(binding, probe, sign > 0 ? plus : minus);
     }
     const Eigen::VectorXd numeric = (plus - minus) / (2 * h);
     EXPECT_LT((numeric - analytic.col(v)).cwiseAbs().maxCoeff(), 1e-5) << "variable " << v;
   }
+}
+
+TEST(PoseFeatures, JacobianMatchesCentralDifferences) {
+  const BuiltinPrior b;
+  std::mt19937 random(5);
+  expect_central_differences(b.binding, b.character.skeleton, testing::jitter(b.walk[3], 0.5, random));
 }
 
 TEST(PoseFeatures, BindToAnotherRigByRole) {
@@ -195,6 +198,64 @@ TEST(PoseFeatures, AFileWithoutReferenceGeometryBindsToItsOwnRigOnly) {
   const Pose other_rest = rest_pose(other);
   const HumanoidMap other_map = detect_humanoid_map(other, other_rest).map;
   EXPECT_THROW(bind_pose_features(b.layout, other, other_rest, &other_map), std::invalid_argument);
+}
+
+// The built-in skeleton without Spine1: Spine2 (the chest) hangs from Spine, where Spine1 put it.
+Skeleton with_two_spine_joints(const Skeleton& builtin) {
+  const int removed = *builtin.find("Spine1");
+  const auto index = [&](int j) { return j < removed ? j : j - 1; };
+  Skeleton out;
+  for (int j = 0; j < builtin.joint_count(); ++j) {
+    if (j == removed) continue;
+    Joint joint = builtin.joint(j);
+    if (joint.parent == removed) {
+      joint.offset = builtin.joint(removed).offset + builtin.joint(removed).rest_rotation * joint.offset;
+      joint.rest_rotation = builtin.joint(removed).rest_rotation * joint.rest_rotation;
+      joint.parent = builtin.joint(removed).parent;
+    }
+    if (joint.parent >= 0) joint.parent = index(joint.parent);
+    out.add_joint(joint);
+  }
+  for (EndSite site : builtin.end_sites()) {
+    site.parent = index(site.parent);
+    out.add_end_site(site);
+  }
+  return out;
+}
+
+TEST(PoseFeatures, ALongerSpineIsCoveredWhole) {
+  // A prior learned on a rig with two spine joints, bound to the built-in character's three: the layout's
+  // first spine joint stands at Spine1 (measured from the hips, through Spine), its chest at Spine2.
+  const Character builtin = builtin_character();
+  const Skeleton two = with_two_spine_joints(builtin.skeleton);
+  const Pose two_rest = rest_pose(two), rest = rest_pose(builtin.skeleton);
+  const HumanoidMap two_map = detect_humanoid_map(two, two_rest).map,
+                    map = detect_humanoid_map(builtin.skeleton, rest).map;
+  ASSERT_EQ(two_map.chain(HumanoidRole::Spine).size(), 2u);
+  const PoseFeatureLayout layout = make_pose_feature_layout(two, two_rest, two_map);
+  const PoseFeatureBinding own = bind_pose_features(layout, two, two_rest, nullptr);
+  const PoseFeatureBinding bound = bind_pose_features(layout, builtin.skeleton, rest, &map);
+  for (int j = 1; j < builtin.skeleton.joint_count(); ++j)
+    EXPECT_TRUE(bound.covers(j)) << builtin.skeleton.joint(j).name;
+  ASSERT_EQ(bound.dimensions(), layout.dimensions());
+  const std::size_t spine = 0, chest = 1;
+  ASSERT_EQ(layout.joints[chest].name, "Spine2");
+  EXPECT_EQ(bound.chains[spine], (std::vector<int>{*builtin.skeleton.find("Spine"), *builtin.skeleton.find("Spine1")}));
+  EXPECT_EQ(bound.chains[chest], (std::vector<int>{*builtin.skeleton.find("Spine2")}));
+
+  // Below the chest, a pose carried onto the longer spine by retargeting has the same features.
+  const RetargetRig rig = build_retarget_rig({&two, &two_map, &two_rest}, {&builtin.skeleton, &map, &rest});
+  RetargetWorkspace workspace;
+  Pose retargeted(builtin.skeleton.joint_count());
+  std::mt19937 random(11);
+  const Pose pose = testing::jitter(rest_pose(two), 0.4, random);
+  ASSERT_TRUE((RetargetJob{&rig, &pose, {}, &workspace, &retargeted}.run()));
+  Eigen::VectorXd f, g;
+  pose_features(own, pose, f);
+  pose_features(bound, retargeted, g);
+  for (Eigen::Index i = PoseFeatureLayout::joint_feature(chest + 1, 0); i < g.size(); ++i)
+    EXPECT_NEAR(g(i), f(i), 1e-9) << "feature " << i;
+  expect_central_differences(bound, builtin.skeleton, retargeted);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "marionette/pose_prior/pose_features.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -135,8 +136,9 @@ BodyPart body_part_of_role(HumanoidRole role) {
 }
 
 bool PoseFeatureBinding::covers(int joint) const {
-  return std::find(joints.begin(), joints.end(), joint) != joints.end() ||
-         std::find(hips_chain.begin(), hips_chain.end(), joint) != hips_chain.end();
+  for (const std::vector<int>& chain : chains)
+    if (std::find(chain.begin(), chain.end(), joint) != chain.end()) return true;
+  return std::find(hips_chain.begin(), hips_chain.end(), joint) != hips_chain.end();
 }
 
 PoseFeatureLayout make_pose_feature_layout(const Skeleton& skeleton, const Pose& reference, const HumanoidMap& map) {
@@ -203,11 +205,13 @@ PoseFeatureBinding bind_pose_features(const PoseFeatureLayout& layout, const Ske
                                       const HumanoidMap* map) {
   PoseFeatureBinding b;
   b.joint_count = skeleton.joint_count();
-  const auto add_joint = [&](std::size_t k, int j, const Eigen::Matrix3d& pre, const Eigen::Matrix3d& post) {
-    b.joints.push_back(j);
+  const auto add_chain = [&](std::size_t k, std::vector<int> chain, const Eigen::Matrix3d& pre,
+                             const Eigen::Matrix3d& post) {
+    const bool present = !chain.empty();
+    b.chains.push_back(std::move(chain));
     b.pre.push_back(pre);
     b.post.push_back(post);
-    if (j >= 0)
+    if (present)
       for (int d = 0; d < 3; ++d) b.present.push_back(PoseFeatureLayout::joint_feature(k, d));
   };
   const auto finish = [&] {
@@ -224,7 +228,7 @@ PoseFeatureBinding bind_pose_features(const PoseFeatureLayout& layout, const Ske
     for (std::size_t k = 0; k < layout.joints.size(); ++k) {
       const PoseFeatureJoint& joint = layout.joints[k];
       const Eigen::Matrix3d parent = joint.reference_parent_world.toRotationMatrix();
-      add_joint(k, *skeleton.find(joint.name), parent,
+      add_chain(k, {*skeleton.find(joint.name)}, parent,
                 joint.reference_local.toRotationMatrix().transpose() * parent.transpose());
     }
     return finish();
@@ -243,18 +247,37 @@ PoseFeatureBinding bind_pose_features(const PoseFeatureLayout& layout, const Ske
   b.hips_reference_height = own.hips_reference_height;
   b.leg_length = own.leg_length;
 
-  // The layout joint each skeleton joint stands for, by role.
+  // The layout joint each skeleton joint stands for, by role. A chain of another length (two spine joints onto
+  // three) is matched by the place along it: layout element k of m onto element round((k + 1) n / m) - 1 of
+  // n, where retargeting puts the layout's joint k + 1 (retarget_job.hpp); a layout element that falls on an
+  // element already taken is left out.
   const auto n = static_cast<std::size_t>(skeleton.joint_count());
-  std::vector<int> bound_to(n, -1), found(layout.joints.size(), -1);
+  std::array<int, kHumanoidRoleCount> layout_chain_length{};
+  for (const PoseFeatureJoint& joint : layout.joints)
+    if (joint.role) {
+      int& length = layout_chain_length[static_cast<std::size_t>(*joint.role)];
+      length = std::max(length, joint.role_index + 1);
+    }
+  struct Stand {
+    int layout_joint = -1;
+    std::size_t chain_index = 0;  // its place in its role's chain on this rig
+  };
+  std::vector<Stand> stands_for(n);
+  std::vector<int> found(layout.joints.size(), -1);
   for (std::size_t k = 0; k < layout.joints.size(); ++k) {
     const PoseFeatureJoint& joint = layout.joints[k];
     if (!joint.role) continue;
     const auto chain = map->chain(*joint.role);
-    if (joint.role_index >= static_cast<int>(chain.size())) continue;
-    const int j = chain[static_cast<std::size_t>(joint.role_index)];
-    if (skeleton.joint(j).parent < 0 || j == b.hips) continue;
+    if (chain.empty()) continue;
+    const int m = layout_chain_length[static_cast<std::size_t>(*joint.role)];
+    const auto count = static_cast<long>(chain.size());
+    const long place =
+        std::clamp(std::lround(static_cast<double>((joint.role_index + 1) * count) / m) - 1, 0L, count - 1);
+    const int j = chain[static_cast<std::size_t>(place)];
+    if (j == b.hips || !is_below(skeleton, j, b.hips) || stands_for[static_cast<std::size_t>(j)].layout_joint >= 0)
+      continue;
     found[k] = j;
-    bound_to[static_cast<std::size_t>(j)] = static_cast<int>(k);
+    stands_for[static_cast<std::size_t>(j)] = {static_cast<int>(k), static_cast<std::size_t>(place)};
   }
   // This rig posed like the layout's reference, in its own axes: W_al = G^-1 A W_ref with G the turn onto the
   // layout's body frame and A = (the shortest arc from the G-turned bone to the layout's) G, as retargeting
@@ -266,28 +289,35 @@ PoseFeatureBinding bind_pose_features(const PoseFeatureLayout& layout, const Ske
   std::vector<Eigen::Quaterniond> aligned(n);
   for (std::size_t j = 0; j < n; ++j) {
     const int parent = skeleton.joint(static_cast<int>(j)).parent;
-    if (bound_to[j] < 0) {
+    const Stand& stand = stands_for[j];
+    if (stand.layout_joint < 0) {
       aligned[j] = parent < 0 || static_cast<int>(j) == b.hips
                        ? geometry.world[j]
                        : (aligned[static_cast<std::size_t>(parent)] * reference.rotations[j]).normalized();
       continue;
     }
-    const PoseFeatureJoint& joint = layout.joints[static_cast<std::size_t>(bound_to[j])];
-    const std::optional<Eigen::Vector3d> bone = geometry.bone(*joint.role, static_cast<std::size_t>(joint.role_index));
+    const PoseFeatureJoint& joint = layout.joints[static_cast<std::size_t>(stand.layout_joint)];
+    const std::optional<Eigen::Vector3d> bone = geometry.bone(*joint.role, stand.chain_index);
     Eigen::Quaterniond arc = Eigen::Quaterniond::Identity();
     if (bone && joint.reference_bone)
       arc = Eigen::Quaterniond::FromTwoVectors(to_layout * *bone, *joint.reference_bone);
     aligned[j] = (to_layout.conjugate() * arc * to_layout * geometry.world[j]).normalized();
   }
-  // f = log(G W_al,parent L W_al^-1 G^-1): the joint's change relative to its parent's, in the layout's axes.
+  // f = log(G W_al,a L_a+1 ... L_j W_al,j^-1 G^-1): the joint's change relative to a's, in the layout's axes,
+  // where a (the anchor) is its nearest ancestor that stands for a layout joint, or the hips. Joints between
+  // the two that stand for none turn with the feature: a spine joint more than the layout's rig has.
   for (std::size_t k = 0; k < layout.joints.size(); ++k) {
     const int j = found[k];
     if (j < 0) {
-      add_joint(k, -1, Eigen::Matrix3d::Identity(), Eigen::Matrix3d::Identity());
+      add_chain(k, {}, Eigen::Matrix3d::Identity(), Eigen::Matrix3d::Identity());
       continue;
     }
-    const auto parent = static_cast<std::size_t>(skeleton.joint(j).parent);
-    add_joint(k, j, (to_layout * aligned[parent]).toRotationMatrix(),
+    std::vector<int> chain = {j};
+    int anchor = skeleton.joint(j).parent;
+    for (; anchor != b.hips && stands_for[static_cast<std::size_t>(anchor)].layout_joint < 0;
+         anchor = skeleton.joint(anchor).parent)
+      chain.insert(chain.begin(), anchor);
+    add_chain(k, std::move(chain), (to_layout * aligned[static_cast<std::size_t>(anchor)]).toRotationMatrix(),
               (aligned[static_cast<std::size_t>(j)].conjugate() * to_layout.conjugate()).toRotationMatrix());
   }
   return finish();
@@ -296,10 +326,12 @@ PoseFeatureBinding bind_pose_features(const PoseFeatureLayout& layout, const Ske
 void pose_features(const PoseFeatureBinding& b, const Pose& pose, Eigen::VectorXd& out) {
   out.resize(b.dimensions());
   Eigen::Index row = 0;
-  for (std::size_t k = 0; k < b.joints.size(); ++k) {
-    const int j = b.joints[k];
-    if (j < 0) continue;
-    const Eigen::Matrix3d r = b.pre[k] * pose.rotations[static_cast<std::size_t>(j)].toRotationMatrix() * b.post[k];
+  for (std::size_t k = 0; k < b.chains.size(); ++k) {
+    const std::vector<int>& chain = b.chains[k];
+    if (chain.empty()) continue;
+    Eigen::Quaterniond locals = pose.rotations[static_cast<std::size_t>(chain[0])];
+    for (std::size_t i = 1; i < chain.size(); ++i) locals = locals * pose.rotations[static_cast<std::size_t>(chain[i])];
+    const Eigen::Matrix3d r = b.pre[k] * locals.toRotationMatrix() * b.post[k];
     out.segment<3>(row) = rotation_log(Eigen::Quaterniond(r));
     row += 3;
   }
@@ -310,15 +342,21 @@ void pose_feature_jacobian(const PoseFeatureBinding& b, const Pose& pose, const 
                            std::vector<FeatureJacobianBlock>& out) {
   out.clear();
   int row = 0;
-  for (std::size_t k = 0; k < b.joints.size(); ++k) {
-    const int j = b.joints[k];
-    if (j < 0) continue;
-    // f = log(P exp([w]) L Q) = log(exp([P w]) P L Q): df/dw = J_l^-1(f) P.
+  for (std::size_t k = 0; k < b.chains.size(); ++k) {
+    const std::vector<int>& chain = b.chains[k];
+    if (chain.empty()) continue;
+    // f = log(P L_1 .. exp([w_i]) L_i .. L_r Q) = log(exp([M_i w_i]) P L_1 .. L_r Q) with M_i = P L_1 .. L_i-1:
+    // df/dw_i = J_l^-1(f) M_i.
     FeatureJacobianBlock block;
     block.row = row;
     block.rows = 3;
-    block.variable_blocks = {j};
-    block.values = inverse_left_jacobian(features.segment<3>(row)) * b.pre[k];
+    block.variable_blocks = chain;
+    block.values.resize(3, 3 * static_cast<Eigen::Index>(chain.size()));
+    Eigen::Matrix3d m = inverse_left_jacobian(features.segment<3>(row)) * b.pre[k];
+    for (std::size_t i = 0; i < chain.size(); ++i) {
+      block.values.middleCols<3>(3 * static_cast<Eigen::Index>(i)) = m;
+      m = m * pose.rotations[static_cast<std::size_t>(chain[i])].toRotationMatrix();
+    }
     out.push_back(std::move(block));
     row += 3;
   }

@@ -76,8 +76,11 @@ PoseFeatureLayout make_pose_feature_layout(const Skeleton& skeleton, const Pose&
 struct PoseFeatureBinding {
   int joint_count = 0;
   int hips = -1;
-  std::vector<int> joints;                 // per layout joint: the skeleton's joint, or -1
-  std::vector<Eigen::Matrix3d> pre, post;  // f_j = log(pre_j L_j post_j)
+  // Per layout joint, the skeleton's joints whose local rotations it measures, from the parent side down to
+  // the one that stands for it: f_k = log(pre_k L_1 .. L_r post_k). One joint on the layout's rig; more where
+  // this rig has joints between (see bind_pose_features); none where it is left out.
+  std::vector<std::vector<int>> chains;
+  std::vector<Eigen::Matrix3d> pre, post;
   // The hips' change from the reference, in the layout's axes: G W W_ref^-1 G^-1 (G identity on its own rig).
   Eigen::Quaterniond to_layout_axes = Eigen::Quaterniond::Identity();
   Eigen::Quaterniond hips_reference_world_inverse = Eigen::Quaterniond::Identity();
@@ -98,8 +101,8 @@ PoseFeatureBinding bind_pose_features(const PoseFeatureLayout& layout, const Ske
 void pose_features(const PoseFeatureBinding& binding, const Pose& pose, Eigen::VectorXd& out);
 
 // d features / d variables, the variables those of IkPosePrior: [w_0 .. w_{n-1}, t_root]. Sparse: a joint's three
-// features depend on its own w only, the hips' four on the w of the hips and its ancestors and on t_root. Kept
-// as blocks: rows [row, row + rows), columns 3 x variable_blocks[k] + (0..2) for block k.
+// features depend on the w of its chain only (its own on the layout's rig), the hips' four on the w of the hips and its
+// ancestors and on t_root. Kept as blocks: rows [row, row + rows), columns 3 x variable_blocks[k] + (0..2) for block k.
 struct FeatureJacobianBlock {
   int row = 0, rows = 0;
   std::vector<int> variable_blocks;  // joint index, or joint_count for t_root

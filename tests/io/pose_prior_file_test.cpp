@@ -50,10 +50,10 @@ TEST(PosePriorFile, ReadsVersionOneFiles) {
   const PosePrior whole = learned(PoseModelKind::Gplvm, GplvmParts::Whole);
   nlohmann::ordered_json j = nlohmann::ordered_json::parse(format_pose_prior(whole));
   j["version"] = 1;
-  j["layout"].erase("body_frame");
+  j["layout"].erase("alignment");
   for (auto& joint : j["layout"]["joints"]) {
     joint.erase("part");
-    joint.erase("reference_bone");
+    for (const char* mean : {"mean_local", "mean_parent_world", "mean_bone"}) joint.erase(mean);
   }
   nlohmann::ordered_json part = j["gplvm"]["parts"][0];
   part.erase("name");
@@ -65,10 +65,14 @@ TEST(PosePriorFile, ReadsVersionOneFiles) {
   EXPECT_EQ(parts[0].name, "body");
   EXPECT_EQ(static_cast<int>(parts[0].features.size()), old.layout.dimensions());
   // Without the reference geometry of version 3, which binds it to other rigs.
-  EXPECT_FALSE(old.layout.body_frame);
+  EXPECT_FALSE(old.layout.alignment);
   PosePrior expected = whole;
-  expected.layout.body_frame.reset();
-  for (PoseFeatureJoint& joint : expected.layout.joints) joint.reference_bone.reset();
+  expected.layout.alignment.reset();
+  for (PoseFeatureJoint& joint : expected.layout.joints) {
+    joint.mean_local = joint.reference_local;
+    joint.mean_parent_world = joint.reference_parent_world;
+    joint.mean_bone.reset();
+  }
   EXPECT_EQ(format_pose_prior(old), format_pose_prior(expected));
   for (std::size_t i = 0; i < old.layout.joints.size(); ++i)
     if (old.layout.joints[i].role) {
@@ -84,17 +88,17 @@ TEST(PosePriorFile, RefusesBrokenFilesWithTheirPlace) {
   k["version"] = 4;
   EXPECT_NE(error_of(k.dump()).find("version: expected 1 to 3, found 4"), std::string::npos) << error_of(k.dump());
   k = j;
-  k["layout"]["joints"][2]["reference_bone"] = {0.0, 0.0, 0.0};
-  EXPECT_NE(error_of(k.dump()).find("layout.joints[2].reference_bone: expected a unit vector"), std::string::npos)
+  k["layout"]["joints"][2]["mean_bone"] = {0.0, 0.0, 0.0};
+  EXPECT_NE(error_of(k.dump()).find("layout.joints[2].mean_bone: expected a unit vector"), std::string::npos)
       << error_of(k.dump());
   k = j;
-  k["layout"]["body_frame"]["up"] = k["layout"]["body_frame"]["left"];
-  EXPECT_NE(error_of(k.dump()).find("layout.body_frame: expected orthonormal left, up and forward"), std::string::npos)
+  k["layout"]["alignment"]["body_frame"]["up"] = k["layout"]["alignment"]["body_frame"]["left"];
+  EXPECT_NE(error_of(k.dump()).find("layout.alignment.body_frame: expected orthonormal left, up and forward"),
+            std::string::npos)
       << error_of(k.dump());
   k = j;
-  k["layout"].erase("body_frame");
-  EXPECT_NE(error_of(k.dump()).find("layout: expected a field \"body_frame\""), std::string::npos)
-      << error_of(k.dump());
+  k["layout"].erase("alignment");
+  EXPECT_NE(error_of(k.dump()).find("layout: expected a field \"alignment\""), std::string::npos) << error_of(k.dump());
   k = j;
   k["gplvm"]["parts"][1]["outputs"].erase(0);
   EXPECT_NE(error_of(k.dump()).find("gplvm.parts[1].outputs: expected an array of"), std::string::npos)

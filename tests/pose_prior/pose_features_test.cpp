@@ -190,9 +190,46 @@ TEST(PoseFeatures, APoseRetargetedOntoAnotherRigHasTheSameFeatures) {
   EXPECT_GT(at_rest.cwiseAbs().maxCoeff(), 0.5);
 }
 
+TEST(PoseFeatures, AnotherRigAlignsToTheMeanPoseNotTheReference) {
+  // The layout's reference is the rest pose, its mean pose a walking frame: the other rig's rest pose stands
+  // for the mean, as retargeting from that frame would have it.
+  const BuiltinPrior b;
+  const Pose& mean = b.walk[9];
+  const PoseFeatureLayout layout = make_pose_feature_layout(b.character.skeleton, b.reference, b.map, &mean);
+  const PoseFeatureBinding own = bind_pose_features(layout, b.character.skeleton, b.reference, nullptr);
+  const Skeleton other = another_rig(b.character.skeleton);
+  const Pose other_rest = rest_pose(other);
+  const HumanoidMap other_map = detect_humanoid_map(other, other_rest).map;
+  const PoseFeatureBinding bound = bind_pose_features(layout, other, other_rest, &other_map);
+  const RetargetRig rig = build_retarget_rig({&b.character.skeleton, &b.map, &mean}, {&other, &other_map, &other_rest});
+  RetargetWorkspace workspace;
+  Pose retargeted(other.joint_count());
+  std::mt19937 random(13);
+  for (int frame : {0, 9, 20}) {
+    const Pose pose = testing::jitter(b.walk[static_cast<std::size_t>(frame)], 0.3, random);
+    ASSERT_TRUE((RetargetJob{&rig, &pose, {}, &workspace, &retargeted}.run()));
+    Eigen::VectorXd f, g;
+    pose_features(own, pose, f);
+    pose_features(bound, retargeted, g);
+    ASSERT_EQ(g.size(), f.size());
+    for (Eigen::Index i = 0; i < g.size(); ++i) EXPECT_NEAR(g(i), f(i), 1e-9) << "frame " << frame << ", feature " << i;
+  }
+  // And M carried over reads as M: the bones' alignment is to it.
+  ASSERT_TRUE((RetargetJob{&rig, &mean, {}, &workspace, &retargeted}.run()));
+  Eigen::VectorXd of_mean, carried;
+  pose_features(own, mean, of_mean);
+  pose_features(bound, retargeted, carried);
+  EXPECT_LT((carried - of_mean).cwiseAbs().maxCoeff(), 1e-9);
+  // With the reference standing in for M (what a layout made from one pose does), the features differ.
+  const PoseFeatureLayout from_reference = make_pose_feature_layout(b.character.skeleton, b.reference, b.map);
+  Eigen::VectorXd misaligned;
+  pose_features(bind_pose_features(from_reference, other, other_rest, &other_map), retargeted, misaligned);
+  EXPECT_GT((misaligned - of_mean).cwiseAbs().maxCoeff(), 0.1);
+}
+
 TEST(PoseFeatures, AFileWithoutReferenceGeometryBindsToItsOwnRigOnly) {
   BuiltinPrior b;
-  b.layout.body_frame.reset();
+  b.layout.alignment.reset();
   EXPECT_NO_THROW(bind_pose_features(b.layout, b.character.skeleton, b.reference, nullptr));
   const Skeleton other = another_rig(b.character.skeleton);
   const Pose other_rest = rest_pose(other);

@@ -98,9 +98,8 @@ struct Reader {
     return direction(value, path);
   }
   // Columns left, up, forward: orthonormal and right-handed (forward = left x up).
-  std::optional<Eigen::Matrix3d> body_frame(const nlohmann::json& value, const std::string& path) const {
-    if (value.is_null()) return std::nullopt;
-    if (!value.is_object()) r.fail(path, "an object or null", describe_json(value));
+  Eigen::Matrix3d body_frame(const nlohmann::json& value, const std::string& path) const {
+    if (!value.is_object()) r.fail(path, "an object", describe_json(value));
     Eigen::Matrix3d frame;
     frame << direction(r.field(value, path, "left"), path + ".left"),
         direction(r.field(value, path, "up"), path + ".up"),
@@ -112,7 +111,9 @@ struct Reader {
   Eigen::Quaterniond rotation(const nlohmann::json& value, const std::string& path) const {
     const Eigen::Vector4d q = r.numbers<4>(value, path);
     if (!(q.norm() > 0.5 && q.norm() < 2.0)) r.fail(path, "a unit quaternion [w, x, y, z]", describe_json(value));
-    return Eigen::Quaterniond(q(0), q(1), q(2), q(3)).normalized();
+    // One already unit as written is kept, so that a file reads back to the same text.
+    const Eigen::Quaterniond read(q(0), q(1), q(2), q(3));
+    return std::abs(q.norm() - 1.0) < 1e-12 ? read : read.normalized();
   }
 };
 
@@ -123,11 +124,16 @@ std::string format_pose_prior(const PosePrior& prior) {
                  {"hips_reference_world", quaternion(prior.layout.hips_reference_world)},
                  {"hips_reference_height", prior.layout.hips_reference_height},
                  {"leg_length", prior.layout.leg_length},
-                 {"body_frame", json()},
+                 {"alignment", json()},
                  {"joints", json::array()}};
-  if (const auto& frame = prior.layout.body_frame)
-    layout["body_frame"] = {
-        {"left", direction(frame->col(0))}, {"up", direction(frame->col(1))}, {"forward", direction(frame->col(2))}};
+  if (const auto& a = prior.layout.alignment) {
+    const Eigen::Matrix3d& frame = a->body_frame;
+    layout["alignment"] = {
+        {"body_frame",
+         {{"left", direction(frame.col(0))}, {"up", direction(frame.col(1))}, {"forward", direction(frame.col(2))}}},
+        {"hips_world", quaternion(a->hips_world)},
+        {"hips_height", a->hips_height}};
+  }
   for (const PoseFeatureJoint& j : prior.layout.joints)
     layout["joints"].push_back({{"name", escape_bytes(j.name)},
                                 {"role", j.role ? json(std::string(humanoid_role_name(*j.role))) : json()},
@@ -135,7 +141,9 @@ std::string format_pose_prior(const PosePrior& prior) {
                                 {"part", std::string(body_part_name(j.part))},
                                 {"reference_local", quaternion(j.reference_local)},
                                 {"reference_parent_world", quaternion(j.reference_parent_world)},
-                                {"reference_bone", direction(j.reference_bone)}});
+                                {"mean_local", quaternion(j.mean_local)},
+                                {"mean_parent_world", quaternion(j.mean_parent_world)},
+                                {"mean_bone", direction(j.mean_bone)}});
   json out = {{"format", kFormat},
               {"version", kPosePriorFileVersion},
               {"model", prior.kind()},
@@ -204,8 +212,17 @@ PosePrior parse_pose_prior(std::string_view text, std::string_view file) {
   prior.layout.hips_reference_height =
       r.number(r.field(layout, "layout", "hips_reference_height"), "layout.hips_reference_height");
   prior.layout.leg_length = in.positive(r.field(layout, "layout", "leg_length"), "layout.leg_length");
-  if (version >= 3)
-    prior.layout.body_frame = in.body_frame(r.field(layout, "layout", "body_frame"), "layout.body_frame");
+  if (version >= 3) {
+    const nlohmann::json& a = r.field(layout, "layout", "alignment");
+    if (!a.is_null()) {
+      if (!a.is_object()) r.fail("layout.alignment", "an object or null", describe_json(a));
+      PoseFeatureAlignment alignment;
+      alignment.body_frame = in.body_frame(r.field(a, "layout.alignment", "body_frame"), "layout.alignment.body_frame");
+      alignment.hips_world = in.rotation(r.field(a, "layout.alignment", "hips_world"), "layout.alignment.hips_world");
+      alignment.hips_height = r.number(r.field(a, "layout.alignment", "hips_height"), "layout.alignment.hips_height");
+      prior.layout.alignment = alignment;
+    }
+  }
   const nlohmann::json& joints = in.array(r.field(layout, "layout", "joints"), "layout.joints", 0, kMaxPriorJoints);
   for (std::size_t i = 0; i < joints.size(); ++i) {
     const std::string path = fmt::format("layout.joints[{}]", i);
@@ -237,8 +254,13 @@ PosePrior parse_pose_prior(std::string_view text, std::string_view file) {
     joint.reference_local = in.rotation(r.field(j, path, "reference_local"), path + ".reference_local");
     joint.reference_parent_world =
         in.rotation(r.field(j, path, "reference_parent_world"), path + ".reference_parent_world");
-    if (version >= 3)
-      joint.reference_bone = in.optional_direction(r.field(j, path, "reference_bone"), path + ".reference_bone");
+    joint.mean_local = joint.reference_local;
+    joint.mean_parent_world = joint.reference_parent_world;
+    if (version >= 3) {
+      joint.mean_local = in.rotation(r.field(j, path, "mean_local"), path + ".mean_local");
+      joint.mean_parent_world = in.rotation(r.field(j, path, "mean_parent_world"), path + ".mean_parent_world");
+      joint.mean_bone = in.optional_direction(r.field(j, path, "mean_bone"), path + ".mean_bone");
+    }
     prior.layout.joints.push_back(joint);
   }
   const auto d = static_cast<std::size_t>(prior.layout.dimensions());

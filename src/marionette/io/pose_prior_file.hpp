@@ -13,8 +13,9 @@ namespace marionette {
 
 // Version 2: the GPLVM in parts (each with its features, kernel and active set) and each layout joint's body
 // part. Version 1 files (one GPLVM over every feature) still read, as one part named "body"; their joints'
-// parts come from their roles (the legs' without one). Version 3: the reference's body frame and each role
-// joint's bone there, what another rig aligns to (pose_features.hpp); earlier files bind to their own rig only.
+// parts come from their roles (the legs' without one). Version 3: what another rig aligns to
+// (pose_features.hpp): the mean pose's body frame and hips, and each joint's rotations and bone there. Earlier
+// files bind to their own rig only.
 inline constexpr int kPosePriorFileVersion = 3;
 inline constexpr int kMaxPriorJoints = 1024;
 inline constexpr int kMaxPriorActivePoses = 4096;  // per GPLVM part

@@ -60,14 +60,14 @@ HipsFrame hips_frame(const PoseFeatureBinding& b, const Pose& pose) {
 // Tilt (3) and height (1) of the hips.
 Eigen::Vector4d hips_features(const PoseFeatureBinding& b, const Pose& pose) {
   const HipsFrame frame = hips_frame(b, pose);
-  const Eigen::Quaterniond change =
-      b.to_layout_axes * (frame.rotation * b.hips_reference_world_inverse) * b.to_layout_axes.conjugate();
+  const Eigen::Quaterniond change = b.to_layout_axes * (frame.rotation * b.hips_reference_world_inverse) *
+                                    b.to_layout_axes.conjugate() * b.hips_mean_offset;
   const Eigen::Vector3d forward = change * Eigen::Vector3d::UnitZ();
   const double heading = std::atan2(forward.x(), forward.z());
   const Eigen::Quaterniond tilt = Eigen::AngleAxisd(-heading, Eigen::Vector3d::UnitY()) * change;
   Eigen::Vector4d out;
   out.head<3>() = rotation_log(tilt);
-  out(3) = (frame.height - b.hips_reference_height) / b.leg_length;
+  out(3) = (frame.height - b.hips_reference_height) / b.leg_length + b.height_offset;
   return out;
 }
 
@@ -141,7 +141,9 @@ bool PoseFeatureBinding::covers(int joint) const {
   return std::find(hips_chain.begin(), hips_chain.end(), joint) != hips_chain.end();
 }
 
-PoseFeatureLayout make_pose_feature_layout(const Skeleton& skeleton, const Pose& reference, const HumanoidMap& map) {
+PoseFeatureLayout make_pose_feature_layout(const Skeleton& skeleton, const Pose& reference, const HumanoidMap& map,
+                                           const Pose* mean_pose) {
+  const Pose& mean = mean_pose ? *mean_pose : reference;
   const int hips = map.joint(HumanoidRole::Hips);
   if (hips < 0) throw std::invalid_argument("a pose prior needs a skeleton with hips");
   std::vector<Transform> model(static_cast<std::size_t>(skeleton.joint_count()));
@@ -169,9 +171,11 @@ PoseFeatureLayout make_pose_feature_layout(const Skeleton& skeleton, const Pose&
   // What another rig aligns to when the prior binds to it; a map without its core roles binds to this rig only.
   std::optional<ReferenceGeometry> geometry;
   if (map.missing_core_roles().empty()) {
-    geometry.emplace(skeleton, map, reference);
-    layout.body_frame = geometry->body_frame();
+    geometry.emplace(skeleton, map, mean);
+    layout.alignment = {geometry->body_frame(), geometry->world[static_cast<std::size_t>(hips)],
+                        geometry->at(hips).y()};
   }
+  const std::vector<Eigen::Quaterniond> mean_world = world_rotations(skeleton, mean);
 
   // Every joint below the hips, with its role where the map gives one; parents come first, so a joint without
   // a role finds its parent's part already set.
@@ -194,8 +198,10 @@ PoseFeatureLayout make_pose_feature_layout(const Skeleton& skeleton, const Pose&
     part[static_cast<std::size_t>(j)] = joint.part;
     joint.reference_local = reference.rotations[static_cast<std::size_t>(j)].normalized();
     joint.reference_parent_world = world_rotation[static_cast<std::size_t>(skeleton.joint(j).parent)];
+    joint.mean_local = mean.rotations[static_cast<std::size_t>(j)].normalized();
+    joint.mean_parent_world = mean_world[static_cast<std::size_t>(parent)];
     if (geometry && joint.role)
-      joint.reference_bone = geometry->bone(*joint.role, static_cast<std::size_t>(joint.role_index));
+      joint.mean_bone = geometry->bone(*joint.role, static_cast<std::size_t>(joint.role_index));
     layout.joints.push_back(joint);
   }
   return layout;
@@ -238,7 +244,7 @@ PoseFeatureBinding bind_pose_features(const PoseFeatureLayout& layout, const Ske
   if (b.hips < 0) throw std::invalid_argument(fmt::format("the skeleton has no hips (\"{}\" or by role)", layout.hips));
   if (!map->missing_core_roles().empty())
     throw std::invalid_argument("a pose prior binds to another rig through a humanoid map with every core role");
-  if (!layout.body_frame)
+  if (!layout.alignment)
     throw std::invalid_argument(
         "the pose prior keeps no reference geometry (a file before version 3): learn it again to use it on "
         "another rig");
@@ -246,6 +252,8 @@ PoseFeatureBinding bind_pose_features(const PoseFeatureLayout& layout, const Ske
   b.hips_reference_world_inverse = own.hips_reference_world.inverse();
   b.hips_reference_height = own.hips_reference_height;
   b.leg_length = own.leg_length;
+  b.hips_mean_offset = layout.alignment->hips_world * layout.hips_reference_world.conjugate();
+  b.height_offset = (layout.alignment->hips_height - layout.hips_reference_height) / layout.leg_length;
 
   // The layout joint each skeleton joint stands for, by role. A chain of another length (two spine joints onto
   // three) is matched by the place along it: layout element k of m onto element round((k + 1) n / m) - 1 of
@@ -284,7 +292,7 @@ PoseFeatureBinding bind_pose_features(const PoseFeatureLayout& layout, const Ske
   // aligns a target (retarget_job.hpp). Joints without a layout joint keep their reference rotation under
   // their parent.
   const ReferenceGeometry geometry(skeleton, *map, reference);
-  const Eigen::Quaterniond to_layout = body_frame_rotation(geometry.body_frame(), *layout.body_frame);
+  const Eigen::Quaterniond to_layout = body_frame_rotation(geometry.body_frame(), layout.alignment->body_frame);
   b.to_layout_axes = to_layout;
   std::vector<Eigen::Quaterniond> aligned(n);
   for (std::size_t j = 0; j < n; ++j) {
@@ -298,14 +306,23 @@ PoseFeatureBinding bind_pose_features(const PoseFeatureLayout& layout, const Ske
     }
     const PoseFeatureJoint& joint = layout.joints[static_cast<std::size_t>(stand.layout_joint)];
     const std::optional<Eigen::Vector3d> bone = geometry.bone(*joint.role, stand.chain_index);
-    Eigen::Quaterniond arc = Eigen::Quaterniond::Identity();
-    if (bone && joint.reference_bone)
-      arc = Eigen::Quaterniond::FromTwoVectors(to_layout * *bone, *joint.reference_bone);
-    aligned[j] = (to_layout.conjugate() * arc * to_layout * geometry.world[j]).normalized();
+    if (bone && joint.mean_bone) {
+      const Eigen::Quaterniond arc = Eigen::Quaterniond::FromTwoVectors(to_layout * *bone, *joint.mean_bone);
+      aligned[j] = (to_layout.conjugate() * arc * to_layout * geometry.world[j]).normalized();
+    } else if (*joint.role == HumanoidRole::Head) {
+      aligned[j] = geometry.world[j];  // the body frames align it
+    } else {
+      // A hand or toes without a bone on one rig (Bandai's end sites lie on their joints): it keeps its
+      // reference pose under its parent, not its world rotation, which would bend a T-pose's wrist down with
+      // an arm that hangs in the layout's reference.
+      aligned[j] = (aligned[static_cast<std::size_t>(parent)] * reference.rotations[j]).normalized();
+    }
   }
-  // f = log(G W_al,a L_a+1 ... L_j W_al,j^-1 G^-1): the joint's change relative to a's, in the layout's axes,
-  // where a (the anchor) is its nearest ancestor that stands for a layout joint, or the hips. Joints between
-  // the two that stand for none turn with the feature: a spine joint more than the layout's rig has.
+  // The layout's rig, carried from M: W_s = G W W_al^-1 G^-1 W_M for every joint that stands for one, so its
+  // local rotation is L_s = W_M,p^-1 G W_al,a (L_a+1 ... L_j) W_al,j^-1 G^-1 W_M,j and its feature
+  // f = log(W_p,ref L_s L_j,ref^-1 W_p,ref^-1), where a (the anchor) is the joint's nearest ancestor that stands
+  // for a layout joint, or the hips. Joints between the two that stand for none turn with the feature: a spine
+  // joint more than the layout's rig has.
   for (std::size_t k = 0; k < layout.joints.size(); ++k) {
     const int j = found[k];
     if (j < 0) {
@@ -317,8 +334,15 @@ PoseFeatureBinding bind_pose_features(const PoseFeatureLayout& layout, const Ske
     for (; anchor != b.hips && stands_for[static_cast<std::size_t>(anchor)].layout_joint < 0;
          anchor = skeleton.joint(anchor).parent)
       chain.insert(chain.begin(), anchor);
-    add_chain(k, std::move(chain), (to_layout * aligned[static_cast<std::size_t>(anchor)]).toRotationMatrix(),
-              (aligned[static_cast<std::size_t>(j)].conjugate() * to_layout.conjugate()).toRotationMatrix());
+    const PoseFeatureJoint& joint = layout.joints[k];
+    const Eigen::Quaterniond mean_world = joint.mean_parent_world * joint.mean_local;
+    add_chain(k, std::move(chain),
+              (joint.reference_parent_world * joint.mean_parent_world.conjugate() * to_layout *
+               aligned[static_cast<std::size_t>(anchor)])
+                  .toRotationMatrix(),
+              (aligned[static_cast<std::size_t>(j)].conjugate() * to_layout.conjugate() * mean_world *
+               joint.reference_local.conjugate() * joint.reference_parent_world.conjugate())
+                  .toRotationMatrix());
   }
   return finish();
 }

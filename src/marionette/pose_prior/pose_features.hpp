@@ -8,9 +8,11 @@
 //  - the hips' height above the reference's, over the leg length.
 // A layout names its joints and their humanoid roles and keeps the reference it was made with, so a model
 // learned on one rig scores poses of the same rig exactly. It binds to another rig through the humanoid map as
-// retargeting would carry the pose (retarget_job.hpp): the other rig posed like the layout's reference (each
-// mapped bone turned onto the layout's, the body frames aligned) is its zero, and its features are turned
-// into the layout's axes, so a pose and its retargeted copy have the same features.
+// retargeting would carry the pose (retarget_job.hpp) from the layout's mean pose M (the training frames'
+// mean, learn_pose_prior.hpp; the reference where a layout is made from one pose): the other rig's own
+// reference is read as M with each mapped bone turned to where that rig's points (the body frames aligned),
+// and a pose of that rig as the pose of the layout's rig that retargeting from M would carry onto it. So a
+// pose and its retargeted copy have the same features.
 #include <optional>
 #include <span>
 #include <string>
@@ -43,8 +45,18 @@ struct PoseFeatureJoint {
   BodyPart part = BodyPart::Legs;
   Eigen::Quaterniond reference_local;         // L_j,ref on the layout's rig
   Eigen::Quaterniond reference_parent_world;  // W_parent,ref there
-  // Its role's bone there, a unit vector in model axes (ReferenceGeometry::bone); none without one.
-  std::optional<Eigen::Vector3d> reference_bone;
+  // The same in the mean pose M, and its role's bone there, a unit vector in model axes
+  // (ReferenceGeometry::bone); no bone without a role or where its end lies on the joint.
+  Eigen::Quaterniond mean_local, mean_parent_world;
+  std::optional<Eigen::Vector3d> mean_bone;
+};
+
+// What another rig aligns to: the mean pose's body frame (ReferenceGeometry::body_frame), and its hips'
+// rotation and height.
+struct PoseFeatureAlignment {
+  Eigen::Matrix3d body_frame = Eigen::Matrix3d::Identity();
+  Eigen::Quaterniond hips_world = Eigen::Quaterniond::Identity();
+  double hips_height = 0.0;
 };
 
 struct PoseFeatureLayout {
@@ -52,9 +64,8 @@ struct PoseFeatureLayout {
   Eigen::Quaterniond hips_reference_world = Eigen::Quaterniond::Identity();
   double hips_reference_height = 0.0;
   double leg_length = 1.0;
-  // The reference's body frame (ReferenceGeometry::body_frame); none in files before version 3, which then
-  // bind to their own rig only.
-  std::optional<Eigen::Matrix3d> body_frame;
+  // None in files before version 3 and for a map without every core role: they bind to their own rig only.
+  std::optional<PoseFeatureAlignment> alignment;
   std::vector<PoseFeatureJoint> joints;
 
   // Where each feature sits: joint j's rotation vector (axis 0 to 2), then the hips' tilt (3) and height.
@@ -64,9 +75,11 @@ struct PoseFeatureLayout {
   static constexpr int kHipsFeatures = 4;
 };
 
-// The layout of `skeleton` with its reference pose (see find_humanoid_reference) and map; the hips are the
-// map's. Throws std::invalid_argument where the map has no hips or legs.
-PoseFeatureLayout make_pose_feature_layout(const Skeleton& skeleton, const Pose& reference, const HumanoidMap& map);
+// The layout of `skeleton` with its reference pose (see find_humanoid_reference), map and mean pose (the
+// reference where null); the hips are the map's. Throws std::invalid_argument where the map has no hips or
+// legs.
+PoseFeatureLayout make_pose_feature_layout(const Skeleton& skeleton, const Pose& reference, const HumanoidMap& map,
+                                           const Pose* mean = nullptr);
 
 // A layout bound to a skeleton. The layout's own rig (every layout joint found by name, no other joint below
 // the hips) keeps the layout's constants. Another rig's joints are found by their roles in `map`, and the
@@ -81,8 +94,12 @@ struct PoseFeatureBinding {
   // this rig has joints between (see bind_pose_features); none where it is left out.
   std::vector<std::vector<int>> chains;
   std::vector<Eigen::Matrix3d> pre, post;
-  // The hips' change from the reference, in the layout's axes: G W W_ref^-1 G^-1 (G identity on its own rig).
+  // The hips' change from the layout's reference: G (W W_ref^-1) G^-1 O with G the turn into the layout's axes
+  // and O = W_M,hips W_ref,hips^-1 its mean pose's hips from its reference (both identity on its own rig), and
+  // the height's offset (h_M - h_ref) / leg length.
   Eigen::Quaterniond to_layout_axes = Eigen::Quaterniond::Identity();
+  Eigen::Quaterniond hips_mean_offset = Eigen::Quaterniond::Identity();
+  double height_offset = 0.0;
   Eigen::Quaterniond hips_reference_world_inverse = Eigen::Quaterniond::Identity();
   double hips_reference_height = 0.0, leg_length = 1.0;
   std::vector<int> present;

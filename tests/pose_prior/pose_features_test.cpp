@@ -227,7 +227,7 @@ TEST(PoseFeatures, AnotherRigAlignsToTheMeanPoseNotTheReference) {
   EXPECT_GT((misaligned - of_mean).cwiseAbs().maxCoeff(), 0.1);
 }
 
-TEST(PoseFeatures, AFileWithoutReferenceGeometryBindsToItsOwnRigOnly) {
+TEST(PoseFeatures, AFileWithoutAMeanPoseBindsToItsOwnRigOnly) {
   BuiltinPrior b;
   b.layout.alignment.reset();
   EXPECT_NO_THROW(bind_pose_features(b.layout, b.character.skeleton, b.reference, nullptr));

@@ -246,8 +246,8 @@ PoseFeatureBinding bind_pose_features(const PoseFeatureLayout& layout, const Ske
     throw std::invalid_argument("a pose prior binds to another rig through a humanoid map with every core role");
   if (!layout.alignment)
     throw std::invalid_argument(
-        "the pose prior keeps no reference geometry (a file before version 3): learn it again to use it on "
-        "another rig");
+        "the pose prior keeps no mean pose to align another rig to (a file before version 3): learn it again to "
+        "use it on another rig");
   const PoseFeatureLayout own = make_pose_feature_layout(skeleton, reference, *map);
   b.hips_reference_world_inverse = own.hips_reference_world.inverse();
   b.hips_reference_height = own.hips_reference_height;
@@ -287,10 +287,9 @@ PoseFeatureBinding bind_pose_features(const PoseFeatureLayout& layout, const Ske
     found[k] = j;
     stands_for[static_cast<std::size_t>(j)] = {static_cast<int>(k), static_cast<std::size_t>(place)};
   }
-  // This rig posed like the layout's reference, in its own axes: W_al = G^-1 A W_ref with G the turn onto the
-  // layout's body frame and A = (the shortest arc from the G-turned bone to the layout's) G, as retargeting
-  // aligns a target (retarget_job.hpp). Joints without a layout joint keep their reference rotation under
-  // their parent.
+  // This rig posed like the layout's mean pose M, in its own axes: W_al = G^-1 A W_ref with G the turn onto M's
+  // body frame and A = (the shortest arc from the G-turned bone to M's) G, as retargeting aligns a target
+  // (retarget_job.hpp). Joints without a layout joint keep their reference rotation under their parent.
   const ReferenceGeometry geometry(skeleton, *map, reference);
   const Eigen::Quaterniond to_layout = body_frame_rotation(geometry.body_frame(), layout.alignment->body_frame);
   b.to_layout_axes = to_layout;

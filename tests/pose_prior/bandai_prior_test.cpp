@@ -6,10 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include "marionette/character/builtin.hpp"
 #include "marionette/character/character.hpp"
 #include "marionette/ik/effector_tracking.hpp"
 #include "marionette/pose_prior/learn_pose_prior.hpp"
 #include "marionette/pose_prior/style_prior.hpp"
+#include "marionette/retarget/retarget_clip.hpp"
 #include "support/sanitizer.hpp"
 #include "support/shared_data.hpp"
 
@@ -50,33 +52,38 @@ std::vector<int> markers(const Skeleton& s) {
   return out;
 }
 
-// Missing markers: the held-out clip's hips, head, hands and feet, the whole body solved; the MPJPE in cm.
-double missing_markers_error(const Style& style_clips, const PosePrior* prior, int frames) {
-  const Character& clip = style_clips.held_out;
-  const HumanoidReference& reference = style_clips.reference;
-  const Skeleton& s = clip.skeleton;
-  std::vector<Pose> truth = clip_poses(s, clip.clips.front(), 30.0);
+// Missing markers: the first `frames` of `truth` solved from `markers` alone, from `start`, with `prior` bound
+// through `reference`; the MPJPE in cm of the hips and every joint below them.
+double tracking_error(const Character& character, std::vector<Pose> truth, const Pose& start,
+                      const HumanoidReference& reference, const PosePrior* prior, const std::vector<int>& markers,
+                      int frames) {
+  const Skeleton& s = character.skeleton;
   truth.resize(std::min<std::size_t>(truth.size(), static_cast<std::size_t>(frames)));
   std::unique_ptr<StylePrior> style;
   if (prior != nullptr) {
     const WeightedPosePrior parts[] = {{prior, 1.0}};
     style = std::make_unique<StylePrior>(s, reference.pose, &reference.detection.map, parts);
   }
-  // The first frame starts from the training reference pose.
-  const Pose& start = reference.pose;
-  const std::vector<int> joints = markers(s);
   std::vector<Pose> solved;
   EffectorTrackingJob job;
   job.skeleton = &s;
-  job.layout = clip.layout();
+  job.layout = character.layout();
   job.reference = truth;
-  job.markers = joints;
+  job.markers = markers;
   job.start = &start;
   job.prior = style.get();
   job.output = &solved;
   EXPECT_TRUE(job.run());
-  // The body's joints: joint_Root is a ground marker that follows the hips wherever the solve puts it.
-  return mean_joint_position_error(s, solved, truth, joint_subtree(s, *s.find("Hips")));
+  return mean_joint_position_error(s, solved, truth,
+                                   joint_subtree(s, reference.detection.map.joint(HumanoidRole::Hips)));
+}
+
+// The held-out clip's hips, head, hands and feet, the whole body solved from the training reference pose. (The
+// body's joints: joint_Root is a ground marker that follows the hips wherever the solve puts it.)
+double missing_markers_error(const Style& style_clips, const PosePrior* prior, int frames) {
+  const Character& clip = style_clips.held_out;
+  return tracking_error(clip, clip_poses(clip.skeleton, clip.clips.front(), 30.0), style_clips.reference.pose,
+                        style_clips.reference, prior, markers(clip.skeleton), frames);
 }
 
 class BandaiPrior : public ::testing::Test {
@@ -127,6 +134,35 @@ TEST_F(BandaiPrior, ItsOwnStyleFitsBetterThanAnother) {
     const PosePrior other = learn(proud, kind, "proud");
     EXPECT_LT(missing_markers_error(old_style, &own, frames), missing_markers_error(old_style, &other, frames))
         << own.kind();
+  }
+}
+
+TEST_F(BandaiPrior, OnTheBuiltInCharacterTheErrorFallsToo) {
+  // The priors of the Bandai rig, bound to builtin: through the humanoid maps; the held-out walk retargeted
+  // onto it (from its first frame, as `marionette retarget` does) and solved from its markers there.
+  const Style s = load_style("normal");
+  const Character builtin = builtin_character();
+  const HumanoidReference target = find_humanoid_reference(builtin.skeleton, nullptr, std::nullopt);
+  const Character& walk = s.held_out;
+  const HumanoidReference source = find_humanoid_reference(walk.skeleton, &walk.clips.front(), std::nullopt);
+  const RetargetRig rig =
+      build_retarget_rig({&walk.skeleton, &source.detection.map, &source.pose, walk.layout()},
+                         {&builtin.skeleton, &target.detection.map, &target.pose, builtin.layout()});
+  std::vector<Pose> truth;
+  for (const PoseKey& key : retarget_clip(rig, walk.clips.front(), {.fps = 30.0, .plant_feet = false}).keys.keys)
+    truth.push_back(key.pose);
+  std::vector<int> joints;
+  for (const char* name : {"Hips", "Head", "LeftHand", "RightHand", "LeftFoot", "RightFoot"})
+    joints.push_back(*builtin.skeleton.find(name));
+  const int frames = 90;
+  const double without = tracking_error(builtin, truth, target.pose, target, nullptr, joints, frames);
+  for (PoseModelKind kind : {PoseModelKind::Pca, PoseModelKind::Gplvm}) {
+    const PosePrior prior = learn(s, kind, "normal");
+    const double with = tracking_error(builtin, truth, target.pose, target, &prior, joints, frames);
+    std::printf(
+        "missing markers, normal walk_002 on builtin:, %d frames: MPJPE without a prior %.2f cm, with %s %.2f cm\n",
+        frames, without, prior.kind(), with);
+    EXPECT_LT(with, 0.6 * without) << prior.kind();
   }
 }
 

@@ -204,27 +204,59 @@ TEST(PoseFeatures, AnotherRigAlignsToTheMeanPoseNotTheReference) {
   const RetargetRig rig = build_retarget_rig({&b.character.skeleton, &b.map, &mean}, {&other, &other_map, &other_rest});
   RetargetWorkspace workspace;
   Pose retargeted(other.joint_count());
-  std::mt19937 random(13);
-  for (int frame : {0, 9, 20}) {
-    const Pose pose = testing::jitter(b.walk[static_cast<std::size_t>(frame)], 0.3, random);
+  // The hips' height is the exception: retargeting carries M's hips height onto the rest pose's, the binding
+  // measures the rest pose from its lowest leg joint (at M's height). The two differ by one constant, as much
+  // as M's lowest leg joint stands higher than the rest pose's (here 5 cm, 0.06 leg lengths).
+  const Eigen::Index height = layout.hips_feature(3);
+  std::optional<double> height_offset;
+  const auto expect_same_features = [&](const Pose& pose, const std::string& what) {
     ASSERT_TRUE((RetargetJob{&rig, &pose, {}, &workspace, &retargeted}.run()));
     Eigen::VectorXd f, g;
     pose_features(own, pose, f);
     pose_features(bound, retargeted, g);
     ASSERT_EQ(g.size(), f.size());
-    for (Eigen::Index i = 0; i < g.size(); ++i) EXPECT_NEAR(g(i), f(i), 1e-9) << "frame " << frame << ", feature " << i;
-  }
+    for (Eigen::Index i = 0; i < height; ++i) EXPECT_NEAR(g(i), f(i), 1e-9) << what << ", feature " << i;
+    if (!height_offset) height_offset = g(height) - f(height);
+    EXPECT_NEAR(g(height) - f(height), *height_offset, 1e-9) << what;
+  };
+  std::mt19937 random(13);
+  for (int frame : {0, 9, 20})
+    expect_same_features(testing::jitter(b.walk[static_cast<std::size_t>(frame)], 0.3, random),
+                         "frame " + std::to_string(frame));
+  EXPECT_LT(std::abs(*height_offset), 0.1);
   // And M carried over reads as M: the bones' alignment is to it.
-  ASSERT_TRUE((RetargetJob{&rig, &mean, {}, &workspace, &retargeted}.run()));
-  Eigen::VectorXd of_mean, carried;
+  expect_same_features(mean, "the mean pose");
+  Eigen::VectorXd of_mean;
   pose_features(own, mean, of_mean);
-  pose_features(bound, retargeted, carried);
-  EXPECT_LT((carried - of_mean).cwiseAbs().maxCoeff(), 1e-9);
   // With the reference standing in for M (what a layout made from one pose does), the features differ.
   const PoseFeatureLayout from_reference = make_pose_feature_layout(b.character.skeleton, b.reference, b.map);
   Eigen::VectorXd misaligned;
   pose_features(bind_pose_features(from_reference, other, other_rest, &other_map), retargeted, misaligned);
   EXPECT_GT((misaligned - of_mean).cwiseAbs().maxCoeff(), 0.1);
+}
+
+TEST(PoseFeatures, AnotherRigsHeightIsMeasuredFromItsLegsNotItsRestPose) {
+  // CMU's rest pose hangs with the hips at the origin and its clips stand on y = 0: the rig's reference is
+  // measured from its lowest leg joint, so a pose of it standing on the ground has the layout's height.
+  const BuiltinPrior b;
+  Skeleton hanging = another_rig(b.character.skeleton);
+  const double standing = hanging.joint(0).offset.y();
+  Skeleton moved;
+  for (Joint joint : hanging.joints()) {
+    if (joint.parent < 0) joint.offset.y() = 0.0;
+    moved.add_joint(joint);
+  }
+  for (const EndSite& site : hanging.end_sites()) moved.add_end_site(site);
+  const Pose rest = rest_pose(moved);
+  const HumanoidMap map = detect_humanoid_map(moved, rest).map;
+  const PoseFeatureBinding bound = bind_pose_features(b.layout, moved, rest, &map);
+  Pose on_the_ground = rest;
+  on_the_ground.translations[0].y() = standing;
+  Eigen::VectorXd hung, stands;
+  pose_features(bound, rest, hung);
+  pose_features(bound, on_the_ground, stands);
+  EXPECT_NEAR(stands(stands.size() - 1), 0.0, 1e-9);
+  EXPECT_NEAR(hung(hung.size() - 1), -standing / b.layout.leg_length, 1e-9);
 }
 
 TEST(PoseFeatures, AFileWithoutAMeanPoseBindsToItsOwnRigOnly) {

@@ -132,7 +132,8 @@ std::string format_pose_prior(const PosePrior& prior) {
         {"body_frame",
          {{"left", direction(frame.col(0))}, {"up", direction(frame.col(1))}, {"forward", direction(frame.col(2))}}},
         {"hips_world", quaternion(a->hips_world)},
-        {"hips_height", a->hips_height}};
+        {"hips_height", a->hips_height},
+        {"lowest_leg_height", a->lowest_leg_height}};
   }
   for (const PoseFeatureJoint& j : prior.layout.joints)
     layout["joints"].push_back({{"name", escape_bytes(j.name)},
@@ -220,6 +221,8 @@ PosePrior parse_pose_prior(std::string_view text, std::string_view file) {
       alignment.body_frame = in.body_frame(r.field(a, "layout.alignment", "body_frame"), "layout.alignment.body_frame");
       alignment.hips_world = in.rotation(r.field(a, "layout.alignment", "hips_world"), "layout.alignment.hips_world");
       alignment.hips_height = r.number(r.field(a, "layout.alignment", "hips_height"), "layout.alignment.hips_height");
+      alignment.lowest_leg_height =
+          r.number(r.field(a, "layout.alignment", "lowest_leg_height"), "layout.alignment.lowest_leg_height");
       prior.layout.alignment = alignment;
     }
   }

@@ -102,6 +102,16 @@ bool is_layout_rig(const PoseFeatureLayout& layout, const Skeleton& skeleton) {
   return below == static_cast<int>(layout.joints.size());
 }
 
+// The lowest of the legs' joints (upper leg to toes, both sides), model y.
+double lowest_leg_height(const ReferenceGeometry& geometry) {
+  double lowest = geometry.at(HumanoidRole::LeftUpperLeg).y();
+  for (BodySide side : {BodySide::Left, BodySide::Right})
+    for (HumanoidRole role :
+         {HumanoidRole::LeftUpperLeg, HumanoidRole::LeftLowerLeg, HumanoidRole::LeftFoot, HumanoidRole::LeftToes})
+      if (geometry.map.has(sided(role, side))) lowest = std::min(lowest, geometry.at(sided(role, side)).y());
+  return lowest;
+}
+
 double distance(const std::vector<Transform>& model, int a, int b) {
   return (model[static_cast<std::size_t>(a)].translation() - model[static_cast<std::size_t>(b)].translation()).norm();
 }
@@ -172,8 +182,8 @@ PoseFeatureLayout make_pose_feature_layout(const Skeleton& skeleton, const Pose&
   std::optional<ReferenceGeometry> geometry;
   if (map.missing_core_roles().empty()) {
     geometry.emplace(skeleton, map, mean);
-    layout.alignment = {geometry->body_frame(), geometry->world[static_cast<std::size_t>(hips)],
-                        geometry->at(hips).y()};
+    layout.alignment = {geometry->body_frame(), geometry->world[static_cast<std::size_t>(hips)], geometry->at(hips).y(),
+                        lowest_leg_height(*geometry)};
   }
   const std::vector<Eigen::Quaterniond> mean_world = world_rotations(skeleton, mean);
 
@@ -249,8 +259,12 @@ PoseFeatureBinding bind_pose_features(const PoseFeatureLayout& layout, const Ske
         "the pose prior keeps no mean pose to align another rig to (a file before version 3): learn it again to "
         "use it on another rig");
   const PoseFeatureLayout own = make_pose_feature_layout(skeleton, reference, *map);
+  const ReferenceGeometry geometry(skeleton, *map, reference);
   b.hips_reference_world_inverse = own.hips_reference_world.inverse();
-  b.hips_reference_height = own.hips_reference_height;
+  // The hips' height standing as M stands: over this reference's lowest leg joint by as much as the reference
+  // holds them, that joint as high over the ground as M's is (scaled by the legs).
+  b.hips_reference_height = own.hips_reference_height - lowest_leg_height(geometry) +
+                            layout.alignment->lowest_leg_height * own.leg_length / layout.leg_length;
   b.leg_length = own.leg_length;
   b.hips_mean_offset = layout.alignment->hips_world * layout.hips_reference_world.conjugate();
   b.height_offset = (layout.alignment->hips_height - layout.hips_reference_height) / layout.leg_length;
@@ -290,7 +304,6 @@ PoseFeatureBinding bind_pose_features(const PoseFeatureLayout& layout, const Ske
   // This rig posed like the layout's mean pose M, in its own axes: W_al = G^-1 A W_ref with G the turn onto M's
   // body frame and A = (the shortest arc from the G-turned bone to M's) G, as retargeting aligns a target
   // (retarget_job.hpp). Joints without a layout joint keep their reference rotation under their parent.
-  const ReferenceGeometry geometry(skeleton, *map, reference);
   const Eigen::Quaterniond to_layout = body_frame_rotation(geometry.body_frame(), layout.alignment->body_frame);
   b.to_layout_axes = to_layout;
   std::vector<Eigen::Quaterniond> aligned(n);

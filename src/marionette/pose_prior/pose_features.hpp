@@ -51,12 +51,14 @@ struct PoseFeatureJoint {
   std::optional<Eigen::Vector3d> mean_bone;
 };
 
-// What another rig aligns to: the mean pose's body frame (ReferenceGeometry::body_frame), and its hips'
-// rotation and height.
+// What another rig aligns to: the mean pose's body frame (ReferenceGeometry::body_frame), its hips' rotation
+// and height, and the height of its lowest leg joint (model y), so that another rig's reference is measured
+// from its own lowest leg joint, wherever its rest pose stands (CMU's hangs with the hips at the origin).
 struct PoseFeatureAlignment {
   Eigen::Matrix3d body_frame = Eigen::Matrix3d::Identity();
   Eigen::Quaterniond hips_world = Eigen::Quaterniond::Identity();
   double hips_height = 0.0;
+  double lowest_leg_height = 0.0;
 };
 
 struct PoseFeatureLayout {

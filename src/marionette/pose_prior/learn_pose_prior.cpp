@@ -13,8 +13,6 @@
 #include <LBFGSB.h>
 #include <fmt/format.h>
 
-#include "marionette/skeleton/local_to_model.hpp"
-
 namespace marionette {
 namespace {
 
@@ -266,68 +264,6 @@ PosePrior learn_pose_prior(const PoseFeatureLayout& layout, const Eigen::MatrixX
   return prior;
 }
 
-namespace {
-
-// q with its sign flipped where needed to lie on `near`'s side, so that quaternions add up.
-Eigen::Vector4d aligned_coefficients(const Eigen::Quaterniond& q, const Eigen::Quaterniond& near) {
-  return q.dot(near) < 0.0 ? Eigen::Vector4d(-q.coeffs()) : Eigen::Vector4d(q.coeffs());
-}
-
-// The training frames' mean pose: what another rig aligns to when the prior binds to it (pose_features.hpp),
-// so the data's typical pose and not the reference, whichever frame comes first (a dash's crouched start
-// leans 19 degrees further than a walk's). Every joint below the hips takes its mean
-// local rotation (quaternions on one side, normalised); the hips their mean tilt from `first`'s with each
-// frame's heading taken out, and their mean height. Joints above the hips keep `first`'s rotations.
-Pose mean_pose(const Skeleton& rig, int hips, std::span<const Pose> poses, const Pose& first) {
-  const auto model_of = [&](const Pose& pose) {
-    std::vector<Transform> model(static_cast<std::size_t>(rig.joint_count()));
-    LocalToModelJob{&rig, &pose, Transform::Identity(), model}.run();
-    return model;
-  };
-  const auto hips_world = [&](const Pose& pose) {
-    Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
-    for (int j = hips; j >= 0; j = rig.joint(j).parent) q = pose.rotations[static_cast<std::size_t>(j)] * q;
-    return q.normalized();
-  };
-  const auto n = static_cast<std::size_t>(rig.joint_count());
-  std::vector<Eigen::Vector4d> sums(n, Eigen::Vector4d::Zero());
-  Eigen::Vector4d tilt_sum = Eigen::Vector4d::Zero();
-  double height_sum = 0.0;
-  const Eigen::Quaterniond first_hips = hips_world(first);
-  for (const Pose& pose : poses) {
-    for (std::size_t j = 0; j < n; ++j) sums[j] += aligned_coefficients(pose.rotations[j], first.rotations[j]);
-    const Eigen::Quaterniond change = hips_world(pose) * first_hips.conjugate();
-    const Eigen::Vector3d forward = change * Eigen::Vector3d::UnitZ();
-    const Eigen::Quaterniond tilt =
-        Eigen::AngleAxisd(-std::atan2(forward.x(), forward.z()), Eigen::Vector3d::UnitY()) * change;
-    tilt_sum += aligned_coefficients(tilt, Eigen::Quaterniond::Identity());
-    height_sum += model_of(pose)[static_cast<std::size_t>(hips)].translation().y();
-  }
-  Pose mean = first;
-  const auto average = [](const Eigen::Vector4d& sum, const Eigen::Quaterniond& fallback) {
-    return sum.norm() > 1e-9 ? Eigen::Quaterniond(sum / sum.norm()) : fallback;
-  };
-  for (int j = 0; j < rig.joint_count(); ++j) {
-    bool below = false;
-    for (int a = rig.joint(j).parent; a >= 0 && !below; a = rig.joint(a).parent) below = a == hips;
-    if (below)
-      mean.rotations[static_cast<std::size_t>(j)] = average(sums[static_cast<std::size_t>(j)], first.rotations[j]);
-  }
-  // The hips' world rotation the mean tilt gives, under their parents' rotations in `first`.
-  const Eigen::Quaterniond parent_world =
-      hips_world(first) * first.rotations[static_cast<std::size_t>(hips)].conjugate();
-  mean.rotations[static_cast<std::size_t>(hips)] =
-      (parent_world.conjugate() * average(tilt_sum, Eigen::Quaterniond::Identity()) * first_hips).normalized();
-  const double lift =
-      height_sum / static_cast<double>(poses.size()) - model_of(mean)[static_cast<std::size_t>(hips)].translation().y();
-  int top = hips;
-  while (rig.joint(top).parent >= 0) top = rig.joint(top).parent;
-  mean.translations[static_cast<std::size_t>(top)].y() += lift;
-  return mean;
-}
-
-}  // namespace
-
 PosePrior learn_pose_prior_from_clips(std::span<const TrainingClip> clips, const PosePriorOptions& options,
                                       const PriorProgress& progress) {
   if (clips.empty()) throw std::invalid_argument("a pose prior needs at least one clip");
@@ -352,7 +288,7 @@ PosePrior learn_pose_prior_from_clips(std::span<const TrainingClip> clips, const
     poses.insert(poses.end(), frames.begin(), frames.end());
   }
   if (poses.empty()) throw std::invalid_argument("a pose prior needs at least one frame");
-  const Pose mean = mean_pose(rig, reference.detection.map.joint(HumanoidRole::Hips), poses, reference.pose);
+  const Pose mean = training_mean_pose(rig, reference.detection.map.joint(HumanoidRole::Hips), poses, reference.pose);
   const PoseFeatureLayout layout = make_pose_feature_layout(rig, reference.pose, reference.detection.map, &mean);
   const PoseFeatureBinding binding = bind_pose_features(layout, rig, reference.pose, nullptr);
   PosePriorOptions named = options;

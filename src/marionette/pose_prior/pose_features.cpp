@@ -57,16 +57,20 @@ HipsFrame hips_frame(const PoseFeatureBinding& b, const Pose& pose) {
   return {rotation.normalized(), model.translation().y()};
 }
 
+// A change of the hips' rotation with its heading (the turn of its forward, +z, about +y) taken out.
+Eigen::Quaterniond without_heading(const Eigen::Quaterniond& change) {
+  const Eigen::Vector3d forward = change * Eigen::Vector3d::UnitZ();
+  const double heading = std::atan2(forward.x(), forward.z());
+  return Eigen::AngleAxisd(-heading, Eigen::Vector3d::UnitY()) * change;
+}
+
 // Tilt (3) and height (1) of the hips.
 Eigen::Vector4d hips_features(const PoseFeatureBinding& b, const Pose& pose) {
   const HipsFrame frame = hips_frame(b, pose);
   const Eigen::Quaterniond change = b.to_layout_axes * (frame.rotation * b.hips_reference_world_inverse) *
                                     b.to_layout_axes.conjugate() * b.hips_mean_offset;
-  const Eigen::Vector3d forward = change * Eigen::Vector3d::UnitZ();
-  const double heading = std::atan2(forward.x(), forward.z());
-  const Eigen::Quaterniond tilt = Eigen::AngleAxisd(-heading, Eigen::Vector3d::UnitY()) * change;
   Eigen::Vector4d out;
-  out.head<3>() = rotation_log(tilt);
+  out.head<3>() = rotation_log(without_heading(change));
   out(3) = (frame.height - b.hips_reference_height) / b.leg_length + b.height_offset;
   return out;
 }
@@ -215,6 +219,50 @@ PoseFeatureLayout make_pose_feature_layout(const Skeleton& skeleton, const Pose&
     layout.joints.push_back(joint);
   }
   return layout;
+}
+
+Pose training_mean_pose(const Skeleton& skeleton, int hips, std::span<const Pose> poses, const Pose& first) {
+  // Quaternions summed on `near`'s side, then normalised; `near` where they cancel.
+  const auto aligned = [](const Eigen::Quaterniond& q, const Eigen::Quaterniond& near) {
+    return q.dot(near) < 0.0 ? Eigen::Vector4d(-q.coeffs()) : Eigen::Vector4d(q.coeffs());
+  };
+  const auto average = [](const Eigen::Vector4d& sum, const Eigen::Quaterniond& near) {
+    return sum.norm() > 1e-9 ? Eigen::Quaterniond(sum / sum.norm()) : near;
+  };
+  const auto n = static_cast<std::size_t>(skeleton.joint_count());
+  std::vector<Transform> model(n);
+  const auto hips_height = [&](const Pose& pose) {
+    LocalToModelJob{&skeleton, &pose, Transform::Identity(), model}.run();
+    return model[static_cast<std::size_t>(hips)].translation().y();
+  };
+  const auto h = static_cast<std::size_t>(hips);
+  const auto hips_world = [&](const Pose& pose) {  // rotations only, as world_rotations
+    Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+    for (int j = hips; j >= 0; j = skeleton.joint(j).parent) q = pose.rotations[static_cast<std::size_t>(j)] * q;
+    return q.normalized();
+  };
+  const Eigen::Quaterniond first_hips = hips_world(first);
+  std::vector<Eigen::Vector4d> sums(n, Eigen::Vector4d::Zero());
+  Eigen::Vector4d tilt_sum = Eigen::Vector4d::Zero();
+  double height_sum = 0.0;
+  for (const Pose& pose : poses) {
+    for (std::size_t j = 0; j < n; ++j) sums[j] += aligned(pose.rotations[j], first.rotations[j]);
+    const Eigen::Quaterniond change = hips_world(pose) * first_hips.conjugate();
+    tilt_sum += aligned(without_heading(change), Eigen::Quaterniond::Identity());
+    height_sum += hips_height(pose);
+  }
+  Pose mean = first;
+  for (std::size_t j = 0; j < n; ++j)
+    if (is_below(skeleton, static_cast<int>(j), hips)) mean.rotations[j] = average(sums[j], first.rotations[j]);
+  // The hips' world rotation the mean tilt gives, under their parents' rotations in `first`.
+  const Eigen::Quaterniond parent_world = first_hips * first.rotations[h].conjugate();
+  mean.rotations[h] =
+      (parent_world.conjugate() * average(tilt_sum, Eigen::Quaterniond::Identity()) * first_hips).normalized();
+  int top = hips;
+  while (skeleton.joint(top).parent >= 0) top = skeleton.joint(top).parent;
+  mean.translations[static_cast<std::size_t>(top)].y() +=
+      height_sum / static_cast<double>(poses.size()) - hips_height(mean);
+  return mean;
 }
 
 PoseFeatureBinding bind_pose_features(const PoseFeatureLayout& layout, const Skeleton& skeleton, const Pose& reference,
@@ -391,7 +439,7 @@ void pose_feature_jacobian(const PoseFeatureBinding& b, const Pose& pose, const 
     Eigen::Matrix3d m = inverse_left_jacobian(features.segment<3>(row)) * b.pre[k];
     for (std::size_t i = 0; i < chain.size(); ++i) {
       block.values.middleCols<3>(3 * static_cast<Eigen::Index>(i)) = m;
-      m = m * pose.rotations[static_cast<std::size_t>(chain[i])].toRotationMatrix();
+      if (i + 1 < chain.size()) m = m * pose.rotations[static_cast<std::size_t>(chain[i])].toRotationMatrix();
     }
     out.push_back(std::move(block));
     row += 3;

@@ -83,6 +83,13 @@ struct PoseFeatureLayout {
 PoseFeatureLayout make_pose_feature_layout(const Skeleton& skeleton, const Pose& reference, const HumanoidMap& map,
                                            const Pose* mean = nullptr);
 
+// The mean pose of `poses` (at least one), what another rig aligns to when a prior binds to it: the data's
+// typical pose, not the reference, whichever frame comes first (a dash's crouched start leans 19 degrees
+// further than a walk's). Every joint below the hips takes its mean local rotation; the hips their mean tilt
+// from `first`'s with each frame's heading taken out, and their mean height; joints above the hips keep
+// `first`'s rotations.
+Pose training_mean_pose(const Skeleton& skeleton, int hips, std::span<const Pose> poses, const Pose& first);
+
 // A layout bound to a skeleton. The layout's own rig (every layout joint found by name, no other joint below
 // the hips) keeps the layout's constants. Another rig's joints are found by their roles in `map`, and the
 // constants come from `reference`, the skeleton's own reference pose, aligned to the layout's as the header

@@ -12,12 +12,15 @@ ReferenceGeometry::ReferenceGeometry(const Skeleton& skeleton_, const HumanoidMa
     : skeleton(skeleton_), map(map_), model(static_cast<std::size_t>(skeleton.joint_count())) {
   const LocalToModelJob fk{&skeleton, &reference, Transform::Identity(), model};
   if (!fk.run()) throw std::invalid_argument("a reference pose does not fit its skeleton");
-  // q_i = q_parent(i) r_i, without the scales (uniform in every rig that has any).
-  world.resize(model.size());
+  world_rotations(skeleton, reference, world);
+}
+
+void world_rotations(const Skeleton& skeleton, const Pose& pose, std::vector<Eigen::Quaterniond>& out) {
+  out.resize(static_cast<std::size_t>(skeleton.joint_count()));
   for (int j = 0; j < skeleton.joint_count(); ++j) {
     const int parent = skeleton.joint(j).parent;
     const auto i = static_cast<std::size_t>(j);
-    world[i] = parent < 0 ? reference.rotations[i] : world[static_cast<std::size_t>(parent)] * reference.rotations[i];
+    out[i] = parent < 0 ? pose.rotations[i] : out[static_cast<std::size_t>(parent)] * pose.rotations[i];
   }
 }
 

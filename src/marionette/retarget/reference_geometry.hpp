@@ -43,6 +43,9 @@ struct ReferenceGeometry {
   double arm_length() const;
 };
 
+// q_i = q_parent(i) r_i: each joint's world rotation, without the scales (uniform in every rig that has any).
+void world_rotations(const Skeleton& skeleton, const Pose& pose, std::vector<Eigen::Quaterniond>& out);
+
 // The rotation that turns `from`'s body frame onto `to`'s (columns left, up, forward).
 Eigen::Quaterniond body_frame_rotation(const Eigen::Matrix3d& from, const Eigen::Matrix3d& to);
 

@@ -15,15 +15,6 @@ namespace {
 
 using R = HumanoidRole;
 
-// q_i = q_parent(i) r_i: world rotations, without the scales (uniform in every rig that has any).
-void world_rotations(const Skeleton& s, const Pose& pose, std::vector<Eigen::Quaterniond>& out) {
-  out.resize(static_cast<std::size_t>(s.joint_count()));
-  for (int j = 0; j < s.joint_count(); ++j) {
-    const int parent = s.joint(j).parent;
-    out[j] = parent < 0 ? pose.rotations[j] : out[parent] * pose.rotations[j];
-  }
-}
-
 // The world rotation of `joint` in `pose`, up its ancestors.
 Eigen::Quaterniond world_rotation(const Skeleton& s, const Pose& pose, int joint) {
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
